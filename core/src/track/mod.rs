@@ -1,0 +1,450 @@
+//! The circuit: one closed loop built from an OpenDRIVE file, sampled densely along the centre
+//! of its driving lane, with the queries the simulation needs every tick (projection with a
+//! hint, pose at a station, lane edges, surface and grade).
+//!
+//! Station `s` is OpenDRIVE's own road coordinate, summed along the loop (so the Thunderhill
+//! file has the 4584.8 m its roads declare); the lateral offset `d` is measured from the
+//! centre of the driving lane, positive to the left of the direction of travel.
+
+pub mod opendrive;
+pub mod path;
+
+use crate::geom::Vec2;
+use opendrive::chain::{LoopStep, closed_loop};
+use opendrive::geometry::RefSample;
+use opendrive::parse::{LaneSection, OpenDrive, Road};
+pub use opendrive::TrackError;
+pub use path::{Path, PathPose, Projection};
+use serde::Serialize;
+
+/// The circuit Z-COACH ships and uses when no track file is given: authored by this project
+/// (see `scripts/make_default_track.py`), 3.7 km with a hairpin, fast sweepers, a 1.5 km
+/// straight and a chicane.
+pub const DEFAULT_TRACK_XODR: &str = include_str!("../../tracks/zpark.xodr");
+/// The name the embedded default circuit reports as its source.
+pub const DEFAULT_TRACK_NAME: &str = "zpark.xodr (embedded)";
+
+/// Largest distance between two consecutive samples of the lane centre (m).
+const SAMPLE_STEP: f64 = 0.5;
+/// Largest gap tolerated where one geometry or road ends and the next begins (m).
+const JOIN_TOLERANCE: f64 = 0.5;
+/// Lane types that are paved and drivable at full grip beside the driving lane.
+const PAVED_VERGE: [&str; 3] = ["shoulder", "border", "curb"];
+
+/// One road of the loop, as the summary reports it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RoadInLoop {
+    pub id: String,
+    pub name: String,
+    pub length: f64,
+    pub reversed: bool,
+    /// Station of the loop where this road begins.
+    pub start_s: f64,
+}
+
+/// What `zcoach track info` prints.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrackSummary {
+    pub source: String,
+    pub name: String,
+    pub length_m: f64,
+    pub centre_line_length_m: f64,
+    pub roads: Vec<RoadInLoop>,
+    pub roads_reversed: usize,
+    pub roads_unused: usize,
+    pub lane_width_min_m: f64,
+    pub lane_width_max_m: f64,
+    pub min_radius_m: f64,
+    pub elevation_min_m: f64,
+    pub elevation_max_m: f64,
+    pub samples: usize,
+}
+
+/// The surface under a point of the world.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum SurfaceKind {
+    /// Inside the driving lane.
+    Lane,
+    /// Paved verge beside the lane (shoulder): full grip, but a lane invasion.
+    Verge,
+    /// Beyond the paved area.
+    Grass,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    source: String,
+    name: String,
+    centre: Path,
+    half_width: Vec<f64>,
+    verge_left: Vec<f64>,
+    verge_right: Vec<f64>,
+    elevation: Vec<f64>,
+    grade: Vec<f64>,
+    roads: Vec<RoadInLoop>,
+    roads_unused: usize,
+}
+
+/// Per-sample columns while building.
+#[derive(Default)]
+struct Columns {
+    s: Vec<f64>,
+    points: Vec<Vec2>,
+    heading: Vec<f64>,
+    curvature: Vec<f64>,
+    half_width: Vec<f64>,
+    verge_left: Vec<f64>,
+    verge_right: Vec<f64>,
+    elevation: Vec<f64>,
+    grade: Vec<f64>,
+}
+
+/// The driving lane's edges and paved verges at one road station, in road coordinates (t).
+struct LaneCut {
+    t_lo: f64,
+    t_hi: f64,
+    verge_lo: f64,
+    verge_hi: f64,
+}
+
+impl Track {
+    /// The embedded default circuit.
+    pub fn default_circuit() -> Self {
+        Self::from_xodr(DEFAULT_TRACK_NAME, DEFAULT_TRACK_XODR)
+            .expect("the embedded default track is valid (checked by its test)")
+    }
+
+    /// Builds the circuit from the text of an `.xodr` file; `source` names it in errors.
+    pub fn from_xodr(source: &str, text: &str) -> Result<Self, TrackError> {
+        let doc = opendrive::parse::parse(source, text)?;
+        let steps = closed_loop(source, &doc)?;
+        Self::build(source, &doc, &steps)
+    }
+
+    fn build(source: &str, doc: &OpenDrive, steps: &[LoopStep]) -> Result<Self, TrackError> {
+        let mut cols = Columns::default();
+        let mut roads = Vec::with_capacity(steps.len());
+        let mut base = 0.0;
+        let mut previous: Option<&Road> = None;
+        for step in steps {
+            let road = &doc.roads[step.road];
+            let mut samples = reference_samples(source, road)?;
+            if step.reversed {
+                samples.reverse();
+            }
+            let first_new = cols.points.len();
+            for rs in &samples {
+                push_sample(source, road, rs, step.reversed, base, &mut cols)?;
+            }
+            // Where two roads meet, their end samples are the same point: keep one.
+            if let Some(prev) = previous {
+                let gap = (cols.points[first_new] - cols.points[first_new - 1]).norm();
+                if gap > JOIN_TOLERANCE {
+                    return Err(TrackError::new(
+                        source,
+                        road.location.clone(),
+                        format!(
+                            "starts {gap:.2} m away from where road \"{}\" ends; the loop is not continuous",
+                            prev.id
+                        ),
+                    ));
+                }
+                cols.remove(first_new);
+            }
+            roads.push(RoadInLoop {
+                id: road.id.clone(),
+                name: road.name.clone(),
+                length: road.length,
+                reversed: step.reversed,
+                start_s: base,
+            });
+            base += road.length;
+            previous = Some(road);
+        }
+        let last = cols.points.len() - 1;
+        let gap = (cols.points[last] - cols.points[0]).norm();
+        if gap > JOIN_TOLERANCE {
+            let road = previous.expect("at least one road");
+            return Err(TrackError::new(
+                source,
+                road.location.clone(),
+                format!("ends {gap:.2} m away from the start of the first road; the loop is not closed"),
+            ));
+        }
+        cols.remove(last);
+        let centre = Path::from_samples(
+            cols.s,
+            cols.points,
+            cols.heading,
+            cols.curvature,
+            base,
+            true,
+        );
+        Ok(Self {
+            source: source.to_owned(),
+            name: doc.name.clone(),
+            centre,
+            half_width: cols.half_width,
+            verge_left: cols.verge_left,
+            verge_right: cols.verge_right,
+            elevation: cols.elevation,
+            grade: cols.grade,
+            roads_unused: doc.roads.len() - steps.len(),
+            roads,
+        })
+    }
+
+    /// One lap (m).
+    pub fn length(&self) -> f64 {
+        self.centre.length()
+    }
+
+    /// The centre of the driving lane.
+    pub fn centre(&self) -> &Path {
+        &self.centre
+    }
+
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// Where a world point lies on the track; pass the previous result's `segment` as the hint.
+    pub fn project(&self, p: Vec2, hint: Option<usize>) -> Projection {
+        self.centre.project(p, hint)
+    }
+
+    pub fn pose_at(&self, s: f64) -> PathPose {
+        self.centre.pose_at(s)
+    }
+
+    pub fn point_at(&self, s: f64, d: f64) -> Vec2 {
+        self.centre.point_at(s, d)
+    }
+
+    /// Half the driving lane's width at a station (m).
+    pub fn half_width_at(&self, s: f64) -> f64 {
+        self.centre.interpolate(&self.half_width, s)
+    }
+
+    /// Left and right edges of the driving lane at a station.
+    pub fn edges_at(&self, s: f64) -> (Vec2, Vec2) {
+        let w = self.half_width_at(s);
+        (self.point_at(s, w), self.point_at(s, -w))
+    }
+
+    pub fn elevation_at(&self, s: f64) -> f64 {
+        self.centre.interpolate(&self.elevation, s)
+    }
+
+    /// Road grade along the direction of travel (dz/ds, positive uphill).
+    pub fn grade_at(&self, s: f64) -> f64 {
+        self.centre.interpolate(&self.grade, s)
+    }
+
+    /// The surface at station `s`, lateral offset `d`.
+    pub fn surface_at(&self, s: f64, d: f64) -> SurfaceKind {
+        let l = self.centre.locate(s);
+        let lerp = |c: &[f64]| crate::geom::lerp(c[l.i], c[l.j], l.u);
+        let w = lerp(&self.half_width);
+        let verge = if d >= 0.0 {
+            lerp(&self.verge_left)
+        } else {
+            lerp(&self.verge_right)
+        };
+        if d.abs() <= w {
+            SurfaceKind::Lane
+        } else if d.abs() <= w + verge {
+            SurfaceKind::Verge
+        } else {
+            SurfaceKind::Grass
+        }
+    }
+
+    pub fn summary(&self) -> TrackSummary {
+        let widths = self.half_width.iter().map(|w| 2.0 * w);
+        let min_w = widths.clone().fold(f64::INFINITY, f64::min);
+        let max_w = widths.fold(0.0, f64::max);
+        let max_k = self
+            .centre
+            .curvatures()
+            .iter()
+            .fold(0.0f64, |m, k| m.max(k.abs()));
+        let pts = self.centre.points();
+        let centre_len: f64 = pts
+            .windows(2)
+            .map(|w| (w[1] - w[0]).norm())
+            .sum::<f64>()
+            + (pts[0] - pts[pts.len() - 1]).norm();
+        TrackSummary {
+            source: self.source.clone(),
+            name: self.name.clone(),
+            length_m: self.length(),
+            centre_line_length_m: centre_len,
+            roads_reversed: self.roads.iter().filter(|r| r.reversed).count(),
+            roads: self.roads.clone(),
+            roads_unused: self.roads_unused,
+            lane_width_min_m: min_w,
+            lane_width_max_m: max_w,
+            min_radius_m: if max_k > 0.0 { 1.0 / max_k } else { f64::INFINITY },
+            elevation_min_m: self.elevation.iter().copied().fold(f64::INFINITY, f64::min),
+            elevation_max_m: self
+                .elevation
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max),
+            samples: pts.len(),
+        }
+    }
+}
+
+impl Columns {
+    fn remove(&mut self, i: usize) {
+        self.s.remove(i);
+        self.points.remove(i);
+        self.heading.remove(i);
+        self.curvature.remove(i);
+        self.half_width.remove(i);
+        self.verge_left.remove(i);
+        self.verge_right.remove(i);
+        self.elevation.remove(i);
+        self.grade.remove(i);
+    }
+}
+
+/// The road's reference line from its plan view, checked for continuity and coverage.
+fn reference_samples(source: &str, road: &Road) -> Result<Vec<RefSample>, TrackError> {
+    let mut out: Vec<RefSample> = Vec::with_capacity((road.length / SAMPLE_STEP) as usize + 8);
+    let mut covered = 0.0;
+    for g in &road.geometries {
+        let start = out.len();
+        g.sample_into(SAMPLE_STEP, &mut out);
+        if start > 0 {
+            let gap = ((out[start].x - out[start - 1].x).hypot(out[start].y - out[start - 1].y))
+                .max((out[start].s - out[start - 1].s).abs());
+            if gap > JOIN_TOLERANCE {
+                return Err(TrackError::new(
+                    source,
+                    road.location.clone(),
+                    format!(
+                        "geometry at s={} starts {gap:.2} m away from where the previous one ends",
+                        g.s0
+                    ),
+                ));
+            }
+            out.remove(start);
+        }
+        covered = g.s0 + g.length;
+    }
+    if let Some(bad) = out
+        .iter()
+        .find(|r| !(r.x.is_finite() && r.y.is_finite() && r.hdg.is_finite() && r.curvature.is_finite()))
+    {
+        return Err(TrackError::new(
+            source,
+            road.location.clone(),
+            format!("plan view is degenerate near s={:.2} (no defined direction)", bad.s),
+        ));
+    }
+    if (covered - road.length).abs() > JOIN_TOLERANCE {
+        return Err(TrackError::new(
+            source,
+            road.location.clone(),
+            format!(
+                "plan view covers {covered:.2} m but the road's length is {:.2} m",
+                road.length
+            ),
+        ));
+    }
+    Ok(out)
+}
+
+fn section_at(road: &Road, s: f64) -> &LaneSection {
+    let after = road.lane_sections.partition_point(|ls| ls.s0 <= s);
+    &road.lane_sections[after.saturating_sub(1)]
+}
+
+/// Lane edges across the road at station `s`, from the lane offset and the stacked widths.
+fn lane_cut(source: &str, road: &Road, s: f64) -> Result<LaneCut, TrackError> {
+    let section = section_at(road, s);
+    let ds = s - section.s0;
+    let offset = road.lane_offset.value(s);
+    // (t_low, t_high, kind) of every lane, ordered by t.
+    let mut lanes: Vec<(f64, f64, &str)> = Vec::with_capacity(section.left.len() + section.right.len());
+    let mut t = offset;
+    for lane in &section.right {
+        let w = lane.width.value(ds);
+        lanes.push((t - w, t, lane.kind.as_str()));
+        t -= w;
+    }
+    lanes.reverse();
+    let mut t = offset;
+    for lane in &section.left {
+        let w = lane.width.value(ds);
+        lanes.push((t, t + w, lane.kind.as_str()));
+        t += w;
+    }
+    let driving: Vec<usize> = (0..lanes.len()).filter(|&i| lanes[i].2 == "driving").collect();
+    let &[k] = driving.as_slice() else {
+        return Err(TrackError::new(
+            source,
+            section.location.clone(),
+            format!(
+                "has {} driving lanes; a circuit needs exactly one per lane section",
+                driving.len()
+            ),
+        ));
+    };
+    let (t_lo, t_hi, _) = lanes[k];
+    if t_hi - t_lo <= 0.5 {
+        return Err(TrackError::new(
+            source,
+            section.location.clone(),
+            format!("the driving lane is {:.2} m wide at s={s:.2}", t_hi - t_lo),
+        ));
+    }
+    let paved = |range: &mut dyn Iterator<Item = usize>| -> f64 {
+        range
+            .take_while(|&i| PAVED_VERGE.contains(&lanes[i].2))
+            .map(|i| lanes[i].1 - lanes[i].0)
+            .sum()
+    };
+    Ok(LaneCut {
+        t_lo,
+        t_hi,
+        verge_lo: paved(&mut (0..k).rev()),
+        verge_hi: paved(&mut (k + 1..lanes.len())),
+    })
+}
+
+fn push_sample(
+    source: &str,
+    road: &Road,
+    rs: &RefSample,
+    reversed: bool,
+    base: f64,
+    cols: &mut Columns,
+) -> Result<(), TrackError> {
+    let cut = lane_cut(source, road, rs.s)?;
+    let t_centre = 0.5 * (cut.t_lo + cut.t_hi);
+    let (sin_h, cos_h) = rs.hdg.sin_cos();
+    let point = Vec2::new(rs.x - t_centre * sin_h, rs.y + t_centre * cos_h);
+    let sign = if reversed { -1.0 } else { 1.0 };
+    // In the direction of travel: curvature and left offset of the lane centre.
+    let kappa = sign * rs.curvature;
+    let d_centre = sign * t_centre;
+    let (verge_left, verge_right) = if reversed {
+        (cut.verge_lo, cut.verge_hi)
+    } else {
+        (cut.verge_hi, cut.verge_lo)
+    };
+    cols.s.push(base + if reversed { road.length - rs.s } else { rs.s });
+    cols.points.push(point);
+    cols.heading.push(rs.hdg + if reversed { std::f64::consts::PI } else { 0.0 });
+    cols.curvature.push(kappa / (1.0 - d_centre * kappa));
+    cols.half_width.push(0.5 * (cut.t_hi - cut.t_lo));
+    cols.verge_left.push(verge_left);
+    cols.verge_right.push(verge_right);
+    cols.elevation.push(road.elevation.value(rs.s));
+    cols.grade.push(sign * road.elevation.slope(rs.s));
+    Ok(())
+}

@@ -1,0 +1,74 @@
+//! Orders the roads of a circuit into one closed loop by walking predecessor/successor links,
+//! including roads that are driven against their own s direction.
+
+use super::error::TrackError;
+use super::parse::{ContactPoint, OpenDrive};
+
+/// One road of the loop, in driving order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LoopStep {
+    /// Index into `OpenDrive::roads`.
+    pub road: usize,
+    /// Driven from its end to its start.
+    pub reversed: bool,
+}
+
+/// Walks the links from the first road of the file, driven forward, until they come back to it.
+pub fn closed_loop(source: &str, doc: &OpenDrive) -> Result<Vec<LoopStep>, TrackError> {
+    let index_of = |id: &str| doc.roads.iter().position(|r| r.id == id);
+    let mut steps = vec![LoopStep {
+        road: 0,
+        reversed: false,
+    }];
+    loop {
+        let step = *steps.last().expect("the loop starts with one step");
+        let road = &doc.roads[step.road];
+        let (link, which) = if step.reversed {
+            (&road.predecessor, "predecessor")
+        } else {
+            (&road.successor, "successor")
+        };
+        let link = link.as_ref().ok_or_else(|| {
+            TrackError::new(
+                source,
+                road.location.clone(),
+                format!("has no {which} link, so the roads do not form a closed loop"),
+            )
+        })?;
+        let target = index_of(&link.road_id).ok_or_else(|| {
+            TrackError::new(
+                source,
+                link.location.clone(),
+                format!(
+                    "{which} link points to road \"{}\", which is not in the file",
+                    link.road_id
+                ),
+            )
+        })?;
+        let reversed = link.contact == ContactPoint::End;
+        if target == 0 {
+            if reversed {
+                return Err(TrackError::new(
+                    source,
+                    link.location.clone(),
+                    "the loop comes back to the first road at its end: the roads' directions contradict each other",
+                ));
+            }
+            return Ok(steps);
+        }
+        if steps.iter().any(|s| s.road == target) {
+            return Err(TrackError::new(
+                source,
+                link.location.clone(),
+                format!(
+                    "{which} link leads back to road \"{}\" before the loop closes at the first road",
+                    link.road_id
+                ),
+            ));
+        }
+        steps.push(LoopStep {
+            road: target,
+            reversed,
+        });
+    }
+}

@@ -1,0 +1,403 @@
+//! XML to the subset of the OpenDRIVE model the circuit needs: roads with their links,
+//! plan view, elevation, lane offset and lane sections. Everything else is ignored; anything
+//! malformed in what is read is an error naming the element and its line.
+
+use super::error::TrackError;
+use super::geometry::{PlanGeometry, Shape};
+use super::poly3::{Poly3, Poly3Series};
+use roxmltree::{Document, Node};
+
+/// Which end of a linked road the link enters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactPoint {
+    Start,
+    End,
+}
+
+/// A road-to-road link (`<predecessor>` or `<successor>` of a road).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoadLink {
+    pub road_id: String,
+    pub contact: ContactPoint,
+    /// Where the link is written, for error messages.
+    pub location: String,
+}
+
+/// One lane of a lane section; widths are relative to the section's start.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lane {
+    pub id: i32,
+    pub kind: String,
+    pub width: Poly3Series,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaneSection {
+    pub s0: f64,
+    /// Left lanes ordered from the centre outwards (ids 1, 2, ...).
+    pub left: Vec<Lane>,
+    /// Right lanes ordered from the centre outwards (ids -1, -2, ...).
+    pub right: Vec<Lane>,
+    pub location: String,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Road {
+    pub id: String,
+    pub name: String,
+    pub length: f64,
+    pub predecessor: Option<RoadLink>,
+    pub successor: Option<RoadLink>,
+    pub geometries: Vec<PlanGeometry>,
+    pub elevation: Poly3Series,
+    pub lane_offset: Poly3Series,
+    pub lane_sections: Vec<LaneSection>,
+    pub location: String,
+}
+
+/// The parsed file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OpenDrive {
+    pub name: String,
+    pub roads: Vec<Road>,
+}
+
+struct Ctx<'a> {
+    doc: &'a Document<'a>,
+    source: &'a str,
+}
+
+impl Ctx<'_> {
+    fn where_(&self, node: Node, road: Option<&str>) -> String {
+        let pos = self.doc.text_pos_at(node.range().start);
+        match road {
+            Some(id) => format!(
+                "line {}: <{}> of road \"{}\"",
+                pos.row,
+                node.tag_name().name(),
+                id
+            ),
+            None => format!("line {}: <{}>", pos.row, node.tag_name().name()),
+        }
+    }
+
+    fn err(&self, node: Node, road: Option<&str>, message: impl Into<String>) -> TrackError {
+        TrackError::new(self.source, self.where_(node, road), message)
+    }
+
+    fn number(&self, node: Node, road: Option<&str>, attr: &str) -> Result<f64, TrackError> {
+        let text = node
+            .attribute(attr)
+            .ok_or_else(|| self.err(node, road, format!("attribute \"{attr}\" is missing")))?;
+        let value: f64 = text.trim().parse().map_err(|_| {
+            self.err(
+                node,
+                road,
+                format!("attribute \"{attr}\" is not a number: \"{text}\""),
+            )
+        })?;
+        if !value.is_finite() {
+            return Err(self.err(
+                node,
+                road,
+                format!("attribute \"{attr}\" is not finite: \"{text}\""),
+            ));
+        }
+        Ok(value)
+    }
+
+    fn number_or(
+        &self,
+        node: Node,
+        road: Option<&str>,
+        attr: &str,
+        default: f64,
+    ) -> Result<f64, TrackError> {
+        if node.has_attribute(attr) {
+            self.number(node, road, attr)
+        } else {
+            Ok(default)
+        }
+    }
+
+    fn poly3(
+        &self,
+        node: Node,
+        road: &str,
+        s_attr: &str,
+        coeffs: [&str; 4],
+    ) -> Result<Poly3, TrackError> {
+        Ok(Poly3 {
+            s0: self.number(node, Some(road), s_attr)?,
+            a: self.number_or(node, Some(road), coeffs[0], 0.0)?,
+            b: self.number_or(node, Some(road), coeffs[1], 0.0)?,
+            c: self.number_or(node, Some(road), coeffs[2], 0.0)?,
+            d: self.number_or(node, Some(road), coeffs[3], 0.0)?,
+        })
+    }
+
+    fn series(
+        &self,
+        parent: Option<Node>,
+        tag: &str,
+        road: &str,
+        s_attr: &str,
+    ) -> Result<Poly3Series, TrackError> {
+        let Some(parent) = parent else {
+            return Ok(Poly3Series::default());
+        };
+        let mut records = Vec::new();
+        for node in children(parent, tag) {
+            let p = self.poly3(node, road, s_attr, ["a", "b", "c", "d"])?;
+            if let Some(last) = records.last() {
+                let last: &Poly3 = last;
+                if p.s0 < last.s0 {
+                    return Err(self.err(
+                        node,
+                        Some(road),
+                        format!(
+                            "records are out of order: {s_attr}={} comes after {s_attr}={}",
+                            p.s0, last.s0
+                        ),
+                    ));
+                }
+            }
+            records.push(p);
+        }
+        Ok(Poly3Series(records))
+    }
+}
+
+fn children<'a, 'i>(node: Node<'a, 'i>, tag: &'a str) -> impl Iterator<Item = Node<'a, 'i>> {
+    node.children()
+        .filter(move |c| c.is_element() && c.tag_name().name() == tag)
+}
+
+fn child<'a, 'i>(node: Node<'a, 'i>, tag: &'a str) -> Option<Node<'a, 'i>> {
+    children(node, tag).next()
+}
+
+/// Parses the text of an `.xodr` file. `source` names it in errors.
+pub fn parse(source: &str, text: &str) -> Result<OpenDrive, TrackError> {
+    let doc = Document::parse(text).map_err(|e| {
+        TrackError::new(source, "", format!("not a well-formed XML document: {e}"))
+    })?;
+    let ctx = Ctx { doc: &doc, source };
+    let root = doc.root_element();
+    if root.tag_name().name() != "OpenDRIVE" {
+        return Err(ctx.err(root, None, "the root element must be <OpenDRIVE>"));
+    }
+    let name = child(root, "header")
+        .and_then(|h| h.attribute("name"))
+        .unwrap_or("")
+        .to_owned();
+    let mut roads = Vec::new();
+    for node in children(root, "road") {
+        roads.push(parse_road(&ctx, node)?);
+    }
+    if roads.is_empty() {
+        return Err(ctx.err(root, None, "the file has no <road>"));
+    }
+    Ok(OpenDrive { name, roads })
+}
+
+fn parse_road(ctx: &Ctx, node: Node) -> Result<Road, TrackError> {
+    let id = node
+        .attribute("id")
+        .ok_or_else(|| ctx.err(node, None, "attribute \"id\" is missing"))?
+        .to_owned();
+    let rid = Some(id.as_str());
+    let length = ctx.number(node, rid, "length")?;
+    if length <= 0.0 {
+        return Err(ctx.err(node, rid, format!("length must be positive, got {length}")));
+    }
+    if let Some(j) = node.attribute("junction")
+        && j.trim() != "-1"
+    {
+        return Err(ctx.err(
+            node,
+            rid,
+            format!("belongs to junction \"{j}\"; junctions are not supported (a circuit is one loop of roads)"),
+        ));
+    }
+    let (mut predecessor, mut successor) = (None, None);
+    if let Some(link) = child(node, "link") {
+        predecessor = child(link, "predecessor")
+            .map(|n| parse_link(ctx, n, &id))
+            .transpose()?;
+        successor = child(link, "successor")
+            .map(|n| parse_link(ctx, n, &id))
+            .transpose()?;
+    }
+    let plan_view = child(node, "planView")
+        .ok_or_else(|| ctx.err(node, rid, "has no <planView>"))?;
+    let mut geometries = Vec::new();
+    for g in children(plan_view, "geometry") {
+        geometries.push(parse_geometry(ctx, g, &id)?);
+    }
+    if geometries.is_empty() {
+        return Err(ctx.err(plan_view, rid, "has no <geometry>"));
+    }
+    let elevation = ctx.series(child(node, "elevationProfile"), "elevation", &id, "s")?;
+    let lanes = child(node, "lanes").ok_or_else(|| ctx.err(node, rid, "has no <lanes>"))?;
+    let lane_offset = ctx.series(Some(lanes), "laneOffset", &id, "s")?;
+    let mut lane_sections = Vec::new();
+    for section in children(lanes, "laneSection") {
+        lane_sections.push(parse_lane_section(ctx, section, &id)?);
+    }
+    if lane_sections.is_empty() {
+        return Err(ctx.err(lanes, rid, "has no <laneSection>"));
+    }
+    Ok(Road {
+        name: node.attribute("name").unwrap_or("").to_owned(),
+        location: ctx.where_(node, rid),
+        id,
+        length,
+        predecessor,
+        successor,
+        geometries,
+        elevation,
+        lane_offset,
+        lane_sections,
+    })
+}
+
+fn parse_link(ctx: &Ctx, node: Node, road: &str) -> Result<RoadLink, TrackError> {
+    let rid = Some(road);
+    let kind = node.attribute("elementType").unwrap_or("road");
+    if kind != "road" {
+        return Err(ctx.err(
+            node,
+            rid,
+            format!("links to a \"{kind}\"; only road-to-road links are supported"),
+        ));
+    }
+    let target = node
+        .attribute("elementId")
+        .ok_or_else(|| ctx.err(node, rid, "attribute \"elementId\" is missing"))?;
+    let contact = match node.attribute("contactPoint") {
+        Some("start") => ContactPoint::Start,
+        Some("end") => ContactPoint::End,
+        Some(other) => {
+            return Err(ctx.err(
+                node,
+                rid,
+                format!("contactPoint must be \"start\" or \"end\", got \"{other}\""),
+            ));
+        }
+        None => return Err(ctx.err(node, rid, "attribute \"contactPoint\" is missing")),
+    };
+    Ok(RoadLink {
+        road_id: target.to_owned(),
+        contact,
+        location: ctx.where_(node, rid),
+    })
+}
+
+fn parse_geometry(ctx: &Ctx, node: Node, road: &str) -> Result<PlanGeometry, TrackError> {
+    let rid = Some(road);
+    let length = ctx.number(node, rid, "length")?;
+    if length < 0.0 {
+        return Err(ctx.err(node, rid, format!("length must not be negative, got {length}")));
+    }
+    let shape_node = node
+        .children()
+        .find(|c| c.is_element() && c.tag_name().name() != "userData")
+        .ok_or_else(|| ctx.err(node, rid, "has no shape (line, arc, spiral or paramPoly3)"))?;
+    let sid = rid;
+    let shape = match shape_node.tag_name().name() {
+        "line" => Shape::Line,
+        "arc" => Shape::Arc {
+            curvature: ctx.number(shape_node, sid, "curvature")?,
+        },
+        "spiral" => Shape::Spiral {
+            curv_start: ctx.number(shape_node, sid, "curvStart")?,
+            curv_end: ctx.number(shape_node, sid, "curvEnd")?,
+        },
+        "paramPoly3" => {
+            let mut u = [0.0; 4];
+            let mut v = [0.0; 4];
+            for (i, c) in ["a", "b", "c", "d"].iter().enumerate() {
+                u[i] = ctx.number(shape_node, sid, &format!("{c}U"))?;
+                v[i] = ctx.number(shape_node, sid, &format!("{c}V"))?;
+            }
+            let normalized = match shape_node.attribute("pRange") {
+                None | Some("normalized") => true,
+                Some("arcLength") => false,
+                Some(other) => {
+                    return Err(ctx.err(
+                        shape_node,
+                        sid,
+                        format!("pRange must be \"normalized\" or \"arcLength\", got \"{other}\""),
+                    ));
+                }
+            };
+            Shape::ParamPoly3 { u, v, normalized }
+        }
+        other => {
+            return Err(ctx.err(
+                shape_node,
+                sid,
+                format!("unknown geometry \"{other}\" (supported: line, arc, spiral, paramPoly3)"),
+            ));
+        }
+    };
+    Ok(PlanGeometry {
+        s0: ctx.number(node, rid, "s")?,
+        x: ctx.number(node, rid, "x")?,
+        y: ctx.number(node, rid, "y")?,
+        hdg: ctx.number(node, rid, "hdg")?,
+        length,
+        shape,
+    })
+}
+
+fn parse_lane_section(ctx: &Ctx, node: Node, road: &str) -> Result<LaneSection, TrackError> {
+    let rid = Some(road);
+    let s0 = ctx.number(node, rid, "s")?;
+    let side = |tag: &str, sign: i32| -> Result<Vec<Lane>, TrackError> {
+        let Some(side) = child(node, tag) else {
+            return Ok(Vec::new());
+        };
+        let mut lanes = Vec::new();
+        for lane in children(side, "lane") {
+            let id: i32 = lane
+                .attribute("id")
+                .and_then(|t| t.trim().parse().ok())
+                .ok_or_else(|| ctx.err(lane, rid, "attribute \"id\" is missing or not an integer"))?;
+            if id.signum() != sign {
+                return Err(ctx.err(
+                    lane,
+                    rid,
+                    format!("lane id {id} does not belong in <{tag}>"),
+                ));
+            }
+            let width = ctx.series(Some(lane), "width", road, "sOffset")?;
+            if width.0.is_empty() {
+                return Err(ctx.err(lane, rid, format!("lane {id} has no <width>")));
+            }
+            lanes.push(Lane {
+                id,
+                kind: lane.attribute("type").unwrap_or("none").to_owned(),
+                width,
+            });
+        }
+        lanes.sort_by_key(|l| l.id.abs());
+        for (i, lane) in lanes.iter().enumerate() {
+            if lane.id.unsigned_abs() as usize != i + 1 {
+                return Err(ctx.err(
+                    side,
+                    rid,
+                    format!("lane ids must be consecutive from {sign}, found {}", lane.id),
+                ));
+            }
+        }
+        Ok(lanes)
+    };
+    Ok(LaneSection {
+        s0,
+        left: side("left", 1)?,
+        right: side("right", -1)?,
+        location: ctx.where_(node, rid),
+    })
+}
