@@ -5,6 +5,9 @@
 //!
 //! - [`track`]: the circuit from OpenDRIVE, projection and lane queries.
 //! - [`vehicle`]: the dynamic single-track car with the paper's parameters.
+//! - [`control`]: the three command channels and the guard against bad input.
 
+pub mod control;
 pub mod geom;
 pub mod track;
+pub mod vehicle;
