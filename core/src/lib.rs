@@ -6,8 +6,21 @@
 //! - [`track`]: the circuit from OpenDRIVE, projection and lane queries.
 //! - [`vehicle`]: the dynamic single-track car with the paper's parameters.
 //! - [`control`]: the three command channels and the guard against bad input.
+//! - [`expert`]: racing line, speed profile and the expert demonstrations.
+//! - [`drivers`]: the path-tracking pilot (expert) and the simulated students.
+//! - [`agent`]: pi_agent, driving toward the expert's line.
+//! - [`blend`]: shared autonomy (eq. 1), modes and the off-track rule.
+//! - [`events`]: lap, progress, lane invasion and off-track events.
+//! - [`sim`] and [`runner`]: the world stepped per control period, and the headless trial.
 
+pub mod agent;
+pub mod blend;
 pub mod control;
+pub mod drivers;
+pub mod events;
+pub mod expert;
 pub mod geom;
+pub mod runner;
+pub mod sim;
 pub mod track;
 pub mod vehicle;

@@ -38,8 +38,8 @@ fn time_to(target: f64) -> f64 {
 fn zero_to_100_kmh() {
     let t = time_to(100.0 / 3.6);
     println!("0-100 km/h: {t:.2} s");
-    // Traction-limited front-wheel drive launch: about 0.55 g.
-    assert!((4.9..=5.4).contains(&t), "0-100 km/h took {t:.2} s (measured 5.15 s)");
+    // Traction-limited front-wheel drive launch (57 % of the weight on the driven axle).
+    assert!((6.5..=7.1).contains(&t), "0-100 km/h took {t:.2} s (measured 6.80 s)");
 }
 
 #[test]
@@ -77,8 +77,8 @@ fn braking_100_to_0() {
     // Scale to exactly 100 km/h (distance goes with v^2).
     let dist = dist * (100.0 / 3.6 / v0).powi(2);
     println!("100-0 km/h: {dist:.1} m");
-    // mu = 1 gives v^2 / (2 g) = 39.3 m; drag helps a little, the transfer window costs a little.
-    assert!((37.0..=40.0).contains(&dist), "100-0 km/h in {dist:.1} m (measured 38.3 m)");
+    // mu = 1 with the anti-lock holding 90 % of it: v^2 / (2 * 0.9 g) = 43.7 m, less the drag.
+    assert!((41.0..=44.0).contains(&dist), "100-0 km/h in {dist:.1} m (measured 42.5 m)");
 }
 
 #[test]

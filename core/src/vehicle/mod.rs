@@ -202,17 +202,31 @@ impl Vehicle {
         } else {
             (0.0, drive)
         };
-        let demand_front = drive_front - brake * p.brake_bias_front;
-        let demand_rear = drive_rear - brake * (1.0 - p.brake_bias_front);
-        let (fx_f, peak_f) = tyre::friction_circle(demand_front, ground.mu * fz_front);
-        let (fx_r, peak_r) = tyre::friction_circle(demand_rear, ground.mu * fz_rear);
+        // Electronic brake-force distribution: the rear never takes more than its share of the
+        // load, so the rear axle does not lock first under heavy load transfer.
+        let bias_front = p.brake_bias_front.max(fz_front / (fz_front + fz_rear));
+        let demand_front = drive_front - brake * bias_front;
+        let demand_rear = drive_rear - brake * (1.0 - bias_front);
 
-        // Slip angles and lateral forces.
+        // Slip angles, pure lateral forces, and their combination with the longitudinal ones.
         let vx = s.vx.max(0.5);
         let alpha_f = (s.vy + a * s.yaw_rate).atan2(vx) - delta;
         let alpha_r = (s.vy - b * s.yaw_rate).atan2(vx);
-        let fy_f = tyre::lateral_force(alpha_f, peak_f, p.pacejka);
-        let fy_r = tyre::lateral_force(alpha_r, peak_r, p.pacejka);
+        let (mu_f, mu_r) = (ground.mu * fz_front, ground.mu * fz_rear);
+        let shape = |fz: f64, factor: f64| {
+            let (b, c, e) = p.pacejka;
+            (b * factor * (p.nominal_axle_load / fz).sqrt(), c, e)
+        };
+        let (fx_f, fy_f) = tyre::friction_circle(
+            demand_front,
+            tyre::lateral_force(alpha_f, mu_f, shape(fz_front, 1.0)),
+            mu_f,
+        );
+        let (fx_r, fy_r) = tyre::friction_circle(
+            demand_rear,
+            tyre::lateral_force(alpha_r, mu_r, shape(fz_rear, p.rear_cornering_factor)),
+            mu_r,
+        );
 
         // Resistances act against the motion only while moving.
         let resist = if moving {
@@ -222,6 +236,10 @@ impl Vehicle {
         };
         let grade_force = weight * ground.grade.atan().sin();
 
+        // At walking pace slip angles are meaningless and the kinematic blend below sets the
+        // lateral motion; the tyres' lateral forces must not brake the car there.
+        let lateral_weight = (s.vx / KINEMATIC_BELOW).clamp(0.0, 1.0).powi(2);
+        let (fy_f, fy_r) = (fy_f * lateral_weight, fy_r * lateral_weight);
         let (sin_d, cos_d) = delta.sin_cos();
         let fx = fx_f * cos_d - fy_f * sin_d + fx_r - resist - grade_force;
         let fy = fx_f * sin_d + fy_f * cos_d + fy_r;

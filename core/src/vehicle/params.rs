@@ -18,7 +18,9 @@ pub struct VehicleParams {
     pub rolling_resistance: f64,
     /// Wheelbase (m): the Toyota Prius the study's CARLA car was derived from.
     pub wheelbase: f64,
-    /// Centre of mass ahead of the wheelbase midpoint (m); the paper's CoM x = 0.5.
+    /// Centre of mass ahead of the wheelbase midpoint (m). The paper's CoM (0.5, 0, -0.3) is
+    /// an offset in CARLA's actor frame, whose origin is not the wheelbase midpoint, so it does
+    /// not fix the weight split; we take a front-drive hatchback's 57/43 split.
     pub com_forward: f64,
     /// Centre of mass height above ground (m): CARLA's CoM z = -0.3 below a root about
     /// 0.85 m up.
@@ -61,8 +63,15 @@ pub struct VehicleParams {
     /// Peak friction on grass, and the extra rolling resistance it adds.
     pub mu_grass: f64,
     pub rolling_resistance_grass: f64,
-    /// Pacejka magic-formula shape for lateral force: B, C, E (D is mu * Fz).
+    /// Pacejka magic-formula shape for lateral force: B, C, E (D is mu * Fz). B is for
+    /// `nominal_axle_load`; it falls with the square root of the load above it (tyres' cornering
+    /// stiffness grows less than their load), which keeps the car stable under braking.
     pub pacejka: (f64, f64, f64),
+    pub nominal_axle_load: f64,
+    /// Rear axle cornering stiffness relative to the front (multiplies B at the rear): road
+    /// cars get it from rear toe-in and compliance steer, and it gives them their mild static
+    /// understeer and keep them stable when braking moves load off the rear.
+    pub rear_cornering_factor: f64,
     /// The front axle drives (the Prius is front-wheel drive).
     pub front_wheel_drive: bool,
     /// Physics substeps per control period.
@@ -73,7 +82,7 @@ impl Default for VehicleParams {
     fn default() -> Self {
         let mass = 1775.0;
         let wheelbase = 2.7;
-        let com_forward = 0.5;
+        let com_forward = 0.2;
         let a = wheelbase / 2.0 - com_forward;
         let b = wheelbase / 2.0 + com_forward;
         Self {
@@ -105,6 +114,8 @@ impl Default for VehicleParams {
             mu_grass: 0.5,
             rolling_resistance_grass: 0.08,
             pacejka: (10.0, 1.9, 0.97),
+            nominal_axle_load: mass * 9.81 / 2.0,
+            rear_cornering_factor: 1.3,
             front_wheel_drive: true,
             substeps: 10,
         }
@@ -174,6 +185,25 @@ impl VehicleParams {
     /// Total brake force at full pedal (N).
     pub fn full_brake_force(&self) -> f64 {
         4.0 * self.brake_torque_per_wheel / self.wheel_radius
+    }
+
+    /// Linear cornering stiffness of the front and rear axle at their static loads (N/rad).
+    pub fn cornering_stiffness(&self) -> (f64, f64) {
+        let (b, c, _) = self.pacejka;
+        let l = self.wheelbase;
+        let weight = self.mass * 9.81;
+        let axle = |fz: f64, factor: f64| b * factor * (self.nominal_axle_load / fz).sqrt() * c * self.mu_asphalt * fz;
+        (
+            axle(weight * self.b() / l, 1.0),
+            axle(weight * self.a() / l, self.rear_cornering_factor),
+        )
+    }
+
+    /// Understeer gradient (rad of road-wheel angle per m/s^2 of lateral acceleration): the
+    /// steering a corner needs beyond the geometric `L / R`.
+    pub fn understeer_gradient(&self) -> f64 {
+        let (cf, cr) = self.cornering_stiffness();
+        self.mass / self.wheelbase * (self.b() / cf - self.a() / cr)
     }
 
     /// Aerodynamic drag at a speed (N).

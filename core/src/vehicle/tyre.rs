@@ -9,13 +9,18 @@ pub fn lateral_force(alpha: f64, peak: f64, (b, c, e): (f64, f64, f64)) -> f64 {
     -peak * (c * (x - e * (x - x.atan())).atan()).sin()
 }
 
-/// Splits an axle's friction budget `mu * fz` between a longitudinal demand and the lateral
-/// force: the longitudinal force is limited to the budget (an ideal anti-lock and traction
-/// control), the lateral peak is what the friction circle leaves.
-pub fn friction_circle(demand_x: f64, mu_fz: f64) -> (f64, f64) {
-    let fx = demand_x.clamp(-mu_fz, mu_fz);
-    let fy_peak = (mu_fz * mu_fz - fx * fx).max(0.0).sqrt();
-    (fx, fy_peak)
+/// Share of an axle's friction an ideal anti-lock / traction control lets the longitudinal
+/// force use: it holds the tyre near peak slip, where a real tyre still corners.
+pub const LONGITUDINAL_SHARE: f64 = 0.9;
+
+/// Combines an axle's longitudinal demand with its pure lateral force inside the friction
+/// circle `mu * fz`: the longitudinal force is limited to `LONGITUDINAL_SHARE` of the circle,
+/// and the lateral force to what the circle leaves, so a braking axle keeps some grip sideways.
+pub fn friction_circle(demand_x: f64, lateral: f64, mu_fz: f64) -> (f64, f64) {
+    let cap = LONGITUDINAL_SHARE * mu_fz;
+    let fx = demand_x.clamp(-cap, cap);
+    let budget = (mu_fz * mu_fz - fx * fx).max(0.0).sqrt();
+    (fx, lateral.clamp(-budget, budget))
 }
 
 #[cfg(test)]
@@ -42,10 +47,14 @@ mod tests {
 
     #[test]
     fn friction_circle_keeps_the_total_within_mu_fz() {
-        let (fx, fy) = friction_circle(3000.0, 5000.0);
-        assert_eq!(fx, 3000.0);
-        assert!((fx.hypot(fy) - 5000.0).abs() < 1e-9);
-        let (fx, fy) = friction_circle(-9000.0, 5000.0);
-        assert_eq!((fx, fy), (-5000.0, 0.0));
+        // Inside the circle nothing changes.
+        assert_eq!(friction_circle(3000.0, 2000.0, 5000.0), (3000.0, 2000.0));
+        // The lateral force gets what the longitudinal one leaves.
+        let (fx, fy) = friction_circle(3000.0, 4500.0, 5000.0);
+        assert!((fx.hypot(fy) - 5000.0).abs() < 1e-9 && fx == 3000.0);
+        // Full braking is capped below the circle, so some cornering force remains.
+        let (fx, fy) = friction_circle(-9000.0, 3000.0, 5000.0);
+        assert_eq!(fx, -4500.0);
+        assert!(fy > 2000.0 && fx.hypot(fy) <= 5000.0 + 1e-9);
     }
 }

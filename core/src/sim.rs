@@ -1,0 +1,114 @@
+//! The world one car drives in: track, vehicle and lap events, advanced one control period at a
+//! time. The headless runner and the sim process both step it.
+
+use crate::control::Controls;
+use crate::drivers::Observation;
+use crate::events::{LapTracker, TickEvents};
+use crate::geom::wrap_angle;
+use crate::track::{SurfaceKind, Track};
+use crate::vehicle::{CONTROL_PERIOD, Ground, Vehicle, VehicleParams, VehicleState};
+
+#[derive(Debug, Clone)]
+pub struct Sim<'t> {
+    track: &'t Track,
+    vehicle: Vehicle,
+    laps: LapTracker,
+    hint: Option<usize>,
+    tick: u64,
+    s: f64,
+    d: f64,
+    events: TickEvents,
+}
+
+impl<'t> Sim<'t> {
+    /// A car at rest on the lane centre at station `start_s`, facing the direction of travel.
+    pub fn new(track: &'t Track, params: VehicleParams, start_s: f64) -> Self {
+        let pose = track.pose_at(start_s);
+        let state = VehicleState::at_rest(pose.point, pose.heading);
+        let proj = track.project(pose.point, None);
+        Self {
+            track,
+            vehicle: Vehicle::new(params, state),
+            laps: LapTracker::new(track.length(), proj.s, 0.0),
+            hint: Some(proj.segment),
+            tick: 0,
+            s: proj.s,
+            d: proj.d,
+            events: TickEvents::default(),
+        }
+    }
+
+    pub fn track(&self) -> &'t Track {
+        self.track
+    }
+
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+
+    pub fn time(&self) -> f64 {
+        self.tick as f64 * CONTROL_PERIOD
+    }
+
+    pub fn state(&self) -> &VehicleState {
+        self.vehicle.state()
+    }
+
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// Track station and lateral offset of the car now.
+    pub fn track_position(&self) -> (f64, f64) {
+        (self.s, self.d)
+    }
+
+    /// Events detected on reaching the current state.
+    pub fn events(&self) -> TickEvents {
+        self.events
+    }
+
+    pub fn laps(&self) -> &LapTracker {
+        &self.laps
+    }
+
+    pub fn observation(&self) -> Observation<'_> {
+        Observation {
+            tick: self.tick,
+            time: self.time(),
+            state: self.vehicle.state(),
+            track_s: self.s,
+            track_d: self.d,
+        }
+    }
+
+    /// The ground under the car: grip by surface, grade along the car's heading.
+    fn ground(&self) -> Ground {
+        let params = self.vehicle.params();
+        let mut ground = match self.track.surface_at(self.s, self.d) {
+            SurfaceKind::Lane | SurfaceKind::Verge => Ground::asphalt(params),
+            SurfaceKind::Grass => Ground::grass(params),
+        };
+        let along = wrap_angle(self.vehicle.state().yaw - self.track.pose_at(self.s).heading);
+        ground.grade = self.track.grade_at(self.s) * along.cos();
+        ground
+    }
+
+    /// Applies one command for one control period; returns the command after the input guard.
+    pub fn step(&mut self, controls: Controls) -> Controls {
+        let ground = self.ground();
+        let before = self.vehicle.state().position();
+        let applied = self.vehicle.step(controls, ground);
+        self.tick += 1;
+        let after = self.vehicle.state().position();
+        let proj = self.track.project(after, self.hint);
+        self.hint = Some(proj.segment);
+        self.s = proj.s;
+        self.d = proj.d;
+        let half_width = self.track.half_width_at(proj.s);
+        self.events = self
+            .laps
+            .update(self.time(), proj.s, proj.d, half_width, (after - before).norm());
+        applied
+    }
+}

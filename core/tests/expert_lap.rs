@@ -1,0 +1,42 @@
+//! The expert laps both tracks cleanly and well under the time limit.
+
+mod common;
+
+use std::sync::Arc;
+use zcoach_core::drivers::pilot::Pilot;
+use zcoach_core::expert::RacePlan;
+use zcoach_core::runner::{TrialConfig, run_trial};
+use zcoach_core::track::Track;
+use zcoach_core::vehicle::VehicleParams;
+
+fn expert_lap(track: &Track) -> zcoach_core::runner::TrialResult {
+    let car = VehicleParams::default();
+    let t0 = std::time::Instant::now();
+    let plan = Arc::new(RacePlan::compute(track, &car));
+    println!("plan in {:?}, predicted flying lap {:.1} s", t0.elapsed(), plan.predicted_lap_time());
+    let mut expert = Pilot::expert(plan, car.clone());
+    let r = run_trial(track, &car, &mut expert, None, &TrialConfig::default(), |_| {});
+    println!("{:?}", r.summary);
+    let worst = r.trajectory.d.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    println!("worst |d| {worst:.2}");
+    r
+}
+
+#[test]
+fn expert_laps_the_default_circuit_cleanly() {
+    let r = expert_lap(&Track::default_circuit());
+    assert!(r.summary.completed, "{:?}", r.summary);
+    assert_eq!(r.summary.lane_invasions, 0, "{:?}", r.summary);
+    // Measured 102.2 s from a standing start.
+    assert!(r.summary.lap_time.unwrap() < 110.0, "{:?}", r.summary);
+}
+
+#[test]
+fn expert_laps_thunderhill_cleanly() {
+    let r = expert_lap(&common::thunderhill());
+    assert!(r.summary.completed, "{:?}", r.summary);
+    assert_eq!(r.summary.lane_invasions, 0, "{:?}", r.summary);
+    // Measured 164.3 s from a standing start: under the 180 s limit, with the expert using
+    // 60 % of the tyres' grip (see README, "Known gaps").
+    assert!(r.summary.lap_time.unwrap() < 170.0, "{:?}", r.summary);
+}
