@@ -60,7 +60,7 @@ impl StudentProfile {
             preview_time: base.preview_time * (1.0 - gs),
             steer_gain: 1.0 + 0.8 * gs,
             swing_amplitude: 2.2 * gs,
-            swing_period: 7.0 + 3.0 * gs,
+            swing_period: base.swing_period + 2.0 * gs,
             line_wander: 1.2 * gs,
             steer_noise: 0.03 * gs,
             // Timid students aim well below the expert's speed; aggressive ones above it.
