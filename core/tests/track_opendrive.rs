@@ -91,3 +91,35 @@ fn surface_is_lane_then_verge_then_grass() {
     assert_eq!(track.surface_at(100.0, -5.5), SurfaceKind::Verge);
     assert_eq!(track.surface_at(100.0, 6.5), SurfaceKind::Grass);
 }
+
+#[test]
+fn malformed_input_errors_name_the_element() {
+    use zcoach_core::track::DEFAULT_TRACK_XODR as GOOD;
+    let cases = [
+        (GOOD.replacen("length=\"7.0000000000000000e+02\"", "length=\"seven\"", 1), "attribute \"length\" is not a number: \"seven\""),
+        (GOOD.replacen("contactPoint=\"end\"", "contactPoint=\"middle\"", 1), "contactPoint must be \"start\" or \"end\""),
+        (GOOD.replacen("<line/>", "<cubic/>", 1), "unknown geometry \"cubic\""),
+        (GOOD.replacen("type=\"driving\"", "type=\"sidewalk\"", 1), "has 0 driving lanes"),
+        (GOOD.replacen("pRange", "x", 1).replacen("<OpenDRIVE>", "<Other>", 1).replacen("</OpenDRIVE>", "</Other>", 1), "root element must be <OpenDRIVE>"),
+        (GOOD.replacen("elementId=\"2\" contactPoint=\"start\"", "elementId=\"0\" contactPoint=\"end\"", 1), "contradict"),
+    ];
+    for (text, expected) in cases {
+        let e = Track::from_xodr("bad.xodr", &text).expect_err(expected);
+        let msg = e.to_string();
+        assert!(msg.starts_with("bad.xodr: "), "{msg}");
+        assert!(msg.contains(expected), "expected {expected:?} in {msg}");
+    }
+}
+
+#[test]
+fn a_gap_between_roads_is_an_error() {
+    // Move road 2's first geometry 3 m north.
+    let good = zcoach_core::track::DEFAULT_TRACK_XODR;
+    let start = good.find("<road name=\"Chicane").unwrap();
+    let geo = start + good[start..].find("y=\"").unwrap() + 3;
+    let end = geo + good[geo..].find('"').unwrap();
+    let y: f64 = good[geo..end].parse().unwrap();
+    let bad = format!("{}{:.16e}{}", &good[..geo], y + 3.0, &good[end..]);
+    let msg = Track::from_xodr("gap.xodr", &bad).unwrap_err().to_string();
+    assert!(msg.contains("away from where road") || msg.contains("not continuous") || msg.contains("away from where the previous"), "{msg}");
+}

@@ -1,0 +1,98 @@
+//! The `zcoach` binary end to end: good runs print what they promise, bad input gives a clear
+//! error and a non-zero exit.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use zcoach_core::track::DEFAULT_TRACK_XODR;
+
+fn zcoach(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .args(args)
+        .output()
+        .expect("zcoach runs")
+}
+
+fn scratch(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("zcoach-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn track_info_json_reports_the_default_circuit() {
+    let o = zcoach(&["track", "info", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let len = v["length_m"].as_f64().unwrap();
+    assert!((3000.0..5000.0).contains(&len));
+    assert_eq!(v["roads"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn drive_expert_json_completes_the_lap() {
+    let o = zcoach(&["drive", "--driver", "expert", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["summary"]["completed"], true);
+    assert_eq!(v["summary"]["lane_invasions"], 0);
+    assert!(v["summary"]["lap_time"].as_f64().unwrap() < 110.0);
+}
+
+#[test]
+fn drive_student_with_assistance_prints_a_table() {
+    let o = zcoach(&["drive", "--driver", "student", "--seed", "3", "--mode", "strong-sa", "--time-limit", "30"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("lane invasions") && out.contains("strong-sa") && out.contains("proficiency"));
+}
+
+#[test]
+fn truncated_xodr_is_a_clear_error() {
+    let cut = &DEFAULT_TRACK_XODR[..DEFAULT_TRACK_XODR.len() / 2];
+    let path = scratch("truncated.xodr", cut);
+    let o = zcoach(&["track", "info", "--track", path.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("truncated.xodr") && e.contains("not a well-formed XML document"), "{e}");
+}
+
+#[test]
+fn link_to_a_missing_road_is_a_clear_error() {
+    let bad = DEFAULT_TRACK_XODR.replacen(
+        r#"<successor elementType="road" elementId="1" contactPoint="end"/>"#,
+        r#"<successor elementType="road" elementId="99" contactPoint="end"/>"#,
+        1,
+    );
+    assert_ne!(bad, DEFAULT_TRACK_XODR);
+    let path = scratch("missing-road.xodr", &bad);
+    let o = zcoach(&["drive", "--track", path.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("road \"99\", which is not in the file") && e.contains("line "), "{e}");
+}
+
+#[test]
+fn unknown_geometry_is_a_clear_error() {
+    let bad = DEFAULT_TRACK_XODR.replacen("<line/>", "<poly3 a=\"0\" b=\"0\" c=\"0\" d=\"0\"/>", 1);
+    let path = scratch("poly3.xodr", &bad);
+    let o = zcoach(&["track", "info", "--track", path.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("unknown geometry \"poly3\"") && e.contains("road \"0\""), "{e}");
+}
+
+#[test]
+fn missing_file_and_bad_mode_are_clear_errors() {
+    let o = zcoach(&["track", "info", "--track", "/nonexistent/track.xodr"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("cannot read track file /nonexistent/track.xodr"));
+    let o = zcoach(&["drive", "--mode", "turbo"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("unknown mode \"turbo\""));
+}
