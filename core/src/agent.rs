@@ -159,7 +159,9 @@ impl Agent {
         let n = demo.len();
         let d2 = |i: usize| (demo.points[i] - p).norm_squared();
         let best = match self.hints[k] {
-            None => (0..n).map(|i| (i, d2(i))).fold((0, f64::INFINITY), min_by_second),
+            None => (0..n)
+                .map(|i| (i, d2(i)))
+                .fold((0, f64::INFINITY), min_by_second),
             Some(h) => {
                 let w = self.params.search_window.min(n / 2);
                 let mut centre = h;

@@ -219,10 +219,23 @@ mod tests {
         for (mode, [s, t, b]) in table {
             let out = Blend::new(mode).apply(STUDENT, AGENT, 1.0);
             assert!(!out.forced_student);
-            assert!(close(out.applied.steer, s * 0.5 + (1.0 - s) * -0.5), "{mode:?}");
-            assert!(close(out.applied.throttle, t * 0.7 + (1.0 - t) * 0.2), "{mode:?}");
+            assert!(
+                close(out.applied.steer, s * 0.5 + (1.0 - s) * -0.5),
+                "{mode:?}"
+            );
+            assert!(
+                close(out.applied.throttle, t * 0.7 + (1.0 - t) * 0.2),
+                "{mode:?}"
+            );
             assert!(close(out.applied.brake, b * 0.4), "{mode:?}");
-            assert_eq!(out.alphas, Alphas { steer: s, throttle: t, brake: b });
+            assert_eq!(
+                out.alphas,
+                Alphas {
+                    steer: s,
+                    throttle: t,
+                    brake: b
+                }
+            );
         }
     }
 
@@ -250,7 +263,11 @@ mod tests {
         }
         assert_eq!(
             "custom:1,0,0.8".parse::<Mode>().unwrap().alphas(),
-            Alphas { steer: 1.0, throttle: 0.0, brake: 0.8 }
+            Alphas {
+                steer: 1.0,
+                throttle: 0.0,
+                brake: 0.8
+            }
         );
         assert!("custom:1,2,0".parse::<Mode>().is_err());
         assert!("turbo".parse::<Mode>().is_err());

@@ -144,7 +144,9 @@ mod tests {
         // straight across to -4.3 stays "out"; in at -3.0, out again at -4.4.
         assert_eq!(
             flags,
-            [false, false, true, false, false, false, false, true, false, false, true]
+            [
+                false, false, true, false, false, false, false, true, false, false, true
+            ]
         );
         assert_eq!(t.invasions(), 3);
     }

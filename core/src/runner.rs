@@ -98,7 +98,15 @@ impl Trajectory {
         let f = |out: &mut Vec<u8>, c: &[f64]| c.iter().for_each(|v| out.extend(v.to_le_bytes()));
         let b = |out: &mut Vec<u8>, c: &[bool]| out.extend(c.iter().map(|&v| v as u8));
         self.tick.iter().for_each(|v| out.extend(v.to_le_bytes()));
-        for c in [&self.time, &self.x, &self.y, &self.yaw, &self.speed, &self.s, &self.d] {
+        for c in [
+            &self.time,
+            &self.x,
+            &self.y,
+            &self.yaw,
+            &self.speed,
+            &self.s,
+            &self.d,
+        ] {
             f(&mut out, c);
         }
         out.extend(&self.gear);
@@ -167,7 +175,10 @@ pub fn run_trial(
         let (agent, blended) = match assist.as_mut() {
             Some(a) => {
                 let out = a.agent.act(&obs);
-                (out.controls, a.blend.apply(student, out.controls, out.distance_to_expert))
+                (
+                    out.controls,
+                    a.blend.apply(student, out.controls, out.distance_to_expert),
+                )
             }
             None => (
                 Controls::IDLE,

@@ -106,9 +106,13 @@ impl<'t> Sim<'t> {
         self.s = proj.s;
         self.d = proj.d;
         let half_width = self.track.half_width_at(proj.s);
-        self.events = self
-            .laps
-            .update(self.time(), proj.s, proj.d, half_width, (after - before).norm());
+        self.events = self.laps.update(
+            self.time(),
+            proj.s,
+            proj.d,
+            half_width,
+            (after - before).norm(),
+        );
         applied
     }
 }

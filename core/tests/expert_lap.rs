@@ -13,9 +13,20 @@ fn expert_lap(track: &Track) -> zcoach_core::runner::TrialResult {
     let car = VehicleParams::default();
     let t0 = std::time::Instant::now();
     let plan = Arc::new(RacePlan::compute(track, &car));
-    println!("plan in {:?}, predicted flying lap {:.1} s", t0.elapsed(), plan.predicted_lap_time());
+    println!(
+        "plan in {:?}, predicted flying lap {:.1} s",
+        t0.elapsed(),
+        plan.predicted_lap_time()
+    );
     let mut expert = Pilot::expert(plan, car.clone());
-    let r = run_trial(track, &car, &mut expert, None, &TrialConfig::default(), |_| {});
+    let r = run_trial(
+        track,
+        &car,
+        &mut expert,
+        None,
+        &TrialConfig::default(),
+        |_| {},
+    );
     println!("{:?}", r.summary);
     let worst = r.trajectory.d.iter().fold(0.0f64, |m, d| m.max(d.abs()));
     println!("worst |d| {worst:.2}");

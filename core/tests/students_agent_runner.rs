@@ -26,13 +26,32 @@ fn world() -> World {
 }
 
 fn drive(w: &World, profile: &StudentProfile, assist: Option<Assist>) -> TrialResult {
-    let mut pilot = Pilot::new(w.plan.clone(), w.car.clone(), profile.errors(), profile.seed);
-    run_trial(&w.track, &w.car, &mut pilot, assist, &TrialConfig::default(), |_| {})
+    let mut pilot = Pilot::new(
+        w.plan.clone(),
+        w.car.clone(),
+        profile.errors(),
+        profile.seed,
+    );
+    run_trial(
+        &w.track,
+        &w.car,
+        &mut pilot,
+        assist,
+        &TrialConfig::default(),
+        |_| {},
+    )
 }
 
 fn expert(w: &World) -> TrialResult {
     let mut pilot = Pilot::expert(w.plan.clone(), w.car.clone());
-    run_trial(&w.track, &w.car, &mut pilot, None, &TrialConfig::default(), |_| {})
+    run_trial(
+        &w.track,
+        &w.car,
+        &mut pilot,
+        None,
+        &TrialConfig::default(),
+        |_| {},
+    )
 }
 
 fn agent(w: &World) -> Agent {
@@ -52,14 +71,24 @@ fn novices_are_slower_and_less_clean_than_the_expert() {
     let mut invasions = 0;
     for n in &novices {
         let s = drive(&w, n, None).summary;
-        println!("{:?} -> lap {:?} progress {:.2} invasions {}", n.proficiency, s.lap_time, s.progress, s.lane_invasions);
+        println!(
+            "{:?} -> lap {:?} progress {:.2} invasions {}",
+            n.proficiency, s.lap_time, s.progress, s.lane_invasions
+        );
         if s.lap_time.is_none_or(|t| t > e.lap_time.unwrap() + 5.0) {
             slower += 1;
         }
         invasions += s.lane_invasions;
     }
-    assert_eq!(slower, novices.len(), "every novice is slower than the expert");
-    assert!(invasions >= 3 * novices.len() as u32, "novices invade the lane: {invasions}");
+    assert_eq!(
+        slower,
+        novices.len(),
+        "every novice is slower than the expert"
+    );
+    assert!(
+        invasions >= 3 * novices.len() as u32,
+        "novices invade the lane: {invasions}"
+    );
     assert_eq!(e.lane_invasions, 0);
 }
 
@@ -83,7 +112,10 @@ fn same_seed_same_bytes_other_seed_other_bytes() {
     let p = Population::novices(3, 1)[0];
     let a = drive(&w, &p, None).trajectory.to_bytes();
     assert_eq!(a, drive(&w, &p, None).trajectory.to_bytes());
-    let other = StudentProfile { seed: p.seed + 1, ..p };
+    let other = StudentProfile {
+        seed: p.seed + 1,
+        ..p
+    };
     assert_ne!(a, drive(&w, &other, None).trajectory.to_bytes());
 }
 
@@ -94,9 +126,16 @@ fn demonstrations_vary_but_all_lap_cleanly() {
     let times: Vec<f64> = laps.iter().map(|r| r.summary.lap_time.unwrap()).collect();
     println!("demonstration laps {times:?}");
     for r in &laps {
-        assert!(r.summary.completed && r.summary.lane_invasions == 0, "{:?}", r.summary);
+        assert!(
+            r.summary.completed && r.summary.lane_invasions == 0,
+            "{:?}",
+            r.summary
+        );
     }
-    assert!(times.windows(2).any(|p| p[0] != p[1]), "the five laps differ");
+    assert!(
+        times.windows(2).any(|p| p[0] != p[1]),
+        "the five laps differ"
+    );
 }
 
 #[test]
@@ -106,7 +145,14 @@ fn agent_alone_drives_the_lap() {
     let novice = Population::novices(5, 1)[0];
     // alpha = 1 on every channel: the agent drives.
     let blend = Blend::new(Mode::Custom(zcoach_core::blend::Alphas::all(1.0)));
-    let r = drive(&w, &novice, Some(Assist { agent: &mut a, blend }));
+    let r = drive(
+        &w,
+        &novice,
+        Some(Assist {
+            agent: &mut a,
+            blend,
+        }),
+    );
     println!("agent alone: {:?}", r.summary);
     assert!(r.summary.completed, "{:?}", r.summary);
     assert!(r.summary.lap_time.unwrap() < 150.0);
@@ -125,7 +171,10 @@ fn strong_assistance_helps_a_novice_and_blends_exactly() {
     let helped = drive(
         &w,
         &novice,
-        Some(Assist { agent: &mut a, blend: Blend::new(Mode::StrongSa) }),
+        Some(Assist {
+            agent: &mut a,
+            blend: Blend::new(Mode::StrongSa),
+        }),
     );
     println!("alone {:?}\nhelped {:?}", alone.summary, helped.summary);
     assert!(helped.summary.progress >= alone.summary.progress);
@@ -135,9 +184,24 @@ fn strong_assistance_helps_a_novice_and_blends_exactly() {
     for i in 0..t.len() {
         for c in Channel::ALL {
             let (al, ag, st, ap) = match c {
-                Channel::Steer => (t.alpha.steer[i], t.agent.steer[i], t.student.steer[i], t.applied.steer[i]),
-                Channel::Throttle => (t.alpha.throttle[i], t.agent.throttle[i], t.student.throttle[i], t.applied.throttle[i]),
-                Channel::Brake => (t.alpha.brake[i], t.agent.brake[i], t.student.brake[i], t.applied.brake[i]),
+                Channel::Steer => (
+                    t.alpha.steer[i],
+                    t.agent.steer[i],
+                    t.student.steer[i],
+                    t.applied.steer[i],
+                ),
+                Channel::Throttle => (
+                    t.alpha.throttle[i],
+                    t.agent.throttle[i],
+                    t.student.throttle[i],
+                    t.applied.throttle[i],
+                ),
+                Channel::Brake => (
+                    t.alpha.brake[i],
+                    t.agent.brake[i],
+                    t.student.brake[i],
+                    t.applied.brake[i],
+                ),
             };
             assert!((ap - (al * ag + (1.0 - al) * st)).abs() < 1e-12);
             let expected = if t.forced_student[i] { 0.0 } else { 0.8 };
@@ -154,11 +218,26 @@ fn skill_mode_leaves_its_channel_to_the_student() {
     let r = drive(
         &w,
         &novice,
-        Some(Assist { agent: &mut a, blend: Blend::new(Mode::SkillSa(Channel::Brake)) }),
+        Some(Assist {
+            agent: &mut a,
+            blend: Blend::new(Mode::SkillSa(Channel::Brake)),
+        }),
     );
     let t = &r.trajectory;
-    assert!(t.applied.brake.iter().zip(&t.student.brake).all(|(a, s)| a == s));
-    assert!(t.applied.steer.iter().zip(&t.student.steer).any(|(a, s)| a != s));
+    assert!(
+        t.applied
+            .brake
+            .iter()
+            .zip(&t.student.brake)
+            .all(|(a, s)| a == s)
+    );
+    assert!(
+        t.applied
+            .steer
+            .iter()
+            .zip(&t.student.steer)
+            .any(|(a, s)| a != s)
+    );
 }
 
 #[test]
@@ -167,13 +246,24 @@ fn off_track_rule_fires_far_from_the_expert_path() {
     let mut a = agent(&w);
     // A hopeless steerer swings off the circuit; beyond 20 m the student gets control back.
     let wild = StudentProfile {
-        proficiency: Proficiency { steer: 0.0, throttle: 0.1, brake: 0.1 },
+        proficiency: Proficiency {
+            steer: 0.0,
+            throttle: 0.1,
+            brake: 0.1,
+        },
         aggression: 1.0,
         seed: 21,
     };
     let mut blend = Blend::new(Mode::WeakSa);
     blend.off_track_distance = 6.0;
-    let r = drive(&w, &wild, Some(Assist { agent: &mut a, blend }));
+    let r = drive(
+        &w,
+        &wild,
+        Some(Assist {
+            agent: &mut a,
+            blend,
+        }),
+    );
     let t = &r.trajectory;
     assert!(r.summary.forced_student_ticks > 0, "{:?}", r.summary);
     for i in 0..t.len() {

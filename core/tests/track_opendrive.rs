@@ -8,14 +8,22 @@ use zcoach_core::track::{SurfaceKind, Track};
 fn thunderhill_is_one_closed_loop_of_4584_8_m() {
     let track = common::thunderhill();
     let info = track.summary();
-    assert!((info.length_m - 4584.8).abs() < 1.0, "length {}", info.length_m);
+    assert!(
+        (info.length_m - 4584.8).abs() < 1.0,
+        "length {}",
+        info.length_m
+    );
     assert_eq!(info.roads.len(), 24);
     assert_eq!(info.roads_reversed, 4);
     assert_eq!(info.roads_unused, 0);
     assert!((info.lane_width_min_m - 10.0).abs() < 1e-6, "{info:?}");
     assert!((info.lane_width_max_m - 10.0).abs() < 1e-6, "{info:?}");
     // Every road of the file is in the loop exactly once.
-    let mut ids: Vec<_> = info.roads.iter().map(|r| r.id.parse::<u32>().unwrap()).collect();
+    let mut ids: Vec<_> = info
+        .roads
+        .iter()
+        .map(|r| r.id.parse::<u32>().unwrap())
+        .collect();
     ids.sort();
     assert_eq!(ids, (0..24).collect::<Vec<_>>());
 }
@@ -35,7 +43,10 @@ fn thunderhill_lane_centre_is_continuous() {
     // The lane centre is offset 5 m from the reference line, so its length differs from the
     // roads' by about 5 m times the loop's total turning (2 pi): tens of metres, not hundreds.
     let info = track.summary();
-    assert!((info.centre_line_length_m - info.length_m).abs() < 60.0, "{info:?}");
+    assert!(
+        (info.centre_line_length_m - info.length_m).abs() < 60.0,
+        "{info:?}"
+    );
 }
 
 #[test]
@@ -96,12 +107,36 @@ fn surface_is_lane_then_verge_then_grass() {
 fn malformed_input_errors_name_the_element() {
     use zcoach_core::track::DEFAULT_TRACK_XODR as GOOD;
     let cases = [
-        (GOOD.replacen("length=\"7.0000000000000000e+02\"", "length=\"seven\"", 1), "attribute \"length\" is not a number: \"seven\""),
-        (GOOD.replacen("contactPoint=\"end\"", "contactPoint=\"middle\"", 1), "contactPoint must be \"start\" or \"end\""),
-        (GOOD.replacen("<line/>", "<cubic/>", 1), "unknown geometry \"cubic\""),
-        (GOOD.replacen("type=\"driving\"", "type=\"sidewalk\"", 1), "has 0 driving lanes"),
-        (GOOD.replacen("pRange", "x", 1).replacen("<OpenDRIVE>", "<Other>", 1).replacen("</OpenDRIVE>", "</Other>", 1), "root element must be <OpenDRIVE>"),
-        (GOOD.replacen("elementId=\"2\" contactPoint=\"start\"", "elementId=\"0\" contactPoint=\"end\"", 1), "contradict"),
+        (
+            GOOD.replacen("length=\"7.0000000000000000e+02\"", "length=\"seven\"", 1),
+            "attribute \"length\" is not a number: \"seven\"",
+        ),
+        (
+            GOOD.replacen("contactPoint=\"end\"", "contactPoint=\"middle\"", 1),
+            "contactPoint must be \"start\" or \"end\"",
+        ),
+        (
+            GOOD.replacen("<line/>", "<cubic/>", 1),
+            "unknown geometry \"cubic\"",
+        ),
+        (
+            GOOD.replacen("type=\"driving\"", "type=\"sidewalk\"", 1),
+            "has 0 driving lanes",
+        ),
+        (
+            GOOD.replacen("pRange", "x", 1)
+                .replacen("<OpenDRIVE>", "<Other>", 1)
+                .replacen("</OpenDRIVE>", "</Other>", 1),
+            "root element must be <OpenDRIVE>",
+        ),
+        (
+            GOOD.replacen(
+                "elementId=\"2\" contactPoint=\"start\"",
+                "elementId=\"0\" contactPoint=\"end\"",
+                1,
+            ),
+            "contradict",
+        ),
     ];
     for (text, expected) in cases {
         let e = Track::from_xodr("bad.xodr", &text).expect_err(expected);
@@ -121,5 +156,10 @@ fn a_gap_between_roads_is_an_error() {
     let y: f64 = good[geo..end].parse().unwrap();
     let bad = format!("{}{:.16e}{}", &good[..geo], y + 3.0, &good[end..]);
     let msg = Track::from_xodr("gap.xodr", &bad).unwrap_err().to_string();
-    assert!(msg.contains("away from where road") || msg.contains("not continuous") || msg.contains("away from where the previous"), "{msg}");
+    assert!(
+        msg.contains("away from where road")
+            || msg.contains("not continuous")
+            || msg.contains("away from where the previous"),
+        "{msg}"
+    );
 }

@@ -39,7 +39,10 @@ fn zero_to_100_kmh() {
     let t = time_to(100.0 / 3.6);
     println!("0-100 km/h: {t:.2} s");
     // Traction-limited front-wheel drive launch (57 % of the weight on the driven axle).
-    assert!((6.5..=7.1).contains(&t), "0-100 km/h took {t:.2} s (measured 6.80 s)");
+    assert!(
+        (6.5..=7.1).contains(&t),
+        "0-100 km/h took {t:.2} s (measured 6.80 s)"
+    );
 }
 
 #[test]
@@ -51,7 +54,10 @@ fn top_speed_is_the_rev_limit_in_top_gear() {
     let kmh = v.state().vx * 3.6;
     println!("top speed: {kmh:.1} km/h in gear {}", v.state().gear + 1);
     assert_eq!(v.state().gear, 5);
-    assert!((245.0..=255.0).contains(&kmh), "top speed {kmh:.1} km/h (measured 250.2)");
+    assert!(
+        (245.0..=255.0).contains(&kmh),
+        "top speed {kmh:.1} km/h (measured 250.2)"
+    );
 }
 
 #[test]
@@ -78,7 +84,10 @@ fn braking_100_to_0() {
     let dist = dist * (100.0 / 3.6 / v0).powi(2);
     println!("100-0 km/h: {dist:.1} m");
     // mu = 1 with the anti-lock holding 90 % of it: v^2 / (2 * 0.9 g) = 43.7 m, less the drag.
-    assert!((41.0..=44.0).contains(&dist), "100-0 km/h in {dist:.1} m (measured 42.5 m)");
+    assert!(
+        (41.0..=44.0).contains(&dist),
+        "100-0 km/h in {dist:.1} m (measured 42.5 m)"
+    );
 }
 
 #[test]
@@ -196,7 +205,11 @@ fn nan_input_never_reaches_the_state() {
     assert_eq!(applied, FULL_THROTTLE);
     assert_eq!(v.rejected_inputs(), 1);
     let s = v.state();
-    assert!([s.x, s.y, s.yaw, s.vx, s.vy, s.yaw_rate].iter().all(|x| x.is_finite()));
+    assert!(
+        [s.x, s.y, s.yaw, s.vx, s.vy, s.yaw_rate]
+            .iter()
+            .all(|x| x.is_finite())
+    );
 }
 
 #[test]

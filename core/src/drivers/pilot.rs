@@ -182,17 +182,21 @@ impl Pilot {
         let beta = rolling * st.vy.atan2(st.vx.max(0.1));
         let heading_error = wrap_angle(st.yaw + beta - here.heading);
         let lateral_error = proj.d - offset;
-        let (omega, zeta) = (self.gains.correction_bandwidth, self.gains.correction_damping);
+        let (omega, zeta) = (
+            self.gains.correction_bandwidth,
+            self.gains.correction_damping,
+        );
         let yaw_rate = v_ctl * ahead.curvature
-            - e.steer_gain * (2.0 * zeta * omega * heading_error + omega * omega * lateral_error / v_ctl);
+            - e.steer_gain
+                * (2.0 * zeta * omega * heading_error + omega * omega * lateral_error / v_ctl);
         // Feel for the car's rotation: steer against a yaw rate that runs away from the
         // intended one (a slide the velocity direction does not show yet).
         // Counter-steer is bounded: beyond a few degrees past the geometric angle the front
         // tyres are saturated and more lock only scrubs speed.
         // The geometric angle plus what the car's understeer needs at this lateral
         // acceleration (the expert knows the car).
-        let geometric = (self.car.wheelbase * yaw_rate / v_ctl).atan()
-            + self.understeer * v * yaw_rate;
+        let geometric =
+            (self.car.wheelbase * yaw_rate / v_ctl).atan() + self.understeer * v * yaw_rate;
         let yaw_feedback = rolling * self.gains.yaw_rate_gain * (yaw_rate - st.yaw_rate);
         let wheel = ((self.car.wheelbase * (yaw_rate + yaw_feedback) / v_ctl).atan()
             + self.understeer * v * yaw_rate)
@@ -204,8 +208,8 @@ impl Pilot {
         let at = |s: f64| e.speed_confidence * plan.speed_at(s - e.brake_point_error);
         let v_now = at(proj.s);
         let v_ahead = at(proj.s + preview);
-        let accel = (v_ahead * v_ahead - v * v) / (2.0 * preview)
-            + self.gains.speed_gain * (v_now - v);
+        let accel =
+            (v_ahead * v_ahead - v * v) / (2.0 * preview) + self.gains.speed_gain * (v_now - v);
         let force = self.car.mass * accel
             + self.car.drag(v)
             + self.car.rolling_resistance * self.car.mass * G;

@@ -133,7 +133,10 @@ mod tests {
             seed: 1,
         };
         let steer_only = StudentProfile {
-            proficiency: Proficiency { steer: 0.2, ..Proficiency::EXPERT },
+            proficiency: Proficiency {
+                steer: 0.2,
+                ..Proficiency::EXPERT
+            },
             ..base
         }
         .errors();
@@ -141,7 +144,10 @@ mod tests {
         assert_eq!(steer_only.speed_confidence, 1.0);
         assert_eq!(steer_only.brake_gain, 1.0);
         let brake_only = StudentProfile {
-            proficiency: Proficiency { brake: 0.2, ..Proficiency::EXPERT },
+            proficiency: Proficiency {
+                brake: 0.2,
+                ..Proficiency::EXPERT
+            },
             ..base
         }
         .errors();
@@ -156,7 +162,10 @@ mod tests {
         assert_eq!(a, Population::novices(7, 20));
         assert_ne!(a, Population::novices(8, 20));
         let mean: f64 = a.iter().map(|s| s.proficiency.steer).sum::<f64>() / 20.0;
-        assert!((0.15..0.55).contains(&mean), "mean steer proficiency {mean}");
+        assert!(
+            (0.15..0.55).contains(&mean),
+            "mean steer proficiency {mean}"
+        );
         assert!(a.iter().any(|s| s.aggression < 0.0) && a.iter().any(|s| s.aggression > 0.0));
     }
 }

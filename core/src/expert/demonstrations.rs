@@ -42,8 +42,20 @@ pub fn record(
 ) -> Vec<TrialResult> {
     (0..n)
         .map(|k| {
-            let mut pilot = Pilot::new(plan.clone(), car.clone(), variation(seed, k), seed + k as u64);
-            run_trial(track, car, &mut pilot, None, &TrialConfig::default(), |_| {})
+            let mut pilot = Pilot::new(
+                plan.clone(),
+                car.clone(),
+                variation(seed, k),
+                seed + k as u64,
+            );
+            run_trial(
+                track,
+                car,
+                &mut pilot,
+                None,
+                &TrialConfig::default(),
+                |_| {},
+            )
         })
         .collect()
 }

@@ -55,7 +55,11 @@ impl RacePlan {
         (0..n)
             .map(|i| {
                 let j = (i + 1) % n;
-                let ds = if j == 0 { path.length() - s[i] } else { s[j] - s[i] };
+                let ds = if j == 0 {
+                    path.length() - s[i]
+                } else {
+                    s[j] - s[i]
+                };
                 2.0 * ds / (v[i] + v[j])
             })
             .sum()

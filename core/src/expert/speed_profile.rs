@@ -44,20 +44,31 @@ impl SpeedProfile {
             })
             .collect();
         let a_max = params.grip_use * car.mu_asphalt * G;
-        let v_top = 0.98 * (0..car.gear_ratios.len())
-            .map(|g| {
-                car.max_rpm / 60.0 * std::f64::consts::TAU * car.wheel_radius
-                    / (car.gear_ratios[g] * car.final_ratio)
-            })
-            .fold(0.0, f64::max);
+        let v_top = 0.98
+            * (0..car.gear_ratios.len())
+                .map(|g| {
+                    car.max_rpm / 60.0 * std::f64::consts::TAU * car.wheel_radius
+                        / (car.gear_ratios[g] * car.final_ratio)
+                })
+                .fold(0.0, f64::max);
         let mut v: Vec<f64> = kappa
             .iter()
-            .map(|k| if *k > 1e-6 { (a_max / k).sqrt().min(v_top) } else { v_top })
+            .map(|k| {
+                if *k > 1e-6 {
+                    (a_max / k).sqrt().min(v_top)
+                } else {
+                    v_top
+                }
+            })
             .collect();
         let s = path.stations();
         let ds = |i: usize| {
             let j = (i + 1) % n;
-            if j == 0 { path.length() - s[i] } else { s[j] - s[i] }
+            if j == 0 {
+                path.length() - s[i]
+            } else {
+                s[j] - s[i]
+            }
         };
         // Longitudinal acceleration left by the friction circle at speed `v` on curvature `k`.
         let remaining = |speed: f64, k: f64| {

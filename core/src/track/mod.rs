@@ -10,10 +10,10 @@ pub mod opendrive;
 pub mod path;
 
 use crate::geom::Vec2;
+pub use opendrive::TrackError;
 use opendrive::chain::{LoopStep, closed_loop};
 use opendrive::geometry::RefSample;
 use opendrive::parse::{LaneSection, OpenDrive, Road};
-pub use opendrive::TrackError;
 pub use path::{Path, PathPose, Projection};
 use serde::Serialize;
 
@@ -168,7 +168,9 @@ impl Track {
             return Err(TrackError::new(
                 source,
                 road.location.clone(),
-                format!("ends {gap:.2} m away from the start of the first road; the loop is not closed"),
+                format!(
+                    "ends {gap:.2} m away from the start of the first road; the loop is not closed"
+                ),
             ));
         }
         cols.remove(last);
@@ -270,10 +272,7 @@ impl Track {
             .iter()
             .fold(0.0f64, |m, k| m.max(k.abs()));
         let pts = self.centre.points();
-        let centre_len: f64 = pts
-            .windows(2)
-            .map(|w| (w[1] - w[0]).norm())
-            .sum::<f64>()
+        let centre_len: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum::<f64>()
             + (pts[0] - pts[pts.len() - 1]).norm();
         TrackSummary {
             source: self.source.clone(),
@@ -285,7 +284,11 @@ impl Track {
             roads_unused: self.roads_unused,
             lane_width_min_m: min_w,
             lane_width_max_m: max_w,
-            min_radius_m: if max_k > 0.0 { 1.0 / max_k } else { f64::INFINITY },
+            min_radius_m: if max_k > 0.0 {
+                1.0 / max_k
+            } else {
+                f64::INFINITY
+            },
             elevation_min_m: self.elevation.iter().copied().fold(f64::INFINITY, f64::min),
             elevation_max_m: self
                 .elevation
@@ -335,14 +338,16 @@ fn reference_samples(source: &str, road: &Road) -> Result<Vec<RefSample>, TrackE
         }
         covered = g.s0 + g.length;
     }
-    if let Some(bad) = out
-        .iter()
-        .find(|r| !(r.x.is_finite() && r.y.is_finite() && r.hdg.is_finite() && r.curvature.is_finite()))
-    {
+    if let Some(bad) = out.iter().find(|r| {
+        !(r.x.is_finite() && r.y.is_finite() && r.hdg.is_finite() && r.curvature.is_finite())
+    }) {
         return Err(TrackError::new(
             source,
             road.location.clone(),
-            format!("plan view is degenerate near s={:.2} (no defined direction)", bad.s),
+            format!(
+                "plan view is degenerate near s={:.2} (no defined direction)",
+                bad.s
+            ),
         ));
     }
     if (covered - road.length).abs() > JOIN_TOLERANCE {
@@ -369,7 +374,8 @@ fn lane_cut(source: &str, road: &Road, s: f64) -> Result<LaneCut, TrackError> {
     let ds = s - section.s0;
     let offset = road.lane_offset.value(s);
     // (t_low, t_high, kind) of every lane, ordered by t.
-    let mut lanes: Vec<(f64, f64, &str)> = Vec::with_capacity(section.left.len() + section.right.len());
+    let mut lanes: Vec<(f64, f64, &str)> =
+        Vec::with_capacity(section.left.len() + section.right.len());
     let mut t = offset;
     for lane in &section.right {
         let w = lane.width.value(ds);
@@ -383,7 +389,9 @@ fn lane_cut(source: &str, road: &Road, s: f64) -> Result<LaneCut, TrackError> {
         lanes.push((t, t + w, lane.kind.as_str()));
         t += w;
     }
-    let driving: Vec<usize> = (0..lanes.len()).filter(|&i| lanes[i].2 == "driving").collect();
+    let driving: Vec<usize> = (0..lanes.len())
+        .filter(|&i| lanes[i].2 == "driving")
+        .collect();
     let &[k] = driving.as_slice() else {
         return Err(TrackError::new(
             source,
@@ -437,9 +445,11 @@ fn push_sample(
     } else {
         (cut.verge_hi, cut.verge_lo)
     };
-    cols.s.push(base + if reversed { road.length - rs.s } else { rs.s });
+    cols.s
+        .push(base + if reversed { road.length - rs.s } else { rs.s });
     cols.points.push(point);
-    cols.heading.push(rs.hdg + if reversed { std::f64::consts::PI } else { 0.0 });
+    cols.heading
+        .push(rs.hdg + if reversed { std::f64::consts::PI } else { 0.0 });
     cols.curvature.push(kappa / (1.0 - d_centre * kappa));
     cols.half_width.push(0.5 * (cut.t_hi - cut.t_lo));
     cols.verge_left.push(verge_left);

@@ -261,7 +261,10 @@ impl Path {
     fn nearest_segment_global(&self, p: Vec2) -> usize {
         (0..self.segments())
             .map(|i| (i, self.distance2_to_segment(i, p)))
-            .fold((0, f64::INFINITY), |best, c| if c.1 < best.1 { c } else { best })
+            .fold(
+                (0, f64::INFINITY),
+                |best, c| if c.1 < best.1 { c } else { best },
+            )
             .0
     }
 
@@ -339,7 +342,10 @@ impl Path {
             if dist(r1) <= dist(r2) { r1 } else { r2 }
         };
         let l = Locus { i, j, u };
-        let d = (p - (a + dseg * u)).dot(&self.normal_at(Locus { u: u.clamp(-1.0, 2.0), ..l }));
+        let d = (p - (a + dseg * u)).dot(&self.normal_at(Locus {
+            u: u.clamp(-1.0, 2.0),
+            ..l
+        }));
         (u, d)
     }
 
@@ -429,7 +435,11 @@ mod tests {
     #[test]
     fn open_path_clamps_at_its_ends() {
         let p = Path::from_points(
-            vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(2.0, 0.0)],
+            vec![
+                Vec2::new(0.0, 0.0),
+                Vec2::new(1.0, 0.0),
+                Vec2::new(2.0, 0.0),
+            ],
             false,
         );
         let beyond = p.project(Vec2::new(5.0, 1.0), None);

@@ -159,8 +159,8 @@ impl Vehicle {
         } else if g > 0 {
             let lower_rpm = p.rpm_at(v, g - 1);
             let bogging = p.rpm_at(v, g) < p.downshift_rpm;
-            let kick_down = throttle > 0.9
-                && p.full_drive_force(v, g - 1) > p.full_drive_force(v, g) * 1.05;
+            let kick_down =
+                throttle > 0.9 && p.full_drive_force(v, g - 1) > p.full_drive_force(v, g) * 1.05;
             if (bogging || kick_down) && lower_rpm < p.upshift_rpm * 0.95 {
                 self.state.gear = g - 1;
             }

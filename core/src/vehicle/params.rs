@@ -140,7 +140,8 @@ impl VehicleParams {
 
     /// The steering command that gives a road-wheel angle at a speed (unclamped).
     pub fn steer_for_angle(&self, angle: f64, speed: f64) -> f64 {
-        angle / (self.max_steer_angle * crate::geom::interp_table(&self.steering_curve, speed * 3.6))
+        angle
+            / (self.max_steer_angle * crate::geom::interp_table(&self.steering_curve, speed * 3.6))
     }
 
     /// Engine torque at full throttle (N m).
@@ -192,7 +193,9 @@ impl VehicleParams {
         let (b, c, _) = self.pacejka;
         let l = self.wheelbase;
         let weight = self.mass * 9.81;
-        let axle = |fz: f64, factor: f64| b * factor * (self.nominal_axle_load / fz).sqrt() * c * self.mu_asphalt * fz;
+        let axle = |fz: f64, factor: f64| {
+            b * factor * (self.nominal_axle_load / fz).sqrt() * c * self.mu_asphalt * fz
+        };
         (
             axle(weight * self.b() / l, 1.0),
             axle(weight * self.a() / l, self.rear_cornering_factor),

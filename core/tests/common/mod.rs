@@ -15,8 +15,12 @@ pub fn shared_dir() -> PathBuf {
 
 pub fn thunderhill_text() -> String {
     let path = shared_dir().join("tracks/ThunderHill.xodr");
-    std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("reference track {} is needed by this test: {e}", path.display()))
+    std::fs::read_to_string(&path).unwrap_or_else(|e| {
+        panic!(
+            "reference track {} is needed by this test: {e}",
+            path.display()
+        )
+    })
 }
 
 pub fn thunderhill() -> Track {

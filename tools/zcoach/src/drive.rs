@@ -57,7 +57,10 @@ struct DriveReport<'a> {
 pub fn run(args: DriveArgs) -> Result<()> {
     let mode: Mode = args.mode.parse().map_err(anyhow::Error::msg)?;
     if !(args.time_limit > 0.0 && args.time_limit.is_finite()) {
-        bail!("--time-limit must be a positive number of seconds, got {}", args.time_limit);
+        bail!(
+            "--time-limit must be a positive number of seconds, got {}",
+            args.time_limit
+        );
     }
     let track = load(&args.track)?;
     let car = VehicleParams::default();
@@ -77,10 +80,16 @@ pub fn run(args: DriveArgs) -> Result<()> {
     };
     let mut agent = if mode.is_assisted() {
         let spin = progress::spinner("demonstrations");
-        let demos = demonstrations::record(&track, &car, plan.clone(), demonstrations::DEMONSTRATIONS, args.seed)
-            .iter()
-            .map(demonstrations::to_demonstration)
-            .collect();
+        let demos = demonstrations::record(
+            &track,
+            &car,
+            plan.clone(),
+            demonstrations::DEMONSTRATIONS,
+            args.seed,
+        )
+        .iter()
+        .map(demonstrations::to_demonstration)
+        .collect();
         spin.finish_and_clear();
         Some(Agent::new(demos, AgentParams::default()))
     } else {
@@ -95,7 +104,9 @@ pub fn run(args: DriveArgs) -> Result<()> {
         ..TrialConfig::default()
     };
     let bar = progress::bar((args.time_limit / CONTROL_PERIOD) as u64, "driving");
-    let result = run_trial(&track, &car, &mut pilot, assist, &config, |tick| bar.set_position(tick));
+    let result = run_trial(&track, &car, &mut pilot, assist, &config, |tick| {
+        bar.set_position(tick)
+    });
     bar.finish_and_clear();
     let s = &result.summary;
     if args.json {
@@ -110,7 +121,11 @@ pub fn run(args: DriveArgs) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         println!("track           {}", track.source());
-        println!("driver          {driver} (mode {}, seed {})", mode.name(), args.seed);
+        println!(
+            "driver          {driver} (mode {}, seed {})",
+            mode.name(),
+            args.seed
+        );
         if let Some(p) = student {
             println!(
                 "proficiency     steer {:.2}, throttle {:.2}, brake {:.2}, aggression {:+.2}",
@@ -119,14 +134,27 @@ pub fn run(args: DriveArgs) -> Result<()> {
         }
         match s.lap_time {
             Some(t) => println!("lap time        {t:.2} s"),
-            None => println!("lap time        - (not completed in {:.0} s)", config.time_limit),
+            None => println!(
+                "lap time        - (not completed in {:.0} s)",
+                config.time_limit
+            ),
         }
         println!("progress        {:.1} %", 100.0 * s.progress);
         println!("lane invasions  {}", s.lane_invasions);
-        println!("off track       {:.1} m driven outside the lane", s.off_track_distance);
-        println!("speed           mean {:.1} km/h, max {:.1} km/h", s.mean_speed * 3.6, s.max_speed * 3.6);
+        println!(
+            "off track       {:.1} m driven outside the lane",
+            s.off_track_distance
+        );
+        println!(
+            "speed           mean {:.1} km/h, max {:.1} km/h",
+            s.mean_speed * 3.6,
+            s.max_speed * 3.6
+        );
         if mode.is_assisted() {
-            println!("off-track rule  {} ticks of student-only control", s.forced_student_ticks);
+            println!(
+                "off-track rule  {} ticks of student-only control",
+                s.forced_student_ticks
+            );
         }
     }
     Ok(())

@@ -9,7 +9,11 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "zcoach", version, about = "Z-COACH: shared-autonomy race-driving coaching")]
+#[command(
+    name = "zcoach",
+    version,
+    about = "Z-COACH: shared-autonomy race-driving coaching"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

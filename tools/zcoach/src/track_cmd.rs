@@ -50,16 +50,25 @@ pub fn run(command: TrackCommand) -> Result<()> {
                 if !info.name.is_empty() {
                     println!("name            {}", info.name);
                 }
-                println!("lap length      {:.1} m (lane centre {:.1} m)", info.length_m, info.centre_line_length_m);
+                println!(
+                    "lap length      {:.1} m (lane centre {:.1} m)",
+                    info.length_m, info.centre_line_length_m
+                );
                 println!(
                     "roads           {} in the loop ({} driven in reverse, {} unused)",
                     info.roads.len(),
                     info.roads_reversed,
                     info.roads_unused
                 );
-                println!("lane width      {:.2}-{:.2} m", info.lane_width_min_m, info.lane_width_max_m);
+                println!(
+                    "lane width      {:.2}-{:.2} m",
+                    info.lane_width_min_m, info.lane_width_max_m
+                );
                 println!("tightest radius {:.1} m (lane centre)", info.min_radius_m);
-                println!("elevation       {:.1} to {:.1} m", info.elevation_min_m, info.elevation_max_m);
+                println!(
+                    "elevation       {:.1} to {:.1} m",
+                    info.elevation_min_m, info.elevation_max_m
+                );
                 println!("samples         {}", info.samples);
             }
             Ok(())

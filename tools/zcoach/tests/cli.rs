@@ -46,10 +46,22 @@ fn drive_expert_json_completes_the_lap() {
 
 #[test]
 fn drive_student_with_assistance_prints_a_table() {
-    let o = zcoach(&["drive", "--driver", "student", "--seed", "3", "--mode", "strong-sa", "--time-limit", "30"]);
+    let o = zcoach(&[
+        "drive",
+        "--driver",
+        "student",
+        "--seed",
+        "3",
+        "--mode",
+        "strong-sa",
+        "--time-limit",
+        "30",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(out.contains("lane invasions") && out.contains("strong-sa") && out.contains("proficiency"));
+    assert!(
+        out.contains("lane invasions") && out.contains("strong-sa") && out.contains("proficiency")
+    );
 }
 
 #[test]
@@ -59,7 +71,10 @@ fn truncated_xodr_is_a_clear_error() {
     let o = zcoach(&["track", "info", "--track", path.to_str().unwrap()]);
     assert!(!o.status.success());
     let e = stderr(&o);
-    assert!(e.contains("truncated.xodr") && e.contains("not a well-formed XML document"), "{e}");
+    assert!(
+        e.contains("truncated.xodr") && e.contains("not a well-formed XML document"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -74,7 +89,10 @@ fn link_to_a_missing_road_is_a_clear_error() {
     let o = zcoach(&["drive", "--track", path.to_str().unwrap()]);
     assert!(!o.status.success());
     let e = stderr(&o);
-    assert!(e.contains("road \"99\", which is not in the file") && e.contains("line "), "{e}");
+    assert!(
+        e.contains("road \"99\", which is not in the file") && e.contains("line "),
+        "{e}"
+    );
 }
 
 #[test]
@@ -84,7 +102,10 @@ fn unknown_geometry_is_a_clear_error() {
     let o = zcoach(&["track", "info", "--track", path.to_str().unwrap()]);
     assert!(!o.status.success());
     let e = stderr(&o);
-    assert!(e.contains("unknown geometry \"poly3\"") && e.contains("road \"0\""), "{e}");
+    assert!(
+        e.contains("unknown geometry \"poly3\"") && e.contains("road \"0\""),
+        "{e}"
+    );
 }
 
 #[test]

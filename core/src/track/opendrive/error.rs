@@ -33,7 +33,11 @@ impl fmt::Display for TrackError {
         if self.location.is_empty() {
             write!(f, "{}: {}", self.source_name, self.message)
         } else {
-            write!(f, "{}: {}: {}", self.source_name, self.location, self.message)
+            write!(
+                f,
+                "{}: {}: {}",
+                self.source_name, self.location, self.message
+            )
         }
     }
 }

@@ -133,10 +133,18 @@ impl PlanGeometry {
         arc.push(0.0);
         for i in 0..n {
             let from = i as f64 * dp;
-            total += dp * GAUSS5.iter().map(|(t, w)| w * speed(from + t * dp)).sum::<f64>();
+            total += dp
+                * GAUSS5
+                    .iter()
+                    .map(|(t, w)| w * speed(from + t * dp))
+                    .sum::<f64>();
             arc.push(total);
         }
-        let scale = if total > 0.0 { self.length / total } else { 0.0 };
+        let scale = if total > 0.0 {
+            self.length / total
+        } else {
+            0.0
+        };
         let (sin_h, cos_h) = self.hdg.sin_cos();
         for (i, arc_len) in arc.iter().enumerate() {
             let p = i as f64 * dp;
@@ -232,7 +240,10 @@ mod tests {
                 20f64.hypot(12.0 * p) / n as f64
             })
             .sum();
-        let normalized = PlanGeometry { length: len, ..normalized };
+        let normalized = PlanGeometry {
+            length: len,
+            ..normalized
+        };
         // The same curve with p in metres along u: u = p, v = 6 (p/20)^2.
         let arc_length = geometry(
             len,

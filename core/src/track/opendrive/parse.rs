@@ -179,9 +179,8 @@ fn child<'a, 'i>(node: Node<'a, 'i>, tag: &'a str) -> Option<Node<'a, 'i>> {
 
 /// Parses the text of an `.xodr` file. `source` names it in errors.
 pub fn parse(source: &str, text: &str) -> Result<OpenDrive, TrackError> {
-    let doc = Document::parse(text).map_err(|e| {
-        TrackError::new(source, "", format!("not a well-formed XML document: {e}"))
-    })?;
+    let doc = Document::parse(text)
+        .map_err(|e| TrackError::new(source, "", format!("not a well-formed XML document: {e}")))?;
     let ctx = Ctx { doc: &doc, source };
     let root = doc.root_element();
     if root.tag_name().name() != "OpenDRIVE" {
@@ -229,8 +228,8 @@ fn parse_road(ctx: &Ctx, node: Node) -> Result<Road, TrackError> {
             .map(|n| parse_link(ctx, n, &id))
             .transpose()?;
     }
-    let plan_view = child(node, "planView")
-        .ok_or_else(|| ctx.err(node, rid, "has no <planView>"))?;
+    let plan_view =
+        child(node, "planView").ok_or_else(|| ctx.err(node, rid, "has no <planView>"))?;
     let mut geometries = Vec::new();
     for g in children(plan_view, "geometry") {
         geometries.push(parse_geometry(ctx, g, &id)?);
@@ -298,7 +297,11 @@ fn parse_geometry(ctx: &Ctx, node: Node, road: &str) -> Result<PlanGeometry, Tra
     let rid = Some(road);
     let length = ctx.number(node, rid, "length")?;
     if length < 0.0 {
-        return Err(ctx.err(node, rid, format!("length must not be negative, got {length}")));
+        return Err(ctx.err(
+            node,
+            rid,
+            format!("length must not be negative, got {length}"),
+        ));
     }
     let shape_node = node
         .children()
@@ -364,7 +367,9 @@ fn parse_lane_section(ctx: &Ctx, node: Node, road: &str) -> Result<LaneSection, 
             let id: i32 = lane
                 .attribute("id")
                 .and_then(|t| t.trim().parse().ok())
-                .ok_or_else(|| ctx.err(lane, rid, "attribute \"id\" is missing or not an integer"))?;
+                .ok_or_else(|| {
+                    ctx.err(lane, rid, "attribute \"id\" is missing or not an integer")
+                })?;
             if id.signum() != sign {
                 return Err(ctx.err(
                     lane,
@@ -388,7 +393,10 @@ fn parse_lane_section(ctx: &Ctx, node: Node, road: &str) -> Result<LaneSection, 
                 return Err(ctx.err(
                     side,
                     rid,
-                    format!("lane ids must be consecutive from {sign}, found {}", lane.id),
+                    format!(
+                        "lane ids must be consecutive from {sign}, found {}",
+                        lane.id
+                    ),
                 ));
             }
         }

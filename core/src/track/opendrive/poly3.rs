@@ -49,8 +49,20 @@ mod tests {
     #[test]
     fn series_switches_record_at_its_start() {
         let series = Poly3Series(vec![
-            Poly3 { s0: 0.0, a: 1.0, b: 0.0, c: 0.0, d: 0.0 },
-            Poly3 { s0: 10.0, a: 2.0, b: 1.0, c: 0.0, d: 0.0 },
+            Poly3 {
+                s0: 0.0,
+                a: 1.0,
+                b: 0.0,
+                c: 0.0,
+                d: 0.0,
+            },
+            Poly3 {
+                s0: 10.0,
+                a: 2.0,
+                b: 1.0,
+                c: 0.0,
+                d: 0.0,
+            },
         ]);
         assert_eq!(series.value(9.999), 1.0);
         assert_eq!(series.value(10.0), 2.0);
@@ -61,7 +73,13 @@ mod tests {
 
     #[test]
     fn cubic_value_and_slope() {
-        let p = Poly3 { s0: 2.0, a: 1.0, b: 2.0, c: 3.0, d: 4.0 };
+        let p = Poly3 {
+            s0: 2.0,
+            a: 1.0,
+            b: 2.0,
+            c: 3.0,
+            d: 4.0,
+        };
         // ds = 1: 1 + 2 + 3 + 4
         assert_eq!(p.value(3.0), 10.0);
         // 2 + 6 + 12

@@ -1,0 +1,52 @@
+//! Ticks per second of the headless runner: the expert's full lap (driver, track projection,
+//! vehicle with substeps, lap events), single-threaded. Target: 50,000 ticks/s.
+//!
+//! Run: `cargo bench -p zcoach-core --bench headless_runner`
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use std::hint::black_box;
+use std::sync::Arc;
+use zcoach_core::drivers::pilot::Pilot;
+use zcoach_core::expert::RacePlan;
+use zcoach_core::runner::{TrialConfig, run_trial};
+use zcoach_core::track::Track;
+use zcoach_core::vehicle::VehicleParams;
+
+fn expert_lap(c: &mut Criterion) {
+    let track = Track::default_circuit();
+    let car = VehicleParams::default();
+    let plan = Arc::new(RacePlan::compute(&track, &car));
+    let ticks = {
+        let mut pilot = Pilot::expert(plan.clone(), car.clone());
+        run_trial(
+            &track,
+            &car,
+            &mut pilot,
+            None,
+            &TrialConfig::default(),
+            |_| {},
+        )
+        .summary
+        .ticks
+    };
+    let mut group = c.benchmark_group("headless_runner");
+    group.throughput(Throughput::Elements(ticks as u64));
+    group.sample_size(20);
+    group.bench_function("expert_lap_zpark", |b| {
+        b.iter(|| {
+            let mut pilot = Pilot::expert(plan.clone(), car.clone());
+            black_box(run_trial(
+                &track,
+                &car,
+                &mut pilot,
+                None,
+                &TrialConfig::default(),
+                |_| {},
+            ))
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, expert_lap);
+criterion_main!(benches);
