@@ -16,7 +16,7 @@ fn expert_lap(c: &mut Criterion) {
     let track = Track::default_circuit();
     let car = VehicleParams::default();
     let plan = Arc::new(RacePlan::compute(&track, &car));
-    let ticks = {
+    let lap = || {
         let mut pilot = Pilot::expert(plan.clone(), car.clone());
         run_trial(
             &track,
@@ -26,25 +26,12 @@ fn expert_lap(c: &mut Criterion) {
             &TrialConfig::default(),
             |_| {},
         )
-        .summary
-        .ticks
     };
+    let ticks = lap().summary.ticks;
     let mut group = c.benchmark_group("headless_runner");
     group.throughput(Throughput::Elements(ticks as u64));
     group.sample_size(20);
-    group.bench_function("expert_lap_zpark", |b| {
-        b.iter(|| {
-            let mut pilot = Pilot::expert(plan.clone(), car.clone());
-            black_box(run_trial(
-                &track,
-                &car,
-                &mut pilot,
-                None,
-                &TrialConfig::default(),
-                |_| {},
-            ))
-        })
-    });
+    group.bench_function("expert_lap_zpark", |b| b.iter(|| black_box(lap())));
     group.finish();
 }
 

@@ -132,13 +132,14 @@ impl Track {
             if step.reversed {
                 samples.reverse();
             }
+            // Where two roads meet, their end samples are the same point: keep the new road's.
+            let previous_end = previous.and_then(|_| cols.pop());
             let first_new = cols.points.len();
             for rs in &samples {
                 push_sample(source, road, rs, step.reversed, base, &mut cols)?;
             }
-            // Where two roads meet, their end samples are the same point: keep one.
-            if let Some(prev) = previous {
-                let gap = (cols.points[first_new] - cols.points[first_new - 1]).norm();
+            if let (Some(prev), Some(end)) = (previous, previous_end) {
+                let gap = (cols.points[first_new] - end).norm();
                 if gap > JOIN_TOLERANCE {
                     return Err(TrackError::new(
                         source,
@@ -149,7 +150,6 @@ impl Track {
                         ),
                     ));
                 }
-                cols.remove(first_new);
             }
             roads.push(RoadInLoop {
                 id: road.id.clone(),
@@ -173,7 +173,7 @@ impl Track {
                 ),
             ));
         }
-        cols.remove(last);
+        cols.pop();
         let centre = Path::from_samples(
             cols.s,
             cols.points,
@@ -301,16 +301,17 @@ impl Track {
 }
 
 impl Columns {
-    fn remove(&mut self, i: usize) {
-        self.s.remove(i);
-        self.points.remove(i);
-        self.heading.remove(i);
-        self.curvature.remove(i);
-        self.half_width.remove(i);
-        self.verge_left.remove(i);
-        self.verge_right.remove(i);
-        self.elevation.remove(i);
-        self.grade.remove(i);
+    /// Drops the last sample; returns its point.
+    fn pop(&mut self) -> Option<Vec2> {
+        self.s.pop();
+        self.heading.pop();
+        self.curvature.pop();
+        self.half_width.pop();
+        self.verge_left.pop();
+        self.verge_right.pop();
+        self.elevation.pop();
+        self.grade.pop();
+        self.points.pop()
     }
 }
 
