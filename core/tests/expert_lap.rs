@@ -38,8 +38,8 @@ fn expert_laps_the_default_circuit_cleanly() {
     let r = expert_lap(&Track::default_circuit());
     assert!(r.summary.completed, "{:?}", r.summary);
     assert_eq!(r.summary.lane_invasions, 0, "{:?}", r.summary);
-    // Measured 102.2 s from a standing start.
-    assert!(r.summary.lap_time.unwrap() < 110.0, "{:?}", r.summary);
+    // Measured 98.0 s from a standing start.
+    assert!(r.summary.lap_time.unwrap() < 105.0, "{:?}", r.summary);
 }
 
 #[test]
@@ -47,7 +47,6 @@ fn expert_laps_thunderhill_cleanly() {
     let r = expert_lap(&common::thunderhill());
     assert!(r.summary.completed, "{:?}", r.summary);
     assert_eq!(r.summary.lane_invasions, 0, "{:?}", r.summary);
-    // Measured 164.3 s from a standing start: under the 180 s limit, with the expert using
-    // 60 % of the tyres' grip (see README, "Known gaps").
-    assert!(r.summary.lap_time.unwrap() < 170.0, "{:?}", r.summary);
+    // Measured 155.2 s from a standing start (see README, "Known gaps").
+    assert!(r.summary.lap_time.unwrap() < 160.0, "{:?}", r.summary);
 }

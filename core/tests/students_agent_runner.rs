@@ -177,8 +177,11 @@ fn strong_assistance_helps_a_novice_and_blends_exactly() {
         }),
     );
     println!("alone {:?}\nhelped {:?}", alone.summary, helped.summary);
-    assert!(helped.summary.progress >= alone.summary.progress);
-    assert!(helped.summary.lane_invasions < alone.summary.lane_invasions.max(1));
+    assert!(helped.summary.completed && helped.summary.progress > alone.summary.progress);
+    // Fewer lane invasions per lap covered.
+    let rate =
+        |s: &zcoach_core::runner::TrialSummary| s.lane_invasions as f64 / s.progress.max(0.01);
+    assert!(rate(&helped.summary) < rate(&alone.summary));
     // Every tick obeys eq. 1 with the alphas in force.
     let t = &helped.trajectory;
     for i in 0..t.len() {

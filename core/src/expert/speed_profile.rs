@@ -8,8 +8,10 @@ use crate::vehicle::{G, VehicleParams};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpeedProfileParams {
-    /// Fraction of the tyres' friction used (cornering and braking).
+    /// Fraction of the tyres' friction used in corners.
     pub grip_use: f64,
+    /// Fraction of the tyres' friction used for braking and accelerating.
+    pub longitudinal_grip_use: f64,
     /// Curvature is averaged over this many neighbouring samples on each side, to keep
     /// sample-to-sample noise of the line from creating false braking points.
     pub curvature_smoothing: usize,
@@ -18,7 +20,8 @@ pub struct SpeedProfileParams {
 impl Default for SpeedProfileParams {
     fn default() -> Self {
         Self {
-            grip_use: 0.6,
+            grip_use: 0.85,
+            longitudinal_grip_use: 0.4,
             curvature_smoothing: 2,
         }
     }
@@ -71,9 +74,10 @@ impl SpeedProfile {
             }
         };
         // Longitudinal acceleration left by the friction circle at speed `v` on curvature `k`.
+        let a_long = params.longitudinal_grip_use * car.mu_asphalt * G;
         let remaining = |speed: f64, k: f64| {
             let lat = speed * speed * k;
-            a_max * (1.0 - (lat / a_max).powi(2)).max(0.0).sqrt()
+            a_long * (1.0 - (lat / a_max).powi(2)).max(0.0).sqrt()
         };
         for _ in 0..3 {
             for i in 0..n {
