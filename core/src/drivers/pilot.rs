@@ -102,7 +102,7 @@ pub struct Pilot {
     car: VehicleParams,
     understeer: f64,
     errors: HumanErrors,
-    pub gains: PilotGains,
+    gains: PilotGains,
     seed: u64,
     rng: ChaCha8Rng,
     hint: Option<usize>,
