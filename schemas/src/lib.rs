@@ -1,38 +1,59 @@
 //! # zcoach-schemas
 //!
-//! Wire types shared by the Z-COACH processes and the logger. The payloads arrive with the
-//! process set (issue 3); this crate holds the topic names the design fixes already.
+//! The wire types of the Z-COACH process set: one `#[repr(C)]` payload per topic, sent
+//! zero-copy over iceoryx2 and written to MCAP unchanged.
+//!
+//! Every payload is laid out so that its bytes *are* its little-endian XCDR1 (ROS 2 CDR)
+//! encoding: naturally aligned primitives and fixed arrays in the order of the ros2msg schema,
+//! no `bool`, no padding anywhere (`bytemuck::Pod` refuses to derive otherwise, so a padded
+//! layout does not compile). The logger therefore writes the 4-byte CDR header followed by the
+//! sample's bytes, and Foxglove, rerun or Python's `mcap-ros2-support` decode the file from
+//! the schema text alone. `tests/xcdr_layout.rs` proves the equality field by field.
 
-/// Topic names of the process set (see DESIGN.md, "Data flow").
-pub mod topics {
-    pub const SIM_STATE: &str = "sim/state";
-    pub const SIM_EVENT: &str = "sim/event";
-    pub const INPUT_STUDENT: &str = "input/student";
-    pub const SA_AGENT: &str = "sa/agent";
-    pub const SA_APPLIED: &str = "sa/applied";
-    pub const COACH_COMMAND: &str = "coach/command";
-    pub const COACH_EVENT: &str = "coach/event";
+#[cfg(not(target_endian = "little"))]
+compile_error!("the payloads are their own little-endian CDR encoding: big-endian hosts are not supported");
 
-    /// Every topic, for the logger and for checks that none is forgotten.
-    pub const ALL: [&str; 7] = [
-        SIM_STATE,
-        SIM_EVENT,
-        INPUT_STUDENT,
-        SA_AGENT,
-        SA_APPLIED,
-        COACH_COMMAND,
-        COACH_EVENT,
-    ];
+pub mod cdr;
+pub mod codes;
+pub mod coach;
+pub mod input;
+pub mod sa;
+pub mod sim;
+pub mod system;
+pub mod text;
+pub mod topics;
+
+pub use coach::{CoachCommand, CoachEvent};
+pub use input::StudentInput;
+pub use sa::{AgentCommand, AppliedCommand};
+pub use sim::{SimEvent, SimState};
+pub use system::SystemEvent;
+
+/// A topic payload: its topic, its schema, and the session tick it belongs to.
+pub trait Message:
+    bytemuck::Pod + iceoryx2::prelude::ZeroCopySend + core::fmt::Debug + Send + Sync
+{
+    /// The topic it travels on (iceoryx2 service name suffix and MCAP topic).
+    const TOPIC: &'static str;
+    /// ROS 2 style type name, the MCAP schema name (`zcoach_msgs/msg/SimState`).
+    const SCHEMA_NAME: &'static str;
+    /// The ros2msg text of the type, the MCAP schema data.
+    const SCHEMA: &'static str;
+    /// The session tick this payload answers (contiguous on the per-tick topics).
+    fn tick(&self) -> u64;
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn topic_names_are_unique_and_namespaced() {
-        let mut all = super::topics::ALL.to_vec();
-        all.sort();
-        all.dedup();
-        assert_eq!(all.len(), super::topics::ALL.len());
-        assert!(super::topics::ALL.iter().all(|t| t.contains('/')));
-    }
+/// Implements [`Message`] for a payload.
+macro_rules! message {
+    ($ty:ty, $topic:expr, $name:literal, $schema:expr) => {
+        impl $crate::Message for $ty {
+            const TOPIC: &'static str = $topic;
+            const SCHEMA_NAME: &'static str = concat!("zcoach_msgs/msg/", $name);
+            const SCHEMA: &'static str = $schema;
+            fn tick(&self) -> u64 {
+                self.tick
+            }
+        }
+    };
 }
+pub(crate) use message;

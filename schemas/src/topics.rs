@@ -1,0 +1,38 @@
+//! Topic names of the process set (see DESIGN.md, "Data flow").
+
+pub const SIM_STATE: &str = "sim/state";
+pub const SIM_EVENT: &str = "sim/event";
+pub const INPUT_STUDENT: &str = "input/student";
+pub const SA_AGENT: &str = "sa/agent";
+pub const SA_APPLIED: &str = "sa/applied";
+pub const COACH_COMMAND: &str = "coach/command";
+pub const COACH_EVENT: &str = "coach/event";
+pub const SYSTEM_EVENT: &str = "system/event";
+
+/// Every topic, for the logger and for checks that none is forgotten.
+pub const ALL: [&str; 8] = [
+    SIM_STATE,
+    SIM_EVENT,
+    INPUT_STUDENT,
+    SA_AGENT,
+    SA_APPLIED,
+    COACH_COMMAND,
+    COACH_EVENT,
+    SYSTEM_EVENT,
+];
+
+/// Topics with one message per sim tick: their ticks must be contiguous in a recording.
+pub const PER_TICK: [&str; 4] = [SIM_STATE, INPUT_STUDENT, SA_AGENT, SA_APPLIED];
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn topic_names_are_unique_and_namespaced() {
+        let mut all = super::ALL.to_vec();
+        all.sort();
+        all.dedup();
+        assert_eq!(all.len(), super::ALL.len());
+        assert!(super::ALL.iter().all(|t| t.contains('/')));
+        assert!(super::PER_TICK.iter().all(|t| super::ALL.contains(t)));
+    }
+}
