@@ -12,6 +12,8 @@
 //! - [`blend`]: shared autonomy (eq. 1), modes and the off-track rule.
 //! - [`events`]: lap, progress, lane invasion and off-track events.
 //! - [`sim`] and [`runner`]: the world stepped per control period, and the headless trial.
+//! - [`protocol`]: the study's stages, trials, conditions, trial ends and skill choice.
+//! - [`session`]: a whole session in lockstep, in the order the process set runs it.
 
 pub mod agent;
 pub mod blend;
@@ -20,7 +22,9 @@ pub mod drivers;
 pub mod events;
 pub mod expert;
 pub mod geom;
+pub mod protocol;
 pub mod runner;
+pub mod session;
 pub mod sim;
 pub mod track;
 pub mod vehicle;

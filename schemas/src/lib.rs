@@ -11,11 +11,13 @@
 //! the schema text alone. `tests/xcdr_layout.rs` proves the equality field by field.
 
 #[cfg(not(target_endian = "little"))]
-compile_error!("the payloads are their own little-endian CDR encoding: big-endian hosts are not supported");
+compile_error!(
+    "the payloads are their own little-endian CDR encoding: big-endian hosts are not supported"
+);
 
 pub mod cdr;
-pub mod codes;
 pub mod coach;
+pub mod codes;
 pub mod input;
 pub mod sa;
 pub mod sim;

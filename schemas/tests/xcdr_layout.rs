@@ -106,11 +106,17 @@ impl Cdr {
     }
 
     fn field(&mut self, name: &str, values: &[V]) -> &mut Self {
-        let f = self
-            .fields
-            .get(self.next)
-            .unwrap_or_else(|| panic!("`{name}` is not in the schema (it has {} fields)", self.next));
-        assert_eq!(f.name, name, "schema field {} is `{}`, not `{name}`", self.next, f.name);
+        let f = self.fields.get(self.next).unwrap_or_else(|| {
+            panic!(
+                "`{name}` is not in the schema (it has {} fields)",
+                self.next
+            )
+        });
+        assert_eq!(
+            f.name, name,
+            "schema field {} is `{}`, not `{name}`",
+            self.next, f.name
+        );
         assert_eq!(f.len.unwrap_or(1), values.len(), "array length of `{name}`");
         for &v in values {
             assert_eq!(f.ty, Self::type_name(v), "type of `{name}`");
@@ -181,7 +187,8 @@ fn sim_state() {
         reserved: 0,
     };
     let mut c = Cdr::new(SimState::SCHEMA);
-    c.one("tick", V::U64(m.tick)).one("run_tick", V::U64(m.run_tick));
+    c.one("tick", V::U64(m.tick))
+        .one("run_tick", V::U64(m.run_tick));
     for (name, v) in [
         ("x", m.x),
         ("y", m.y),

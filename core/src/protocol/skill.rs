@@ -1,0 +1,82 @@
+//! Choosing the skill SkillSA practises when no CompILE skills file is given.
+//!
+//! The paper ranks skills by zpd (eq. 3), which needs the expert's skill segmentation. Without
+//! it the coach falls back to *agent disagreement*: over the unassisted trials that inform the
+//! choice (stages 1 and 3), the mean absolute difference between the student's and the agent's
+//! command per channel, steering divided by its range of 2 so every channel is a fraction of
+//! its travel. The channel where the student departs most from the agent is practised. It is
+//! the same quantity eq. 3 weighs by segment, without the segments and without the stage-2
+//! term; the scores are published as such (`from_skills = 0`).
+
+use crate::control::{Channel, Controls};
+
+/// Running sums of |student - agent| per channel.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DisagreementTally {
+    sums: [f64; 3],
+    ticks: u64,
+}
+
+/// Scores per channel (higher: more to gain) and the argmax.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SkillChoice {
+    pub scores: [f64; 3],
+    pub skill: Channel,
+}
+
+impl DisagreementTally {
+    pub fn add(&mut self, student: Controls, agent: Controls) {
+        self.sums[0] += (student.steer - agent.steer).abs() / 2.0;
+        self.sums[1] += (student.throttle - agent.throttle).abs();
+        self.sums[2] += (student.brake - agent.brake).abs();
+        self.ticks += 1;
+    }
+
+    pub fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    /// The choice; with no ticks at all, steering (the first channel) with zero scores.
+    pub fn choose(&self) -> SkillChoice {
+        let n = self.ticks.max(1) as f64;
+        let scores = self.sums.map(|s| s / n);
+        let mut best = 0;
+        for i in 1..3 {
+            if scores[i] > scores[best] {
+                best = i;
+            }
+        }
+        SkillChoice {
+            scores,
+            skill: Channel::ALL[best],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_channel_furthest_from_the_agent_wins() {
+        let mut t = DisagreementTally::default();
+        let agent = Controls {
+            steer: 0.0,
+            throttle: 0.5,
+            brake: 0.0,
+        };
+        // Steering off by 0.6 of 2 (0.3 of travel), brake off by 0.4 of 1.
+        t.add(
+            Controls {
+                steer: 0.6,
+                throttle: 0.5,
+                brake: 0.4,
+            },
+            agent,
+        );
+        let c = t.choose();
+        assert_eq!(c.skill, Channel::Brake);
+        assert!((c.scores[0] - 0.3).abs() < 1e-12);
+        assert_eq!(DisagreementTally::default().choose().skill, Channel::Steer);
+    }
+}

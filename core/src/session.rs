@@ -1,0 +1,246 @@
+//! A whole study session in one process: the protocol, the simulated participant, the agent
+//! and the blend, tick by tick in lockstep, in exactly the order the process set runs them
+//! (sim state -> student -> agent -> blend -> end-of-tick decision -> step). The process set
+//! records the same ticks for the same seed; `tests/` compares the two.
+//!
+//! The builders here ([`simulated_student`], [`expert_demonstrations`]) are the ones the
+//! input and SA processes call, so both sides start from identical drivers.
+
+use crate::agent::{Agent, AgentParams, Demonstration};
+use crate::blend::{Alphas, Blend, Mode};
+use crate::control::{Channel, Controls};
+use crate::drivers::Driver;
+use crate::drivers::pilot::Pilot;
+use crate::drivers::student::{Population, StudentProfile};
+use crate::expert::{RacePlan, demonstrations};
+use crate::protocol::{
+    Condition, DisagreementTally, EndReason, Protocol, SkillChoice, StudyConfig, TickOutcome,
+    TrialClock, TrialPlan, participant_seed,
+};
+use crate::sim::Sim;
+use crate::track::Track;
+use crate::vehicle::{VehicleParams, VehicleState};
+use std::sync::Arc;
+
+/// The station every trial and practice run starts from.
+pub const START_S: f64 = 0.0;
+
+/// The simulated participant `participant` of a study: a novice drawn from the population
+/// seeded by the study seed and the participant id.
+pub fn simulated_student(
+    config: &StudyConfig,
+    participant: &str,
+    plan: Arc<RacePlan>,
+    car: &VehicleParams,
+) -> (Pilot, StudentProfile) {
+    let profile = Population::new(participant_seed(config.seed, participant)).next_novice();
+    let pilot = Pilot::new(plan, car.clone(), profile.errors(), profile.seed);
+    (pilot, profile)
+}
+
+/// The agent's expert demonstrations for a study (seeded by the study seed).
+pub fn expert_demonstrations(
+    track: &Track,
+    car: &VehicleParams,
+    plan: Arc<RacePlan>,
+    seed: u64,
+) -> Vec<Demonstration> {
+    demonstrations::record(track, car, plan, demonstrations::DEMONSTRATIONS, seed)
+        .iter()
+        .map(demonstrations::to_demonstration)
+        .collect()
+}
+
+/// A fresh agent over the demonstrations.
+pub fn agent(demos: Vec<Demonstration>) -> Agent {
+    Agent::new(demos, AgentParams::default())
+}
+
+/// One tick of the session, as the process set publishes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TickRecord {
+    pub tick: u64,
+    pub trial: u32,
+    pub run: u32,
+    pub run_tick: u64,
+    pub state: VehicleState,
+    pub s: f64,
+    pub d: f64,
+    pub student: Controls,
+    pub agent: Controls,
+    pub distance_to_expert: f64,
+    pub applied: Controls,
+    pub alphas: Alphas,
+    pub forced_student: bool,
+}
+
+/// How a trial ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialOutcome {
+    pub plan: TrialPlan,
+    pub reason: EndReason,
+    pub first_tick: u64,
+    pub last_tick: u64,
+    pub resets: u32,
+    pub lap_time: Option<f64>,
+}
+
+/// The whole session.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SessionRecord {
+    pub condition: Condition,
+    pub profile: StudentProfile,
+    pub skill: Option<SkillChoice>,
+    pub trials: Vec<TrialOutcome>,
+    pub ticks: Vec<TickRecord>,
+}
+
+/// Mode and blend of a trial; the SA process builds its blend the same way.
+pub fn blend_for(mode: Mode) -> Blend {
+    Blend::new(mode)
+}
+
+/// Runs every trial of `participant`'s protocol with the simulated student.
+pub fn run_session(
+    track: &Track,
+    car: &VehicleParams,
+    config: &StudyConfig,
+    participant: &str,
+    mut on_tick: impl FnMut(u64),
+) -> SessionRecord {
+    let plan = Arc::new(RacePlan::compute(track, car));
+    let protocol = Protocol::new(config, participant);
+    let (mut student, profile) = simulated_student(config, participant, plan.clone(), car);
+    let mut agent = agent(expert_demonstrations(track, car, plan, config.seed));
+    let mut tally = DisagreementTally::default();
+    let mut skill: Option<SkillChoice> = None;
+    let mut record = SessionRecord {
+        condition: protocol.condition(),
+        profile,
+        skill: None,
+        trials: Vec::new(),
+        ticks: Vec::new(),
+    };
+    let mut tick = 0u64;
+    for trial in 0..protocol.trial_count() {
+        if protocol.needs_skill(trial) && skill.is_none() {
+            skill = Some(tally.choose());
+        }
+        let plan = protocol
+            .trial(trial, skill.map(|s| s.skill))
+            .expect("trial inside the protocol");
+        let blend = blend_for(plan.mode);
+        let mut clock = TrialClock::new(
+            plan.time_limit,
+            plan.practice,
+            config.stuck_time,
+            config.reset_off_track,
+        );
+        let first_tick = tick;
+        let mut run = 0u32;
+        let mut lap_time = None;
+        let mut sim = Sim::new(track, car.clone(), START_S);
+        student.reset();
+        agent.reset();
+        let reason = loop {
+            let obs = sim.observation();
+            let u_student = student.act(&obs);
+            let out = agent.act(&obs);
+            let blended = blend.apply(u_student, out.controls, out.distance_to_expert);
+            let (s, d) = sim.track_position();
+            record.ticks.push(TickRecord {
+                tick,
+                trial,
+                run,
+                run_tick: sim.tick(),
+                state: *sim.state(),
+                s,
+                d,
+                student: u_student,
+                agent: out.controls,
+                distance_to_expert: out.distance_to_expert,
+                applied: blended.applied,
+                alphas: blended.alphas,
+                forced_student: blended.forced_student,
+            });
+            if protocol.informs_skill(trial) {
+                tally.add(u_student, out.controls);
+            }
+            let events = sim.events();
+            if let Some(t) = events.lap_completed {
+                lap_time = Some(t);
+            }
+            let outcome = clock.after_tick(&events, sim.state().speed(), false);
+            on_tick(tick);
+            tick += 1;
+            match outcome {
+                TickOutcome::Continue => {
+                    sim.step(blended.applied);
+                }
+                TickOutcome::Reset(_) => {
+                    sim = Sim::new(track, car.clone(), START_S);
+                    student.reset();
+                    agent.reset();
+                    run += 1;
+                }
+                TickOutcome::Over(reason) => break reason,
+            }
+        };
+        record.trials.push(TrialOutcome {
+            plan,
+            reason,
+            first_tick,
+            last_tick: tick - 1,
+            resets: run,
+            lap_time,
+        });
+    }
+    record.skill = skill;
+    record
+}
+
+/// The channel practised, if the session had coached practice.
+pub fn practised_skill(record: &SessionRecord) -> Option<Channel> {
+    record.skill.map(|s| s.skill)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::{Stage4Mode, StageTrials};
+
+    #[test]
+    fn a_short_session_runs_every_stage_with_contiguous_ticks() {
+        let track = Track::default_circuit();
+        let car = VehicleParams::default();
+        let config = StudyConfig {
+            time_limit: 4.0,
+            practice_duration: 6.0,
+            trials: StageTrials {
+                baseline: 1,
+                assisted: 1,
+                unassisted: 1,
+                practice: 1,
+                evaluation: 1,
+            },
+            stage4: vec![Stage4Mode::SkillSa],
+            ..StudyConfig::default()
+        };
+        let r = run_session(&track, &car, &config, "P-01", |_| {});
+        assert_eq!(r.trials.len(), 5);
+        assert!(r.ticks.windows(2).all(|w| w[1].tick == w[0].tick + 1));
+        // 4 s trials: 81 states (t = 0 .. 4.0) each.
+        assert_eq!(r.trials[0].last_tick - r.trials[0].first_tick + 1, 81);
+        assert!(r.skill.is_some());
+        assert!(matches!(r.trials[3].plan.mode, Mode::SkillSa(_)));
+        for t in &r.ticks {
+            for c in Channel::ALL {
+                let a = t.alphas.get(c);
+                let want = a * t.agent.get(c) + (1.0 - a) * t.student.get(c);
+                assert!((t.applied.get(c) - want).abs() < 1e-12);
+            }
+        }
+        let again = run_session(&track, &car, &config, "P-01", |_| {});
+        assert_eq!(again, r);
+    }
+}
