@@ -95,6 +95,8 @@ codes! {
         PracticeOver = 3 => "practice-over",
         Stuck = 4 => "stuck",
         ResetRequested = 5 => "reset-requested",
+        /// Practice: the car went too far beyond the lane edge.
+        OffTrack = 6 => "off-track",
     }
 }
 

@@ -1,1 +1,240 @@
-fn main() {}
+//! zcoach-coach: runs the study protocol. Publishes the command of each trial, waits for the
+//! sim's trial-over event, reports trial results, and before coached practice chooses the
+//! SkillSA skill (core's fallback: agent disagreement over stages 1 and 3, see
+//! `zcoach_core::protocol::skill`). Ends the session with a `finished` command.
+
+use anyhow::Result;
+use clap::Parser;
+use core::time::Duration;
+use std::collections::VecDeque;
+use std::process::ExitCode;
+use zcoach_core::blend::Mode;
+use zcoach_core::control::Channel;
+use zcoach_core::protocol::{
+    DisagreementTally, Protocol, SkillChoice, Stage2Mode, Stage4Mode, TrialPlan,
+};
+use zcoach_runtime::convert::{agent_controls, student_controls};
+use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, ready, run_event_loop};
+use zcoach_schemas::codes::{
+    ChannelCode, CoachEventKind, ConditionCode, ModeCode, NO_CHANNEL, SimEventKind,
+};
+use zcoach_schemas::{AgentCommand, CoachCommand, CoachEvent, SimEvent, SimState, StudentInput};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "zcoach-coach",
+    about = "Z-COACH coach process (study protocol)"
+)]
+struct Cli {
+    #[command(flatten)]
+    common: CommonArgs,
+}
+
+fn mode_code(m: Mode) -> (ModeCode, u8) {
+    match m {
+        Mode::Baseline => (ModeCode::Baseline, NO_CHANNEL),
+        Mode::StrongSa => (ModeCode::StrongSa, NO_CHANNEL),
+        Mode::WeakSa => (ModeCode::WeakSa, NO_CHANNEL),
+        Mode::SkillSa(c) => (ModeCode::SkillSa, channel_code(c)),
+        Mode::SelfPractice => (ModeCode::SelfPractice, NO_CHANNEL),
+        Mode::Custom(_) => (ModeCode::Custom, NO_CHANNEL),
+    }
+}
+
+fn channel_code(c: Channel) -> u8 {
+    match c {
+        Channel::Steer => ChannelCode::Steer.code(),
+        Channel::Throttle => ChannelCode::Throttle.code(),
+        Channel::Brake => ChannelCode::Brake.code(),
+    }
+}
+
+fn condition_code(p: &Protocol) -> ConditionCode {
+    let c = p.condition();
+    match (c.stage2, c.stage4) {
+        (Stage2Mode::StrongSa, Stage4Mode::SelfPractice) => ConditionCode::StrongSelfPractice,
+        (Stage2Mode::WeakSa, Stage4Mode::SelfPractice) => ConditionCode::WeakSelfPractice,
+        (Stage2Mode::StrongSa, Stage4Mode::SkillSa) => ConditionCode::StrongSkillSa,
+        (Stage2Mode::WeakSa, Stage4Mode::SkillSa) => ConditionCode::WeakSkillSa,
+    }
+}
+
+struct Coach {
+    protocol: Protocol,
+    participant: [u8; 16],
+    condition: ConditionCode,
+    commands: Publisher<CoachCommand>,
+    events: Publisher<CoachEvent>,
+    tally: DisagreementTally,
+    skill: Option<SkillChoice>,
+    current: Option<TrialPlan>,
+    last_state: Option<SimState>,
+    lap_time: f64,
+}
+
+impl Coach {
+    fn event(
+        &mut self,
+        tick: u64,
+        kind: CoachEventKind,
+        f: impl FnOnce(&mut CoachEvent),
+    ) -> Result<()> {
+        let mut e: CoachEvent = bytemuck::Zeroable::zeroed();
+        e.tick = tick;
+        e.kind = kind.code();
+        e.skill = NO_CHANNEL;
+        if let Some(p) = &self.current {
+            e.trial = p.trial;
+            e.stage = p.stage.number();
+        }
+        f(&mut e);
+        self.events.send(&e)
+    }
+
+    /// Publishes trial `trial` starting at `tick`, or the end of the session.
+    fn start(&mut self, trial: u32, tick: u64) -> Result<bool> {
+        if self.protocol.needs_skill(trial) && self.skill.is_none() {
+            let choice = self.tally.choose();
+            self.skill = Some(choice);
+            let code = channel_code(choice.skill);
+            self.event(tick, CoachEventKind::ZpdScores, |e| {
+                e.zpd_steer = choice.scores[0];
+                e.zpd_throttle = choice.scores[1];
+                e.zpd_brake = choice.scores[2];
+                e.skill = code;
+            })?;
+            self.event(tick, CoachEventKind::SkillChosen, |e| e.skill = code)?;
+        }
+        let Some(plan) = self.protocol.trial(trial, self.skill.map(|s| s.skill)) else {
+            self.event(tick, CoachEventKind::SessionEnd, |_| {})?;
+            let mut c: CoachCommand = bytemuck::Zeroable::zeroed();
+            c.tick = tick;
+            c.trial = trial;
+            c.finished = 1;
+            c.skill = NO_CHANNEL;
+            c.condition = self.condition.code();
+            c.participant = self.participant;
+            self.commands.send(&c)?;
+            return Ok(false);
+        };
+        let alphas = plan.mode.alphas();
+        let (mode, skill) = mode_code(plan.mode);
+        self.commands.send(&CoachCommand {
+            tick,
+            time_limit: plan.time_limit,
+            alpha_steer: alphas.steer,
+            alpha_throttle: alphas.throttle,
+            alpha_brake: alphas.brake,
+            trial,
+            stage_trial: plan.stage_trial,
+            stage: plan.stage.number(),
+            mode: mode.code(),
+            skill,
+            condition: self.condition.code(),
+            practice: plan.practice as u8,
+            finished: 0,
+            reserved: [0; 2],
+            participant: self.participant,
+        })?;
+        self.current = Some(plan);
+        self.lap_time = 0.0;
+        self.event(tick, CoachEventKind::TrialStart, |e| e.skill = skill)?;
+        Ok(true)
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    let config = cli.common.study()?;
+    let participant = cli.common.participant_field()?;
+    let protocol = Protocol::new(&config, &cli.common.participant);
+    let bus = Bus::new(&cli.common.session, "coach")?;
+    let sim_events: Subscriber<SimEvent> = bus.subscriber()?;
+    let states: Subscriber<SimState> = bus.subscriber()?;
+    let students: Subscriber<StudentInput> = bus.subscriber()?;
+    let agents: Subscriber<AgentCommand> = bus.subscriber()?;
+    let mut coach = Coach {
+        condition: condition_code(&protocol),
+        protocol,
+        participant,
+        commands: bus.publisher()?,
+        events: bus.publisher()?,
+        tally: DisagreementTally::default(),
+        skill: None,
+        current: None,
+        last_state: None,
+        lap_time: 0.0,
+    };
+    ready::announce("coach");
+    if !coach.start(0, 0)? {
+        return Ok(());
+    }
+    let mut student_queue: VecDeque<StudentInput> = VecDeque::new();
+    run_event_loop(
+        &[
+            sim_events.listener(),
+            states.listener(),
+            students.listener(),
+            agents.listener(),
+        ],
+        None,
+        Duration::from_millis(50),
+        |_| {
+            states.drain(|s| coach.last_state = Some(s))?;
+            students.drain(|s| student_queue.push_back(s))?;
+            let mut matched = Vec::new();
+            agents.drain(|a| {
+                while student_queue.front().is_some_and(|s| s.tick < a.tick) {
+                    student_queue.pop_front();
+                }
+                if let Some(s) = student_queue.front().filter(|s| s.tick == a.tick) {
+                    matched.push((*s, a));
+                }
+            })?;
+            for (s, a) in matched {
+                if coach.protocol.informs_skill(s.trial) {
+                    coach.tally.add(student_controls(&s), agent_controls(&a));
+                }
+            }
+            let mut over = Vec::new();
+            sim_events.drain(|e| over.push(e))?;
+            for e in over {
+                match SimEventKind::from_code(e.kind) {
+                    Some(SimEventKind::Lap) => coach.lap_time = e.value,
+                    Some(SimEventKind::TrialOver) => {
+                        let Some(plan) = coach.current else { continue };
+                        if e.trial != plan.trial {
+                            continue;
+                        }
+                        let last = coach.last_state;
+                        let lap_time = coach.lap_time;
+                        let completed = !plan.practice && lap_time > 0.0;
+                        coach.event(e.tick, CoachEventKind::TrialEnd, |ev| {
+                            ev.lap_time = lap_time;
+                            ev.completed = completed as u8;
+                            if let Some(s) = last {
+                                ev.progress = s.progress;
+                                ev.lane_invasions = s.lane_invasions;
+                            }
+                        })?;
+                        if !coach.start(plan.trial + 1, e.tick + 1)? {
+                            return Ok(Flow::Stop);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            Ok(Flow::Continue)
+        },
+    )?;
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("zcoach-coach: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

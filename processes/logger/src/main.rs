@@ -1,1 +1,122 @@
-fn main() {}
+//! zcoach-logger: subscribes to every topic and writes one MCAP per session.
+//!
+//! - Messages are the 4-byte CDR header plus the sample's bytes (the payloads are laid out as
+//!   their own XCDR1 encoding), on channels with `cdr` message and `ros2msg` schema encoding.
+//! - Chunked, zstd-compressed; the current chunk is closed and flushed to the file every
+//!   `--flush-ms` (200 ms), so a logger killed outright loses at most that much and
+//!   `zcoach mcap recover` rebuilds the rest.
+//! - The file is written as `NAME.partial` and renamed to `NAME` only once the summary and
+//!   index are written (end of session, SIGINT or SIGTERM): a file with the final name is
+//!   always complete.
+//! - Per-tick topics are checked for contiguous ticks; a gap is reported on stderr and written
+//!   as a `system/event` (`tick-gap`).
+//! - Log time is the sim tick times the control period, so times in the file are sim time.
+
+mod recorder;
+
+use anyhow::Result;
+use clap::Parser;
+use core::time::Duration;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+use zcoach_runtime::{Bus, CommonArgs, Flow, Subscriber, Wake, ready, run_event_loop};
+use zcoach_schemas::{
+    AgentCommand, AppliedCommand, CoachCommand, CoachEvent, Message, SimEvent, SimState,
+    StudentInput, SystemEvent,
+};
+
+#[derive(Parser, Debug)]
+#[command(name = "zcoach-logger", about = "Z-COACH logger process (MCAP)")]
+struct Cli {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// The MCAP file to write (refused if it exists).
+    #[arg(long)]
+    output: PathBuf,
+    /// Close and flush the current chunk at least this often (ms).
+    #[arg(long, default_value_t = 200)]
+    flush_ms: u64,
+    /// Free-form description of the input source, for the metadata.
+    #[arg(long, default_value = "simulated")]
+    input: String,
+    /// "lockstep" or "realtime", for the metadata.
+    #[arg(long, default_value = "lockstep")]
+    clock: String,
+}
+
+fn run(cli: Cli) -> Result<()> {
+    let config = cli.common.study()?;
+    let study_text = match &cli.common.study {
+        Some(p) => std::fs::read_to_string(p)?,
+        None => toml::to_string(&config)?,
+    };
+    let mut rec = recorder::Recorder::create(&cli.output)?;
+    rec.write_start(&cli.common, &cli.input, &cli.clock, &study_text)?;
+    let bus = Bus::new(&cli.common.session, "logger")?;
+    let state: Subscriber<SimState> = bus.subscriber()?;
+    let sim_event: Subscriber<SimEvent> = bus.subscriber()?;
+    let student: Subscriber<StudentInput> = bus.subscriber()?;
+    let agent: Subscriber<AgentCommand> = bus.subscriber()?;
+    let applied: Subscriber<AppliedCommand> = bus.subscriber()?;
+    let command: Subscriber<CoachCommand> = bus.subscriber()?;
+    let coach_event: Subscriber<CoachEvent> = bus.subscriber()?;
+    let system: Subscriber<SystemEvent> = bus.subscriber()?;
+    ready::announce("logger");
+    let flush_every = Duration::from_millis(cli.flush_ms.max(1));
+    let mut last_flush = Instant::now();
+    let listeners = [
+        state.listener(),
+        sim_event.listener(),
+        student.listener(),
+        agent.listener(),
+        applied.listener(),
+        command.listener(),
+        coach_event.listener(),
+        system.listener(),
+    ];
+    let drain_all = |rec: &mut recorder::Recorder| -> Result<bool> {
+        let mut finished = false;
+        fn take<M: Message>(rec: &mut recorder::Recorder, sub: &Subscriber<M>) -> Result<()> {
+            while let Some(m) = sub.receive()? {
+                rec.write(&m)?;
+            }
+            Ok(())
+        }
+        take(rec, &state)?;
+        take(rec, &student)?;
+        take(rec, &agent)?;
+        take(rec, &applied)?;
+        take(rec, &sim_event)?;
+        take(rec, &coach_event)?;
+        take(rec, &system)?;
+        while let Some(c) = command.receive()? {
+            finished |= c.finished == 1;
+            rec.write_command(&c)?;
+        }
+        Ok(finished)
+    };
+    let end = run_event_loop(&listeners, None, flush_every, |wake| {
+        let finished = drain_all(&mut rec)?;
+        if wake == Wake::Idle || last_flush.elapsed() >= flush_every {
+            rec.flush()?;
+            last_flush = Instant::now();
+        }
+        Ok(if finished { Flow::Stop } else { Flow::Continue })
+    })?;
+    // Whatever arrived between the last wake-up and the stop.
+    drain_all(&mut rec)?;
+    let report = rec.finish()?;
+    eprintln!("zcoach-logger: {report} (ended by {end:?})");
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("zcoach-logger: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,1 +1,327 @@
-fn main() {}
+//! zcoach-sim: owns the clock. Publishes `sim/state` for tick k, waits for `sa/applied` of
+//! tick k (lockstep) or for the next period (real time, holding a late command), steps core's
+//! `Sim`, and reports lap, lane-invasion, off-track, reset and trial-over events. Trials start
+//! on the coach's command and end by core's `TrialClock`.
+
+use anyhow::Result;
+use clap::Parser;
+use core::time::Duration;
+use std::collections::VecDeque;
+use std::process::ExitCode;
+use zcoach_core::control::Controls;
+use zcoach_core::protocol::{EndReason, StudyConfig, TickOutcome, TrialClock};
+use zcoach_core::session::START_S;
+use zcoach_core::sim::Sim;
+use zcoach_core::track::Track;
+use zcoach_core::vehicle::VehicleParams;
+use zcoach_runtime::convert::{applied_controls, put_vehicle_state};
+use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
+use zcoach_schemas::codes::{EndReason as WireReason, SimEventKind};
+use zcoach_schemas::{AppliedCommand, CoachCommand, SimEvent, SimState};
+
+#[derive(Parser, Debug)]
+#[command(name = "zcoach-sim", about = "Z-COACH simulator process")]
+struct Cli {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Tick at a fixed rate instead of lockstep; a late command is held and counted.
+    #[arg(long)]
+    realtime: bool,
+    /// Real-time rate (Hz): 20 like the original study, 60 selectable.
+    #[arg(long, default_value_t = 20.0)]
+    rate: f64,
+}
+
+fn wire_reason(r: EndReason) -> WireReason {
+    match r {
+        EndReason::LapComplete => WireReason::LapComplete,
+        EndReason::TimeLimit => WireReason::TimeLimit,
+        EndReason::PracticeOver => WireReason::PracticeOver,
+        EndReason::Stuck => WireReason::Stuck,
+        EndReason::ResetRequested => WireReason::ResetRequested,
+        EndReason::OffTrack => WireReason::OffTrack,
+    }
+}
+
+/// The trial being driven.
+struct Running<'t> {
+    command: CoachCommand,
+    sim: Sim<'t>,
+    clock: TrialClock,
+    run: u32,
+    /// The tick whose command is awaited.
+    awaiting: u64,
+    off_track: bool,
+    /// The last command applied, held when the next one is late (real time).
+    held: AppliedCommand,
+}
+
+struct SimProcess<'t> {
+    track: &'t Track,
+    car: VehicleParams,
+    config: StudyConfig,
+    states: Publisher<SimState>,
+    events: Publisher<SimEvent>,
+    /// The next tick to publish.
+    tick: u64,
+    next_trial: u32,
+    commands: VecDeque<CoachCommand>,
+    running: Option<Running<'t>>,
+    late: u64,
+}
+
+impl<'t> SimProcess<'t> {
+    fn event(
+        &mut self,
+        tick: u64,
+        trial: u32,
+        run: u32,
+        kind: SimEventKind,
+        reason: WireReason,
+        value: f64,
+    ) -> Result<()> {
+        self.events.send(&SimEvent {
+            tick,
+            value,
+            trial,
+            run,
+            kind: kind.code(),
+            reason: reason.code(),
+            reserved: [0; 6],
+        })
+    }
+
+    /// Publishes the state of the running trial at `self.tick`, with its events.
+    fn publish_state(&mut self) -> Result<()> {
+        let tick = self.tick;
+        let r = self.running.as_mut().expect("a running trial");
+        let ev = r.sim.events();
+        let (s, d) = r.sim.track_position();
+        let laps = r.sim.laps();
+        let mut m: SimState = bytemuck::Zeroable::zeroed();
+        m.tick = tick;
+        m.run_tick = r.sim.tick();
+        put_vehicle_state(&mut m, r.sim.state());
+        m.s = s;
+        m.d = d;
+        m.progress = if ev.lap_completed.is_some() {
+            1.0
+        } else {
+            laps.progress()
+        };
+        m.off_track = ev.off_track;
+        m.lap_time = ev.lap_completed.unwrap_or(0.0);
+        m.trial = r.command.trial;
+        m.run = r.run;
+        m.lane_invasions = laps.invasions();
+        m.laps = laps.laps();
+        m.stage = r.command.stage;
+        m.lane_invasion = ev.lane_invasion as u8;
+        m.lap_completed = ev.lap_completed.is_some() as u8;
+        let was_off = r.off_track;
+        r.off_track = ev.off_track > 0.0;
+        let now_off = r.off_track;
+        r.awaiting = tick;
+        let (trial, run) = (m.trial, m.run);
+        self.states.send(&m)?;
+        if ev.lane_invasion {
+            self.event(
+                tick,
+                trial,
+                run,
+                SimEventKind::LaneInvasion,
+                WireReason::None,
+                0.0,
+            )?;
+        }
+        if now_off && !was_off {
+            self.event(
+                tick,
+                trial,
+                run,
+                SimEventKind::OffTrackStart,
+                WireReason::None,
+                ev.off_track,
+            )?;
+        }
+        if was_off && !now_off {
+            self.event(
+                tick,
+                trial,
+                run,
+                SimEventKind::OffTrackEnd,
+                WireReason::None,
+                0.0,
+            )?;
+        }
+        if let Some(t) = ev.lap_completed {
+            self.event(
+                tick,
+                trial,
+                run,
+                SimEventKind::Lap,
+                WireReason::LapComplete,
+                t,
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Starts the next trial if its command is here. Returns false when the session is over.
+    fn maybe_start(&mut self) -> Result<bool> {
+        while let Some(cmd) = self.commands.pop_front() {
+            if cmd.finished == 1 {
+                return Ok(false);
+            }
+            if cmd.trial != self.next_trial {
+                continue; // a repeat from history, or one already run
+            }
+            self.running = Some(Running {
+                command: cmd,
+                sim: Sim::new(self.track, self.car.clone(), START_S),
+                clock: TrialClock::new(
+                    cmd.time_limit,
+                    cmd.practice == 1,
+                    self.config.stuck_time,
+                    self.config.reset_off_track,
+                ),
+                run: 0,
+                awaiting: self.tick,
+                off_track: false,
+                held: bytemuck::Zeroable::zeroed(),
+            });
+            self.publish_state()?;
+            break;
+        }
+        Ok(true)
+    }
+
+    /// Applies the command for the awaited tick and moves on.
+    fn advance(&mut self, applied: AppliedCommand) -> Result<()> {
+        let r = self.running.as_mut().expect("a running trial");
+        r.held = applied;
+        let ev = r.sim.events();
+        let speed = r.sim.state().speed();
+        let outcome = r.clock.after_tick(&ev, speed, applied.reset_request == 1);
+        let (trial, run, last) = (r.command.trial, r.run, self.tick);
+        self.tick += 1;
+        match outcome {
+            TickOutcome::Continue => {
+                let c: Controls = applied_controls(&applied);
+                r.sim.step(c);
+                self.publish_state()
+            }
+            TickOutcome::Reset(reason) => {
+                r.sim = Sim::new(self.track, self.car.clone(), START_S);
+                r.run += 1;
+                r.off_track = false;
+                let run = r.run;
+                self.event(
+                    self.tick,
+                    trial,
+                    run,
+                    SimEventKind::Reset,
+                    wire_reason(reason),
+                    0.0,
+                )?;
+                self.publish_state()
+            }
+            TickOutcome::Over(reason) => {
+                let time = r.sim.time();
+                self.running = None;
+                self.next_trial += 1;
+                self.event(
+                    last,
+                    trial,
+                    run,
+                    SimEventKind::TrialOver,
+                    wire_reason(reason),
+                    time,
+                )
+            }
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    if cli.realtime && !(cli.rate.is_finite() && cli.rate >= 1.0 && cli.rate <= 1000.0) {
+        anyhow::bail!("--rate must be between 1 and 1000 Hz, got {}", cli.rate);
+    }
+    let config = cli.common.study()?;
+    let track = cli.common.track()?;
+    let bus = Bus::new(&cli.common.session, "sim")?;
+    let applied_sub: Subscriber<AppliedCommand> = bus.subscriber()?;
+    let command_sub: Subscriber<CoachCommand> = bus.subscriber()?;
+    let mut p = SimProcess {
+        track: &track,
+        car: VehicleParams::default(),
+        config,
+        states: bus.publisher()?,
+        events: bus.publisher()?,
+        tick: 0,
+        next_trial: 0,
+        commands: VecDeque::new(),
+        running: None,
+        late: 0,
+    };
+    ready::announce("sim");
+    let interval = cli
+        .realtime
+        .then(|| Duration::from_secs_f64(1.0 / cli.rate));
+    let listeners = [applied_sub.listener(), command_sub.listener()];
+    let mut pending: Option<AppliedCommand> = None;
+    let end = run_event_loop(&listeners, interval, Duration::from_millis(50), |wake| {
+        command_sub.drain(|c| p.commands.push_back(c))?;
+        if wake == Wake::Idle {
+            p.states.update_connections()?;
+            p.events.update_connections()?;
+        }
+        if p.running.is_none() {
+            if !p.maybe_start()? {
+                return Ok(Flow::Stop);
+            }
+            return Ok(Flow::Continue);
+        }
+        let awaiting = p.running.as_ref().map(|r| r.awaiting).unwrap_or(u64::MAX);
+        applied_sub.drain(|a| {
+            if a.tick == awaiting {
+                pending = Some(a);
+            }
+        })?;
+        if cli.realtime {
+            if wake == Wake::Interval {
+                let a = match pending.take() {
+                    Some(a) => a,
+                    None => {
+                        p.late += 1;
+                        let mut held = p.running.as_ref().expect("running").held;
+                        held.reset_request = 0;
+                        held
+                    }
+                };
+                p.advance(a)?;
+            }
+        } else if let Some(a) = pending.take() {
+            p.advance(a)?;
+        }
+        if p.running.is_none() && !p.maybe_start()? {
+            return Ok(Flow::Stop);
+        }
+        Ok(Flow::Continue)
+    })?;
+    eprintln!(
+        "zcoach-sim: {} ticks, {} late commands held, ended by {:?}",
+        p.tick, p.late, end
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("zcoach-sim: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

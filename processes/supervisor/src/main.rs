@@ -1,1 +1,476 @@
-fn main() {}
+//! zcoach-supervisor (`zcoach up`): starts the process set for one session, waits until every
+//! process is ready, shows a live status line, restarts a process that dies (a bounded number
+//! of times, where a restart can repair it), stops everything in order on Ctrl-C / SIGTERM,
+//! and exits non-zero when a process failed for good.
+//!
+//! Start order: logger (so nothing is published unrecorded), then sim, SA and input; the coach
+//! last, once all four are ready, because its first command starts the session. Stop order:
+//! producers first, the logger last, so it drains and finalises everything that was sent.
+
+mod children;
+
+use anyhow::{Context, Result, bail};
+use children::{Line, Proc, describe, is_ready, restartable, status_value};
+use clap::Parser;
+use core::time::Duration;
+use indicatif::{ProgressBar, ProgressStyle};
+use nix::sys::signal::Signal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::mpsc::{Receiver, channel};
+use std::time::Instant;
+use zcoach_runtime::{Bus, CommonArgs, Publisher, Subscriber};
+use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEventKind};
+use zcoach_schemas::{CoachEvent, SimEvent, SystemEvent};
+
+/// Input sources the set can run with.
+const INPUT_SOURCES: [&str; 1] = ["simulated"];
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "zcoach-supervisor",
+    about = "Z-COACH supervisor: runs one session's process set"
+)]
+pub struct Cli {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Student input source: simulated.
+    #[arg(long, default_value = "simulated")]
+    input: String,
+    /// Real-time clock (20 Hz, see --rate) instead of lockstep.
+    #[arg(long)]
+    realtime: bool,
+    /// Real-time rate (Hz).
+    #[arg(long, default_value_t = 20.0)]
+    rate: f64,
+    /// Directory for the recording and the process logs.
+    #[arg(long, default_value = "sessions")]
+    out: PathBuf,
+    /// Restarts allowed per process before the session fails.
+    #[arg(long, default_value_t = 3)]
+    max_restarts: u32,
+    /// Seconds to wait for every process to say it is ready.
+    #[arg(long, default_value_t = 120)]
+    ready_timeout: u64,
+    /// Where the process binaries are (default: next to this one).
+    #[arg(long)]
+    bin_dir: Option<PathBuf>,
+}
+
+/// How the session ended.
+enum Outcome {
+    Complete,
+    Interrupted(&'static str),
+    Failed(String),
+}
+
+struct Supervisor {
+    procs: Vec<Proc>,
+    lines: Receiver<Line>,
+    line_tx: std::sync::mpsc::Sender<Line>,
+    bin_dir: PathBuf,
+    bus: Bus,
+    system: Publisher<SystemEvent>,
+    sim_events: Subscriber<SimEvent>,
+    coach_events: Subscriber<CoachEvent>,
+    last_tick: u64,
+    status: String,
+    output: PathBuf,
+    max_restarts: u32,
+}
+
+impl Supervisor {
+    fn proc_mut(&mut self, code: ProcessCode) -> &mut Proc {
+        self.procs
+            .iter_mut()
+            .find(|p| p.code == code)
+            .expect("known process")
+    }
+
+    fn system_event(&mut self, kind: SystemEventKind, p: usize, value: i64) {
+        let proc = &self.procs[p];
+        let ev = SystemEvent {
+            tick: self.last_tick,
+            value,
+            pid: proc.pid,
+            restarts: proc.restarts,
+            kind: kind.code(),
+            process: proc.code.code(),
+            topic: 0,
+            reserved: [0; 5],
+        };
+        if let Err(e) = self.system.send(&ev) {
+            eprintln!("zcoach-supervisor: cannot publish {}: {e:#}", kind.name());
+        }
+    }
+
+    fn start(&mut self, code: ProcessCode) -> Result<()> {
+        let (bin_dir, tx) = (self.bin_dir.clone(), self.line_tx.clone());
+        self.proc_mut(code).spawn(&bin_dir, tx)?;
+        let i = self
+            .procs
+            .iter()
+            .position(|p| p.code == code)
+            .expect("known");
+        self.system_event(SystemEventKind::ProcessStarted, i, 0);
+        Ok(())
+    }
+
+    /// Waits until every process in `codes` printed its readiness line.
+    fn wait_ready(&mut self, codes: &[ProcessCode], timeout: Duration) -> Result<()> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            while let Ok(line) = self.lines.try_recv() {
+                if is_ready(&line.text) {
+                    self.proc_mut(line.process).ready = true;
+                }
+            }
+            if codes
+                .iter()
+                .all(|c| self.procs.iter().any(|p| p.code == *c && p.ready))
+            {
+                return Ok(());
+            }
+            for p in self.procs.iter_mut().filter(|p| codes.contains(&p.code)) {
+                if let Some(s) = p.poll()? {
+                    bail!(
+                        "{} ended before it was ready ({}):\n{}",
+                        p.name(),
+                        describe(&s),
+                        p.log_tail(10)
+                    );
+                }
+            }
+            if Instant::now() > deadline {
+                bail!("processes not ready after {timeout:?}");
+            }
+            if self.bus.node().wait(Duration::from_millis(20)).is_err() {
+                bail!("interrupted while starting");
+            }
+        }
+    }
+
+    fn update_status(&mut self) {
+        let mut events = Vec::new();
+        let _ = self.sim_events.drain(|e| events.push(e));
+        for e in events {
+            self.last_tick = self.last_tick.max(e.tick);
+            if SimEventKind::from_code(e.kind) == Some(SimEventKind::Lap) {
+                self.status = format!("{} · lap {:.1} s", self.status, e.value);
+            }
+        }
+        let mut events = Vec::new();
+        let _ = self.coach_events.drain(|e| events.push(e));
+        for e in events {
+            self.last_tick = self.last_tick.max(e.tick);
+            match CoachEventKind::from_code(e.kind) {
+                Some(CoachEventKind::TrialStart) => {
+                    self.status = format!("stage {} · trial {}", e.stage, e.trial + 1)
+                }
+                Some(CoachEventKind::SkillChosen) => {
+                    self.status = format!("{} · skill chosen", self.status)
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// Watches the set until the session completes, a process fails for good, or a signal.
+    fn watch(&mut self, bar: &ProgressBar) -> Result<Outcome> {
+        loop {
+            match self.bus.node().wait(Duration::from_millis(50)) {
+                Ok(()) => {}
+                Err(iceoryx2::node::NodeWaitFailure::Interrupt) => {
+                    return Ok(Outcome::Interrupted("interrupt"));
+                }
+                Err(iceoryx2::node::NodeWaitFailure::TerminationRequest) => {
+                    return Ok(Outcome::Interrupted("termination request"));
+                }
+            }
+            while self.lines.try_recv().is_ok() {}
+            self.update_status();
+            let restarts: u32 = self.procs.iter().map(|p| p.restarts).sum();
+            bar.set_message(format!(
+                "{} · tick {} · restarts {restarts}",
+                self.status, self.last_tick
+            ));
+            bar.tick();
+            for i in 0..self.procs.len() {
+                let Some(status) = self.procs[i].poll()? else {
+                    continue;
+                };
+                if status.success() {
+                    continue;
+                }
+                let name = self.procs[i].name();
+                bar.println(format!(
+                    "zcoach-supervisor: {name} (pid {}) died: {}",
+                    self.procs[i].pid,
+                    describe(&status)
+                ));
+                self.system_event(SystemEventKind::ProcessDied, i, status_value(&status));
+                let (cleaned, _) = self.bus.clean_dead_nodes();
+                let code = self.procs[i].code;
+                if !restartable(code) || self.procs[i].restarts >= self.max_restarts {
+                    self.system_event(SystemEventKind::ProcessFailed, i, status_value(&status));
+                    return Ok(Outcome::Failed(format!(
+                        "{name} failed ({}, {} restarts); last lines of {}:\n{}",
+                        describe(&status),
+                        self.procs[i].restarts,
+                        self.procs[i].log.display(),
+                        self.procs[i].log_tail(10)
+                    )));
+                }
+                self.procs[i].restarts += 1;
+                if code == ProcessCode::Logger {
+                    let n = self.procs[i].restarts;
+                    let next = numbered(&self.output, n);
+                    set_output(&mut self.procs[i].args, &next);
+                    bar.println(format!(
+                        "zcoach-supervisor: the recording continues in {} (the cut file stays as .partial; `zcoach mcap recover` repairs it)",
+                        next.display()
+                    ));
+                }
+                self.start(code)?;
+                self.system_event(SystemEventKind::ProcessRestarted, i, cleaned as i64);
+            }
+            if self.procs.iter().all(|p| p.done) {
+                return Ok(Outcome::Complete);
+            }
+        }
+    }
+
+    /// Stops the producers, then the logger; kills what does not stop.
+    fn shutdown(&mut self) {
+        let order = [
+            [
+                ProcessCode::Coach,
+                ProcessCode::Input,
+                ProcessCode::Sa,
+                ProcessCode::Sim,
+            ]
+            .as_slice(),
+            [ProcessCode::Logger].as_slice(),
+        ];
+        for group in order {
+            for p in self.procs.iter().filter(|p| group.contains(&p.code)) {
+                p.signal(Signal::SIGTERM);
+            }
+            let deadline = Instant::now() + Duration::from_secs(5);
+            while Instant::now() < deadline
+                && self
+                    .procs
+                    .iter()
+                    .any(|p| group.contains(&p.code) && p.running())
+            {
+                for p in self.procs.iter_mut() {
+                    let _ = p.poll();
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            }
+            for p in self
+                .procs
+                .iter_mut()
+                .filter(|p| group.contains(&p.code) && p.running())
+            {
+                eprintln!("zcoach-supervisor: {} did not stop, killing it", p.name());
+                p.signal(Signal::SIGKILL);
+                std::thread::sleep(Duration::from_millis(50));
+                let _ = p.poll();
+            }
+        }
+        self.bus.clean_dead_nodes();
+    }
+}
+
+/// `out/name.mcap` -> `out/name-N.mcap` for the N-th logger restart.
+fn numbered(output: &std::path::Path, n: u32) -> PathBuf {
+    let stem = output
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("session");
+    output.with_file_name(format!("{stem}-{n}.mcap"))
+}
+
+fn set_output(args: &mut [String], output: &std::path::Path) {
+    if let Some(i) = args.iter().position(|a| a == "--output") {
+        args[i + 1] = output.display().to_string();
+    }
+}
+
+fn common_args(c: &CommonArgs) -> Vec<String> {
+    let mut v = vec![
+        "--session".to_string(),
+        c.session.clone(),
+        "--participant".to_string(),
+        c.participant.clone(),
+    ];
+    if let Some(s) = &c.study {
+        v.extend(["--study".to_string(), s.display().to_string()]);
+    }
+    if let Some(t) = &c.track {
+        v.extend(["--track".to_string(), t.display().to_string()]);
+    }
+    v
+}
+
+fn run(cli: Cli) -> Result<ExitCode> {
+    // Everything that can be checked is checked before anything starts.
+    cli.common.study()?;
+    cli.common.track()?;
+    cli.common.participant_field()?;
+    if !INPUT_SOURCES.contains(&cli.input.as_str()) {
+        bail!(
+            "unknown input source \"{}\" (available: {})",
+            cli.input,
+            INPUT_SOURCES.join(", ")
+        );
+    }
+    let bin_dir = match &cli.bin_dir {
+        Some(d) => d.clone(),
+        None => std::env::current_exe()?
+            .parent()
+            .context("binary directory")?
+            .to_path_buf(),
+    };
+    for code in [
+        ProcessCode::Sim,
+        ProcessCode::Input,
+        ProcessCode::Sa,
+        ProcessCode::Coach,
+        ProcessCode::Logger,
+    ] {
+        let bin = bin_dir.join(children::binary_name(code));
+        if !bin.exists() {
+            bail!(
+                "{} not found (build the workspace binaries: cargo build --workspace --bins)",
+                bin.display()
+            );
+        }
+    }
+    let output = cli.out.join(format!(
+        "{}-{}.mcap",
+        cli.common.participant, cli.common.session
+    ));
+    if output.exists() {
+        bail!(
+            "{} exists already: choose another --session or --out",
+            output.display()
+        );
+    }
+    let log_dir = cli.out.join("logs").join(&cli.common.session);
+    std::fs::create_dir_all(&log_dir)
+        .with_context(|| format!("cannot create {}", log_dir.display()))?;
+
+    let bus = Bus::new(&cli.common.session, "supervisor")?;
+    let (cleaned, failed) = bus.clean_dead_nodes();
+    if cleaned + failed > 0 {
+        eprintln!(
+            "zcoach-supervisor: removed stale resources of {cleaned} dead processes ({failed} could not be removed)"
+        );
+    }
+    let common = common_args(&cli.common);
+    let clock = if cli.realtime { "realtime" } else { "lockstep" };
+    let mut sim_args = common.clone();
+    if cli.realtime {
+        sim_args.extend([
+            "--realtime".to_string(),
+            "--rate".to_string(),
+            cli.rate.to_string(),
+        ]);
+    }
+    let mut logger_args = common.clone();
+    logger_args.extend([
+        "--output".to_string(),
+        output.display().to_string(),
+        "--input".to_string(),
+        cli.input.clone(),
+        "--clock".to_string(),
+        clock.to_string(),
+    ]);
+    let mut input_args = common.clone();
+    input_args.extend(["--source".to_string(), cli.input.clone()]);
+    let (line_tx, lines) = channel();
+    let mut sup = Supervisor {
+        procs: vec![
+            Proc::new(ProcessCode::Logger, logger_args, &log_dir),
+            Proc::new(ProcessCode::Sim, sim_args, &log_dir),
+            Proc::new(ProcessCode::Sa, common.clone(), &log_dir),
+            Proc::new(ProcessCode::Input, input_args, &log_dir),
+            Proc::new(ProcessCode::Coach, common.clone(), &log_dir),
+        ],
+        lines,
+        line_tx,
+        bin_dir,
+        system: bus.publisher()?,
+        sim_events: bus.subscriber()?,
+        coach_events: bus.subscriber()?,
+        bus,
+        last_tick: 0,
+        status: "starting".into(),
+        output: output.clone(),
+        max_restarts: cli.max_restarts,
+    };
+    let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        ProgressBar::new_spinner()
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {elapsed} {msg}").expect("valid template"),
+    );
+    let timeout = Duration::from_secs(cli.ready_timeout);
+    let started = (|| -> Result<()> {
+        sup.start(ProcessCode::Logger)?;
+        sup.wait_ready(&[ProcessCode::Logger], timeout)?;
+        for code in [ProcessCode::Sim, ProcessCode::Sa, ProcessCode::Input] {
+            sup.start(code)?;
+        }
+        sup.wait_ready(
+            &[ProcessCode::Sim, ProcessCode::Sa, ProcessCode::Input],
+            timeout,
+        )?;
+        sup.start(ProcessCode::Coach)
+    })();
+    let outcome = match started {
+        Ok(()) => {
+            eprintln!(
+                "zcoach-supervisor: session {} running ({clock}), recording {}",
+                cli.common.session,
+                output.display()
+            );
+            sup.watch(&bar)?
+        }
+        Err(e) => Outcome::Failed(format!("{e:#}")),
+    };
+    bar.finish_and_clear();
+    match outcome {
+        Outcome::Complete => {
+            eprintln!("zcoach-supervisor: session complete: {}", output.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Outcome::Interrupted(why) => {
+            sup.shutdown();
+            eprintln!(
+                "zcoach-supervisor: stopped on {why}; recording finalised: {}",
+                output.display()
+            );
+            Ok(ExitCode::from(130))
+        }
+        Outcome::Failed(why) => {
+            sup.shutdown();
+            eprintln!("zcoach-supervisor: error: {why}");
+            Ok(ExitCode::FAILURE)
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("zcoach-supervisor: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

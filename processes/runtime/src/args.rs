@@ -1,0 +1,62 @@
+//! Arguments every process takes, and the files they read the same way: the study config
+//! (TOML) and the track (OpenDRIVE, or the embedded default circuit).
+
+use anyhow::{Context, Result};
+use clap::Args;
+use std::path::{Path, PathBuf};
+use zcoach_core::protocol::StudyConfig;
+use zcoach_core::track::Track;
+
+#[derive(Args, Debug, Clone)]
+pub struct CommonArgs {
+    /// Session name: the iceoryx2 namespace of this run (several sessions can run at once).
+    #[arg(long, default_value = "default")]
+    pub session: String,
+    /// Study config (TOML); the paper's protocol when omitted.
+    #[arg(long)]
+    pub study: Option<PathBuf>,
+    /// Participant id (letters, digits, '-', '_'; at most 16).
+    #[arg(long, default_value = "P-01")]
+    pub participant: String,
+    /// OpenDRIVE track; the embedded Z-Park circuit when omitted.
+    #[arg(long)]
+    pub track: Option<PathBuf>,
+}
+
+impl CommonArgs {
+    pub fn study(&self) -> Result<StudyConfig> {
+        match &self.study {
+            Some(p) => load_study(p),
+            None => Ok(StudyConfig::default()),
+        }
+    }
+
+    pub fn track(&self) -> Result<Track> {
+        match &self.track {
+            Some(p) => load_track(p),
+            None => Ok(Track::default_circuit()),
+        }
+    }
+
+    pub fn participant_field(&self) -> Result<[u8; zcoach_schemas::text::PARTICIPANT_LEN]> {
+        Ok(zcoach_schemas::text::pack(&self.participant)?)
+    }
+}
+
+/// Reads and checks a study config; errors name the file, and the line or field.
+pub fn load_study(path: &Path) -> Result<StudyConfig> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read study config {}", path.display()))?;
+    let config: StudyConfig = toml::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("study config {}: {e}", path.display()))?;
+    config
+        .validate()
+        .map_err(|e| anyhow::anyhow!("study config {}: {e}", path.display()))?;
+    Ok(config)
+}
+
+pub fn load_track(path: &Path) -> Result<Track> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read track {}", path.display()))?;
+    Ok(Track::from_xodr(&path.display().to_string(), &text)?)
+}

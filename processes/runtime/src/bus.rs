@@ -1,0 +1,210 @@
+//! Typed topics over iceoryx2: a publish-subscribe service for the payload plus an event
+//! service of the same name, so that a send wakes every subscriber's wait set.
+//!
+//! Quality of service is fixed here, in one place, because iceoryx2 refuses to open a service
+//! with settings other than those it was created with:
+//! - subscriber buffers hold [`BUFFER`] samples and publishers retry until delivered (no
+//!   silent overflow): under normal operation nothing is dropped, a slow logger slows the loop
+//!   instead of losing ticks. 1024 samples is 51 s of 20 Hz ticks, far more than any consumer
+//!   falls behind in lockstep, where each hop waits for the previous one anyway.
+//! - every topic keeps a history of [`HISTORY`] samples, so a process restarted mid-trial
+//!   receives the latest state, student command and coach command on connecting and the loop
+//!   resumes where it stopped.
+
+use anyhow::{Context, Result};
+use iceoryx2::port::listener::Listener;
+use iceoryx2::port::notifier::Notifier;
+use iceoryx2::port::update_connections::UpdateConnections;
+use iceoryx2::prelude::*;
+use zcoach_schemas::Message;
+
+/// Subscriber buffer per topic (samples).
+pub const BUFFER: usize = 1024;
+/// Samples replayed to a subscriber that connects late (a restarted process).
+pub const HISTORY: usize = 16;
+/// Ports per service: room for a restarted process whose dead ports are not yet cleaned.
+const MAX_PORTS: usize = 8;
+const MAX_NODES: usize = 32;
+
+type Ipc = ipc::Service;
+
+/// One process's handle on a session's topics.
+pub struct Bus {
+    node: Node<Ipc>,
+    session: String,
+}
+
+impl Bus {
+    /// Joins session `session` (service names are `zcoach/<session>/<topic>`, so sessions and
+    /// parallel tests never see each other) as node `process`.
+    pub fn new(session: &str, process: &str) -> Result<Self> {
+        // iceoryx2 warns that no config file was loaded on every start; only errors matter here.
+        set_log_level_from_env_or(LogLevel::Error);
+        let name = NodeName::new(&format!("zcoach-{process}"))
+            .map_err(|e| anyhow::anyhow!("node name for {process}: {e:?}"))?;
+        let node = NodeBuilder::new()
+            .name(&name)
+            .create::<Ipc>()
+            .map_err(|e| anyhow::anyhow!("iceoryx2 node for {process}: {e:?}"))?;
+        Ok(Self {
+            node,
+            session: session.to_string(),
+        })
+    }
+
+    pub fn node(&self) -> &Node<Ipc> {
+        &self.node
+    }
+
+    /// Removes what dead processes left in shared memory (their ports, nodes, locks).
+    pub fn clean_dead_nodes(&self) -> (u64, u64) {
+        let state = self.node.try_cleanup_dead_nodes();
+        (state.cleanups, state.failed_cleanups)
+    }
+
+    /// True once SIGINT or SIGTERM arrived.
+    pub fn termination_requested(&self) -> bool {
+        self.node.wait(core::time::Duration::ZERO).is_err()
+    }
+
+    fn service_name(&self, topic: &str) -> Result<ServiceName> {
+        let full = format!("zcoach/{}/{topic}", self.session);
+        ServiceName::new(&full).map_err(|e| anyhow::anyhow!("service name {full}: {e:?}"))
+    }
+
+    fn services<M: Message>(
+        &self,
+    ) -> Result<(
+        iceoryx2::service::port_factory::publish_subscribe::PortFactory<Ipc, M, ()>,
+        iceoryx2::service::port_factory::event::PortFactory<Ipc>,
+    )> {
+        let name = self.service_name(M::TOPIC)?;
+        let pubsub = self
+            .node
+            .service_builder(&name)
+            .publish_subscribe::<M>()
+            .history_size(HISTORY)
+            .subscriber_max_buffer_size(BUFFER)
+            .enable_safe_overflow(false)
+            .max_publishers(MAX_PORTS)
+            .max_subscribers(MAX_PORTS)
+            .max_nodes(MAX_NODES)
+            .open_or_create()
+            .map_err(|e| anyhow::anyhow!("topic {}: {e:?}", M::TOPIC))?;
+        let event = self
+            .node
+            .service_builder(&name)
+            .event()
+            .max_notifiers(MAX_PORTS)
+            .max_listeners(MAX_PORTS)
+            .max_nodes(MAX_NODES)
+            .open_or_create()
+            .map_err(|e| anyhow::anyhow!("wake-up events of {}: {e:?}", M::TOPIC))?;
+        Ok((pubsub, event))
+    }
+
+    pub fn publisher<M: Message>(&self) -> Result<Publisher<M>> {
+        let (pubsub, event) = self.services::<M>()?;
+        let publisher = pubsub
+            .publisher_builder()
+            .backpressure_strategy(BackpressureStrategy::RetryUntilDelivered)
+            .create()
+            .map_err(|e| anyhow::anyhow!("publisher on {}: {e:?}", M::TOPIC))?;
+        let notifier = event
+            .notifier_builder()
+            .create()
+            .map_err(|e| anyhow::anyhow!("notifier on {}: {e:?}", M::TOPIC))?;
+        Ok(Publisher {
+            publisher,
+            notifier,
+            sent: 0,
+        })
+    }
+
+    pub fn subscriber<M: Message>(&self) -> Result<Subscriber<M>> {
+        let (pubsub, event) = self.services::<M>()?;
+        let subscriber = pubsub
+            .subscriber_builder()
+            .buffer_size(BUFFER)
+            .create()
+            .map_err(|e| anyhow::anyhow!("subscriber on {}: {e:?}", M::TOPIC))?;
+        let listener = event
+            .listener_builder()
+            .create()
+            .map_err(|e| anyhow::anyhow!("listener on {}: {e:?}", M::TOPIC))?;
+        Ok(Subscriber {
+            subscriber,
+            listener,
+        })
+    }
+}
+
+/// Sends one payload type and wakes its subscribers.
+pub struct Publisher<M: Message> {
+    publisher: iceoryx2::port::publisher::Publisher<Ipc, M, ()>,
+    notifier: Notifier<Ipc>,
+    sent: u64,
+}
+
+impl<M: Message> Publisher<M> {
+    /// Copies `msg` into shared memory, delivers it and wakes the subscribers.
+    pub fn send(&mut self, msg: &M) -> Result<()> {
+        let sample = self
+            .publisher
+            .loan_uninit()
+            .map_err(|e| anyhow::anyhow!("loan on {}: {e:?}", M::TOPIC))?;
+        sample
+            .write_payload(*msg)
+            .send()
+            .map_err(|e| anyhow::anyhow!("send on {}: {e:?}", M::TOPIC))?;
+        self.notifier
+            .notify()
+            .map_err(|e| anyhow::anyhow!("notify on {}: {e:?}", M::TOPIC))?;
+        self.sent += 1;
+        Ok(())
+    }
+
+    /// Connects subscribers that appeared since the last send and hands them the history
+    /// (they read it on their next idle wake-up; no announcement, to avoid waking everyone).
+    pub fn update_connections(&self) -> Result<()> {
+        self.publisher
+            .update_connections()
+            .map_err(|e| anyhow::anyhow!("connections of {}: {e:?}", M::TOPIC))?;
+        Ok(())
+    }
+
+    pub fn sent(&self) -> u64 {
+        self.sent
+    }
+}
+
+/// Receives one payload type; its listener is what a wait set waits on.
+pub struct Subscriber<M: Message> {
+    subscriber: iceoryx2::port::subscriber::Subscriber<Ipc, M, ()>,
+    listener: Listener<Ipc>,
+}
+
+impl<M: Message> Subscriber<M> {
+    /// The next payload, if any (copied out: the payloads are small and `Copy`).
+    pub fn receive(&self) -> Result<Option<M>> {
+        let sample = self
+            .subscriber
+            .receive()
+            .with_context(|| format!("receive on {}", M::TOPIC))?;
+        Ok(sample.map(|s| *s.payload()))
+    }
+
+    /// Every payload waiting, oldest first.
+    pub fn drain(&self, mut each: impl FnMut(M)) -> Result<usize> {
+        let mut n = 0;
+        while let Some(m) = self.receive()? {
+            each(m);
+            n += 1;
+        }
+        Ok(n)
+    }
+
+    pub fn listener(&self) -> &Listener<Ipc> {
+        &self.listener
+    }
+}
