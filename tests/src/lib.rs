@@ -1,1 +1,242 @@
-//! Helpers for the cross-process tests.
+//! Helpers for the cross-process tests: find the built binaries, run a session under the
+//! supervisor, and read a recording back into typed messages.
+//!
+//! The binaries are the workspace's own (`cargo build --workspace --bins` builds them; the
+//! README's test command does that before `cargo test`).
+
+use anyhow::{Context, Result, bail};
+use std::collections::BTreeMap;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use zcoach_schemas::*;
+
+/// The directory cargo put the binaries in (the test binary lives in its `deps/`).
+pub fn bin_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("test binary path");
+    let dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
+    dir.to_path_buf()
+}
+
+pub fn bin(name: &str) -> PathBuf {
+    let p = bin_dir().join(name);
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo build --workspace --bins` before the tests",
+        p.display()
+    );
+    p
+}
+
+/// A session name no other test (or earlier run) uses.
+pub fn unique_session(tag: &str) -> String {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.subsec_nanos())
+        .unwrap_or(0);
+    format!("{tag}-{}-{nanos:x}", std::process::id())
+}
+
+/// A fresh scratch directory under the target directory.
+pub fn scratch(tag: &str) -> PathBuf {
+    let d = bin_dir().join("e2e-scratch").join(unique_session(tag));
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}
+
+/// The short protocol the tests run: every stage, short trials.
+pub fn short_study(dir: &Path, time_limit: f64, practice: f64, stage4: &str) -> PathBuf {
+    let p = dir.join("study.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "seed = 7\ntime_limit = {time_limit:?}\npractice_duration = {practice:?}\nstage4 = [\"{stage4}\"]\n\n[trials]\nbaseline = 1\nassisted = 1\nunassisted = 1\npractice = 1\nevaluation = 1\n"
+        ),
+    )
+    .expect("write study");
+    p
+}
+
+/// A running `zcoach up`, with its stderr collected line by line.
+pub struct Up {
+    pub child: Child,
+    pub stderr: Arc<Mutex<Vec<String>>>,
+    pub out: PathBuf,
+    pub session: String,
+    pub participant: String,
+}
+
+impl Up {
+    pub fn start(out: &Path, session: &str, participant: &str, extra: &[&str]) -> Result<Self> {
+        let mut child = Command::new(bin("zcoach"))
+            .arg("up")
+            .args(["--session", session, "--participant", participant])
+            .arg("--out")
+            .arg(out)
+            .args(extra)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .context("start zcoach up")?;
+        let stderr = Arc::new(Mutex::new(Vec::new()));
+        let sink = stderr.clone();
+        let pipe = child.stderr.take().expect("piped");
+        std::thread::spawn(move || {
+            for line in BufReader::new(pipe).lines().map_while(Result::ok) {
+                sink.lock().expect("lock").push(line);
+            }
+        });
+        Ok(Self {
+            child,
+            stderr,
+            out: out.to_path_buf(),
+            session: session.to_string(),
+            participant: participant.to_string(),
+        })
+    }
+
+    pub fn recording(&self) -> PathBuf {
+        self.out.join(format!("{}-{}.mcap", self.participant, self.session))
+    }
+
+    pub fn lines(&self) -> Vec<String> {
+        self.stderr.lock().expect("lock").clone()
+    }
+
+    /// Waits for a stderr line containing `needle`.
+    pub fn wait_for_line(&self, needle: &str, timeout: Duration) -> Result<String> {
+        let deadline = Instant::now() + timeout;
+        while Instant::now() < deadline {
+            if let Some(l) = self.lines().into_iter().find(|l| l.contains(needle)) {
+                return Ok(l);
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        bail!("no line with {needle:?} after {timeout:?}; got:\n{}", self.lines().join("\n"))
+    }
+
+    /// The pid the supervisor reported for `process` (its latest start).
+    pub fn pid_of(&self, process: &str) -> Option<i32> {
+        let tag = format!("started {process} (pid ");
+        self.lines()
+            .iter()
+            .rev()
+            .find_map(|l| l.split(&tag).nth(1).and_then(|r| r.trim_end_matches(')').parse().ok()))
+    }
+
+    /// Every pid the supervisor ever started.
+    pub fn all_pids(&self) -> Vec<i32> {
+        self.lines()
+            .iter()
+            .filter_map(|l| {
+                l.split("(pid ")
+                    .nth(1)
+                    .and_then(|r| r.trim_end_matches(')').parse().ok())
+            })
+            .collect()
+    }
+
+    pub fn wait(&mut self, timeout: Duration) -> Result<std::process::ExitStatus> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            if let Some(s) = self.child.try_wait()? {
+                // Let the reader thread take the last lines.
+                std::thread::sleep(Duration::from_millis(50));
+                return Ok(s);
+            }
+            if Instant::now() > deadline {
+                let _ = self.child.kill();
+                bail!("zcoach up still running after {timeout:?}:\n{}", self.lines().join("\n"));
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+}
+
+/// Whether a process with this pid still exists (and is not a zombie).
+pub fn alive(pid: i32) -> bool {
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        Ok(stat) => !stat.split(") ").nth(1).is_some_and(|r| r.starts_with('Z')),
+        Err(_) => false,
+    }
+}
+
+/// A recording decoded into typed messages.
+#[derive(Default)]
+pub struct Recording {
+    pub states: Vec<SimState>,
+    pub sim_events: Vec<SimEvent>,
+    pub students: Vec<StudentInput>,
+    pub agents: Vec<AgentCommand>,
+    pub applied: Vec<AppliedCommand>,
+    pub commands: Vec<CoachCommand>,
+    pub coach_events: Vec<CoachEvent>,
+    pub system_events: Vec<SystemEvent>,
+    /// Channels by topic: (schema name, schema encoding, message encoding).
+    pub channels: BTreeMap<String, (String, String, String)>,
+    pub metadata: BTreeMap<String, BTreeMap<String, String>>,
+    pub attachments: BTreeMap<String, Vec<u8>>,
+    /// Log time of every message, in file order, with its topic.
+    pub log_times: Vec<(String, u64)>,
+}
+
+fn push<M: Message>(v: &mut Vec<M>, data: &[u8]) -> Result<()> {
+    v.push(cdr::decode::<M>(data)?);
+    Ok(())
+}
+
+impl Recording {
+    /// Reads a finalised file (summary required: metadata and attachments come from it).
+    pub fn read(path: &Path) -> Result<Self> {
+        let bytes = std::fs::read(path).with_context(|| format!("read {}", path.display()))?;
+        let mut r = Recording::default();
+        for m in mcap::MessageStream::new(&bytes)? {
+            let m = m?;
+            let topic = m.channel.topic.clone();
+            let schema = m.channel.schema.as_ref().map(|s| (s.name.clone(), s.encoding.clone()));
+            let (sname, senc) = schema.unwrap_or_default();
+            r.channels
+                .entry(topic.clone())
+                .or_insert((sname, senc, m.channel.message_encoding.clone()));
+            r.log_times.push((topic.clone(), m.log_time));
+            let d = &m.data;
+            match topic.as_str() {
+                topics::SIM_STATE => push(&mut r.states, d)?,
+                topics::SIM_EVENT => push(&mut r.sim_events, d)?,
+                topics::INPUT_STUDENT => push(&mut r.students, d)?,
+                topics::SA_AGENT => push(&mut r.agents, d)?,
+                topics::SA_APPLIED => push(&mut r.applied, d)?,
+                topics::COACH_COMMAND => push(&mut r.commands, d)?,
+                topics::COACH_EVENT => push(&mut r.coach_events, d)?,
+                topics::SYSTEM_EVENT => push(&mut r.system_events, d)?,
+                other => bail!("unexpected topic {other}"),
+            }
+        }
+        let summary = mcap::Summary::read(&bytes)?.context("no summary: file not finalised")?;
+        for idx in &summary.metadata_indexes {
+            let md = mcap::read::metadata(&bytes, idx)?;
+            r.metadata.insert(md.name, md.metadata);
+        }
+        for idx in &summary.attachment_indexes {
+            let a = mcap::read::attachment(&bytes, idx)?;
+            r.attachments.insert(a.name, a.data.into_owned());
+        }
+        Ok(r)
+    }
+}
+
+/// Ticks of a per-tick topic, checked contiguous; returns (first, last).
+pub fn contiguous(ticks: impl IntoIterator<Item = u64>) -> Result<(u64, u64)> {
+    let mut it = ticks.into_iter();
+    let first = it.next().context("no messages")?;
+    let mut last = first;
+    for t in it {
+        if t != last + 1 {
+            bail!("tick {t} follows {last}");
+        }
+        last = t;
+    }
+    Ok((first, last))
+}

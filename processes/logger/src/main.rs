@@ -3,8 +3,9 @@
 //! - Messages are the 4-byte CDR header plus the sample's bytes (the payloads are laid out as
 //!   their own XCDR1 encoding), on channels with `cdr` message and `ros2msg` schema encoding.
 //! - Chunked, zstd-compressed; the current chunk is closed and flushed to the file every
-//!   `--flush-ms` (200 ms), so a logger killed outright loses at most that much and
-//!   `zcoach mcap recover` rebuilds the rest.
+//!   [`FLUSH_TICKS`] sim ticks or `--flush-ms` (1 s), whichever comes first. A logger killed
+//!   outright leaves a file that `zcoach mcap recover` rebuilds up to the last flush; its
+//!   restarted successor receives the rest from the topics' history (see zcoach-runtime's bus).
 //! - The file is written as `NAME.partial` and renamed to `NAME` only once the summary and
 //!   index are written (end of session, SIGINT or SIGTERM): a file with the final name is
 //!   always complete.
@@ -13,6 +14,10 @@
 //! - Log time is the sim tick times the control period, so times in the file are sim time.
 
 mod recorder;
+
+/// Close the chunk after this many `sim/state` ticks: less than half the topics' history, so a
+/// restarted logger can always fill in what its predecessor had not flushed.
+const FLUSH_TICKS: u64 = 512;
 
 use anyhow::Result;
 use clap::Parser;
@@ -35,7 +40,7 @@ struct Cli {
     #[arg(long)]
     output: PathBuf,
     /// Close and flush the current chunk at least this often (ms).
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 1000)]
     flush_ms: u64,
     /// Free-form description of the input source, for the metadata.
     #[arg(long, default_value = "simulated")]
@@ -65,6 +70,7 @@ fn run(cli: Cli) -> Result<()> {
     ready::announce("logger");
     let flush_every = Duration::from_millis(cli.flush_ms.max(1));
     let mut last_flush = Instant::now();
+    let mut flushed_through = 0u64;
     let listeners = [
         state.listener(),
         sim_event.listener(),
@@ -98,8 +104,10 @@ fn run(cli: Cli) -> Result<()> {
     };
     let end = run_event_loop(&listeners, None, flush_every, |wake| {
         let finished = drain_all(&mut rec)?;
-        if wake == Wake::Idle || last_flush.elapsed() >= flush_every {
+        let ticks = rec.last_tick().saturating_sub(flushed_through);
+        if ticks >= FLUSH_TICKS || (ticks > 0 && (wake == Wake::Idle || last_flush.elapsed() >= flush_every)) {
             rec.flush()?;
+            flushed_through = rec.last_tick();
             last_flush = Instant::now();
         }
         Ok(if finished { Flow::Stop } else { Flow::Continue })

@@ -252,6 +252,11 @@ impl Recorder {
         self.write(c)
     }
 
+    /// The newest `sim/state` tick written.
+    pub fn last_tick(&self) -> u64 {
+        self.last_tick
+    }
+
     /// Closes the current chunk and pushes it to the file.
     pub fn flush(&mut self) -> Result<()> {
         self.writer.flush()?;

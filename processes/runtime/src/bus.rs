@@ -7,9 +7,12 @@
 //!   silent overflow): under normal operation nothing is dropped, a slow logger slows the loop
 //!   instead of losing ticks. 1024 samples is 51 s of 20 Hz ticks, far more than any consumer
 //!   falls behind in lockstep, where each hop waits for the previous one anyway.
-//! - every topic keeps a history of [`HISTORY`] samples, so a process restarted mid-trial
-//!   receives the latest state, student command and coach command on connecting and the loop
-//!   resumes where it stopped.
+//! - every topic keeps a history of [`HISTORY`] samples (as many as a buffer), so a process
+//!   restarted mid-trial receives the latest state, student command and coach command on
+//!   connecting and the loop resumes where it stopped; a restarted logger receives everything
+//!   published since its predecessor's last flush (the logger flushes at least every 512
+//!   ticks, and publishers block once a dead subscriber's buffer is full, so at most a buffer
+//!   of samples is sent between a logger's death and its restart).
 
 use anyhow::{Context, Result};
 use iceoryx2::port::listener::Listener;
@@ -21,7 +24,7 @@ use zcoach_schemas::Message;
 /// Subscriber buffer per topic (samples).
 pub const BUFFER: usize = 1024;
 /// Samples replayed to a subscriber that connects late (a restarted process).
-pub const HISTORY: usize = 16;
+pub const HISTORY: usize = BUFFER;
 /// Ports per service: room for a restarted process whose dead ports are not yet cleaned.
 const MAX_PORTS: usize = 8;
 const MAX_NODES: usize = 32;

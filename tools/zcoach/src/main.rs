@@ -2,8 +2,10 @@
 //! prints tables or JSON.
 
 mod drive;
+mod mcap_cmd;
 mod progress;
 mod track_cmd;
+mod up;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -28,13 +30,36 @@ enum Command {
     },
     /// Drive one headless trial and print lap time, progress and lane invasions.
     Drive(drive::DriveArgs),
+    /// Run a session: start the process set under the supervisor (all arguments go to
+    /// `zcoach-supervisor`; see `zcoach up --help`).
+    #[command(disable_help_flag = true)]
+    Up {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
+    /// Inspect or repair MCAP recordings.
+    Mcap {
+        #[command(subcommand)]
+        command: mcap_cmd::McapCommand,
+    },
 }
 
 fn main() -> ExitCode {
+    // Output piped into `head` and closed early ends the program quietly, as for any Unix
+    // tool, instead of a panic on the failed write.
+    // SAFETY: resetting a signal to its default disposition before any thread starts.
+    unsafe {
+        let _ = nix::sys::signal::signal(
+            nix::sys::signal::Signal::SIGPIPE,
+            nix::sys::signal::SigHandler::SigDfl,
+        );
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Track { command } => track_cmd::run(command),
         Command::Drive(args) => drive::run(args),
+        Command::Up { args } => up::run(&args),
+        Command::Mcap { command } => mcap_cmd::run(command),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,44 @@
+//! `zcoach mcap info|recover`: what a recording holds, and a readable file rebuilt from one
+//! cut short (a crashed or killed logger).
+
+mod info;
+mod recover;
+
+use anyhow::{Context, Result};
+use clap::Subcommand;
+use std::path::{Path, PathBuf};
+
+#[derive(Subcommand)]
+pub enum McapCommand {
+    /// Channels, message counts, time range, metadata and attachments of a recording.
+    Info {
+        file: PathBuf,
+        /// Machine-readable output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Rebuild a complete, indexed file from one cut short: every whole chunk is kept.
+    Recover {
+        file: PathBuf,
+        /// Output file (default: the input without `.partial`, or `NAME.recovered.mcap`).
+        #[arg(long, short)]
+        output: Option<PathBuf>,
+    },
+}
+
+pub fn run(cmd: McapCommand) -> Result<()> {
+    match cmd {
+        McapCommand::Info { file, json } => info::run(&file, json),
+        McapCommand::Recover { file, output } => recover::run(&file, output),
+    }
+}
+
+/// The whole file (recordings of a session are tens of MB at most; streaming readers arrive
+/// with the analysis tools).
+fn read(file: &Path) -> Result<Vec<u8>> {
+    let bytes = std::fs::read(file).with_context(|| format!("cannot read {}", file.display()))?;
+    if bytes.len() < 8 || &bytes[..8] != mcap::MAGIC {
+        anyhow::bail!("{}: not an MCAP file (no MCAP magic at the start)", file.display());
+    }
+    Ok(bytes)
+}
