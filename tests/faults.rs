@@ -1,1 +1,224 @@
-fn main() {}
+//! Faults and bad input against the real process set: a killed SA process, a killed logger,
+//! SIGTERM to the supervisor, and arguments that must be refused before anything starts.
+
+use nix::sys::signal::{Signal, kill};
+use nix::unistd::Pid;
+use std::process::Command;
+use std::time::Duration;
+use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SystemEventKind};
+use zcoach_system_tests::*;
+
+/// Long enough trials that a kill lands mid-trial (about 10,800 ticks in all).
+fn long_study(dir: &std::path::Path) -> std::path::PathBuf {
+    short_study(dir, 120.0, 60.0, "self-practice")
+}
+
+fn start_long(tag: &str) -> (Up, std::path::PathBuf) {
+    let dir = scratch(tag);
+    let study = long_study(&dir);
+    let up = Up::start(
+        &dir,
+        &unique_session(tag),
+        "P-02",
+        &["--study", study.to_str().unwrap()],
+    )
+    .unwrap();
+    up.wait_for_line("running", Duration::from_secs(120))
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    (up, dir)
+}
+
+fn has_event(rec: &Recording, kind: SystemEventKind, process: ProcessCode) -> bool {
+    rec.system_events
+        .iter()
+        .any(|e| e.kind == kind.code() && e.process == process.code())
+}
+
+#[test]
+fn a_killed_sa_process_is_restarted_and_the_session_goes_on() {
+    let (mut up, _dir) = start_long("kill-sa");
+    let pid = up.pid_of("sa").expect("sa pid");
+    kill(Pid::from_raw(pid), Signal::SIGKILL).unwrap();
+    let status = up.wait(Duration::from_secs(300)).unwrap();
+    assert!(status.success(), "{}", up.lines().join("\n"));
+    let lines = up.lines().join("\n");
+    assert!(
+        lines.contains(&format!("sa (pid {pid}) died: signal 9")),
+        "{lines}"
+    );
+    assert_ne!(up.pid_of("sa"), Some(pid), "a new sa was started");
+
+    let rec = Recording::read(&up.recording()).expect("the file stays valid");
+    assert!(has_event(
+        &rec,
+        SystemEventKind::ProcessDied,
+        ProcessCode::Sa
+    ));
+    assert!(has_event(
+        &rec,
+        SystemEventKind::ProcessRestarted,
+        ProcessCode::Sa
+    ));
+    let died = rec
+        .system_events
+        .iter()
+        .find(|e| e.kind == SystemEventKind::ProcessDied.code())
+        .unwrap();
+    assert_eq!(died.value, -9);
+    let (first, last) =
+        contiguous(rec.states.iter().map(|s| s.tick)).expect("sim/state has no gap");
+    assert_eq!(first, 0);
+    // The sim cannot advance without a command: every tick has one (a restart may repeat one).
+    let mut applied: Vec<u64> = rec.applied.iter().map(|a| a.tick).collect();
+    applied.dedup();
+    assert_eq!(contiguous(applied).unwrap(), (first, last));
+    assert!(
+        rec.coach_events
+            .iter()
+            .any(|e| e.kind == CoachEventKind::SessionEnd.code())
+    );
+}
+
+#[test]
+fn a_killed_logger_leaves_a_recoverable_file_and_its_successor_records_the_rest() {
+    let (mut up, _dir) = start_long("kill-logger");
+    let pid = up.pid_of("logger").expect("logger pid");
+    kill(Pid::from_raw(pid), Signal::SIGKILL).unwrap();
+    let status = up.wait(Duration::from_secs(300)).unwrap();
+    assert!(status.success(), "{}", up.lines().join("\n"));
+
+    let lines = up.lines().join("\n");
+    assert!(
+        lines.contains(&format!("logger (pid {pid}) died: signal 9")),
+        "{lines}"
+    );
+    let cut = up.recording();
+    assert!(!cut.exists(), "the cut file must not carry the final name");
+    let mut partial = cut.as_os_str().to_owned();
+    partial.push(".partial");
+    let out = Command::new(bin("zcoach"))
+        .args(["mcap", "recover"])
+        .arg(&partial)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let recovered = Recording::read(&cut).expect("recovered file is finalised and readable");
+    let (first, cut_last) = contiguous(recovered.states.iter().map(|s| s.tick)).unwrap();
+    assert_eq!(first, 0);
+    assert!(recovered.metadata.contains_key("versions"));
+    assert!(recovered.attachments.contains_key("study.toml"));
+
+    let next = cut.with_file_name(format!(
+        "{}-1.mcap",
+        cut.file_stem().unwrap().to_str().unwrap()
+    ));
+    let rest = Recording::read(&next).expect("the restarted logger's file");
+    let (rest_first, rest_last) = contiguous(rest.states.iter().map(|s| s.tick)).unwrap();
+    assert!(
+        rest_first <= cut_last + 1,
+        "ticks {}..{rest_first} lost between the cut file (to {cut_last}) and its successor",
+        cut_last + 1
+    );
+    assert!(
+        rest.coach_events
+            .iter()
+            .any(|e| e.kind == CoachEventKind::SessionEnd.code())
+    );
+    assert!(has_event(
+        &rest,
+        SystemEventKind::ProcessRestarted,
+        ProcessCode::Logger
+    ));
+    assert!(rest_last > cut_last);
+}
+
+#[test]
+fn sigterm_to_the_supervisor_ends_every_child_and_finalises_the_recording() {
+    let (mut up, _dir) = start_long("sigterm");
+    let pids = up.all_pids();
+    assert_eq!(pids.len(), 5, "{:?}", up.lines());
+    kill(Pid::from_raw(up.child.id() as i32), Signal::SIGTERM).unwrap();
+    let status = up.wait(Duration::from_secs(60)).unwrap();
+    assert_eq!(status.code(), Some(130), "{}", up.lines().join("\n"));
+    std::thread::sleep(Duration::from_millis(100));
+    for pid in pids {
+        assert!(!alive(pid), "process {pid} outlived the supervisor");
+    }
+    let rec = Recording::read(&up.recording()).expect("finalised on SIGTERM");
+    let (first, last) = contiguous(rec.states.iter().map(|s| s.tick)).unwrap();
+    assert_eq!(first, 0);
+    assert!(last > 0);
+    assert!(
+        !rec.coach_events
+            .iter()
+            .any(|e| e.kind == CoachEventKind::SessionEnd.code()),
+        "the session was cut short, not completed"
+    );
+}
+
+/// `zcoach up` with arguments that must be refused: non-zero exit, the message, nothing
+/// started, no recording.
+fn refused(args: &[&str], expect: &[&str]) {
+    let dir = scratch("refused");
+    let out = Command::new(bin("zcoach"))
+        .arg("up")
+        .args(["--session", &unique_session("refused"), "--out"])
+        .arg(&dir)
+        .args(args)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "accepted {args:?}:\n{stderr}");
+    for e in expect {
+        assert!(stderr.contains(e), "{args:?}: no {e:?} in:\n{stderr}");
+    }
+    assert!(
+        !stderr.contains("started "),
+        "processes were started:\n{stderr}"
+    );
+    let any_mcap = std::fs::read_dir(&dir)
+        .unwrap()
+        .any(|e| e.unwrap().path().to_string_lossy().contains(".mcap"));
+    assert!(!any_mcap, "a recording was created");
+}
+
+#[test]
+fn bad_input_is_refused_before_anything_starts() {
+    let dir = scratch("bad-config");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "seed = 1\ntime_limit = \"fast\"\n").unwrap();
+    refused(
+        &["--study", bad.to_str().unwrap()],
+        &["bad.toml", "line 2", "time_limit"],
+    );
+    let unknown = dir.join("unknown.toml");
+    std::fs::write(&unknown, "seed = 1\nlaps = 3\n").unwrap();
+    refused(
+        &["--study", unknown.to_str().unwrap()],
+        &["unknown.toml", "laps"],
+    );
+    let negative = dir.join("negative.toml");
+    std::fs::write(&negative, "practice_duration = -5.0\n").unwrap();
+    refused(
+        &["--study", negative.to_str().unwrap()],
+        &["negative.toml", "practice_duration"],
+    );
+    refused(
+        &["--study", "/nonexistent/study.toml"],
+        &["cannot read study config", "/nonexistent/study.toml"],
+    );
+    refused(
+        &["--input", "wheel"],
+        &["unknown input source \"wheel\"", "simulated"],
+    );
+    refused(&["--participant", "no spaces please"], &["participant id"]);
+    refused(
+        &["--track", "/nonexistent/track.xodr"],
+        &["cannot read track"],
+    );
+}

@@ -16,21 +16,35 @@ use zcoach_schemas::codes::{ChannelCode, CoachEventKind, SimEventKind};
 use zcoach_schemas::{text, topics};
 use zcoach_system_tests::*;
 
-const PARTICIPANT: &str = "P-03";
+/// A participant (of seed 7) whose novice leaves the expert path by more than 20 m and gets a
+/// practice reset within these short trials, so the off-track rule and resets are exercised.
+const PARTICIPANT: &str = "P-05";
 
 fn run_short_session() -> (Recording, std::path::PathBuf) {
     let dir = scratch("session");
-    let study = short_study(&dir, 20.0, 15.0, "skill-sa");
+    let study = short_study(&dir, 30.0, 20.0, "skill-sa");
     let session = unique_session("e2e");
-    let mut up = Up::start(&dir, &session, PARTICIPANT, &["--study", study.to_str().unwrap()])
-        .expect("start");
+    let mut up = Up::start(
+        &dir,
+        &session,
+        PARTICIPANT,
+        &["--study", study.to_str().unwrap()],
+    )
+    .expect("start");
     let status = up.wait(Duration::from_secs(300)).expect("session ends");
-    assert!(status.success(), "zcoach up failed:\n{}", up.lines().join("\n"));
+    assert!(
+        status.success(),
+        "zcoach up failed:\n{}",
+        up.lines().join("\n")
+    );
     let file = up.recording();
     assert!(file.exists(), "no recording at {}", file.display());
     let mut partial = file.as_os_str().to_owned();
     partial.push(".partial");
-    assert!(!std::path::Path::new(&partial).exists(), "a .partial file was left");
+    assert!(
+        !std::path::Path::new(&partial).exists(),
+        "a .partial file was left"
+    );
     (Recording::read(&file).expect("readable recording"), study)
 }
 
@@ -48,9 +62,18 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
     // Per-tick channels: contiguous, and all over the same ticks.
     let span = contiguous(rec.states.iter().map(|m| m.tick)).expect("sim/state");
     assert_eq!(span.0, 0);
-    assert_eq!(contiguous(rec.students.iter().map(|m| m.tick)).expect("input/student"), span);
-    assert_eq!(contiguous(rec.agents.iter().map(|m| m.tick)).expect("sa/agent"), span);
-    assert_eq!(contiguous(rec.applied.iter().map(|m| m.tick)).expect("sa/applied"), span);
+    assert_eq!(
+        contiguous(rec.students.iter().map(|m| m.tick)).expect("input/student"),
+        span
+    );
+    assert_eq!(
+        contiguous(rec.agents.iter().map(|m| m.tick)).expect("sa/agent"),
+        span
+    );
+    assert_eq!(
+        contiguous(rec.applied.iter().map(|m| m.tick)).expect("sa/applied"),
+        span
+    );
 
     // The blend at every tick, with the alphas of the command in force; student only while
     // the off-track rule holds.
@@ -62,19 +85,32 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
     };
     let mut forced = 0;
     for i in 0..rec.states.len() {
-        let (st, s, a, u) = (&rec.states[i], &rec.students[i], &rec.agents[i], &rec.applied[i]);
+        let (st, s, a, u) = (
+            &rec.states[i],
+            &rec.students[i],
+            &rec.agents[i],
+            &rec.applied[i],
+        );
         assert_eq!((s.trial, a.trial, u.trial), (st.trial, st.trial, st.trial));
         let cmd = command_of(st.trial);
         assert_eq!(u.mode, cmd.mode);
         let alphas = [u.alpha_steer, u.alpha_throttle, u.alpha_brake];
         let off = a.distance_to_expert > 20.0;
-        assert_eq!(u.forced_student == 1, off, "tick {}: off-track rule", st.tick);
+        assert_eq!(
+            u.forced_student == 1,
+            off,
+            "tick {}: off-track rule",
+            st.tick
+        );
         if off {
             forced += 1;
             assert_eq!(alphas, [0.0; 3]);
             assert_eq!(applied_controls(u), student_controls(s));
         } else {
-            assert_eq!(alphas, [cmd.alpha_steer, cmd.alpha_throttle, cmd.alpha_brake]);
+            assert_eq!(
+                alphas,
+                [cmd.alpha_steer, cmd.alpha_throttle, cmd.alpha_brake]
+            );
         }
         let (su, ag, ap) = (student_controls(s), agent_controls(a), applied_controls(u));
         for (k, c) in Channel::ALL.into_iter().enumerate() {
@@ -88,35 +124,91 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
             );
         }
     }
-    eprintln!("{} ticks, {forced} under the off-track rule", rec.states.len());
+    assert!(
+        forced > 0,
+        "the off-track rule never held: the test does not exercise it"
+    );
 
     // Events against the state channel.
     let kinds = |k: SimEventKind| -> BTreeSet<u64> {
-        rec.sim_events.iter().filter(|e| e.kind == k.code()).map(|e| e.tick).collect()
+        rec.sim_events
+            .iter()
+            .filter(|e| e.kind == k.code())
+            .map(|e| e.tick)
+            .collect()
     };
-    let invasions: BTreeSet<u64> = rec.states.iter().filter(|s| s.lane_invasion == 1).map(|s| s.tick).collect();
+    let invasions: BTreeSet<u64> = rec
+        .states
+        .iter()
+        .filter(|s| s.lane_invasion == 1)
+        .map(|s| s.tick)
+        .collect();
+    assert!(
+        !invasions.is_empty(),
+        "no lane invasion: the test does not exercise them"
+    );
     assert_eq!(kinds(SimEventKind::LaneInvasion), invasions);
-    let laps: BTreeSet<u64> = rec.states.iter().filter(|s| s.lap_completed == 1).map(|s| s.tick).collect();
+    let resets = kinds(SimEventKind::Reset);
+    assert!(!resets.is_empty(), "no practice reset");
+    for t in &resets {
+        let s = &rec.states[*t as usize];
+        assert_eq!(
+            (s.stage, s.run_tick),
+            (4, 0),
+            "a reset puts the car at the start in practice"
+        );
+    }
+    let laps: BTreeSet<u64> = rec
+        .states
+        .iter()
+        .filter(|s| s.lap_completed == 1)
+        .map(|s| s.tick)
+        .collect();
     assert_eq!(kinds(SimEventKind::Lap), laps);
-    for e in rec.sim_events.iter().filter(|e| e.kind == SimEventKind::Lap.code()) {
+    for e in rec
+        .sim_events
+        .iter()
+        .filter(|e| e.kind == SimEventKind::Lap.code())
+    {
         assert_eq!(rec.states[e.tick as usize].lap_time, e.value);
     }
     for w in rec.states.windows(2) {
         // Invasion counts only rise by the flagged ticks within a run.
         if (w[0].trial, w[0].run) == (w[1].trial, w[1].run) {
-            assert_eq!(w[1].lane_invasions, w[0].lane_invasions + w[1].lane_invasion as u32);
+            assert_eq!(
+                w[1].lane_invasions,
+                w[0].lane_invasions + w[1].lane_invasion as u32
+            );
         }
     }
-    let overs: Vec<_> = rec.sim_events.iter().filter(|e| e.kind == SimEventKind::TrialOver.code()).collect();
+    let overs: Vec<_> = rec
+        .sim_events
+        .iter()
+        .filter(|e| e.kind == SimEventKind::TrialOver.code())
+        .collect();
     assert_eq!(overs.len(), 5, "one trial-over per trial");
     for c in rec.commands.iter().filter(|c| c.finished == 0) {
         let first = &rec.states[c.tick as usize];
-        assert_eq!((first.trial, first.run_tick), (c.trial, 0), "trial {} starts at its command's tick", c.trial);
+        assert_eq!(
+            (first.trial, first.run_tick),
+            (c.trial, 0),
+            "trial {} starts at its command's tick",
+            c.trial
+        );
     }
-    let stages: Vec<u8> = rec.commands.iter().filter(|c| c.finished == 0).map(|c| c.stage).collect();
+    let stages: Vec<u8> = rec
+        .commands
+        .iter()
+        .filter(|c| c.finished == 0)
+        .map(|c| c.stage)
+        .collect();
     assert_eq!(stages, [1, 2, 3, 4, 5]);
     assert_eq!(rec.commands.last().map(|c| c.finished), Some(1));
-    assert!(rec.coach_events.iter().any(|e| e.kind == CoachEventKind::SessionEnd.code()));
+    assert!(
+        rec.coach_events
+            .iter()
+            .any(|e| e.kind == CoachEventKind::SessionEnd.code())
+    );
 
     // Metadata and the study config attachment.
     let session = &rec.metadata["session"];
@@ -125,21 +217,52 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
     assert!(rec.metadata["versions"].contains_key("zcoach"));
     let study_text = std::fs::read(&study_path).unwrap();
     assert_eq!(rec.attachments["study.toml"], study_text);
-    assert_eq!(rec.metadata["config"]["study.toml"].as_bytes(), study_text.as_slice());
+    assert_eq!(
+        rec.metadata["config"]["study.toml"].as_bytes(),
+        study_text.as_slice()
+    );
     assert_eq!(text::unpack(&rec.commands[0].participant), PARTICIPANT);
 
     // The same seed through the headless runner: the same session, tick for tick.
     let config: StudyConfig = load_study(&study_path).unwrap();
-    let headless = run_session(&Track::default_circuit(), &VehicleParams::default(), &config, PARTICIPANT, |_| {});
-    assert_eq!(headless.ticks.len(), rec.states.len(), "same number of ticks");
+    let headless = run_session(
+        &Track::default_circuit(),
+        &VehicleParams::default(),
+        &config,
+        PARTICIPANT,
+        |_| {},
+    );
+    assert_eq!(
+        headless.ticks.len(),
+        rec.states.len(),
+        "same number of ticks"
+    );
     for (h, i) in headless.ticks.iter().zip(0..) {
         let st = &rec.states[i];
-        assert_eq!((h.tick, h.trial, h.run, h.run_tick), (st.tick, st.trial, st.run, st.run_tick));
+        assert_eq!(
+            (h.tick, h.trial, h.run, h.run_tick),
+            (st.tick, st.trial, st.run, st.run_tick)
+        );
         assert_eq!(h.state, vehicle_state(st), "tick {}: vehicle state", h.tick);
         assert_eq!((h.s, h.d), (st.s, st.d));
-        assert_eq!(h.student, student_controls(&rec.students[i]), "tick {}: student", h.tick);
-        assert_eq!(h.agent, agent_controls(&rec.agents[i]), "tick {}: agent", h.tick);
-        assert_eq!(h.applied, applied_controls(&rec.applied[i]), "tick {}: applied", h.tick);
+        assert_eq!(
+            h.student,
+            student_controls(&rec.students[i]),
+            "tick {}: student",
+            h.tick
+        );
+        assert_eq!(
+            h.agent,
+            agent_controls(&rec.agents[i]),
+            "tick {}: agent",
+            h.tick
+        );
+        assert_eq!(
+            h.applied,
+            applied_controls(&rec.applied[i]),
+            "tick {}: applied",
+            h.tick
+        );
         assert_eq!(h.distance_to_expert, rec.agents[i].distance_to_expert);
         assert_eq!(h.forced_student, rec.applied[i].forced_student == 1);
     }
@@ -149,5 +272,8 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
         .find(|e| e.kind == CoachEventKind::SkillChosen.code())
         .expect("a skill was chosen for SkillSA practice");
     let skill = headless.skill.expect("headless chose a skill").skill;
-    assert_eq!(ChannelCode::from_code(chosen.skill).map(|c| c.name()), Some(skill.name()));
+    assert_eq!(
+        ChannelCode::from_code(chosen.skill).map(|c| c.name()),
+        Some(skill.name())
+    );
 }

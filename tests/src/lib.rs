@@ -16,7 +16,10 @@ use zcoach_schemas::*;
 /// The directory cargo put the binaries in (the test binary lives in its `deps/`).
 pub fn bin_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("test binary path");
-    let dir = exe.parent().and_then(Path::parent).expect("target/<profile>");
+    let dir = exe
+        .parent()
+        .and_then(Path::parent)
+        .expect("target/<profile>");
     dir.to_path_buf()
 }
 
@@ -98,7 +101,8 @@ impl Up {
     }
 
     pub fn recording(&self) -> PathBuf {
-        self.out.join(format!("{}-{}.mcap", self.participant, self.session))
+        self.out
+            .join(format!("{}-{}.mcap", self.participant, self.session))
     }
 
     pub fn lines(&self) -> Vec<String> {
@@ -114,16 +118,20 @@ impl Up {
             }
             std::thread::sleep(Duration::from_millis(10));
         }
-        bail!("no line with {needle:?} after {timeout:?}; got:\n{}", self.lines().join("\n"))
+        bail!(
+            "no line with {needle:?} after {timeout:?}; got:\n{}",
+            self.lines().join("\n")
+        )
     }
 
     /// The pid the supervisor reported for `process` (its latest start).
     pub fn pid_of(&self, process: &str) -> Option<i32> {
         let tag = format!("started {process} (pid ");
-        self.lines()
-            .iter()
-            .rev()
-            .find_map(|l| l.split(&tag).nth(1).and_then(|r| r.trim_end_matches(')').parse().ok()))
+        self.lines().iter().rev().find_map(|l| {
+            l.split(&tag)
+                .nth(1)
+                .and_then(|r| r.trim_end_matches(')').parse().ok())
+        })
     }
 
     /// Every pid the supervisor ever started.
@@ -148,7 +156,10 @@ impl Up {
             }
             if Instant::now() > deadline {
                 let _ = self.child.kill();
-                bail!("zcoach up still running after {timeout:?}:\n{}", self.lines().join("\n"));
+                bail!(
+                    "zcoach up still running after {timeout:?}:\n{}",
+                    self.lines().join("\n")
+                );
             }
             std::thread::sleep(Duration::from_millis(20));
         }
@@ -195,11 +206,17 @@ impl Recording {
         for m in mcap::MessageStream::new(&bytes)? {
             let m = m?;
             let topic = m.channel.topic.clone();
-            let schema = m.channel.schema.as_ref().map(|s| (s.name.clone(), s.encoding.clone()));
+            let schema = m
+                .channel
+                .schema
+                .as_ref()
+                .map(|s| (s.name.clone(), s.encoding.clone()));
             let (sname, senc) = schema.unwrap_or_default();
-            r.channels
-                .entry(topic.clone())
-                .or_insert((sname, senc, m.channel.message_encoding.clone()));
+            r.channels.entry(topic.clone()).or_insert((
+                sname,
+                senc,
+                m.channel.message_encoding.clone(),
+            ));
             r.log_times.push((topic.clone(), m.log_time));
             let d = &m.data;
             match topic.as_str() {

@@ -14,7 +14,7 @@ use zcoach_core::protocol::{
     DisagreementTally, Protocol, SkillChoice, Stage2Mode, Stage4Mode, TrialPlan,
 };
 use zcoach_runtime::convert::{agent_controls, student_controls};
-use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, ready, run_event_loop};
+use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::codes::{
     ChannelCode, CoachEventKind, ConditionCode, ModeCode, NO_CHANNEL, SimEventKind,
 };
@@ -178,7 +178,12 @@ fn run(cli: Cli) -> Result<()> {
         ],
         None,
         Duration::from_millis(50),
-        |_| {
+        |wake| {
+            if wake == Wake::Idle {
+                // Hands the history to a restarted subscriber (SA, logger).
+                coach.commands.update_connections()?;
+                coach.events.update_connections()?;
+            }
             states.drain(|s| coach.last_state = Some(s))?;
             students.drain(|s| student_queue.push_back(s))?;
             let mut matched = Vec::new();

@@ -3,9 +3,15 @@
 //! - Messages are the 4-byte CDR header plus the sample's bytes (the payloads are laid out as
 //!   their own XCDR1 encoding), on channels with `cdr` message and `ros2msg` schema encoding.
 //! - Chunked, zstd-compressed; the current chunk is closed and flushed to the file every
-//!   [`FLUSH_TICKS`] sim ticks or `--flush-ms` (1 s), whichever comes first. A logger killed
-//!   outright leaves a file that `zcoach mcap recover` rebuilds up to the last flush; its
-//!   restarted successor receives the rest from the topics' history (see zcoach-runtime's bus).
+//!   [`FLUSH_TICKS`] sim ticks or `--flush-ms` (1 s), whichever comes first.
+//! - A logger killed outright leaves a `.partial` file that `zcoach mcap recover` rebuilds up
+//!   to its last flush. Nothing after that is lost either: the logger subscribes with a buffer
+//!   of [`LIVE_BUFFER`] samples, so once it is dead the publishers block after at most that
+//!   many more samples (they retry until delivered); the supervisor starts a successor with
+//!   `--resume` and only then removes the dead logger's ports. The successor subscribes with
+//!   the full buffer and receives the topics' history of 1024 samples, which reaches back
+//!   past the last flush (at most FLUSH_TICKS + LIVE_BUFFER + one batch of samples before the
+//!   newest). The two files overlap a little; together they hold every message.
 //! - The file is written as `NAME.partial` and renamed to `NAME` only once the summary and
 //!   index are written (end of session, SIGINT or SIGTERM): a file with the final name is
 //!   always complete.
@@ -15,9 +21,10 @@
 
 mod recorder;
 
-/// Close the chunk after this many `sim/state` ticks: less than half the topics' history, so a
-/// restarted logger can always fill in what its predecessor had not flushed.
-const FLUSH_TICKS: u64 = 512;
+/// Close the chunk after this many `sim/state` ticks.
+const FLUSH_TICKS: u64 = 256;
+/// Subscriber buffer of a live logger (samples per topic); see the module docs.
+const LIVE_BUFFER: usize = 256;
 
 use anyhow::Result;
 use clap::Parser;
@@ -45,6 +52,9 @@ struct Cli {
     /// Free-form description of the input source, for the metadata.
     #[arg(long, default_value = "simulated")]
     input: String,
+    /// Successor of a logger that died: subscribe with the full buffer to receive the history.
+    #[arg(long)]
+    resume: bool,
     /// "lockstep" or "realtime", for the metadata.
     #[arg(long, default_value = "lockstep")]
     clock: String,
@@ -59,14 +69,19 @@ fn run(cli: Cli) -> Result<()> {
     let mut rec = recorder::Recorder::create(&cli.output)?;
     rec.write_start(&cli.common, &cli.input, &cli.clock, &study_text)?;
     let bus = Bus::new(&cli.common.session, "logger")?;
-    let state: Subscriber<SimState> = bus.subscriber()?;
-    let sim_event: Subscriber<SimEvent> = bus.subscriber()?;
-    let student: Subscriber<StudentInput> = bus.subscriber()?;
-    let agent: Subscriber<AgentCommand> = bus.subscriber()?;
-    let applied: Subscriber<AppliedCommand> = bus.subscriber()?;
-    let command: Subscriber<CoachCommand> = bus.subscriber()?;
-    let coach_event: Subscriber<CoachEvent> = bus.subscriber()?;
-    let system: Subscriber<SystemEvent> = bus.subscriber()?;
+    let buffer = if cli.resume {
+        zcoach_runtime::bus::BUFFER
+    } else {
+        LIVE_BUFFER
+    };
+    let state: Subscriber<SimState> = bus.subscriber_with_buffer(buffer)?;
+    let sim_event: Subscriber<SimEvent> = bus.subscriber_with_buffer(buffer)?;
+    let student: Subscriber<StudentInput> = bus.subscriber_with_buffer(buffer)?;
+    let agent: Subscriber<AgentCommand> = bus.subscriber_with_buffer(buffer)?;
+    let applied: Subscriber<AppliedCommand> = bus.subscriber_with_buffer(buffer)?;
+    let command: Subscriber<CoachCommand> = bus.subscriber_with_buffer(buffer)?;
+    let coach_event: Subscriber<CoachEvent> = bus.subscriber_with_buffer(buffer)?;
+    let system: Subscriber<SystemEvent> = bus.subscriber_with_buffer(buffer)?;
     ready::announce("logger");
     let flush_every = Duration::from_millis(cli.flush_ms.max(1));
     let mut last_flush = Instant::now();
@@ -105,7 +120,9 @@ fn run(cli: Cli) -> Result<()> {
     let end = run_event_loop(&listeners, None, flush_every, |wake| {
         let finished = drain_all(&mut rec)?;
         let ticks = rec.last_tick().saturating_sub(flushed_through);
-        if ticks >= FLUSH_TICKS || (ticks > 0 && (wake == Wake::Idle || last_flush.elapsed() >= flush_every)) {
+        if ticks >= FLUSH_TICKS
+            || (ticks > 0 && (wake == Wake::Idle || last_flush.elapsed() >= flush_every))
+        {
             rec.flush()?;
             flushed_through = rec.last_tick();
             last_flush = Instant::now();

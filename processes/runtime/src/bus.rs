@@ -9,10 +9,8 @@
 //!   falls behind in lockstep, where each hop waits for the previous one anyway.
 //! - every topic keeps a history of [`HISTORY`] samples (as many as a buffer), so a process
 //!   restarted mid-trial receives the latest state, student command and coach command on
-//!   connecting and the loop resumes where it stopped; a restarted logger receives everything
-//!   published since its predecessor's last flush (the logger flushes at least every 512
-//!   ticks, and publishers block once a dead subscriber's buffer is full, so at most a buffer
-//!   of samples is sent between a logger's death and its restart).
+//!   connecting and the loop resumes where it stopped. The logger relies on it too: see
+//!   zcoach-logger for how a restarted logger recovers what its predecessor had not flushed.
 
 use anyhow::{Context, Result};
 use iceoryx2::port::listener::Listener;
@@ -125,10 +123,16 @@ impl Bus {
     }
 
     pub fn subscriber<M: Message>(&self) -> Result<Subscriber<M>> {
+        self.subscriber_with_buffer(BUFFER)
+    }
+
+    /// A subscriber with a smaller buffer than [`BUFFER`] (at most that). The history a
+    /// subscriber receives on connecting is limited by its own buffer.
+    pub fn subscriber_with_buffer<M: Message>(&self, buffer: usize) -> Result<Subscriber<M>> {
         let (pubsub, event) = self.services::<M>()?;
         let subscriber = pubsub
             .subscriber_builder()
-            .buffer_size(BUFFER)
+            .buffer_size(buffer.clamp(1, BUFFER))
             .create()
             .map_err(|e| anyhow::anyhow!("subscriber on {}: {e:?}", M::TOPIC))?;
         let listener = event

@@ -112,6 +112,11 @@ impl Supervisor {
             .iter()
             .position(|p| p.code == code)
             .expect("known");
+        eprintln!(
+            "zcoach-supervisor: started {} (pid {})",
+            code.name(),
+            self.procs[i].pid
+        );
         self.system_event(SystemEventKind::ProcessStarted, i, 0);
         Ok(())
     }
@@ -181,13 +186,14 @@ impl Supervisor {
             match self.bus.node().wait(Duration::from_millis(50)) {
                 Ok(()) => {}
                 Err(iceoryx2::node::NodeWaitFailure::Interrupt) => {
-                    return Ok(Outcome::Interrupted("interrupt"));
+                    return Ok(Outcome::Interrupted("a signal (SIGINT or SIGTERM)"));
                 }
                 Err(iceoryx2::node::NodeWaitFailure::TerminationRequest) => {
-                    return Ok(Outcome::Interrupted("termination request"));
+                    return Ok(Outcome::Interrupted("SIGTERM"));
                 }
             }
             while self.lines.try_recv().is_ok() {}
+            let _ = self.system.update_connections();
             self.update_status();
             let restarts: u32 = self.procs.iter().map(|p| p.restarts).sum();
             bar.set_message(format!(
@@ -203,14 +209,24 @@ impl Supervisor {
                     continue;
                 }
                 let name = self.procs[i].name();
-                bar.println(format!(
-                    "zcoach-supervisor: {name} (pid {}) died: {}",
-                    self.procs[i].pid,
-                    describe(&status)
-                ));
+                say(
+                    bar,
+                    format!(
+                        "zcoach-supervisor: {name} (pid {}) died: {}",
+                        self.procs[i].pid,
+                        describe(&status)
+                    ),
+                );
                 self.system_event(SystemEventKind::ProcessDied, i, status_value(&status));
-                let (cleaned, _) = self.bus.clean_dead_nodes();
                 let code = self.procs[i].code;
+                // A dead logger's ports stay until its successor is subscribed: the
+                // publishers block on its full buffer meanwhile, so nothing is sent that the
+                // successor's history would not cover (see zcoach-logger).
+                let (cleaned, _) = if code == ProcessCode::Logger {
+                    (0, 0)
+                } else {
+                    self.bus.clean_dead_nodes()
+                };
                 if !restartable(code) || self.procs[i].restarts >= self.max_restarts {
                     self.system_event(SystemEventKind::ProcessFailed, i, status_value(&status));
                     return Ok(Outcome::Failed(format!(
@@ -226,12 +242,24 @@ impl Supervisor {
                     let n = self.procs[i].restarts;
                     let next = numbered(&self.output, n);
                     set_output(&mut self.procs[i].args, &next);
-                    bar.println(format!(
-                        "zcoach-supervisor: the recording continues in {} (the cut file stays as .partial; `zcoach mcap recover` repairs it)",
-                        next.display()
-                    ));
+                    if !self.procs[i].args.iter().any(|a| a == "--resume") {
+                        self.procs[i].args.push("--resume".into());
+                    }
+                    say(
+                        bar,
+                        format!(
+                            "zcoach-supervisor: the recording continues in {} (the cut file stays as .partial; `zcoach mcap recover` repairs it)",
+                            next.display()
+                        ),
+                    );
                 }
                 self.start(code)?;
+                let cleaned = if code == ProcessCode::Logger {
+                    self.wait_ready(&[ProcessCode::Logger], Duration::from_secs(60))?;
+                    self.bus.clean_dead_nodes().0
+                } else {
+                    cleaned
+                };
                 self.system_event(SystemEventKind::ProcessRestarted, i, cleaned as i64);
             }
             if self.procs.iter().all(|p| p.done) {
@@ -280,6 +308,15 @@ impl Supervisor {
             }
         }
         self.bus.clean_dead_nodes();
+    }
+}
+
+/// A line above the status line (or plain, when stderr is not a terminal).
+fn say(bar: &ProgressBar, line: String) {
+    if bar.is_hidden() {
+        eprintln!("{line}");
+    } else {
+        bar.println(line);
     }
 }
 

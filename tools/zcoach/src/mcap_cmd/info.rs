@@ -1,8 +1,8 @@
 //! `zcoach mcap info`.
 
 use anyhow::Result;
-use mcap::records::Record;
 use mcap::read::{ChunkFlattener, Options};
+use mcap::records::Record;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -64,15 +64,13 @@ pub fn scan(file: &Path, bytes: &[u8]) -> Info {
             Ok(Record::Channel(c)) => {
                 // The summary section repeats the channels: keep the first (and its count).
                 let (schema, enc) = schemas.get(&c.schema_id).cloned().unwrap_or_default();
-                channels.entry(c.id).or_insert(
-                    ChannelInfo {
-                        topic: c.topic,
-                        schema,
-                        schema_encoding: enc,
-                        message_encoding: c.message_encoding,
-                        messages: 0,
-                    },
-                );
+                channels.entry(c.id).or_insert(ChannelInfo {
+                    topic: c.topic,
+                    schema,
+                    schema_encoding: enc,
+                    message_encoding: c.message_encoding,
+                    messages: 0,
+                });
             }
             Ok(Record::Message { header, .. }) => {
                 info.messages += 1;

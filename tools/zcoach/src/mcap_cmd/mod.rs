@@ -38,7 +38,10 @@ pub fn run(cmd: McapCommand) -> Result<()> {
 fn read(file: &Path) -> Result<Vec<u8>> {
     let bytes = std::fs::read(file).with_context(|| format!("cannot read {}", file.display()))?;
     if bytes.len() < 8 || &bytes[..8] != mcap::MAGIC {
-        anyhow::bail!("{}: not an MCAP file (no MCAP magic at the start)", file.display());
+        anyhow::bail!(
+            "{}: not an MCAP file (no MCAP magic at the start)",
+            file.display()
+        );
     }
     Ok(bytes)
 }

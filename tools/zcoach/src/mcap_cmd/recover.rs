@@ -3,8 +3,8 @@
 //! written as `OUT.partial` and renamed when complete.
 
 use anyhow::{Context, Result, bail};
-use mcap::records::Record;
 use mcap::read::{ChunkFlattener, Options};
+use mcap::records::Record;
 use mcap::{Attachment, Compression, WriteOptions};
 use std::borrow::Cow;
 use std::collections::BTreeMap;
@@ -16,7 +16,10 @@ fn default_output(file: &Path) -> PathBuf {
     match name.strip_suffix(".partial") {
         Some(stem) if !Path::new(stem).exists() => PathBuf::from(stem),
         _ => {
-            let stem = file.file_stem().and_then(|s| s.to_str()).unwrap_or("recording");
+            let stem = file
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("recording");
             let stem = stem.trim_end_matches(".mcap");
             file.with_file_name(format!("{stem}.recovered.mcap"))
         }
@@ -27,7 +30,10 @@ pub fn run(file: &Path, output: Option<PathBuf>) -> Result<()> {
     let bytes = super::read(file)?;
     let output = output.unwrap_or_else(|| default_output(file));
     if output.exists() {
-        bail!("{} exists already: choose another --output", output.display());
+        bail!(
+            "{} exists already: choose another --output",
+            output.display()
+        );
     }
     let mut partial = output.as_os_str().to_owned();
     partial.push(".partial");
@@ -74,7 +80,13 @@ pub fn run(file: &Path, output: Option<PathBuf>) -> Result<()> {
                 w.add_schema_with_id(header.id, &header.name, &header.encoding, &data)?;
             }
             Record::Channel(c) => {
-                w.add_channel_with_id(c.id, c.schema_id, &c.topic, &c.message_encoding, &c.metadata)?;
+                w.add_channel_with_id(
+                    c.id,
+                    c.schema_id,
+                    &c.topic,
+                    &c.message_encoding,
+                    &c.metadata,
+                )?;
                 topics.insert(c.id, c.topic);
             }
             Record::Message { header, data } => {
@@ -99,15 +111,22 @@ pub fn run(file: &Path, output: Option<PathBuf>) -> Result<()> {
     };
     w.finish()?;
     drop(w);
-    std::fs::rename(&partial, &output)
-        .with_context(|| format!("cannot rename {} to {}", partial.display(), output.display()))?;
+    std::fs::rename(&partial, &output).with_context(|| {
+        format!(
+            "cannot rename {} to {}",
+            partial.display(),
+            output.display()
+        )
+    })?;
     let total: u64 = per_topic.values().sum();
     println!("recovered {total} messages into {}", output.display());
     for (t, n) in &per_topic {
         println!("  {t:<16} {n:>8}");
     }
     match stopped {
-        Some(why) => println!("the input ends in an unreadable record ({why}); everything before it was kept"),
+        Some(why) => println!(
+            "the input ends in an unreadable record ({why}); everything before it was kept"
+        ),
         None => println!("the input was readable to its end"),
     }
     Ok(())
