@@ -8,7 +8,7 @@ use iceoryx2::prelude::ZeroCopySend;
 
 /// What the next trial is. The sim starts a trial only on a command with that trial number;
 /// the SA process blends with the alphas given here.
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend, serde::Serialize)]
 #[type_name("zcoach_msgs/msg/CoachCommand")]
 #[repr(C)]
 pub struct CoachCommand {
@@ -67,7 +67,7 @@ uint8[16] participant
 );
 
 /// A protocol event (kinds in [`crate::codes::CoachEventKind`]).
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend, serde::Serialize)]
 #[type_name("zcoach_msgs/msg/CoachEvent")]
 #[repr(C)]
 pub struct CoachEvent {

@@ -6,7 +6,7 @@ use bytemuck::{Pod, Zeroable};
 use iceoryx2::prelude::ZeroCopySend;
 
 /// The agent's own command (pi_agent), computed every tick in every mode.
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend, serde::Serialize)]
 #[type_name("zcoach_msgs/msg/AgentCommand")]
 #[repr(C)]
 pub struct AgentCommand {
@@ -42,7 +42,7 @@ uint32 reserved
 );
 
 /// The blended command the sim applies: `alpha * agent + (1 - alpha) * student` per channel.
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend, serde::Serialize)]
 #[type_name("zcoach_msgs/msg/AppliedCommand")]
 #[repr(C)]
 pub struct AppliedCommand {

@@ -8,7 +8,7 @@ use iceoryx2::prelude::ZeroCopySend;
 /// The car at one tick, with where it is on the track and what happened on reaching it. The
 /// vehicle fields are the whole `VehicleState` of core, so a driver in another process sees
 /// exactly what an in-process driver sees.
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend, serde::Serialize)]
 #[type_name("zcoach_msgs/msg/SimState")]
 #[repr(C)]
 pub struct SimState {
@@ -86,7 +86,7 @@ uint8 reserved
 );
 
 /// Something the simulator detected (kinds in [`crate::codes::SimEventKind`]).
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend, serde::Serialize)]
 #[type_name("zcoach_msgs/msg/SimEvent")]
 #[repr(C)]
 pub struct SimEvent {

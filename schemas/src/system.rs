@@ -6,7 +6,7 @@ use crate::topics;
 use bytemuck::{Pod, Zeroable};
 use iceoryx2::prelude::ZeroCopySend;
 
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend, serde::Serialize)]
 #[type_name("zcoach_msgs/msg/SystemEvent")]
 #[repr(C)]
 pub struct SystemEvent {

@@ -160,19 +160,25 @@ mod tests {
     #[test]
     fn validation_names_the_field() {
         assert!(StudyConfig::default().validate().is_ok());
-        let mut c = StudyConfig::default();
-        c.time_limit = -1.0;
+        let c = StudyConfig {
+            time_limit: -1.0,
+            ..StudyConfig::default()
+        };
         assert_eq!(c.validate().unwrap_err().field, "time_limit");
-        let mut c = StudyConfig::default();
-        c.stage4.clear();
+        let c = StudyConfig {
+            stage4: vec![],
+            ..StudyConfig::default()
+        };
         assert_eq!(c.validate().unwrap_err().field, "stage4");
-        let mut c = StudyConfig::default();
-        c.trials = StageTrials {
-            baseline: 0,
-            assisted: 0,
-            unassisted: 0,
-            practice: 0,
-            evaluation: 0,
+        let c = StudyConfig {
+            trials: StageTrials {
+                baseline: 0,
+                assisted: 0,
+                unassisted: 0,
+                practice: 0,
+                evaluation: 0,
+            },
+            ..StudyConfig::default()
         };
         assert_eq!(c.validate().unwrap_err().field, "trials");
     }

@@ -228,8 +228,10 @@ mod tests {
 
     #[test]
     fn skill_trials_are_the_coached_practice_only() {
-        let mut c = StudyConfig::default();
-        c.stage4 = vec![Stage4Mode::SkillSa];
+        let c = StudyConfig {
+            stage4: vec![Stage4Mode::SkillSa],
+            ..StudyConfig::default()
+        };
         let p = Protocol::new(&c, "P-01");
         let coached: Vec<u32> = (0..p.trial_count()).filter(|&t| p.needs_skill(t)).collect();
         assert_eq!(coached, [5]);

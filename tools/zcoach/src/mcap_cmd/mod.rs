@@ -1,6 +1,7 @@
 //! `zcoach mcap info|recover`: what a recording holds, and a readable file rebuilt from one
 //! cut short (a crashed or killed logger).
 
+mod cat;
 mod info;
 mod recover;
 
@@ -17,6 +18,16 @@ pub enum McapCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Print every message decoded, one JSON object per line.
+    Cat {
+        file: PathBuf,
+        /// Only this topic (e.g. sim/state).
+        #[arg(long)]
+        topic: Option<String>,
+        /// At most this many messages.
+        #[arg(long)]
+        limit: Option<usize>,
+    },
     /// Rebuild a complete, indexed file from one cut short: every whole chunk is kept.
     Recover {
         file: PathBuf,
@@ -29,6 +40,7 @@ pub enum McapCommand {
 pub fn run(cmd: McapCommand) -> Result<()> {
     match cmd {
         McapCommand::Info { file, json } => info::run(&file, json),
+        McapCommand::Cat { file, topic, limit } => cat::run(&file, topic.as_deref(), limit),
         McapCommand::Recover { file, output } => recover::run(&file, output),
     }
 }
