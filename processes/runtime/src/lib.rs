@@ -12,6 +12,7 @@ pub mod bus;
 pub mod convert;
 pub mod event_loop;
 pub mod ready;
+pub mod timing;
 
 pub use args::CommonArgs;
 pub use bus::{Bus, Publisher, Subscriber};

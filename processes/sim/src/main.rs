@@ -8,6 +8,7 @@ use clap::Parser;
 use core::time::Duration;
 use std::collections::VecDeque;
 use std::process::ExitCode;
+use std::time::Instant;
 use zcoach_core::control::Controls;
 use zcoach_core::protocol::{EndReason, StudyConfig, TickOutcome, TrialClock};
 use zcoach_core::session::START_S;
@@ -15,6 +16,7 @@ use zcoach_core::sim::Sim;
 use zcoach_core::track::Track;
 use zcoach_core::vehicle::VehicleParams;
 use zcoach_runtime::convert::{applied_controls, put_vehicle_state};
+use zcoach_runtime::timing::LatencySummary;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::codes::{EndReason as WireReason, SimEventKind};
 use zcoach_schemas::{AppliedCommand, CoachCommand, SimEvent, SimState};
@@ -30,6 +32,29 @@ struct Cli {
     /// Real-time rate (Hz): 20 like the original study, 60 selectable.
     #[arg(long, default_value_t = 20.0)]
     rate: f64,
+    /// Write loop timing (per-tick state -> command latency, wall time per trial) as JSON here.
+    #[arg(long)]
+    stats: Option<std::path::PathBuf>,
+}
+
+/// Wall time of one trial.
+#[derive(serde::Serialize)]
+struct TrialTiming {
+    trial: u32,
+    ticks: u64,
+    wall_s: f64,
+}
+
+/// What `--stats` writes.
+#[derive(serde::Serialize)]
+struct Stats {
+    clock: &'static str,
+    ticks: u64,
+    late_commands: u64,
+    /// From publishing `sim/state` of a tick to receiving `sa/applied` for it: the three hops
+    /// state -> input -> SA -> sim, with the student model, agent and blend in between.
+    loop_latency: Option<LatencySummary>,
+    trials: Vec<TrialTiming>,
 }
 
 fn wire_reason(r: EndReason) -> WireReason {
@@ -68,6 +93,12 @@ struct SimProcess<'t> {
     commands: VecDeque<CoachCommand>,
     running: Option<Running<'t>>,
     late: u64,
+    /// When the awaited state was published.
+    published_at: Instant,
+    latencies_ns: Vec<u64>,
+    trial_started: Instant,
+    trial_first_tick: u64,
+    trials: Vec<TrialTiming>,
 }
 
 impl<'t> SimProcess<'t> {
@@ -123,6 +154,7 @@ impl<'t> SimProcess<'t> {
         let now_off = r.off_track;
         r.awaiting = tick;
         let (trial, run) = (m.trial, m.run);
+        self.published_at = Instant::now();
         self.states.send(&m)?;
         if ev.lane_invasion {
             self.event(
@@ -190,6 +222,8 @@ impl<'t> SimProcess<'t> {
                 off_track: false,
                 held: bytemuck::Zeroable::zeroed(),
             });
+            self.trial_started = Instant::now();
+            self.trial_first_tick = self.tick;
             self.publish_state()?;
             break;
         }
@@ -198,6 +232,8 @@ impl<'t> SimProcess<'t> {
 
     /// Applies the command for the awaited tick and moves on.
     fn advance(&mut self, applied: AppliedCommand) -> Result<()> {
+        self.latencies_ns
+            .push(self.published_at.elapsed().as_nanos() as u64);
         let r = self.running.as_mut().expect("a running trial");
         r.held = applied;
         let ev = r.sim.events();
@@ -229,6 +265,11 @@ impl<'t> SimProcess<'t> {
             TickOutcome::Over(reason) => {
                 let time = r.sim.time();
                 self.running = None;
+                self.trials.push(TrialTiming {
+                    trial,
+                    ticks: self.tick - self.trial_first_tick,
+                    wall_s: self.trial_started.elapsed().as_secs_f64(),
+                });
                 self.next_trial += 1;
                 self.event(
                     last,
@@ -263,6 +304,11 @@ fn run(cli: Cli) -> Result<()> {
         commands: VecDeque::new(),
         running: None,
         late: 0,
+        published_at: Instant::now(),
+        latencies_ns: Vec::with_capacity(1 << 16),
+        trial_started: Instant::now(),
+        trial_first_tick: 0,
+        trials: Vec::new(),
     };
     ready::announce("sim");
     let interval = cli
@@ -313,6 +359,17 @@ fn run(cli: Cli) -> Result<()> {
         "zcoach-sim: {} ticks, {} late commands held, ended by {:?}",
         p.tick, p.late, end
     );
+    if let Some(path) = &cli.stats {
+        let stats = Stats {
+            clock: if cli.realtime { "realtime" } else { "lockstep" },
+            ticks: p.tick,
+            late_commands: p.late,
+            loop_latency: LatencySummary::of(&mut p.latencies_ns),
+            trials: std::mem::take(&mut p.trials),
+        };
+        std::fs::write(path, serde_json::to_string_pretty(&stats)?)
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+    }
     Ok(())
 }
 

@@ -409,6 +409,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
     let common = common_args(&cli.common);
     let clock = if cli.realtime { "realtime" } else { "lockstep" };
     let mut sim_args = common.clone();
+    sim_args.extend([
+        "--stats".to_string(),
+        log_dir.join("sim-stats.json").display().to_string(),
+    ]);
     if cli.realtime {
         sim_args.extend([
             "--realtime".to_string(),
