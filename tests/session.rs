@@ -277,3 +277,41 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
         Some(skill.name())
     );
 }
+
+#[test]
+fn replaying_the_sample_recordings_student_channel_reproduces_the_session() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let sample_file = root.join("recordings/sample/P-05-sample.mcap");
+    let study = root.join("recordings/sample/study.toml");
+    let dir = scratch("replay");
+    let session = unique_session("replay");
+    let input = format!("replay:{}", sample_file.display());
+    let mut up = Up::start(
+        &dir,
+        &session,
+        "P-05",
+        &["--study", study.to_str().unwrap(), "--input", &input],
+    )
+    .unwrap();
+    assert!(
+        up.wait(Duration::from_secs(300)).unwrap().success(),
+        "{}",
+        up.lines().join("\n")
+    );
+    let replayed = Recording::read(&up.recording()).unwrap();
+    let sample = Recording::read(&sample_file).unwrap();
+    assert_eq!(replayed.states.len(), sample.states.len());
+    assert_eq!(
+        replayed.states, sample.states,
+        "the same trajectory, bit for bit"
+    );
+    assert_eq!(replayed.applied, sample.applied);
+    for (r, s) in replayed.students.iter().zip(&sample.students) {
+        assert_eq!(student_controls(r), student_controls(s));
+        assert_eq!(
+            r.source,
+            zcoach_schemas::codes::InputSourceCode::Replay.code()
+        );
+    }
+    assert_eq!(replayed.metadata["run"]["input"], input);
+}

@@ -184,6 +184,11 @@ fn run(cli: Cli) -> Result<()> {
                 coach.commands.update_connections()?;
                 coach.events.update_connections()?;
             }
+            // Events first: everything the sim published before an event (its last state, and
+            // the student and agent commands of that tick) is already queued when the event is
+            // read, so the drains below see the whole trial before the event is handled.
+            let mut over = Vec::new();
+            sim_events.drain(|e| over.push(e))?;
             states.drain(|s| coach.last_state = Some(s))?;
             students.drain(|s| student_queue.push_back(s))?;
             let mut matched = Vec::new();
@@ -200,8 +205,6 @@ fn run(cli: Cli) -> Result<()> {
                     coach.tally.add(student_controls(&s), agent_controls(&a));
                 }
             }
-            let mut over = Vec::new();
-            sim_events.drain(|e| over.push(e))?;
             for e in over {
                 match SimEventKind::from_code(e.kind) {
                     Some(SimEventKind::Lap) => coach.lap_time = e.value,

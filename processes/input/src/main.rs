@@ -2,25 +2,24 @@
 //! selectable source. The simulated student is core's pilot with the participant's seeded
 //! human errors; it sees exactly the observation an in-process driver would.
 
-use anyhow::Result;
+mod sources;
+
+use anyhow::{Result, bail};
 use clap::{Parser, ValueEnum};
 use core::time::Duration;
+use sources::Source;
+use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Arc;
-use zcoach_core::drivers::{Driver, Observation};
-use zcoach_core::expert::RacePlan;
-use zcoach_core::session::simulated_student;
-use zcoach_core::vehicle::{CONTROL_PERIOD, VehicleParams};
-use zcoach_runtime::convert::vehicle_state;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
-use zcoach_schemas::codes::InputSourceCode;
 use zcoach_schemas::{CoachCommand, SimState, StudentInput};
 
 /// Where the commands come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Source {
+pub enum SourceKind {
     /// Core's simulated novice for this participant (seeded).
     Simulated,
+    /// The student channel of an earlier recording (`--replay FILE`).
+    Replay,
 }
 
 #[derive(Parser, Debug)]
@@ -29,15 +28,24 @@ struct Cli {
     #[command(flatten)]
     common: CommonArgs,
     #[arg(long, value_enum, default_value = "simulated")]
-    source: Source,
+    source: SourceKind,
+    /// The recording whose student channel `--source replay` plays back.
+    #[arg(long)]
+    replay: Option<PathBuf>,
 }
 
 fn run(cli: Cli) -> Result<()> {
     let config = cli.common.study()?;
     let track = cli.common.track()?;
-    let car = VehicleParams::default();
-    let plan = Arc::new(RacePlan::compute(&track, &car));
-    let (mut pilot, _profile) = simulated_student(&config, &cli.common.participant, plan, &car);
+    let mut source: Box<dyn Source> = match (cli.source, &cli.replay) {
+        (SourceKind::Simulated, _) => Box::new(sources::Simulated::new(
+            &config,
+            &cli.common.participant,
+            &track,
+        )),
+        (SourceKind::Replay, Some(path)) => Box::new(sources::Replay::open(path)?),
+        (SourceKind::Replay, None) => bail!("--source replay needs --replay FILE.mcap"),
+    };
     let bus = Bus::new(&cli.common.session, "input")?;
     let states: Subscriber<SimState> = bus.subscriber()?;
     let commands: Subscriber<CoachCommand> = bus.subscriber()?;
@@ -45,6 +53,7 @@ fn run(cli: Cli) -> Result<()> {
     ready::announce("input");
     let mut current: Option<(u32, u32)> = None;
     let mut first = true;
+    let code = source.code().code();
     run_event_loop(
         &[states.listener(), commands.listener()],
         None,
@@ -61,25 +70,17 @@ fn run(cli: Cli) -> Result<()> {
             first = batch.is_empty() && first;
             for s in batch {
                 if current != Some((s.trial, s.run)) {
-                    pilot.reset();
+                    source.new_run();
                     current = Some((s.trial, s.run));
                 }
-                let vs = vehicle_state(&s);
-                let obs = Observation {
-                    tick: s.run_tick,
-                    time: s.run_tick as f64 * CONTROL_PERIOD,
-                    state: &vs,
-                    track_s: s.s,
-                    track_d: s.d,
-                };
-                let u = pilot.act(&obs);
+                let u = source.command(&s);
                 out.send(&StudentInput {
                     tick: s.tick,
                     steer: u.steer,
                     throttle: u.throttle,
                     brake: u.brake,
                     trial: s.trial,
-                    source: InputSourceCode::Simulated.code(),
+                    source: code,
                     reset_request: 0,
                     reserved: [0; 2],
                 })?;
@@ -90,6 +91,10 @@ fn run(cli: Cli) -> Result<()> {
             Ok(if finished { Flow::Stop } else { Flow::Continue })
         },
     )?;
+    let report = source.report();
+    if !report.is_empty() {
+        eprintln!("zcoach-input: {report}");
+    }
     Ok(())
 }
 

@@ -23,8 +23,37 @@ use zcoach_runtime::{Bus, CommonArgs, Publisher, Subscriber};
 use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEventKind};
 use zcoach_schemas::{CoachEvent, SimEvent, SystemEvent};
 
-/// Input sources the set can run with.
-const INPUT_SOURCES: [&str; 1] = ["simulated"];
+/// Input sources the set can run with, as `--input` spells them.
+const INPUT_SOURCES: [&str; 2] = ["simulated", "replay:FILE.mcap"];
+
+/// The input process's arguments for an `--input` value, checked before anything starts.
+fn input_source_args(input: &str) -> Result<Vec<String>> {
+    if input == "simulated" {
+        return Ok(vec!["--source".into(), "simulated".into()]);
+    }
+    if let Some(path) = input.strip_prefix("replay:") {
+        let mut magic = [0u8; 8];
+        let readable = std::fs::File::open(path)
+            .and_then(|mut f| std::io::Read::read_exact(&mut f, &mut magic))
+            .is_ok();
+        if !readable {
+            bail!("replay recording {path}: cannot read it");
+        }
+        if &magic != b"\x89MCAP0\r\n" {
+            bail!("replay recording {path}: not an MCAP file");
+        }
+        return Ok(vec![
+            "--source".into(),
+            "replay".into(),
+            "--replay".into(),
+            path.into(),
+        ]);
+    }
+    bail!(
+        "unknown input source \"{input}\" (available: {})",
+        INPUT_SOURCES.join(", ")
+    )
+}
 
 #[derive(Parser, Debug)]
 #[command(
@@ -34,7 +63,8 @@ const INPUT_SOURCES: [&str; 1] = ["simulated"];
 pub struct Cli {
     #[command(flatten)]
     common: CommonArgs,
-    /// Student input source: simulated.
+    /// Student input: `simulated` (core's novice for the participant) or `replay:FILE.mcap`
+    /// (the student channel of a recording).
     #[arg(long, default_value = "simulated")]
     input: String,
     /// Real-time clock (20 Hz, see --rate) instead of lockstep.
@@ -356,13 +386,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
     cli.common.study()?;
     cli.common.track()?;
     cli.common.participant_field()?;
-    if !INPUT_SOURCES.contains(&cli.input.as_str()) {
-        bail!(
-            "unknown input source \"{}\" (available: {})",
-            cli.input,
-            INPUT_SOURCES.join(", ")
-        );
-    }
+    let input_source = input_source_args(&cli.input)?;
     let bin_dir = match &cli.bin_dir {
         Some(d) => d.clone(),
         None => std::env::current_exe()?
@@ -430,7 +454,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         clock.to_string(),
     ]);
     let mut input_args = common.clone();
-    input_args.extend(["--source".to_string(), cli.input.clone()]);
+    input_args.extend(input_source);
     let (line_tx, lines) = channel();
     let mut sup = Supervisor {
         procs: vec![

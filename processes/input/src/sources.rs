@@ -1,0 +1,138 @@
+//! Where the student's commands come from. Every source answers one `sim/state` with one
+//! command; `new_run` is called when the car is put at the start (trial or practice reset).
+
+use anyhow::{Context, Result, bail};
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Arc;
+use zcoach_core::control::Controls;
+use zcoach_core::drivers::pilot::Pilot;
+use zcoach_core::drivers::{Driver, Observation};
+use zcoach_core::expert::RacePlan;
+use zcoach_core::protocol::StudyConfig;
+use zcoach_core::session::simulated_student;
+use zcoach_core::track::Track;
+use zcoach_core::vehicle::{CONTROL_PERIOD, VehicleParams};
+use zcoach_runtime::convert::{student_controls, vehicle_state};
+use zcoach_schemas::codes::InputSourceCode;
+use zcoach_schemas::{SimState, StudentInput, cdr, topics};
+
+pub trait Source {
+    fn code(&self) -> InputSourceCode;
+    fn new_run(&mut self);
+    fn command(&mut self, state: &SimState) -> Controls;
+    /// A line for the log when the process ends.
+    fn report(&self) -> String {
+        String::new()
+    }
+}
+
+/// Core's simulated novice for the participant: sees exactly what an in-process driver sees.
+pub struct Simulated {
+    pilot: Pilot,
+}
+
+impl Simulated {
+    pub fn new(config: &StudyConfig, participant: &str, track: &Track) -> Self {
+        let car = VehicleParams::default();
+        let plan = Arc::new(RacePlan::compute(track, &car));
+        let (pilot, _profile) = simulated_student(config, participant, plan, &car);
+        Self { pilot }
+    }
+}
+
+impl Source for Simulated {
+    fn code(&self) -> InputSourceCode {
+        InputSourceCode::Simulated
+    }
+
+    fn new_run(&mut self) {
+        self.pilot.reset();
+    }
+
+    fn command(&mut self, s: &SimState) -> Controls {
+        let vs = vehicle_state(s);
+        let obs = Observation {
+            tick: s.run_tick,
+            time: s.run_tick as f64 * CONTROL_PERIOD,
+            state: &vs,
+            track_s: s.s,
+            track_d: s.d,
+        };
+        self.pilot.act(&obs)
+    }
+}
+
+/// The student channel of an earlier recording, matched by (trial, run, tick within the run),
+/// so a recording replayed under the same study reproduces its session. A state the recording
+/// has no command for gets the idle command (no pedals, straight wheel) and is counted.
+pub struct Replay {
+    commands: HashMap<(u32, u32, u64), Controls>,
+    missing: u64,
+    replayed: u64,
+}
+
+impl Replay {
+    pub fn open(path: &Path) -> Result<Self> {
+        let bytes = std::fs::read(path)
+            .with_context(|| format!("cannot read replay file {}", path.display()))?;
+        let mut keys: HashMap<u64, (u32, u32, u64)> = HashMap::new();
+        let mut students: Vec<StudentInput> = Vec::new();
+        let stream = mcap::MessageStream::new(&bytes)
+            .with_context(|| format!("replay file {}: not a readable MCAP", path.display()))?;
+        for m in stream {
+            let m = m.with_context(|| format!("replay file {}", path.display()))?;
+            match m.channel.topic.as_str() {
+                topics::SIM_STATE => {
+                    let s: SimState = cdr::decode(&m.data)?;
+                    keys.insert(s.tick, (s.trial, s.run, s.run_tick));
+                }
+                topics::INPUT_STUDENT => students.push(cdr::decode(&m.data)?),
+                _ => {}
+            }
+        }
+        let commands: HashMap<_, _> = students
+            .iter()
+            .filter_map(|u| keys.get(&u.tick).map(|k| (*k, student_controls(u))))
+            .collect();
+        if commands.is_empty() {
+            bail!(
+                "replay file {}: no input/student commands matched to sim/state ticks",
+                path.display()
+            );
+        }
+        Ok(Self {
+            commands,
+            missing: 0,
+            replayed: 0,
+        })
+    }
+}
+
+impl Source for Replay {
+    fn code(&self) -> InputSourceCode {
+        InputSourceCode::Replay
+    }
+
+    fn new_run(&mut self) {}
+
+    fn command(&mut self, s: &SimState) -> Controls {
+        match self.commands.get(&(s.trial, s.run, s.run_tick)) {
+            Some(c) => {
+                self.replayed += 1;
+                *c
+            }
+            None => {
+                self.missing += 1;
+                Controls::IDLE
+            }
+        }
+    }
+
+    fn report(&self) -> String {
+        format!(
+            "replayed {} commands, {} states had none in the recording",
+            self.replayed, self.missing
+        )
+    }
+}
