@@ -222,3 +222,64 @@ fn bad_input_is_refused_before_anything_starts() {
         &["cannot read track"],
     );
 }
+
+#[test]
+fn real_time_holds_a_late_command_and_counts_it() {
+    let dir = scratch("realtime");
+    // Five 1.5 s trials at 60 Hz: about 455 ticks, 7.6 s of wall time.
+    let study = short_study(&dir, 1.5, 1.5, "self-practice");
+    let session = unique_session("realtime");
+    let mut up = Up::start(
+        &dir,
+        &session,
+        "P-02",
+        &[
+            "--study",
+            study.to_str().unwrap(),
+            "--realtime",
+            "--rate",
+            "60",
+        ],
+    )
+    .unwrap();
+    up.wait_for_line("running", Duration::from_secs(120))
+        .unwrap();
+    let running_at = std::time::Instant::now();
+    // Freeze the SA process for 0.3 s mid-session: about 18 periods without a command.
+    std::thread::sleep(Duration::from_millis(1500));
+    let sa = Pid::from_raw(up.pid_of("sa").unwrap());
+    kill(sa, Signal::SIGSTOP).unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    kill(sa, Signal::SIGCONT).unwrap();
+    assert!(
+        up.wait(Duration::from_secs(120)).unwrap().success(),
+        "{}",
+        up.lines().join("\n")
+    );
+    let wall = running_at.elapsed().as_secs_f64();
+    let rec = Recording::read(&up.recording()).unwrap();
+    let (first, last) = contiguous(rec.states.iter().map(|s| s.tick)).unwrap();
+    let ticks = last - first + 1;
+    assert!(
+        wall >= 0.95 * ticks as f64 / 60.0,
+        "{ticks} ticks in {wall:.2} s: faster than 60 Hz"
+    );
+    let stats: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("logs").join(&session).join("sim-stats.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(stats["clock"], "realtime");
+    let late = stats["late_commands"].as_u64().unwrap();
+    let held = rec.states.iter().filter(|s| s.held == 1).count() as u64;
+    assert!(late >= 10, "the frozen SA made only {late} commands late");
+    let held_ticks: Vec<u64> = rec
+        .states
+        .iter()
+        .filter(|s| s.held == 1)
+        .map(|s| s.tick)
+        .collect();
+    assert_eq!(
+        held, late,
+        "every held step is flagged on the state it led to: {held_ticks:?}"
+    );
+}

@@ -47,7 +47,9 @@ pub struct SimState {
     pub lane_invasion: u8,
     /// 1 when a lap was completed at this tick.
     pub lap_completed: u8,
-    pub reserved: u8,
+    /// 1 when the step into this state used the previous command because this tick's command
+    /// was late (real-time clock only).
+    pub held: u8,
 }
 
 message!(
@@ -81,7 +83,7 @@ uint32 laps
 uint8 stage
 uint8 lane_invasion
 uint8 lap_completed
-uint8 reserved
+uint8 held
 "
 );
 

@@ -184,7 +184,7 @@ fn sim_state() {
         stage: 4,
         lane_invasion: 1,
         lap_completed: 0,
-        reserved: 0,
+        held: 1,
     };
     let mut c = Cdr::new(SimState::SCHEMA);
     c.one("tick", V::U64(m.tick))
@@ -217,7 +217,7 @@ fn sim_state() {
         .one("stage", V::U8(m.stage))
         .one("lane_invasion", V::U8(m.lane_invasion))
         .one("lap_completed", V::U8(m.lap_completed))
-        .one("reserved", V::U8(m.reserved))
+        .one("held", V::U8(m.held))
         .finish(&m);
 }
 

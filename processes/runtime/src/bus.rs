@@ -63,9 +63,17 @@ impl Bus {
         (state.cleanups, state.failed_cleanups)
     }
 
-    /// True once SIGINT or SIGTERM arrived.
-    pub fn termination_requested(&self) -> bool {
-        self.node.wait(core::time::Duration::ZERO).is_err()
+    /// Sleeps for `period`; true if SIGINT or SIGTERM arrived. A sleep cut short by another
+    /// signal (SIGCONT after Ctrl-Z, a child's SIGCHLD) is not a termination request.
+    pub fn termination_requested_after(&self, period: core::time::Duration) -> bool {
+        match self.node.wait(period) {
+            Ok(()) => false,
+            Err(iceoryx2::node::NodeWaitFailure::TerminationRequest) => true,
+            // Cut short: a pending SIGINT / SIGTERM shows on the check without sleeping.
+            Err(iceoryx2::node::NodeWaitFailure::Interrupt) => {
+                self.node.wait(core::time::Duration::ZERO).is_err()
+            }
+        }
     }
 
     fn service_name(&self, topic: &str) -> Result<ServiceName> {

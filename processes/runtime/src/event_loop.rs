@@ -79,9 +79,11 @@ pub fn run_event_loop(
             )
             .map_err(|e| anyhow::anyhow!("wait: {e:?}"))?;
         match result {
-            WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt => {
-                return Ok(LoopEnd::Signal);
-            }
+            WaitSetRunResult::TerminationRequest => return Ok(LoopEnd::Signal),
+            // The wait was cut short by a signal. For SIGINT / SIGTERM the next wait reports
+            // the termination request; anything else (SIGCONT after a stop, which makes
+            // epoll_wait fail with EINTR even without a handler) is not a reason to end.
+            WaitSetRunResult::Interrupt => continue,
             WaitSetRunResult::StopRequest | WaitSetRunResult::AllEventsHandled => {}
         }
         if woke_by_event {

@@ -93,6 +93,8 @@ struct SimProcess<'t> {
     commands: VecDeque<CoachCommand>,
     running: Option<Running<'t>>,
     late: u64,
+    /// The next state is reached with a held command.
+    holding: bool,
     /// When the awaited state was published.
     published_at: Instant,
     latencies_ns: Vec<u64>,
@@ -149,6 +151,7 @@ impl<'t> SimProcess<'t> {
         m.stage = r.command.stage;
         m.lane_invasion = ev.lane_invasion as u8;
         m.lap_completed = ev.lap_completed.is_some() as u8;
+        m.held = std::mem::take(&mut self.holding) as u8;
         let was_off = r.off_track;
         r.off_track = ev.off_track > 0.0;
         let now_off = r.off_track;
@@ -230,10 +233,8 @@ impl<'t> SimProcess<'t> {
         Ok(true)
     }
 
-    /// Applies the command for the awaited tick and moves on.
-    fn advance(&mut self, applied: AppliedCommand) -> Result<()> {
-        self.latencies_ns
-            .push(self.published_at.elapsed().as_nanos() as u64);
+    /// Applies the command for the awaited tick (or, `late`, the held one) and moves on.
+    fn advance(&mut self, applied: AppliedCommand, late: bool) -> Result<()> {
         let r = self.running.as_mut().expect("a running trial");
         r.held = applied;
         let ev = r.sim.events();
@@ -243,6 +244,10 @@ impl<'t> SimProcess<'t> {
         self.tick += 1;
         match outcome {
             TickOutcome::Continue => {
+                if late {
+                    self.late += 1;
+                    self.holding = true;
+                }
                 let c: Controls = applied_controls(&applied);
                 r.sim.step(c);
                 self.publish_state()
@@ -304,6 +309,7 @@ fn run(cli: Cli) -> Result<()> {
         commands: VecDeque::new(),
         running: None,
         late: 0,
+        holding: false,
         published_at: Instant::now(),
         latencies_ns: Vec::with_capacity(1 << 16),
         trial_started: Instant::now(),
@@ -329,26 +335,28 @@ fn run(cli: Cli) -> Result<()> {
             return Ok(Flow::Continue);
         }
         let awaiting = p.running.as_ref().map(|r| r.awaiting).unwrap_or(u64::MAX);
+        let published_at = p.published_at;
         applied_sub.drain(|a| {
-            if a.tick == awaiting {
+            if a.tick == awaiting && pending.is_none() {
                 pending = Some(a);
+                p.latencies_ns
+                    .push(published_at.elapsed().as_nanos() as u64);
             }
         })?;
         if cli.realtime {
             if wake == Wake::Interval {
-                let a = match pending.take() {
-                    Some(a) => a,
+                let (a, late) = match pending.take() {
+                    Some(a) => (a, false),
                     None => {
-                        p.late += 1;
                         let mut held = p.running.as_ref().expect("running").held;
                         held.reset_request = 0;
-                        held
+                        (held, true)
                     }
                 };
-                p.advance(a)?;
+                p.advance(a, late)?;
             }
         } else if let Some(a) = pending.take() {
-            p.advance(a)?;
+            p.advance(a, false)?;
         }
         if p.running.is_none() && !p.maybe_start()? {
             return Ok(Flow::Stop);

@@ -179,7 +179,10 @@ impl Supervisor {
             if Instant::now() > deadline {
                 bail!("processes not ready after {timeout:?}");
             }
-            if self.bus.node().wait(Duration::from_millis(20)).is_err() {
+            if self
+                .bus
+                .termination_requested_after(Duration::from_millis(20))
+            {
                 bail!("interrupted while starting");
             }
         }
@@ -213,14 +216,11 @@ impl Supervisor {
     /// Watches the set until the session completes, a process fails for good, or a signal.
     fn watch(&mut self, bar: &ProgressBar) -> Result<Outcome> {
         loop {
-            match self.bus.node().wait(Duration::from_millis(50)) {
-                Ok(()) => {}
-                Err(iceoryx2::node::NodeWaitFailure::Interrupt) => {
-                    return Ok(Outcome::Interrupted("a signal (SIGINT or SIGTERM)"));
-                }
-                Err(iceoryx2::node::NodeWaitFailure::TerminationRequest) => {
-                    return Ok(Outcome::Interrupted("SIGTERM"));
-                }
+            if self
+                .bus
+                .termination_requested_after(Duration::from_millis(50))
+            {
+                return Ok(Outcome::Interrupted("SIGINT or SIGTERM"));
             }
             while self.lines.try_recv().is_ok() {}
             let _ = self.system.update_connections();
