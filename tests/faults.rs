@@ -283,3 +283,33 @@ fn real_time_holds_a_late_command_and_counts_it() {
         "every held step is flagged on the state it led to: {held_ticks:?}"
     );
 }
+
+#[test]
+fn a_gamepad_session_without_a_device_fails_cleanly_before_the_study_starts() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mapping = root.join("config/input/g29.toml");
+    let dir = scratch("no-device");
+    let mut up = Up::start(
+        &dir,
+        &unique_session("no-device"),
+        "P-01",
+        &["--input", &format!("gamepad:{}", mapping.display())],
+    )
+    .unwrap();
+    let status = up.wait(Duration::from_secs(60)).unwrap();
+    let lines = up.lines().join("\n");
+    assert!(!status.success(), "{lines}");
+    assert!(lines.contains("input ended before it was ready"), "{lines}");
+    assert!(
+        lines.contains("no game controller or wheel connected"),
+        "{lines}"
+    );
+    assert!(
+        up.pid_of("coach").is_none(),
+        "the study must not start: {lines}"
+    );
+    std::thread::sleep(Duration::from_millis(100));
+    for pid in up.all_pids() {
+        assert!(!alive(pid), "process {pid} left running");
+    }
+}

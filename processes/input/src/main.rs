@@ -2,6 +2,7 @@
 //! selectable source. The simulated student is core's pilot with the participant's seeded
 //! human errors; it sees exactly the observation an in-process driver would.
 
+mod gamepad;
 mod sources;
 
 use anyhow::{Result, bail};
@@ -20,6 +21,8 @@ pub enum SourceKind {
     Simulated,
     /// The student channel of an earlier recording (`--replay FILE`).
     Replay,
+    /// A game controller or a wheel with pedals (`--mapping FILE.toml`, e.g. config/input/g29.toml).
+    Gamepad,
 }
 
 #[derive(Parser, Debug)]
@@ -32,9 +35,57 @@ struct Cli {
     /// The recording whose student channel `--source replay` plays back.
     #[arg(long)]
     replay: Option<PathBuf>,
+    /// The axis mapping of `--source gamepad`.
+    #[arg(long)]
+    mapping: Option<PathBuf>,
+    /// Print the events of every connected controller (to write a mapping), then exit on Ctrl-C.
+    #[arg(long)]
+    probe: bool,
+}
+
+/// `--probe`: every axis and button event, with the evdev code a mapping file names.
+fn probe() -> Result<()> {
+    let mut gilrs = gilrs::GilrsBuilder::new()
+        .with_default_filters(false)
+        .build()
+        .map_err(|e| anyhow::anyhow!("cannot open game controllers: {e}"))?;
+    let names: Vec<String> = gilrs
+        .gamepads()
+        .map(|(id, g)| format!("{id}: {}", g.name()))
+        .collect();
+    if names.is_empty() {
+        bail!("no game controller or wheel connected");
+    }
+    println!("connected: {}", names.join(", "));
+    loop {
+        if let Some(ev) = gilrs.next_event_blocking(Some(Duration::from_millis(200))) {
+            match ev.event {
+                gilrs::EventType::AxisChanged(_, v, code) => {
+                    println!(
+                        "{}: axis kind {} code {:#x} = {v:+.3}",
+                        ev.id,
+                        code.into_u32() >> 16,
+                        code.into_u32() & 0xffff
+                    )
+                }
+                gilrs::EventType::ButtonPressed(_, code) => {
+                    println!(
+                        "{}: button kind {} code {:#x} pressed",
+                        ev.id,
+                        code.into_u32() >> 16,
+                        code.into_u32() & 0xffff
+                    )
+                }
+                _ => {}
+            }
+        }
+    }
 }
 
 fn run(cli: Cli) -> Result<()> {
+    if cli.probe {
+        return probe();
+    }
     let config = cli.common.study()?;
     let track = cli.common.track()?;
     let mut source: Box<dyn Source> = match (cli.source, &cli.replay) {
@@ -45,6 +96,10 @@ fn run(cli: Cli) -> Result<()> {
         )),
         (SourceKind::Replay, Some(path)) => Box::new(sources::Replay::open(path)?),
         (SourceKind::Replay, None) => bail!("--source replay needs --replay FILE.mcap"),
+        (SourceKind::Gamepad, _) => match &cli.mapping {
+            Some(path) => Box::new(gamepad::Gamepad::open(path)?),
+            None => bail!("--source gamepad needs --mapping FILE.toml (see config/input/)"),
+        },
     };
     let bus = Bus::new(&cli.common.session, "input")?;
     let states: Subscriber<SimState> = bus.subscriber()?;
@@ -74,6 +129,7 @@ fn run(cli: Cli) -> Result<()> {
                     current = Some((s.trial, s.run));
                 }
                 let u = source.command(&s);
+                let reset_request = source.reset_request() as u8;
                 out.send(&StudentInput {
                     tick: s.tick,
                     steer: u.steer,
@@ -81,7 +137,7 @@ fn run(cli: Cli) -> Result<()> {
                     brake: u.brake,
                     trial: s.trial,
                     source: code,
-                    reset_request: 0,
+                    reset_request,
                     reserved: [0; 2],
                 })?;
             }

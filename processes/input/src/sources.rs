@@ -21,6 +21,10 @@ pub trait Source {
     fn code(&self) -> InputSourceCode;
     fn new_run(&mut self);
     fn command(&mut self, state: &SimState) -> Controls;
+    /// Whether the student asked, since the last call, to be put back at the start.
+    fn reset_request(&mut self) -> bool {
+        false
+    }
     /// A line for the log when the process ends.
     fn report(&self) -> String {
         String::new()

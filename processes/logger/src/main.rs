@@ -8,7 +8,9 @@
 //!   to its last flush. Nothing after that is lost either: the logger subscribes with a buffer
 //!   of [`LIVE_BUFFER`] samples, so once it is dead the publishers block after at most that
 //!   many more samples (they retry until delivered); the supervisor starts a successor with
-//!   `--resume` and only then removes the dead logger's ports. The successor subscribes with
+//!   `--resume` and only then removes the dead logger's ports (the successor's node is made
+//!   with iceoryx2's clean-up of dead nodes on creation and on service open turned off, which
+//!   would otherwise unblock the publishers before it is subscribed). The successor subscribes with
 //!   the full buffer and receives the topics' history of 1024 samples, which reaches back
 //!   past the last flush (at most FLUSH_TICKS + LIVE_BUFFER + one batch of samples before the
 //!   newest). The two files overlap a little; together they hold every message.
@@ -68,7 +70,7 @@ fn run(cli: Cli) -> Result<()> {
     };
     let mut rec = recorder::Recorder::create(&cli.output)?;
     rec.write_start(&cli.common, &cli.input, &cli.clock, &study_text)?;
-    let bus = Bus::new(&cli.common.session, "logger")?;
+    let bus = Bus::with_cleanup(&cli.common.session, "logger", !cli.resume)?;
     let buffer = if cli.resume {
         zcoach_runtime::bus::BUFFER
     } else {

@@ -39,12 +39,24 @@ impl Bus {
     /// Joins session `session` (service names are `zcoach/<session>/<topic>`, so sessions and
     /// parallel tests never see each other) as node `process`.
     pub fn new(session: &str, process: &str) -> Result<Self> {
+        Self::with_cleanup(session, process, true)
+    }
+
+    /// Like [`Bus::new`]; with `clean_dead = false` the node does not remove dead processes'
+    /// ports when it is created or opens a service (iceoryx2 does by default). A restarted
+    /// logger joins that way, so the publishers stay blocked on its dead predecessor's full
+    /// buffer until it is subscribed and the supervisor cleans up.
+    pub fn with_cleanup(session: &str, process: &str, clean_dead: bool) -> Result<Self> {
         // iceoryx2 warns that no config file was loaded on every start; only errors matter here.
         set_log_level_from_env_or(LogLevel::Error);
         let name = NodeName::new(&format!("zcoach-{process}"))
             .map_err(|e| anyhow::anyhow!("node name for {process}: {e:?}"))?;
+        let mut config = Config::global_config().clone();
+        config.global.node.cleanup_dead_nodes_on_creation &= clean_dead;
+        config.global.service.cleanup_dead_nodes_on_open &= clean_dead;
         let node = NodeBuilder::new()
             .name(&name)
+            .config(&config)
             .create::<Ipc>()
             .map_err(|e| anyhow::anyhow!("iceoryx2 node for {process}: {e:?}"))?;
         Ok(Self {

@@ -24,7 +24,7 @@ use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEve
 use zcoach_schemas::{CoachEvent, SimEvent, SystemEvent};
 
 /// Input sources the set can run with, as `--input` spells them.
-const INPUT_SOURCES: [&str; 2] = ["simulated", "replay:FILE.mcap"];
+const INPUT_SOURCES: [&str; 3] = ["simulated", "replay:FILE.mcap", "gamepad:MAPPING.toml"];
 
 /// The input process's arguments for an `--input` value, checked before anything starts.
 fn input_source_args(input: &str) -> Result<Vec<String>> {
@@ -49,6 +49,16 @@ fn input_source_args(input: &str) -> Result<Vec<String>> {
             path.into(),
         ]);
     }
+    if let Some(path) = input.strip_prefix("gamepad:") {
+        // The input process checks the mapping and the device before it says it is ready.
+        std::fs::metadata(path).with_context(|| format!("input mapping {path}: cannot read it"))?;
+        return Ok(vec![
+            "--source".into(),
+            "gamepad".into(),
+            "--mapping".into(),
+            path.into(),
+        ]);
+    }
     bail!(
         "unknown input source \"{input}\" (available: {})",
         INPUT_SOURCES.join(", ")
@@ -63,8 +73,9 @@ fn input_source_args(input: &str) -> Result<Vec<String>> {
 pub struct Cli {
     #[command(flatten)]
     common: CommonArgs,
-    /// Student input: `simulated` (core's novice for the participant) or `replay:FILE.mcap`
-    /// (the student channel of a recording).
+    /// Student input: `simulated` (core's novice for the participant), `replay:FILE.mcap`
+    /// (the student channel of a recording) or `gamepad:MAPPING.toml` (a game controller or a
+    /// wheel with pedals; mappings in config/input/).
     #[arg(long, default_value = "simulated")]
     input: String,
     /// Real-time clock (20 Hz, see --rate) instead of lockstep.

@@ -1,0 +1,341 @@
+//! A game controller or a steering wheel with pedals, through `gilrs` (evdev on Linux).
+//!
+//! A mapping file (TOML) names the evdev axis of each channel, the raw values at the ends of
+//! its travel (gilrs normalises every absolute axis to [-1, 1]), a dead zone and a reset
+//! button; `config/input/g29.toml` is the Logitech G29's, `config/input/xbox.toml` a common
+//! game pad's. Mapping is pure (`AxisMap`) and tested; reading the device is gilrs.
+
+use anyhow::{Context, Result, bail};
+use gilrs::{EventType, Gilrs, GilrsBuilder};
+use serde::Deserialize;
+use std::collections::HashMap;
+use std::path::Path;
+use zcoach_core::control::Controls;
+use zcoach_schemas::SimState;
+use zcoach_schemas::codes::InputSourceCode;
+
+/// evdev event kinds, as gilrs packs them into a code (`kind << 16 | code`).
+const EV_KEY: u32 = 1;
+const EV_ABS: u32 = 3;
+
+/// The evdev names a mapping file may use.
+fn evdev_code(name: &str) -> Option<u32> {
+    let abs = [
+        ("ABS_X", 0x00),
+        ("ABS_Y", 0x01),
+        ("ABS_Z", 0x02),
+        ("ABS_RX", 0x03),
+        ("ABS_RY", 0x04),
+        ("ABS_RZ", 0x05),
+        ("ABS_THROTTLE", 0x06),
+        ("ABS_RUDDER", 0x07),
+        ("ABS_WHEEL", 0x08),
+        ("ABS_GAS", 0x09),
+        ("ABS_BRAKE", 0x0a),
+    ];
+    let keys = [
+        ("BTN_TRIGGER", 0x120),
+        ("BTN_THUMB", 0x121),
+        ("BTN_THUMB2", 0x122),
+        ("BTN_TOP", 0x123),
+        ("BTN_TOP2", 0x124),
+        ("BTN_PINKIE", 0x125),
+        ("BTN_BASE", 0x126),
+        ("BTN_BASE2", 0x127),
+        ("BTN_SOUTH", 0x130),
+        ("BTN_EAST", 0x131),
+        ("BTN_NORTH", 0x133),
+        ("BTN_WEST", 0x134),
+        ("BTN_SELECT", 0x13a),
+        ("BTN_START", 0x13b),
+    ];
+    abs.iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, c)| (EV_ABS << 16) | c)
+        .or_else(|| {
+            keys.iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, c)| (EV_KEY << 16) | c)
+        })
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisConfig {
+    /// evdev axis name (`ABS_X`, `ABS_Z`, ...).
+    pub axis: String,
+    /// Normalised value at one end of the travel: pedal released, or steering at full left.
+    pub from: f64,
+    /// Normalised value at the other end: pedal pressed, or steering at full right.
+    pub to: f64,
+    /// Fraction of the travel ignored at the rest position.
+    #[serde(default)]
+    pub deadzone: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GamepadConfig {
+    /// Use the first connected device whose name contains this (any device when omitted).
+    #[serde(default)]
+    pub device: Option<String>,
+    pub steer: AxisConfig,
+    pub throttle: AxisConfig,
+    pub brake: AxisConfig,
+    /// Button that asks to be put back at the start during practice.
+    #[serde(default)]
+    pub reset_button: Option<String>,
+}
+
+/// One channel's mapping from a normalised axis value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisMap {
+    pub code: u32,
+    from: f64,
+    to: f64,
+    deadzone: f64,
+}
+
+impl AxisMap {
+    fn new(c: &AxisConfig, what: &str) -> Result<Self> {
+        let code = evdev_code(&c.axis)
+            .filter(|code| code >> 16 == EV_ABS)
+            .with_context(|| {
+                format!(
+                    "[{what}] axis \"{}\" is not an evdev ABS_ axis name",
+                    c.axis
+                )
+            })?;
+        if !(c.from.is_finite() && c.to.is_finite()) || c.from == c.to {
+            bail!("[{what}] from and to must be two different numbers");
+        }
+        if !(0.0..0.5).contains(&c.deadzone) {
+            bail!("[{what}] deadzone must be in [0, 0.5), got {}", c.deadzone);
+        }
+        Ok(Self {
+            code,
+            from: c.from,
+            to: c.to,
+            deadzone: c.deadzone,
+        })
+    }
+
+    /// Fraction of the travel from `from` to `to`, in [0, 1].
+    fn travel(&self, raw: f64) -> f64 {
+        ((raw - self.from) / (self.to - self.from)).clamp(0.0, 1.0)
+    }
+
+    /// A pedal: 0 released (within the dead zone), 1 pressed.
+    pub fn pedal(&self, raw: f64) -> f64 {
+        let t = self.travel(raw);
+        if t <= self.deadzone {
+            0.0
+        } else {
+            (t - self.deadzone) / (1.0 - self.deadzone)
+        }
+    }
+
+    /// The wheel: +1 at full left (`from`), -1 at full right (`to`), 0 within the dead zone
+    /// around the centre (the study's convention: positive steers left).
+    pub fn steer(&self, raw: f64) -> f64 {
+        let s = 1.0 - 2.0 * self.travel(raw);
+        if s.abs() <= self.deadzone {
+            0.0
+        } else {
+            s.signum() * (s.abs() - self.deadzone) / (1.0 - self.deadzone)
+        }
+    }
+}
+
+/// The three channels and the reset button of a mapping file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mapping {
+    pub steer: AxisMap,
+    pub throttle: AxisMap,
+    pub brake: AxisMap,
+    pub reset: Option<u32>,
+    pub device: Option<String>,
+}
+
+impl Mapping {
+    pub fn parse(source: &str, text: &str) -> Result<Self> {
+        let c: GamepadConfig =
+            toml::from_str(text).map_err(|e| anyhow::anyhow!("input mapping {source}: {e}"))?;
+        let m = (|| -> Result<Self> {
+            let reset = match &c.reset_button {
+                Some(name) => Some(
+                    evdev_code(name)
+                        .filter(|code| code >> 16 == EV_KEY)
+                        .with_context(|| {
+                            format!("reset_button \"{name}\" is not an evdev BTN_ name")
+                        })?,
+                ),
+                None => None,
+            };
+            Ok(Self {
+                steer: AxisMap::new(&c.steer, "steer")?,
+                throttle: AxisMap::new(&c.throttle, "throttle")?,
+                brake: AxisMap::new(&c.brake, "brake")?,
+                reset,
+                device: c.device.clone(),
+            })
+        })()
+        .map_err(|e| anyhow::anyhow!("input mapping {source}: {e:#}"))?;
+        Ok(m)
+    }
+
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read input mapping {}", path.display()))?;
+        Self::parse(&path.display().to_string(), &text)
+    }
+
+    /// The command for the latest axis values (by code); an axis never moved reads as its rest.
+    pub fn controls(&self, axes: &HashMap<u32, f64>) -> Controls {
+        let get = |m: &AxisMap, rest: f64| axes.get(&m.code).copied().unwrap_or(rest);
+        Controls {
+            steer: self
+                .steer
+                .steer(get(&self.steer, (self.steer.from + self.steer.to) / 2.0)),
+            throttle: self.throttle.pedal(get(&self.throttle, self.throttle.from)),
+            brake: self.brake.pedal(get(&self.brake, self.brake.from)),
+        }
+    }
+}
+
+/// The connected device, read between ticks.
+pub struct Gamepad {
+    gilrs: Gilrs,
+    mapping: Mapping,
+    device: gilrs::GamepadId,
+    axes: HashMap<u32, f64>,
+    reset_pressed: bool,
+}
+
+impl Gamepad {
+    pub fn open(path: &Path) -> Result<Self> {
+        let mapping = Mapping::load(path)?;
+        let gilrs = GilrsBuilder::new()
+            .with_default_filters(false)
+            .build()
+            .map_err(|e| anyhow::anyhow!("cannot open game controllers: {e}"))?;
+        let names: Vec<String> = gilrs
+            .gamepads()
+            .map(|(_, g)| g.name().to_string())
+            .collect();
+        let device = gilrs
+            .gamepads()
+            .find(|(_, g)| mapping.device.as_deref().is_none_or(|d| g.name().contains(d)))
+            .map(|(id, _)| id)
+            .with_context(|| match &mapping.device {
+                Some(d) if !names.is_empty() => {
+                    format!("no connected game controller matches \"{d}\" (connected: {})", names.join(", "))
+                }
+                _ => "no game controller or wheel connected (none found under /dev/input; check the device and its permissions)".to_string(),
+            })?;
+        Ok(Self {
+            gilrs,
+            mapping,
+            device,
+            axes: HashMap::new(),
+            reset_pressed: false,
+        })
+    }
+
+    fn poll(&mut self) {
+        while let Some(ev) = self.gilrs.next_event() {
+            if ev.id != self.device {
+                continue;
+            }
+            match ev.event {
+                EventType::AxisChanged(_, v, code) => {
+                    self.axes.insert(code.into_u32(), v as f64);
+                }
+                EventType::ButtonPressed(_, code)
+                    if Some(code.into_u32()) == self.mapping.reset =>
+                {
+                    self.reset_pressed = true;
+                }
+                _ => {}
+            }
+        }
+    }
+}
+
+impl super::sources::Source for Gamepad {
+    fn code(&self) -> InputSourceCode {
+        InputSourceCode::Gamepad
+    }
+
+    fn new_run(&mut self) {}
+
+    fn command(&mut self, _state: &SimState) -> Controls {
+        self.poll();
+        self.mapping.controls(&self.axes)
+    }
+
+    fn reset_request(&mut self) -> bool {
+        std::mem::take(&mut self.reset_pressed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const G29: &str = include_str!("../../../config/input/g29.toml");
+    const XBOX: &str = include_str!("../../../config/input/xbox.toml");
+
+    #[test]
+    fn the_g29_mapping_reads_wheel_and_pedals() {
+        let m = Mapping::parse("g29.toml", G29).unwrap();
+        let mut axes = HashMap::new();
+        // At rest: centred wheel, pedals up.
+        assert_eq!(
+            m.controls(&axes),
+            Controls {
+                steer: 0.0,
+                throttle: 0.0,
+                brake: 0.0
+            }
+        );
+        // Full left lock, gas floored, brake half down.
+        axes.insert(m.steer.code, -1.0);
+        axes.insert(m.throttle.code, -1.0);
+        axes.insert(m.brake.code, 0.0);
+        let c = m.controls(&axes);
+        assert_eq!(c.steer, 1.0, "full left is +1");
+        assert_eq!(c.throttle, 1.0);
+        assert!((c.brake - 0.5).abs() < 0.05, "{}", c.brake);
+        axes.insert(m.steer.code, 1.0);
+        assert_eq!(m.controls(&axes).steer, -1.0);
+        assert!(m.reset.is_some());
+    }
+
+    #[test]
+    fn dead_zones_and_clamping() {
+        let m = Mapping::parse("xbox.toml", XBOX).unwrap();
+        let mut axes = HashMap::new();
+        axes.insert(m.steer.code, 0.05);
+        axes.insert(m.throttle.code, -0.99);
+        axes.insert(m.brake.code, 7.0);
+        let c = m.controls(&axes);
+        assert_eq!(c.steer, 0.0, "inside the steering dead zone");
+        assert_eq!(c.throttle, 0.0, "a trigger at rest");
+        assert_eq!(c.brake, 1.0, "out-of-range values clamp");
+        axes.insert(m.steer.code, 0.55);
+        let s = m.controls(&axes).steer;
+        assert!(s < 0.0 && s > -0.55, "{s}");
+    }
+
+    #[test]
+    fn bad_mappings_name_the_problem() {
+        let e = Mapping::parse("m.toml", &G29.replace("ABS_Z", "ABS_Q")).unwrap_err();
+        assert!(format!("{e:#}").contains("ABS_Q"), "{e:#}");
+        let e = Mapping::parse("m.toml", "[steer]\naxis = \"ABS_X\"\n").unwrap_err();
+        assert!(format!("{e:#}").contains("m.toml"), "{e:#}");
+        let e = Mapping::parse("m.toml", &G29.replace("deadzone = 0.02", "deadzone = 0.9"))
+            .unwrap_err();
+        assert!(format!("{e:#}").contains("deadzone"), "{e:#}");
+    }
+}
