@@ -3,6 +3,7 @@
 //! human errors; it sees exactly the observation an in-process driver would.
 
 mod gamepad;
+mod keyboard;
 mod sources;
 
 use anyhow::{Result, bail};
@@ -23,6 +24,8 @@ pub enum SourceKind {
     Replay,
     /// A game controller or a wheel with pedals (`--mapping FILE.toml`, e.g. config/input/g29.toml).
     Gamepad,
+    /// The terminal's keyboard (arrows, space, r, q).
+    Keyboard,
 }
 
 #[derive(Parser, Debug)]
@@ -100,6 +103,7 @@ fn run(cli: Cli) -> Result<()> {
             Some(path) => Box::new(gamepad::Gamepad::open(path)?),
             None => bail!("--source gamepad needs --mapping FILE.toml (see config/input/)"),
         },
+        (SourceKind::Keyboard, _) => Box::new(keyboard::Keyboard::open()?),
     };
     let bus = Bus::new(&cli.common.session, "input")?;
     let states: Subscriber<SimState> = bus.subscriber()?;

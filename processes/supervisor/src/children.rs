@@ -29,6 +29,9 @@ pub struct Proc {
     /// Exited with status 0.
     pub done: bool,
     pub log: PathBuf,
+    /// Run in a process group of its own (all but a keyboard input process, which must stay in
+    /// the terminal's foreground group to read it).
+    pub own_group: bool,
 }
 
 /// Whether a death mid-session can be repaired by starting the process again. The sim and the
@@ -58,6 +61,7 @@ impl Proc {
             ready: false,
             done: false,
             log: log_dir.join(format!("{}.log", code.name())),
+            own_group: true,
         }
     }
 
@@ -66,7 +70,7 @@ impl Proc {
     }
 
     /// Starts the process: own process group (the terminal's Ctrl-C goes to the supervisor,
-    /// which stops the set in order), SIGTERM if the supervisor dies, stderr appended to its
+    /// which stops the set in order; a keyboard reader turns Ctrl-C into a SIGINT to it), SIGTERM if the supervisor dies, stderr appended to its
     /// log file, stdout read line by line into `lines`.
     pub fn spawn(&mut self, bin_dir: &Path, lines: Sender<Line>) -> Result<()> {
         let bin = bin_dir.join(binary_name(self.code));
@@ -79,8 +83,10 @@ impl Proc {
         cmd.args(&self.args)
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
-            .stderr(log)
-            .process_group(0);
+            .stderr(log);
+        if self.own_group {
+            cmd.process_group(0);
+        }
         // SAFETY: only async-signal-safe work between fork and exec (one prctl call).
         unsafe {
             cmd.pre_exec(|| {

@@ -24,7 +24,12 @@ use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEve
 use zcoach_schemas::{CoachEvent, SimEvent, SystemEvent};
 
 /// Input sources the set can run with, as `--input` spells them.
-const INPUT_SOURCES: [&str; 3] = ["simulated", "replay:FILE.mcap", "gamepad:MAPPING.toml"];
+const INPUT_SOURCES: [&str; 4] = [
+    "simulated",
+    "replay:FILE.mcap",
+    "gamepad:MAPPING.toml",
+    "keyboard",
+];
 
 /// The input process's arguments for an `--input` value, checked before anything starts.
 fn input_source_args(input: &str) -> Result<Vec<String>> {
@@ -48,6 +53,12 @@ fn input_source_args(input: &str) -> Result<Vec<String>> {
             "--replay".into(),
             path.into(),
         ]);
+    }
+    if input == "keyboard" {
+        if !std::path::Path::new("/dev/tty").exists() || std::fs::File::open("/dev/tty").is_err() {
+            bail!("keyboard input needs a terminal, and /dev/tty cannot be opened");
+        }
+        return Ok(vec!["--source".into(), "keyboard".into()]);
     }
     if let Some(path) = input.strip_prefix("gamepad:") {
         // The input process checks the mapping and the device before it says it is ready.
@@ -75,7 +86,8 @@ pub struct Cli {
     common: CommonArgs,
     /// Student input: `simulated` (core's novice for the participant), `replay:FILE.mcap`
     /// (the student channel of a recording) or `gamepad:MAPPING.toml` (a game controller or a
-    /// wheel with pedals; mappings in config/input/).
+    /// wheel with pedals; mappings in config/input/) or `keyboard`. A person at the controls
+    /// implies the real-time clock.
     #[arg(long, default_value = "simulated")]
     input: String,
     /// Real-time clock (20 Hz, see --rate) instead of lockstep.
@@ -398,6 +410,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
     cli.common.track()?;
     cli.common.participant_field()?;
     let input_source = input_source_args(&cli.input)?;
+    let human = cli.input == "keyboard" || cli.input.starts_with("gamepad:");
+    let keyboard = cli.input == "keyboard";
+    let realtime = cli.realtime || human;
+    if human && !cli.realtime {
+        eprintln!(
+            "zcoach-supervisor: {} input drives in real time ({} Hz)",
+            cli.input, cli.rate
+        );
+    }
     let bin_dir = match &cli.bin_dir {
         Some(d) => d.clone(),
         None => std::env::current_exe()?
@@ -442,13 +463,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
         );
     }
     let common = common_args(&cli.common);
-    let clock = if cli.realtime { "realtime" } else { "lockstep" };
+    let clock = if realtime { "realtime" } else { "lockstep" };
     let mut sim_args = common.clone();
     sim_args.extend([
         "--stats".to_string(),
         log_dir.join("sim-stats.json").display().to_string(),
     ]);
-    if cli.realtime {
+    if realtime {
         sim_args.extend([
             "--realtime".to_string(),
             "--rate".to_string(),
@@ -487,7 +508,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
         output: output.clone(),
         max_restarts: cli.max_restarts,
     };
-    let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+    if keyboard {
+        // It reads the terminal, so it stays in the terminal's foreground process group.
+        sup.proc_mut(ProcessCode::Input).own_group = false;
+    }
+    // The status line would garble a terminal in raw mode (keyboard input).
+    let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) && !keyboard {
         ProgressBar::new_spinner()
     } else {
         ProgressBar::hidden()
