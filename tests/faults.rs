@@ -313,3 +313,32 @@ fn a_gamepad_session_without_a_device_fails_cleanly_before_the_study_starts() {
         assert!(!alive(pid), "process {pid} left running");
     }
 }
+
+#[test]
+fn stale_resources_of_a_killed_set_are_cleaned_on_the_next_start() {
+    let (mut up, dir) = start_long("stale");
+    // Kill everything outright, children first (a dying supervisor would SIGTERM them).
+    let pids = up.all_pids();
+    for pid in &pids {
+        kill(Pid::from_raw(*pid), Signal::SIGKILL).unwrap();
+    }
+    kill(Pid::from_raw(up.child.id() as i32), Signal::SIGKILL).unwrap();
+    let _ = up.wait(Duration::from_secs(10));
+    std::thread::sleep(Duration::from_millis(100));
+    // The same session again: its iceoryx2 services still hold the dead processes' nodes.
+    let study = dir.join("study.toml");
+    let short = short_study(&dir, 2.0, 2.0, "self-practice");
+    assert_eq!(study, short);
+    let mut again = Up::start(
+        &dir,
+        &up.session,
+        "P-09",
+        &["--study", short.to_str().unwrap()],
+    )
+    .unwrap();
+    let status = again.wait(Duration::from_secs(120)).unwrap();
+    let lines = again.lines().join("\n");
+    assert!(status.success(), "{lines}");
+    assert!(lines.contains("removed stale resources of"), "{lines}");
+    assert!(Recording::read(&again.recording()).is_ok());
+}
