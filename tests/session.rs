@@ -230,6 +230,7 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
         &VehicleParams::default(),
         &config,
         PARTICIPANT,
+        None,
         |_| {},
     );
     assert_eq!(
@@ -314,4 +315,99 @@ fn replaying_the_sample_recordings_student_channel_reproduces_the_session() {
         );
     }
     assert_eq!(replayed.metadata["run"]["input"], input);
+}
+
+/// A skills file cut from the expert's racing line: 300 m segments with skill probabilities
+/// that rotate, as the CompILE tool would write one.
+fn skills_file(dir: &std::path::Path) -> std::path::PathBuf {
+    use zcoach_core::expert::RacePlan;
+    use zcoach_core::protocol::{SKILLS_FORMAT, SkillSegment, SkillsFile};
+    let track = Track::default_circuit();
+    let plan = RacePlan::compute(&track, &VehicleParams::default());
+    let seg_len = 300.0;
+    let n = (track.length() / seg_len).ceil() as usize;
+    let probs = [[0.6, 0.2, 0.2], [0.2, 0.6, 0.2], [0.2, 0.2, 0.6]];
+    let mut segments: Vec<SkillSegment> = (0..n)
+        .map(|i| SkillSegment {
+            start_s: i as f64 * seg_len,
+            end_s: ((i + 1) as f64 * seg_len).min(track.length()),
+            p_steer: probs[i % 3][0],
+            p_throttle: probs[i % 3][1],
+            p_brake: probs[i % 3][2],
+            expert: Vec::new(),
+        })
+        .collect();
+    let mut hint = None;
+    for p in plan.path().points() {
+        let proj = track.project(*p, hint);
+        hint = Some(proj.segment);
+        let i = ((proj.s / seg_len) as usize).min(n - 1);
+        segments[i].expert.push([p.x, p.y]);
+    }
+    let file = SkillsFile {
+        format: SKILLS_FORMAT.into(),
+        segments,
+    };
+    let path = dir.join("skills.json");
+    std::fs::write(&path, serde_json::to_string(&file).unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn with_a_skills_file_the_coach_ranks_skills_by_zpd_as_the_headless_session_does() {
+    let dir = scratch("skills");
+    let study = short_study(&dir, 30.0, 10.0, "skill-sa");
+    let skills = skills_file(&dir);
+    let session = unique_session("skills");
+    let mut up = Up::start(
+        &dir,
+        &session,
+        PARTICIPANT,
+        &[
+            "--study",
+            study.to_str().unwrap(),
+            "--skills",
+            skills.to_str().unwrap(),
+        ],
+    )
+    .unwrap();
+    assert!(
+        up.wait(Duration::from_secs(300)).unwrap().success(),
+        "{}",
+        up.lines().join("\n")
+    );
+    let rec = Recording::read(&up.recording()).unwrap();
+    let scores = rec
+        .coach_events
+        .iter()
+        .find(|e| e.kind == CoachEventKind::ZpdScores.code())
+        .expect("zpd scores published");
+    assert_eq!(scores.from_skills, 1);
+    let text = std::fs::read_to_string(&skills).unwrap();
+    let file = zcoach_core::protocol::SkillsFile::parse("skills.json", &text).unwrap();
+    let config: StudyConfig = load_study(&study).unwrap();
+    let headless = run_session(
+        &Track::default_circuit(),
+        &VehicleParams::default(),
+        &config,
+        PARTICIPANT,
+        Some(&file),
+        |_| {},
+    );
+    let choice = headless.skill.expect("a skill");
+    assert_eq!(
+        [scores.zpd_steer, scores.zpd_throttle, scores.zpd_brake],
+        choice.scores
+    );
+    assert!(
+        choice.scores.iter().any(|s| *s != 0.0),
+        "zpd saw no segment: {:?}",
+        choice.scores
+    );
+    let practice = rec.commands.iter().find(|c| c.stage == 4).unwrap();
+    assert_eq!(
+        ChannelCode::from_code(practice.skill).map(|c| c.name()),
+        Some(choice.skill.name()),
+        "coached practice leaves the zpd argmax to the student"
+    );
 }

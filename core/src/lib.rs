@@ -16,6 +16,7 @@
 //! - [`session`]: a whole session in lockstep, in the order the process set runs it.
 
 pub mod agent;
+pub mod analysis;
 pub mod blend;
 pub mod control;
 pub mod drivers;

@@ -13,9 +13,10 @@ use crate::drivers::Driver;
 use crate::drivers::pilot::Pilot;
 use crate::drivers::student::{Population, StudentProfile};
 use crate::expert::{RacePlan, demonstrations};
+use crate::geom::Vec2;
 use crate::protocol::{
-    Condition, DisagreementTally, EndReason, Protocol, SkillChoice, StudyConfig, TickOutcome,
-    TrialClock, TrialPlan, participant_seed,
+    Condition, DisagreementTally, EndReason, Protocol, SkillChoice, SkillsFile, Stage, StudyConfig,
+    TickOutcome, Trace, TrialClock, TrialPlan, participant_seed, zpd,
 };
 use crate::sim::Sim;
 use crate::track::Track;
@@ -91,6 +92,8 @@ pub struct SessionRecord {
     pub condition: Condition,
     pub profile: StudentProfile,
     pub skill: Option<SkillChoice>,
+    /// The skill was ranked by zpd from a skills file (otherwise by the fallback).
+    pub skill_from_file: bool,
     pub trials: Vec<TrialOutcome>,
     pub ticks: Vec<TickRecord>,
 }
@@ -100,12 +103,28 @@ pub fn blend_for(mode: Mode) -> Blend {
     Blend::new(mode)
 }
 
-/// Runs every trial of `participant`'s protocol with the simulated student.
+/// The SkillSA skill before coached practice: zpd (eq. 3) from the skills file when there is
+/// one, else the fallback tally. The coach process calls this too.
+pub fn choose_skill(
+    skills: Option<&SkillsFile>,
+    tally: &DisagreementTally,
+    assisted: &[Trace],
+    unassisted: &[Trace],
+) -> SkillChoice {
+    match skills {
+        Some(f) => zpd(f, assisted, unassisted),
+        None => tally.choose(),
+    }
+}
+
+/// Runs every trial of `participant`'s protocol with the simulated student; `skills` ranks
+/// the SkillSA skill by zpd as the coach does with `--skills`.
 pub fn run_session(
     track: &Track,
     car: &VehicleParams,
     config: &StudyConfig,
     participant: &str,
+    skills: Option<&SkillsFile>,
     mut on_tick: impl FnMut(u64),
 ) -> SessionRecord {
     let plan = Arc::new(RacePlan::compute(track, car));
@@ -114,18 +133,21 @@ pub fn run_session(
     let mut agent = agent(expert_demonstrations(track, car, plan, config.seed));
     let mut tally = DisagreementTally::default();
     let mut skill: Option<SkillChoice> = None;
+    let (mut assisted, mut unassisted): (Vec<Trace>, Vec<Trace>) = (Vec::new(), Vec::new());
     let mut record = SessionRecord {
         condition: protocol.condition(),
         profile,
         skill: None,
+        skill_from_file: skills.is_some(),
         trials: Vec::new(),
         ticks: Vec::new(),
     };
     let mut tick = 0u64;
     for trial in 0..protocol.trial_count() {
         if protocol.needs_skill(trial) && skill.is_none() {
-            skill = Some(tally.choose());
+            skill = Some(choose_skill(skills, &tally, &assisted, &unassisted));
         }
+        let mut trace = Trace::default();
         let plan = protocol
             .trial(trial, skill.map(|s| s.skill))
             .expect("trial inside the protocol");
@@ -166,6 +188,7 @@ pub fn run_session(
             if protocol.informs_skill(trial) {
                 tally.add(u_student, out.controls);
             }
+            trace.push(s, Vec2::new(sim.state().x, sim.state().y));
             let events = sim.events();
             if let Some(t) = events.lap_completed {
                 lap_time = Some(t);
@@ -186,6 +209,11 @@ pub fn run_session(
                 TickOutcome::Over(reason) => break reason,
             }
         };
+        match protocol.stage(trial) {
+            Some(Stage::Assisted) => assisted.push(trace),
+            Some(Stage::Baseline | Stage::Unassisted) => unassisted.push(trace),
+            _ => {}
+        }
         record.trials.push(TrialOutcome {
             plan,
             reason,
@@ -226,7 +254,7 @@ mod tests {
             stage4: vec![Stage4Mode::SkillSa],
             ..StudyConfig::default()
         };
-        let r = run_session(&track, &car, &config, "P-01", |_| {});
+        let r = run_session(&track, &car, &config, "P-01", None, |_| {});
         assert_eq!(r.trials.len(), 5);
         assert!(r.ticks.windows(2).all(|w| w[1].tick == w[0].tick + 1));
         // 4 s trials: 81 states (t = 0 .. 4.0) each.
@@ -240,7 +268,7 @@ mod tests {
                 assert!((t.applied.get(c) - want).abs() < 1e-12);
             }
         }
-        let again = run_session(&track, &car, &config, "P-01", |_| {});
+        let again = run_session(&track, &car, &config, "P-01", None, |_| {});
         assert_eq!(again, r);
     }
 }

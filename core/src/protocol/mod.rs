@@ -8,10 +8,12 @@
 mod clock;
 mod config;
 mod skill;
+mod zpd;
 
 pub use clock::{EndReason, TickOutcome, TrialClock};
 pub use config::{ConfigError, Stage2Mode, Stage4Mode, StageTrials, StudyConfig};
 pub use skill::{DisagreementTally, SkillChoice};
+pub use zpd::{SKILLS_FORMAT, SkillSegment, SkillsError, SkillsFile, Trace, zpd};
 
 use crate::blend::Mode;
 use crate::control::Channel;
@@ -150,6 +152,11 @@ impl Protocol {
             self.stage_of(trial).map(|(s, _)| s),
             Some(Stage::Baseline | Stage::Unassisted)
         )
+    }
+
+    /// The stage of trial `trial`.
+    pub fn stage(&self, trial: u32) -> Option<Stage> {
+        self.stage_of(trial).map(|(s, _)| s)
     }
 
     fn stage_of(&self, trial: u32) -> Option<(Stage, u32)> {

@@ -6,13 +6,17 @@
 use anyhow::Result;
 use clap::Parser;
 use core::time::Duration;
+use std::collections::BTreeMap;
 use std::collections::VecDeque;
 use std::process::ExitCode;
 use zcoach_core::blend::Mode;
 use zcoach_core::control::Channel;
+use zcoach_core::geom::Vec2;
 use zcoach_core::protocol::{
-    DisagreementTally, Protocol, SkillChoice, Stage2Mode, Stage4Mode, TrialPlan,
+    DisagreementTally, Protocol, SkillChoice, SkillsFile, Stage, Stage2Mode, Stage4Mode, Trace,
+    TrialPlan,
 };
+use zcoach_core::session::choose_skill;
 use zcoach_runtime::convert::{agent_controls, student_controls};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::codes::{
@@ -28,6 +32,10 @@ use zcoach_schemas::{AgentCommand, CoachCommand, CoachEvent, SimEvent, SimState,
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
+    /// CompILE skills file (JSON): rank the SkillSA skill by zpd (eq. 3) instead of the
+    /// fallback.
+    #[arg(long)]
+    skills: Option<std::path::PathBuf>,
 }
 
 fn mode_code(m: Mode) -> (ModeCode, u8) {
@@ -66,6 +74,9 @@ struct Coach {
     commands: Publisher<CoachCommand>,
     events: Publisher<CoachEvent>,
     tally: DisagreementTally,
+    skills: Option<SkillsFile>,
+    /// Stage 1-3 paths by trial, for zpd.
+    traces: BTreeMap<u32, Trace>,
     skill: Option<SkillChoice>,
     current: Option<TrialPlan>,
     last_state: Option<SimState>,
@@ -94,13 +105,23 @@ impl Coach {
     /// Publishes trial `trial` starting at `tick`, or the end of the session.
     fn start(&mut self, trial: u32, tick: u64) -> Result<bool> {
         if self.protocol.needs_skill(trial) && self.skill.is_none() {
-            let choice = self.tally.choose();
+            let (mut assisted, mut unassisted) = (Vec::new(), Vec::new());
+            for (trial, trace) in &self.traces {
+                match self.protocol.stage(*trial) {
+                    Some(Stage::Assisted) => assisted.push(trace.clone()),
+                    Some(Stage::Baseline | Stage::Unassisted) => unassisted.push(trace.clone()),
+                    _ => {}
+                }
+            }
+            let choice = choose_skill(self.skills.as_ref(), &self.tally, &assisted, &unassisted);
+            let from_skills = self.skills.is_some() as u8;
             self.skill = Some(choice);
             let code = channel_code(choice.skill);
             self.event(tick, CoachEventKind::ZpdScores, |e| {
                 e.zpd_steer = choice.scores[0];
                 e.zpd_throttle = choice.scores[1];
                 e.zpd_brake = choice.scores[2];
+                e.from_skills = from_skills;
                 e.skill = code;
             })?;
             self.event(tick, CoachEventKind::SkillChosen, |e| e.skill = code)?;
@@ -147,6 +168,11 @@ fn run(cli: Cli) -> Result<()> {
     let config = cli.common.study()?;
     let participant = cli.common.participant_field()?;
     let protocol = Protocol::new(&config, &cli.common.participant);
+    let skills = cli
+        .skills
+        .as_deref()
+        .map(zcoach_runtime::args::load_skills)
+        .transpose()?;
     let bus = Bus::new(&cli.common.session, "coach")?;
     let sim_events: Subscriber<SimEvent> = bus.subscriber()?;
     let states: Subscriber<SimState> = bus.subscriber()?;
@@ -159,6 +185,8 @@ fn run(cli: Cli) -> Result<()> {
         commands: bus.publisher()?,
         events: bus.publisher()?,
         tally: DisagreementTally::default(),
+        skills,
+        traces: BTreeMap::new(),
         skill: None,
         current: None,
         last_state: None,
@@ -189,7 +217,19 @@ fn run(cli: Cli) -> Result<()> {
             // read, so the drains below see the whole trial before the event is handled.
             let mut over = Vec::new();
             sim_events.drain(|e| over.push(e))?;
-            states.drain(|s| coach.last_state = Some(s))?;
+            states.drain(|s| {
+                if matches!(
+                    coach.protocol.stage(s.trial),
+                    Some(Stage::Baseline | Stage::Assisted | Stage::Unassisted)
+                ) {
+                    coach
+                        .traces
+                        .entry(s.trial)
+                        .or_default()
+                        .push(s.s, Vec2::new(s.x, s.y));
+                }
+                coach.last_state = Some(s);
+            })?;
             students.drain(|s| student_queue.push_back(s))?;
             let mut matched = Vec::new();
             agents.drain(|a| {

@@ -4,7 +4,7 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use std::path::{Path, PathBuf};
-use zcoach_core::protocol::StudyConfig;
+use zcoach_core::protocol::{SkillsFile, StudyConfig};
 use zcoach_core::track::Track;
 
 #[derive(Args, Debug, Clone)]
@@ -59,4 +59,11 @@ pub fn load_track(path: &Path) -> Result<Track> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read track {}", path.display()))?;
     Ok(Track::from_xodr(&path.display().to_string(), &text)?)
+}
+
+/// Reads and checks a CompILE skills file (JSON).
+pub fn load_skills(path: &Path) -> Result<SkillsFile> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read skills file {}", path.display()))?;
+    Ok(SkillsFile::parse(&path.display().to_string(), &text)?)
 }

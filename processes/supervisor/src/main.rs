@@ -99,6 +99,10 @@ pub struct Cli {
     /// Directory for the recording and the process logs.
     #[arg(long, default_value = "sessions")]
     out: PathBuf,
+    /// CompILE skills file (JSON) for the coach's zpd ranking of the SkillSA skill; without it
+    /// the coach uses the documented fallback.
+    #[arg(long)]
+    skills: Option<PathBuf>,
     /// Restarts allowed per process before the session fails.
     #[arg(long, default_value_t = 3)]
     max_restarts: u32,
@@ -410,6 +414,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
     cli.common.track()?;
     cli.common.participant_field()?;
     let input_source = input_source_args(&cli.input)?;
+    if let Some(path) = &cli.skills {
+        zcoach_runtime::args::load_skills(path)?;
+    }
     let human = cli.input == "keyboard" || cli.input.starts_with("gamepad:");
     let keyboard = cli.input == "keyboard";
     let realtime = cli.realtime || human;
@@ -487,6 +494,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
     ]);
     let mut input_args = common.clone();
     input_args.extend(input_source);
+    let mut coach_args = common.clone();
+    if let Some(path) = &cli.skills {
+        coach_args.extend(["--skills".to_string(), path.display().to_string()]);
+    }
     let (line_tx, lines) = channel();
     let mut sup = Supervisor {
         procs: vec![
@@ -494,7 +505,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Proc::new(ProcessCode::Sim, sim_args, &log_dir),
             Proc::new(ProcessCode::Sa, common.clone(), &log_dir),
             Proc::new(ProcessCode::Input, input_args, &log_dir),
-            Proc::new(ProcessCode::Coach, common.clone(), &log_dir),
+            Proc::new(ProcessCode::Coach, coach_args, &log_dir),
         ],
         lines,
         line_tx,

@@ -1,0 +1,102 @@
+//! Dynamic time warping between two trajectories of points, with the step pattern the paper's
+//! cited R/Python `dtw` package calls `symmetric2` (its default):
+//!
+//! `g(i, j) = min(g(i-1, j) + d(i, j), g(i-1, j-1) + 2 d(i, j), g(i, j-1) + d(i, j))`,
+//! `g(1, 1) = 2 d(1, 1)`, with `d` the Euclidean distance. The normalised distance is
+//! `g(n, m) / (n + m)`, the package's `normalizedDistance` for this pattern (symmetric2 is
+//! normalisable by N + M). An optional Sakoe-Chiba band of half-width `w` restricts the
+//! warping to `|i - j * n / m| <= w` (the package's `window.type = "sakoechiba"` on the
+//! diagonal of the n x m grid).
+
+use crate::geom::Vec2;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dtw {
+    /// Accumulated cost g(n, m).
+    pub distance: f64,
+    /// distance / (n + m).
+    pub normalized: f64,
+}
+
+/// DTW of `a` against `b`; `None` when either is empty or the band leaves no path.
+pub fn dtw(a: &[Vec2], b: &[Vec2], band: Option<usize>) -> Option<Dtw> {
+    let (n, m) = (a.len(), b.len());
+    if n == 0 || m == 0 {
+        return None;
+    }
+    let inside = |i: usize, j: usize| match band {
+        None => true,
+        Some(w) => {
+            let diag = j as f64 * (n as f64 - 1.0) / (m as f64 - 1.0).max(1.0);
+            (i as f64 - diag).abs() <= w as f64
+        }
+    };
+    // Two rows of the cost matrix: O(m) memory.
+    let mut prev = vec![f64::INFINITY; m];
+    let mut cur = vec![f64::INFINITY; m];
+    for (i, ai) in a.iter().enumerate() {
+        for j in 0..m {
+            cur[j] = f64::INFINITY;
+            if !inside(i, j) {
+                continue;
+            }
+            let d = (ai - b[j]).norm();
+            cur[j] = if i == 0 && j == 0 {
+                2.0 * d
+            } else {
+                let up = if i > 0 { prev[j] + d } else { f64::INFINITY };
+                let diag = if i > 0 && j > 0 {
+                    prev[j - 1] + 2.0 * d
+                } else {
+                    f64::INFINITY
+                };
+                let left = if j > 0 { cur[j - 1] + d } else { f64::INFINITY };
+                up.min(diag).min(left)
+            };
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    let g = prev[m - 1];
+    g.is_finite().then(|| Dtw {
+        distance: g,
+        normalized: g / (n + m) as f64,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(ys: &[f64]) -> Vec<Vec2> {
+        ys.iter()
+            .enumerate()
+            .map(|(i, y)| Vec2::new(i as f64, *y))
+            .collect()
+    }
+
+    #[test]
+    fn identical_is_zero_and_a_shift_costs_its_distance_per_step() {
+        let a = line(&[0.0, 1.0, 2.0, 1.0]);
+        assert_eq!(dtw(&a, &a, None).unwrap().distance, 0.0);
+        let b: Vec<Vec2> = a.iter().map(|p| p + Vec2::new(0.0, 1.0)).collect();
+        // The diagonal costs 2 d per step under symmetric2: 2 * 4 * 1.
+        let r = dtw(&a, &b, None).unwrap();
+        assert!((r.distance - 8.0).abs() < 1e-12, "{r:?}");
+        assert!((r.normalized - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn warping_absorbs_a_repeated_point_and_the_band_limits_it() {
+        // 1-D values on a fixed x, so only the y distance counts.
+        let p = |ys: &[f64]| ys.iter().map(|y| Vec2::new(0.0, *y)).collect::<Vec<_>>();
+        let a = p(&[0.0, 0.0, 0.0, 1.0, 2.0]);
+        let b = p(&[0.0, 1.0, 2.0]);
+        assert_eq!(dtw(&a, &b, None).unwrap().distance, 0.0);
+        // By hand: within |i - 2j| <= 1 the best path is (0,0) (1,0) (2,1) (3,1) (4,2), which
+        // pays the diagonal step into (2,1) twice the distance 1.
+        assert_eq!(dtw(&a, &b, Some(1)).unwrap().distance, 2.0);
+        // A zero-width band on a 5 x 3 grid leaves no connected path.
+        assert!(dtw(&a, &b, Some(0)).is_none());
+        assert!(dtw(&[], &b, None).is_none());
+    }
+}

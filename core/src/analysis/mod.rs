@@ -1,0 +1,3 @@
+//! Trajectory analyses shared by the coach (online, zpd) and the offline tools.
+
+pub mod dtw;

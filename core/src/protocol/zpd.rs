@@ -1,0 +1,248 @@
+//! zpd(z), eq. 3 of the paper: how much a participant gains from assistance on the parts of
+//! the lap where skill z is expressed.
+//!
+//! `zpd(z) = sum_i p_{z,i} * (score(align(tau_SA, seg_i)) - score(align(tau_student, seg_i)))`
+//!
+//! Choices, where the paper is silent:
+//! - The segmentation comes from a skills file (written by the offline CompILE tool): for each
+//!   segment of the expert lap, its station range on the track, the expert's points over it,
+//!   and the probability that it expresses each skill.
+//! - `align(tau, seg_i)` is the part of a trial whose track station lies in the segment's
+//!   range (stations wrap at the start line).
+//! - `score` is a quality, minus the normalised symmetric2 DTW distance (m) between that part
+//!   and the expert's points: higher is better, so a positive zpd(z) means the assisted trials
+//!   drove skill z's segments closer to the expert than the unassisted ones.
+//! - tau_SA is the stage-2 trials, tau_student the stage-1 and stage-3 trials: a segment's
+//!   score is the mean over the trials that reached it; a segment no assisted or no unassisted
+//!   trial reached is left out.
+
+use super::skill::SkillChoice;
+use crate::analysis::dtw::dtw;
+use crate::control::Channel;
+use crate::geom::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// The format tag a skills file carries.
+pub const SKILLS_FORMAT: &str = "zcoach-skills/1";
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SkillSegment {
+    /// Station range on the track (m); `end_s < start_s` wraps over the start line.
+    pub start_s: f64,
+    pub end_s: f64,
+    /// Probability that the segment expresses steering, throttle, braking (sums to 1).
+    pub p_steer: f64,
+    pub p_throttle: f64,
+    pub p_brake: f64,
+    /// The expert's points over the segment (x, y in m).
+    pub expert: Vec<[f64; 2]>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SkillsFile {
+    pub format: String,
+    pub segments: Vec<SkillSegment>,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("skills file {source_name}: {problem}")]
+pub struct SkillsError {
+    pub source_name: String,
+    pub problem: String,
+}
+
+impl SkillsFile {
+    /// Parses and checks a skills file (JSON).
+    pub fn parse(source_name: &str, text: &str) -> Result<Self, SkillsError> {
+        let err = |problem: String| SkillsError {
+            source_name: source_name.to_string(),
+            problem,
+        };
+        let f: SkillsFile = serde_json::from_str(text).map_err(|e| err(e.to_string()))?;
+        if f.format != SKILLS_FORMAT {
+            return Err(err(format!(
+                "format is \"{}\", expected \"{SKILLS_FORMAT}\"",
+                f.format
+            )));
+        }
+        if f.segments.is_empty() {
+            return Err(err("no segments".into()));
+        }
+        for (i, s) in f.segments.iter().enumerate() {
+            let p = [s.p_steer, s.p_throttle, s.p_brake];
+            if p.iter().any(|v| !(0.0..=1.0).contains(v))
+                || (p.iter().sum::<f64>() - 1.0).abs() > 1e-6
+            {
+                return Err(err(format!(
+                    "segment {i}: probabilities {p:?} must be in [0, 1] and sum to 1"
+                )));
+            }
+            if s.expert.len() < 2 || !s.start_s.is_finite() || !s.end_s.is_finite() {
+                return Err(err(format!(
+                    "segment {i}: needs a finite station range and at least 2 expert points"
+                )));
+            }
+        }
+        Ok(f)
+    }
+}
+
+impl SkillSegment {
+    fn contains(&self, s: f64) -> bool {
+        if self.start_s <= self.end_s {
+            (self.start_s..self.end_s).contains(&s)
+        } else {
+            s >= self.start_s || s < self.end_s
+        }
+    }
+
+    fn p(&self, c: Channel) -> f64 {
+        match c {
+            Channel::Steer => self.p_steer,
+            Channel::Throttle => self.p_throttle,
+            Channel::Brake => self.p_brake,
+        }
+    }
+}
+
+/// One trial's path: track station and position per tick.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trace {
+    pub s: Vec<f64>,
+    pub points: Vec<Vec2>,
+}
+
+impl Trace {
+    pub fn push(&mut self, s: f64, p: Vec2) {
+        self.s.push(s);
+        self.points.push(p);
+    }
+}
+
+/// Mean score of the trials over a segment, if any reached it.
+fn mean_score(seg: &SkillSegment, expert: &[Vec2], trials: &[Trace]) -> Option<f64> {
+    let scores: Vec<f64> = trials
+        .iter()
+        .filter_map(|t| {
+            let part: Vec<Vec2> =
+                t.s.iter()
+                    .zip(&t.points)
+                    .filter(|(s, _)| seg.contains(**s))
+                    .map(|(_, p)| *p)
+                    .collect();
+            dtw(&part, expert, None).map(|r| -r.normalized)
+        })
+        .collect();
+    (!scores.is_empty()).then(|| scores.iter().sum::<f64>() / scores.len() as f64)
+}
+
+/// zpd per channel and its argmax (ties go to the first channel).
+pub fn zpd(skills: &SkillsFile, assisted: &[Trace], unassisted: &[Trace]) -> SkillChoice {
+    let mut scores = [0.0; 3];
+    for seg in &skills.segments {
+        let expert: Vec<Vec2> = seg.expert.iter().map(|p| Vec2::new(p[0], p[1])).collect();
+        let (Some(sa), Some(st)) = (
+            mean_score(seg, &expert, assisted),
+            mean_score(seg, &expert, unassisted),
+        ) else {
+            continue;
+        };
+        for (k, c) in Channel::ALL.into_iter().enumerate() {
+            scores[k] += seg.p(c) * (sa - st);
+        }
+    }
+    let mut best = 0;
+    for k in 1..3 {
+        if scores[k] > scores[best] {
+            best = k;
+        }
+    }
+    SkillChoice {
+        scores,
+        skill: Channel::ALL[best],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn segment(start_s: f64, end_s: f64, p: [f64; 3], y: f64) -> SkillSegment {
+        SkillSegment {
+            start_s,
+            end_s,
+            p_steer: p[0],
+            p_throttle: p[1],
+            p_brake: p[2],
+            expert: (0..=10).map(|i| [start_s + i as f64, y]).collect(),
+        }
+    }
+
+    fn trace(offset_first: f64, offset_second: f64) -> Trace {
+        let mut t = Trace::default();
+        for i in 0..=20 {
+            let s = i as f64;
+            let off = if s < 10.0 {
+                offset_first
+            } else {
+                offset_second
+            };
+            t.push(s, Vec2::new(s, off));
+        }
+        t
+    }
+
+    #[test]
+    fn assistance_that_helps_on_braking_segments_ranks_braking_first() {
+        let skills = SkillsFile {
+            format: SKILLS_FORMAT.into(),
+            segments: vec![
+                segment(0.0, 10.0, [1.0, 0.0, 0.0], 0.0),
+                segment(10.0, 21.0, [0.0, 0.0, 1.0], 0.0),
+            ],
+        };
+        // Assisted: 1 m off in the steering segment, on the line in the braking one.
+        // Unassisted: 1 m off in the steering segment too, 3 m off in the braking one.
+        let assisted = [trace(1.0, 0.0)];
+        let unassisted = [trace(1.0, 3.0), trace(1.0, 3.0)];
+        let c = zpd(&skills, &assisted, &unassisted);
+        assert_eq!(c.skill, Channel::Brake);
+        assert!(
+            c.scores[0].abs() < 1e-12,
+            "no gain on steering: {:?}",
+            c.scores
+        );
+        assert!(c.scores[2] > 2.0, "{:?}", c.scores);
+        assert_eq!(c.scores[1], 0.0);
+    }
+
+    #[test]
+    fn segments_not_reached_are_left_out_and_stations_wrap() {
+        let wrap = segment(95.0, 5.0, [0.0, 1.0, 0.0], 0.0);
+        assert!(wrap.contains(99.0) && wrap.contains(1.0) && !wrap.contains(50.0));
+        let skills = SkillsFile {
+            format: SKILLS_FORMAT.into(),
+            segments: vec![segment(500.0, 510.0, [0.0, 1.0, 0.0], 0.0)],
+        };
+        let c = zpd(&skills, &[trace(0.0, 0.0)], &[trace(2.0, 2.0)]);
+        assert_eq!(c.scores, [0.0; 3]);
+    }
+
+    #[test]
+    fn bad_skills_files_name_the_problem() {
+        let ok = serde_json::to_string(&SkillsFile {
+            format: SKILLS_FORMAT.into(),
+            segments: vec![segment(0.0, 10.0, [0.5, 0.25, 0.25], 0.0)],
+        })
+        .unwrap();
+        assert!(SkillsFile::parse("s.json", &ok).is_ok());
+        let e = SkillsFile::parse("s.json", &ok.replace("0.25", "0.3")).unwrap_err();
+        assert!(e.to_string().contains("segment 0"), "{e}");
+        let e = SkillsFile::parse("s.json", &ok.replace(SKILLS_FORMAT, "other/9")).unwrap_err();
+        assert!(e.to_string().contains("format"), "{e}");
+        let e = SkillsFile::parse("s.json", "{").unwrap_err();
+        assert!(e.to_string().starts_with("skills file s.json"), "{e}");
+    }
+}
