@@ -224,9 +224,9 @@ fn bad_input_is_refused_before_anything_starts() {
 }
 
 #[test]
-fn real_time_holds_a_late_command_and_counts_it() {
+fn real_time_at_60_hz_holds_a_late_command_and_counts_it() {
     let dir = scratch("realtime");
-    // Five 1.5 s trials at 60 Hz: about 455 ticks, 7.6 s of wall time.
+    // Five 1.5 s trials at 60 Hz: 91 ticks of 1/60 s each, 7.6 s of wall time.
     let study = short_study(&dir, 1.5, 1.5, "self-practice");
     let session = unique_session("realtime");
     let mut up = Up::start(
@@ -260,10 +260,21 @@ fn real_time_holds_a_late_command_and_counts_it() {
     let rec = Recording::read(&up.recording()).unwrap();
     let (first, last) = contiguous(rec.states.iter().map(|s| s.tick)).unwrap();
     let ticks = last - first + 1;
+    assert_eq!(ticks, 5 * 91, "1.5 s trials of 1/60 s ticks");
     assert!(
         wall >= 0.95 * ticks as f64 / 60.0,
-        "{ticks} ticks in {wall:.2} s: faster than 60 Hz"
+        "{ticks} ticks in {wall:.2} s: faster than real time"
     );
+    // Sim time in the file is 1/60 s per tick.
+    let last_time = rec
+        .log_times
+        .iter()
+        .filter(|(topic, _)| topic == "sim/state")
+        .map(|(_, t)| *t)
+        .max()
+        .unwrap();
+    assert_eq!(last_time, ((last as f64 / 60.0) * 1e9).round() as u64);
+    assert_eq!(rec.metadata["run"]["rate_hz"], "60");
     let stats: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.join("logs").join(&session).join("sim-stats.json")).unwrap(),
     )
@@ -271,16 +282,13 @@ fn real_time_holds_a_late_command_and_counts_it() {
     assert_eq!(stats["clock"], "realtime");
     let late = stats["late_commands"].as_u64().unwrap();
     let held = rec.states.iter().filter(|s| s.held == 1).count() as u64;
-    assert!(late >= 10, "the frozen SA made only {late} commands late");
-    let held_ticks: Vec<u64> = rec
-        .states
-        .iter()
-        .filter(|s| s.held == 1)
-        .map(|s| s.tick)
-        .collect();
+    assert!(
+        (10..=40).contains(&late),
+        "the frozen SA made {late} commands late"
+    );
     assert_eq!(
         held, late,
-        "every held step is flagged on the state it led to: {held_ticks:?}"
+        "every held step is flagged on the state it led to"
     );
 }
 

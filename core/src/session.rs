@@ -39,22 +39,34 @@ pub fn simulated_student(
     (pilot, profile)
 }
 
-/// The agent's expert demonstrations for a study (seeded by the study seed).
+/// The agent's expert demonstrations for a study (seeded by the study seed), always recorded
+/// at the study's 20 Hz whatever the session's control rate, so the agent's look-ahead in
+/// recorded steps means the same distance.
 pub fn expert_demonstrations(
     track: &Track,
     car: &VehicleParams,
     plan: Arc<RacePlan>,
     seed: u64,
 ) -> Vec<Demonstration> {
-    demonstrations::record(track, car, plan, demonstrations::DEMONSTRATIONS, seed)
+    let car = VehicleParams {
+        control_period: crate::vehicle::CONTROL_PERIOD,
+        ..car.clone()
+    };
+    demonstrations::record(track, &car, plan, demonstrations::DEMONSTRATIONS, seed)
         .iter()
         .map(demonstrations::to_demonstration)
         .collect()
 }
 
-/// A fresh agent over the demonstrations.
-pub fn agent(demos: Vec<Demonstration>) -> Agent {
-    Agent::new(demos, AgentParams::default())
+/// A fresh agent over the demonstrations, commanding every `control_period` seconds.
+pub fn agent(demos: Vec<Demonstration>, control_period: f64) -> Agent {
+    Agent::new(
+        demos,
+        AgentParams {
+            control_period,
+            ..AgentParams::default()
+        },
+    )
 }
 
 /// One tick of the session, as the process set publishes it.
@@ -130,7 +142,10 @@ pub fn run_session(
     let plan = Arc::new(RacePlan::compute(track, car));
     let protocol = Protocol::new(config, participant);
     let (mut student, profile) = simulated_student(config, participant, plan.clone(), car);
-    let mut agent = agent(expert_demonstrations(track, car, plan, config.seed));
+    let mut agent = agent(
+        expert_demonstrations(track, car, plan, config.seed),
+        car.control_period,
+    );
     let mut tally = DisagreementTally::default();
     let mut skill: Option<SkillChoice> = None;
     let (mut assisted, mut unassisted): (Vec<Trace>, Vec<Trace>) = (Vec::new(), Vec::new());
@@ -157,7 +172,8 @@ pub fn run_session(
             plan.practice,
             config.stuck_time,
             config.reset_off_track,
-        );
+        )
+        .with_period(car.control_period);
         let first_tick = tick;
         let mut run = 0u32;
         let mut lap_time = None;

@@ -6,7 +6,7 @@ use crate::drivers::Observation;
 use crate::events::{LapTracker, TickEvents};
 use crate::geom::wrap_angle;
 use crate::track::{SurfaceKind, Track};
-use crate::vehicle::{CONTROL_PERIOD, Ground, Vehicle, VehicleParams, VehicleState};
+use crate::vehicle::{Ground, Vehicle, VehicleParams, VehicleState};
 
 #[derive(Debug, Clone)]
 pub struct Sim<'t> {
@@ -47,7 +47,7 @@ impl<'t> Sim<'t> {
     }
 
     pub fn time(&self) -> f64 {
-        self.tick as f64 * CONTROL_PERIOD
+        self.tick as f64 * self.vehicle.params().control_period
     }
 
     pub fn state(&self) -> &VehicleState {

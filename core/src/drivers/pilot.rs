@@ -8,7 +8,7 @@ use crate::control::Controls;
 use crate::drivers::{Driver, Observation};
 use crate::expert::RacePlan;
 use crate::geom::wrap_angle;
-use crate::vehicle::{CONTROL_PERIOD, G, VehicleParams};
+use crate::vehicle::{G, VehicleParams};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -162,7 +162,7 @@ impl Pilot {
         self.hint = Some(proj.segment);
 
         // Where the driver means to be: the line, plus wander and swinging.
-        let dt = CONTROL_PERIOD;
+        let dt = self.car.control_period;
         let tau = 4.0;
         if e.line_wander > 0.0 {
             let kick = self.gaussian();

@@ -41,6 +41,8 @@ pub struct TrialClock {
     /// Ticks since the last reset.
     run_ticks: u64,
     slow_ticks: u64,
+    /// Seconds per tick.
+    period: f64,
 }
 
 impl TrialClock {
@@ -54,12 +56,19 @@ impl TrialClock {
             ticks: 0,
             run_ticks: 0,
             slow_ticks: 0,
+            period: CONTROL_PERIOD,
         }
+    }
+
+    /// Ticks of `period` seconds instead of the study's 0.05 s.
+    pub fn with_period(mut self, period: f64) -> Self {
+        self.period = period;
+        self
     }
 
     /// Seconds of the current run at the tick just decided.
     fn run_time(&self) -> f64 {
-        self.run_ticks as f64 * CONTROL_PERIOD
+        self.run_ticks as f64 * self.period
     }
 
     /// Decides after the tick whose state showed `events`, at `speed`, with the student's
@@ -70,7 +79,7 @@ impl TrialClock {
         speed: f64,
         reset_request: bool,
     ) -> TickOutcome {
-        let trial_time = self.ticks as f64 * CONTROL_PERIOD;
+        let trial_time = self.ticks as f64 * self.period;
         let run_time = self.run_time();
         self.ticks += 1;
         self.run_ticks += 1;
@@ -97,7 +106,7 @@ impl TrialClock {
             Some(EndReason::ResetRequested)
         } else if events.off_track > self.reset_off_track {
             Some(EndReason::OffTrack)
-        } else if self.slow_ticks as f64 * CONTROL_PERIOD > self.stuck_time {
+        } else if self.slow_ticks as f64 * self.period > self.stuck_time {
             Some(EndReason::Stuck)
         } else {
             None

@@ -138,7 +138,7 @@ impl Vehicle {
     pub fn step(&mut self, raw: Controls, ground: Ground) -> Controls {
         let u = self.guard.accept(raw);
         let n = self.params.substeps.max(1);
-        let dt = CONTROL_PERIOD / n as f64;
+        let dt = self.params.control_period / n as f64;
         self.shift_gear(u.throttle);
         for _ in 0..n {
             self.substep(u, ground, dt);

@@ -76,6 +76,8 @@ pub struct VehicleParams {
     pub front_wheel_drive: bool,
     /// Physics substeps per control period.
     pub substeps: u32,
+    /// Seconds between commands: 0.05 (20 Hz) like the study's CARLA; 1/60 for a 60 Hz loop.
+    pub control_period: f64,
 }
 
 impl Default for VehicleParams {
@@ -118,6 +120,7 @@ impl Default for VehicleParams {
             rear_cornering_factor: 1.3,
             front_wheel_drive: true,
             substeps: 10,
+            control_period: super::CONTROL_PERIOD,
         }
     }
 }

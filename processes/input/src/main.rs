@@ -96,6 +96,7 @@ fn run(cli: Cli) -> Result<()> {
             &config,
             &cli.common.participant,
             &track,
+            &cli.common.car()?,
         )),
         (SourceKind::Replay, Some(path)) => Box::new(sources::Replay::open(path)?),
         (SourceKind::Replay, None) => bail!("--source replay needs --replay FILE.mcap"),

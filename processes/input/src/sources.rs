@@ -12,7 +12,7 @@ use zcoach_core::expert::RacePlan;
 use zcoach_core::protocol::StudyConfig;
 use zcoach_core::session::simulated_student;
 use zcoach_core::track::Track;
-use zcoach_core::vehicle::{CONTROL_PERIOD, VehicleParams};
+use zcoach_core::vehicle::VehicleParams;
 use zcoach_runtime::convert::{student_controls, vehicle_state};
 use zcoach_schemas::codes::InputSourceCode;
 use zcoach_schemas::{SimState, StudentInput, cdr, topics};
@@ -34,14 +34,22 @@ pub trait Source {
 /// Core's simulated novice for the participant: sees exactly what an in-process driver sees.
 pub struct Simulated {
     pilot: Pilot,
+    period: f64,
 }
 
 impl Simulated {
-    pub fn new(config: &StudyConfig, participant: &str, track: &Track) -> Self {
-        let car = VehicleParams::default();
-        let plan = Arc::new(RacePlan::compute(track, &car));
-        let (pilot, _profile) = simulated_student(config, participant, plan, &car);
-        Self { pilot }
+    pub fn new(
+        config: &StudyConfig,
+        participant: &str,
+        track: &Track,
+        car: &VehicleParams,
+    ) -> Self {
+        let plan = Arc::new(RacePlan::compute(track, car));
+        let (pilot, _profile) = simulated_student(config, participant, plan, car);
+        Self {
+            pilot,
+            period: car.control_period,
+        }
     }
 }
 
@@ -58,7 +66,7 @@ impl Source for Simulated {
         let vs = vehicle_state(s);
         let obs = Observation {
             tick: s.run_tick,
-            time: s.run_tick as f64 * CONTROL_PERIOD,
+            time: s.run_tick as f64 * self.period,
             state: &vs,
             track_s: s.s,
             track_d: s.d,

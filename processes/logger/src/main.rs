@@ -68,7 +68,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(p) => std::fs::read_to_string(p)?,
         None => toml::to_string(&config)?,
     };
-    let mut rec = recorder::Recorder::create(&cli.output)?;
+    let mut rec = recorder::Recorder::create(&cli.output, cli.common.control_period()?)?;
     rec.write_start(&cli.common, &cli.input, &cli.clock, &study_text)?;
     let bus = Bus::with_cleanup(&cli.common.session, "logger", !cli.resume)?;
     let buffer = if cli.resume {

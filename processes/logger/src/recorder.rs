@@ -9,7 +9,6 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use zcoach_core::vehicle::CONTROL_PERIOD;
 use zcoach_runtime::CommonArgs;
 use zcoach_schemas::codes::{ConditionCode, ProcessCode, SystemEventKind};
 use zcoach_schemas::{
@@ -41,15 +40,17 @@ pub struct Recorder {
     participant: String,
     session: String,
     last_tick: u64,
+    /// Seconds per tick (the session's control period).
+    period: f64,
 }
 
 /// Nanoseconds of sim time at a tick.
-fn sim_time_ns(tick: u64) -> u64 {
-    (tick as f64 * CONTROL_PERIOD * 1e9).round() as u64
+fn sim_time_ns(tick: u64, period: f64) -> u64 {
+    (tick as f64 * period * 1e9).round() as u64
 }
 
 impl Recorder {
-    pub fn create(output: &Path) -> Result<Self> {
+    pub fn create(output: &Path, period: f64) -> Result<Self> {
         if output.exists() {
             bail!(
                 "{} exists already: refusing to overwrite a recording",
@@ -83,6 +84,7 @@ impl Recorder {
             participant: String::new(),
             session: String::new(),
             last_tick: 0,
+            period,
         };
         rec.add::<SimState>()?;
         rec.add::<SimEvent>()?;
@@ -140,6 +142,7 @@ impl Recorder {
             ("session".to_string(), args.session.clone()),
             ("input".to_string(), input.to_string()),
             ("clock".to_string(), clock.to_string()),
+            ("rate_hz".to_string(), args.rate.to_string()),
             (
                 "track".to_string(),
                 args.track
@@ -181,8 +184,8 @@ impl Recorder {
         let header = MessageHeader {
             channel_id: ch.id,
             sequence: ch.sequence,
-            log_time: sim_time_ns(tick),
-            publish_time: sim_time_ns(tick),
+            log_time: sim_time_ns(tick, self.period),
+            publish_time: sim_time_ns(tick, self.period),
         };
         ch.sequence = ch.sequence.wrapping_add(1);
         ch.messages += 1;

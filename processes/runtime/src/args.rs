@@ -21,6 +21,10 @@ pub struct CommonArgs {
     /// OpenDRIVE track; the embedded Z-Park circuit when omitted.
     #[arg(long)]
     pub track: Option<PathBuf>,
+    /// Control rate (Hz): commands per second and physics step 1/rate; 20 like the study,
+    /// 60 selectable. Every process of a session must use the same.
+    #[arg(long, default_value_t = 20.0)]
+    pub rate: f64,
 }
 
 impl CommonArgs {
@@ -36,6 +40,26 @@ impl CommonArgs {
             Some(p) => load_track(p),
             None => Ok(Track::default_circuit()),
         }
+    }
+
+    /// Seconds per tick, checked.
+    pub fn control_period(&self) -> Result<f64> {
+        if !(self.rate.is_finite() && (1.0..=1000.0).contains(&self.rate)) {
+            anyhow::bail!("--rate must be between 1 and 1000 Hz, got {}", self.rate);
+        }
+        Ok(if self.rate == 20.0 {
+            zcoach_core::vehicle::CONTROL_PERIOD
+        } else {
+            1.0 / self.rate
+        })
+    }
+
+    /// The car, commanded at this session's rate.
+    pub fn car(&self) -> Result<zcoach_core::vehicle::VehicleParams> {
+        Ok(zcoach_core::vehicle::VehicleParams {
+            control_period: self.control_period()?,
+            ..Default::default()
+        })
     }
 
     pub fn participant_field(&self) -> Result<[u8; zcoach_schemas::text::PARTICIPANT_LEN]> {

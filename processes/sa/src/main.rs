@@ -13,7 +13,7 @@ use zcoach_core::control::Channel;
 use zcoach_core::drivers::Observation;
 use zcoach_core::expert::RacePlan;
 use zcoach_core::session::{agent, expert_demonstrations};
-use zcoach_core::vehicle::{CONTROL_PERIOD, VehicleParams};
+
 use zcoach_runtime::convert::{student_controls, vehicle_state};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::codes::{ChannelCode, ModeCode, NO_CHANNEL};
@@ -53,9 +53,13 @@ fn blend_of(cmd: &CoachCommand) -> Blend {
 fn run(cli: Cli) -> Result<()> {
     let config = cli.common.study()?;
     let track = cli.common.track()?;
-    let car = VehicleParams::default();
+    let car = cli.common.car()?;
+    let period = car.control_period;
     let plan = Arc::new(RacePlan::compute(&track, &car));
-    let mut agent = agent(expert_demonstrations(&track, &car, plan, config.seed));
+    let mut agent = agent(
+        expert_demonstrations(&track, &car, plan, config.seed),
+        period,
+    );
     let bus = Bus::new(&cli.common.session, "sa")?;
     let states: Subscriber<SimState> = bus.subscriber()?;
     let students: Subscriber<StudentInput> = bus.subscriber()?;
@@ -113,7 +117,7 @@ fn run(cli: Cli) -> Result<()> {
                 let vs = vehicle_state(&state);
                 let obs = Observation {
                     tick: state.run_tick,
-                    time: state.run_tick as f64 * CONTROL_PERIOD,
+                    time: state.run_tick as f64 * period,
                     state: &vs,
                     track_s: state.s,
                     track_d: state.d,

@@ -29,9 +29,6 @@ struct Cli {
     /// Tick at a fixed rate instead of lockstep; a late command is held and counted.
     #[arg(long)]
     realtime: bool,
-    /// Real-time rate (Hz): 20 like the original study, 60 selectable.
-    #[arg(long, default_value_t = 20.0)]
-    rate: f64,
     /// Write loop timing (per-tick state -> command latency, wall time per trial) as JSON here.
     #[arg(long)]
     stats: Option<std::path::PathBuf>,
@@ -219,7 +216,8 @@ impl<'t> SimProcess<'t> {
                     cmd.practice == 1,
                     self.config.stuck_time,
                     self.config.reset_off_track,
-                ),
+                )
+                .with_period(self.car.control_period),
                 run: 0,
                 awaiting: self.tick,
                 off_track: false,
@@ -290,9 +288,7 @@ impl<'t> SimProcess<'t> {
 }
 
 fn run(cli: Cli) -> Result<()> {
-    if cli.realtime && !(cli.rate.is_finite() && cli.rate >= 1.0 && cli.rate <= 1000.0) {
-        anyhow::bail!("--rate must be between 1 and 1000 Hz, got {}", cli.rate);
-    }
+    let car = cli.common.car()?;
     let config = cli.common.study()?;
     let track = cli.common.track()?;
     let bus = Bus::new(&cli.common.session, "sim")?;
@@ -300,7 +296,7 @@ fn run(cli: Cli) -> Result<()> {
     let command_sub: Subscriber<CoachCommand> = bus.subscriber()?;
     let mut p = SimProcess {
         track: &track,
-        car: VehicleParams::default(),
+        car,
         config,
         states: bus.publisher()?,
         events: bus.publisher()?,
@@ -319,7 +315,7 @@ fn run(cli: Cli) -> Result<()> {
     ready::announce("sim");
     let interval = cli
         .realtime
-        .then(|| Duration::from_secs_f64(1.0 / cli.rate));
+        .then(|| Duration::from_secs_f64(1.0 / cli.common.rate));
     let listeners = [applied_sub.listener(), command_sub.listener()];
     let mut pending: Option<AppliedCommand> = None;
     let end = run_event_loop(&listeners, interval, Duration::from_millis(50), |wake| {

@@ -90,12 +90,9 @@ pub struct Cli {
     /// implies the real-time clock.
     #[arg(long, default_value = "simulated")]
     input: String,
-    /// Real-time clock (20 Hz, see --rate) instead of lockstep.
+    /// Real-time clock (at --rate, 20 Hz by default) instead of lockstep.
     #[arg(long)]
     realtime: bool,
-    /// Real-time rate (Hz).
-    #[arg(long, default_value_t = 20.0)]
-    rate: f64,
     /// Directory for the recording and the process logs.
     #[arg(long, default_value = "sessions")]
     out: PathBuf,
@@ -398,6 +395,8 @@ fn common_args(c: &CommonArgs) -> Vec<String> {
         c.session.clone(),
         "--participant".to_string(),
         c.participant.clone(),
+        "--rate".to_string(),
+        c.rate.to_string(),
     ];
     if let Some(s) = &c.study {
         v.extend(["--study".to_string(), s.display().to_string()]);
@@ -413,6 +412,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
     cli.common.study()?;
     cli.common.track()?;
     cli.common.participant_field()?;
+    cli.common.control_period()?;
     let input_source = input_source_args(&cli.input)?;
     if let Some(path) = &cli.skills {
         zcoach_runtime::args::load_skills(path)?;
@@ -423,7 +423,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
     if human && !cli.realtime {
         eprintln!(
             "zcoach-supervisor: {} input drives in real time ({} Hz)",
-            cli.input, cli.rate
+            cli.input, cli.common.rate
         );
     }
     let bin_dir = match &cli.bin_dir {
@@ -477,11 +477,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         log_dir.join("sim-stats.json").display().to_string(),
     ]);
     if realtime {
-        sim_args.extend([
-            "--realtime".to_string(),
-            "--rate".to_string(),
-            cli.rate.to_string(),
-        ]);
+        sim_args.push("--realtime".to_string());
     }
     let mut logger_args = common.clone();
     logger_args.extend([
