@@ -135,6 +135,41 @@ fn a_killed_logger_leaves_a_recoverable_file_and_its_successor_records_the_rest(
         ProcessCode::Logger
     ));
     assert!(rest_last > cut_last);
+    // Together the two files hold every tick of every per-tick topic.
+    fn union(a: impl Iterator<Item = u64>, b: impl Iterator<Item = u64>) -> Vec<u64> {
+        let set: std::collections::BTreeSet<u64> = a.chain(b).collect();
+        set.into_iter().collect()
+    }
+    let all = |v: Vec<u64>| contiguous(v).expect("no tick missing");
+    let whole = (0, rest_last);
+    assert_eq!(
+        all(union(
+            recovered.states.iter().map(|m| m.tick),
+            rest.states.iter().map(|m| m.tick)
+        )),
+        whole
+    );
+    assert_eq!(
+        all(union(
+            recovered.students.iter().map(|m| m.tick),
+            rest.students.iter().map(|m| m.tick)
+        )),
+        whole
+    );
+    assert_eq!(
+        all(union(
+            recovered.agents.iter().map(|m| m.tick),
+            rest.agents.iter().map(|m| m.tick)
+        )),
+        whole
+    );
+    assert_eq!(
+        all(union(
+            recovered.applied.iter().map(|m| m.tick),
+            rest.applied.iter().map(|m| m.tick)
+        )),
+        whole
+    );
 }
 
 #[test]
