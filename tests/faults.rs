@@ -385,3 +385,66 @@ fn stale_resources_of_a_killed_set_are_cleaned_on_the_next_start() {
     assert!(lines.contains("removed stale resources of"), "{lines}");
     assert!(Recording::read(&again.recording()).is_ok());
 }
+
+#[test]
+fn a_dead_sim_fails_the_session_for_good_and_stops_the_set() {
+    let (mut up, _dir) = start_long("kill-sim");
+    let pids = up.all_pids();
+    let sim = up.pid_of("sim").expect("sim pid");
+    kill(Pid::from_raw(sim), Signal::SIGKILL).unwrap();
+    let status = up.wait(Duration::from_secs(60)).unwrap();
+    let lines = up.lines().join("\n");
+    assert_eq!(status.code(), Some(1), "{lines}");
+    assert!(
+        lines.contains("sim failed (signal 9, 0 restarts)"),
+        "{lines}"
+    );
+    assert_eq!(
+        lines.matches("started sim (pid").count(),
+        1,
+        "the sim is not restarted"
+    );
+    std::thread::sleep(Duration::from_millis(100));
+    for pid in pids {
+        assert!(!alive(pid), "process {pid} left running");
+    }
+    // The logger was stopped in order: the recording up to the failure is finalised.
+    let rec = Recording::read(&up.recording()).expect("finalised after the failure");
+    assert!(
+        rec.system_events
+            .iter()
+            .any(|e| e.kind == SystemEventKind::ProcessFailed.code()
+                && e.process == ProcessCode::Sim.code())
+    );
+}
+
+#[test]
+fn an_sa_that_keeps_dying_fails_the_session_after_its_restarts() {
+    let dir = scratch("sa-restarts");
+    let study = long_study(&dir);
+    let mut up = Up::start(
+        &dir,
+        &unique_session("sa-restarts"),
+        "P-02",
+        &["--study", study.to_str().unwrap(), "--max-restarts", "1"],
+    )
+    .unwrap();
+    up.wait_for_line("running", Duration::from_secs(120))
+        .unwrap();
+    let first = up.pid_of("sa").unwrap();
+    kill(Pid::from_raw(first), Signal::SIGKILL).unwrap();
+    // Wait for the restart, then kill the new one too.
+    let deadline = std::time::Instant::now() + Duration::from_secs(60);
+    while up.pid_of("sa") == Some(first) {
+        assert!(std::time::Instant::now() < deadline, "no restart");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    kill(Pid::from_raw(up.pid_of("sa").unwrap()), Signal::SIGKILL).unwrap();
+    let status = up.wait(Duration::from_secs(60)).unwrap();
+    let lines = up.lines().join("\n");
+    assert_eq!(status.code(), Some(1), "{lines}");
+    assert!(
+        lines.contains("sa failed (signal 9, 1 restarts)"),
+        "{lines}"
+    );
+}

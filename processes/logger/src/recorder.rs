@@ -311,3 +311,56 @@ impl Recorder {
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state(tick: u64) -> SimState {
+        SimState {
+            tick,
+            ..bytemuck::Zeroable::zeroed()
+        }
+    }
+
+    #[test]
+    fn a_missing_tick_is_counted_and_written_as_a_system_event() {
+        let dir = std::env::temp_dir().join(format!("zcoach-recorder-{}", std::process::id()));
+        let out = dir.join("gap.mcap");
+        let _ = std::fs::remove_file(&out);
+        let mut rec = Recorder::create(&out, 0.05).unwrap();
+        for t in [0, 1, 2, 5, 6, 6] {
+            rec.write(&state(t)).unwrap();
+        }
+        assert_eq!((rec.gaps, rec.duplicates), (1, 1));
+        rec.finish().unwrap();
+        assert!(out.exists(), "renamed to the final name");
+        let bytes = std::fs::read(&out).unwrap();
+        let gaps: Vec<SystemEvent> = mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .map(|m| m.unwrap())
+            .filter(|m| m.channel.topic == topics::SYSTEM_EVENT)
+            .map(|m| cdr::decode(&m.data).unwrap())
+            .collect();
+        assert_eq!(gaps.len(), 1);
+        assert_eq!(
+            (gaps[0].tick, gaps[0].value),
+            (3, 2),
+            "ticks 3 and 4 missing"
+        );
+        assert_eq!(gaps[0].kind, SystemEventKind::TickGap.code());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn an_existing_recording_is_never_overwritten() {
+        let dir = std::env::temp_dir().join(format!("zcoach-recorder-x-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("exists.mcap");
+        std::fs::write(&out, b"keep me").unwrap();
+        let err = Recorder::create(&out, 0.05).err().expect("refused");
+        assert!(err.to_string().contains("refusing to overwrite"), "{err}");
+        assert_eq!(std::fs::read(&out).unwrap(), b"keep me");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -117,3 +117,43 @@ fn missing_file_and_bad_mode_are_clear_errors() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("unknown mode \"turbo\""));
 }
+
+#[test]
+fn mcap_info_describes_the_sample_recording() {
+    let sample = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../recordings/sample/P-05-sample.mcap"
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .args(["mcap", "info", "--json", sample])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["finalised"], true);
+    let channels = v["channels"].as_array().unwrap();
+    assert_eq!(channels.len(), 8);
+    let count = |t: &str| {
+        channels.iter().find(|c| c["topic"] == t).unwrap()["messages"]
+            .as_u64()
+            .unwrap()
+    };
+    assert_eq!(count("sim/state"), count("sa/applied"));
+    assert!(count("sim/state") > 1000);
+    assert_eq!(v["metadata"]["session"]["participant"], "P-05");
+    // Not an MCAP file: a clear error.
+    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .args([
+            "mcap",
+            "info",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"),
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not an MCAP file"));
+}
