@@ -1,0 +1,92 @@
+//! Each process's command line, built from the supervisor's own arguments, and the checks
+//! that can refuse a session before anything starts.
+
+use anyhow::{Context, Result, bail};
+use std::path::{Path, PathBuf};
+use zcoach_runtime::CommonArgs;
+
+/// Input sources the set can run with, as `--input` spells them.
+pub const INPUT_SOURCES: [&str; 4] = [
+    "simulated",
+    "replay:FILE.mcap",
+    "gamepad:MAPPING.toml",
+    "keyboard",
+];
+
+/// The input process's arguments for an `--input` value, checked before anything starts.
+pub fn input_source_args(input: &str) -> Result<Vec<String>> {
+    if input == "simulated" {
+        return Ok(vec!["--source".into(), "simulated".into()]);
+    }
+    if let Some(path) = input.strip_prefix("replay:") {
+        let mut magic = [0u8; 8];
+        let readable = std::fs::File::open(path)
+            .and_then(|mut f| std::io::Read::read_exact(&mut f, &mut magic))
+            .is_ok();
+        if !readable {
+            bail!("replay recording {path}: cannot read it");
+        }
+        if &magic != b"\x89MCAP0\r\n" {
+            bail!("replay recording {path}: not an MCAP file");
+        }
+        return Ok(vec![
+            "--source".into(),
+            "replay".into(),
+            "--replay".into(),
+            path.into(),
+        ]);
+    }
+    if input == "keyboard" {
+        if !std::path::Path::new("/dev/tty").exists() || std::fs::File::open("/dev/tty").is_err() {
+            bail!("keyboard input needs a terminal, and /dev/tty cannot be opened");
+        }
+        return Ok(vec!["--source".into(), "keyboard".into()]);
+    }
+    if let Some(path) = input.strip_prefix("gamepad:") {
+        // The input process checks the mapping and the device before it says it is ready.
+        std::fs::metadata(path).with_context(|| format!("input mapping {path}: cannot read it"))?;
+        return Ok(vec![
+            "--source".into(),
+            "gamepad".into(),
+            "--mapping".into(),
+            path.into(),
+        ]);
+    }
+    bail!(
+        "unknown input source \"{input}\" (available: {})",
+        INPUT_SOURCES.join(", ")
+    )
+}
+
+/// `out/name.mcap` -> `out/name-N.mcap` for the N-th logger restart.
+pub fn numbered(output: &Path, n: u32) -> PathBuf {
+    let stem = output
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("session");
+    output.with_file_name(format!("{stem}-{n}.mcap"))
+}
+
+pub fn set_output(args: &mut [String], output: &Path) {
+    if let Some(i) = args.iter().position(|a| a == "--output") {
+        args[i + 1] = output.display().to_string();
+    }
+}
+
+pub fn common_args(c: &CommonArgs) -> Vec<String> {
+    let mut v = vec![
+        "--session".to_string(),
+        c.session.clone(),
+        "--participant".to_string(),
+        c.participant.clone(),
+        "--rate".to_string(),
+        c.rate.to_string(),
+    ];
+    if let Some(s) = &c.study {
+        v.extend(["--study".to_string(), s.display().to_string()]);
+    }
+    if let Some(t) = &c.track {
+        v.extend(["--track".to_string(), t.display().to_string()]);
+    }
+    v
+}
