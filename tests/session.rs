@@ -22,7 +22,7 @@ const PARTICIPANT: &str = "P-05";
 
 fn run_short_session() -> (Recording, std::path::PathBuf) {
     let dir = scratch("session");
-    let study = short_study(&dir, 30.0, 20.0, "skill-sa");
+    let study = short_study(&dir, 30.0, 30.0, "skill-sa");
     let session = unique_session("e2e");
     let mut up = Up::start(
         &dir,

@@ -152,34 +152,17 @@ impl Agent {
         self.longitudinal = PidState::default();
     }
 
-    /// Nearest point of one demonstration, from its hint: scan the window, and keep sliding
-    /// while the best sits on the window's edge.
+    /// Nearest point of one demonstration. With a hint (last tick's index) only the window of
+    /// `search_window` points either side is scanned; while the nearest point sits on the
+    /// window's edge (the car moved further than the window since the last tick) the window is
+    /// re-centred there and scanned again. A full scan happens only without a hint.
     fn nearest_in(&mut self, k: usize, p: Vec2) -> (usize, f64) {
-        let demo = &self.demos[k];
-        let n = demo.len();
-        let d2 = |i: usize| (demo.points[i] - p).norm_squared();
-        let best = match self.hints[k] {
-            None => (0..n)
-                .map(|i| (i, d2(i)))
-                .fold((0, f64::INFINITY), min_by_second),
-            Some(h) => {
-                let w = self.params.search_window.min(n / 2);
-                let mut centre = h;
-                let mut best = (h, d2(h));
-                for _ in 0..(n / w.max(1) + 1) {
-                    let window = (0..=2 * w).map(|o| (centre + n - w + o) % n);
-                    let found = window.map(|i| (i, d2(i))).fold(best, min_by_second);
-                    let moved = found.0 != centre;
-                    best = found;
-                    let offset = (best.0 + n - centre) % n;
-                    if !moved || (offset != w && offset != n - w && offset != 2 * w % n) {
-                        break;
-                    }
-                    centre = best.0;
-                }
-                best
-            }
-        };
+        let best = nearest_windowed(
+            &self.demos[k].points,
+            p,
+            self.hints[k],
+            self.params.search_window,
+        );
         self.hints[k] = Some(best.0);
         (best.0, best.1.sqrt())
     }
@@ -241,4 +224,73 @@ impl Agent {
 
 fn min_by_second(a: (usize, f64), b: (usize, f64)) -> (usize, f64) {
     if b.1 < a.1 { b } else { a }
+}
+
+/// Index and squared distance of the point of the closed polyline `points` nearest to `p`,
+/// searched around `hint` (see [`Agent::nearest_in`]), or over all points without one.
+fn nearest_windowed(points: &[Vec2], p: Vec2, hint: Option<usize>, window: usize) -> (usize, f64) {
+    let n = points.len();
+    let d2 = |i: usize| (points[i] - p).norm_squared();
+    let Some(hint) = hint else {
+        return (0..n)
+            .map(|i| (i, d2(i)))
+            .fold((0, f64::INFINITY), min_by_second);
+    };
+    let w = window.clamp(1, (n / 2).max(1));
+    let scan = |centre: usize, best: (usize, f64)| {
+        (0..=2 * w)
+            .map(|o| (centre + n - w + o) % n)
+            .map(|i| (i, d2(i)))
+            .fold(best, min_by_second)
+    };
+    let mut centre = hint % n;
+    let mut best = scan(centre, (centre, d2(centre)));
+    // At most once around the loop.
+    for _ in 0..n / w {
+        let offset = (best.0 + w + n - centre) % n;
+        let on_edge = offset == 0 || offset == 2 * w;
+        if !on_edge {
+            break;
+        }
+        centre = best.0;
+        best = scan(centre, best);
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A loop of 1,000 points with a wiggle, so nearest points are not trivial.
+    fn loop_points() -> Vec<Vec2> {
+        (0..1000)
+            .map(|i| {
+                let a = i as f64 / 1000.0 * std::f64::consts::TAU;
+                let r = 300.0 + 20.0 * (7.0 * a).sin();
+                Vec2::new(r * a.cos(), r * a.sin())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_window_finds_what_a_full_scan_finds_as_the_car_goes_round() {
+        let pts = loop_points();
+        let mut hint = None;
+        let mut i = 0usize;
+        // Mostly 3 points per tick; every 50th tick a jump of 90, more than the 40-point window.
+        for k in 0..4000 {
+            i = (i + if k % 50 == 0 { 90 } else { 3 }) % pts.len();
+            let a = i as f64 / pts.len() as f64 * std::f64::consts::TAU;
+            let p = pts[i] + Vec2::new(a.cos(), a.sin()) * 5.0;
+            let (found, d2) = nearest_windowed(&pts, p, hint, 40);
+            let (want, want_d2) = nearest_windowed(&pts, p, None, 40);
+            assert_eq!(
+                found, want,
+                "tick {k}: windowed {found} vs full scan {want}"
+            );
+            assert_eq!(d2, want_d2);
+            hint = Some(found);
+        }
+    }
 }

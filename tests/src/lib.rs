@@ -49,13 +49,14 @@ pub fn scratch(tag: &str) -> PathBuf {
     d
 }
 
-/// The short protocol the tests run: every stage, short trials.
+/// The short protocol the tests run: every stage, short trials, practice runs reset 3 m
+/// beyond the lane edge.
 pub fn short_study(dir: &Path, time_limit: f64, practice: f64, stage4: &str) -> PathBuf {
     let p = dir.join("study.toml");
     std::fs::write(
         &p,
         format!(
-            "seed = 7\ntime_limit = {time_limit:?}\npractice_duration = {practice:?}\nstage4 = [\"{stage4}\"]\n\n[trials]\nbaseline = 1\nassisted = 1\nunassisted = 1\npractice = 1\nevaluation = 1\n"
+            "seed = 7\ntime_limit = {time_limit:?}\npractice_duration = {practice:?}\nreset_off_track = 3.0\nstage4 = [\"{stage4}\"]\n\n[trials]\nbaseline = 1\nassisted = 1\nunassisted = 1\npractice = 1\nevaluation = 1\n"
         ),
     )
     .expect("write study");

@@ -11,7 +11,7 @@ use crate::geom::wrap_angle;
 use crate::vehicle::{G, VehicleParams};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
+use rand_distr::{Distribution, StandardNormal, Uniform};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -259,8 +259,9 @@ impl Driver for Pilot {
         self.delay_head = 0;
         self.swing_phase = if self.errors.swing_amplitude > 0.0 {
             let mut phase_rng = ChaCha8Rng::seed_from_u64(self.seed ^ 0x5157_1A6E);
-            let u: f64 = StandardNormal.sample(&mut phase_rng);
-            u * std::f64::consts::PI
+            Uniform::new(-std::f64::consts::PI, std::f64::consts::PI)
+                .expect("valid range")
+                .sample(&mut phase_rng)
         } else {
             0.0
         };
