@@ -3,6 +3,8 @@
 //! SkillSA skill (core's fallback: agent disagreement over stages 1 and 3, see
 //! `zcoach_core::protocol::skill`). Ends the session with a `finished` command.
 
+mod pairs;
+
 use anyhow::Result;
 use clap::Parser;
 use core::time::Duration;
@@ -196,7 +198,9 @@ fn run(cli: Cli) -> Result<()> {
     if !coach.start(0, 0)? {
         return Ok(());
     }
-    let mut student_queue: VecDeque<StudentInput> = VecDeque::new();
+    let mut pairs = pairs::Pairs::default();
+    // Trial-over events wait here until every tick of their trial has been paired.
+    let mut pending: VecDeque<SimEvent> = VecDeque::new();
     run_event_loop(
         &[
             sim_events.listener(),
@@ -212,11 +216,10 @@ fn run(cli: Cli) -> Result<()> {
                 coach.commands.update_connections()?;
                 coach.events.update_connections()?;
             }
-            // Events first: everything the sim published before an event (its last state, and
-            // the student and agent commands of that tick) is already queued when the event is
-            // read, so the drains below see the whole trial before the event is handled.
-            let mut over = Vec::new();
-            sim_events.drain(|e| over.push(e))?;
+            // Events first: every state the sim published before an event is already queued
+            // when the event is read, so the drains below see the whole trial. The student
+            // commands come from another process and may still be on their way: see `pairs`.
+            sim_events.drain(|e| pending.push_back(e))?;
             states.drain(|s| {
                 if matches!(
                     coach.protocol.stage(s.trial),
@@ -230,22 +233,20 @@ fn run(cli: Cli) -> Result<()> {
                 }
                 coach.last_state = Some(s);
             })?;
-            students.drain(|s| student_queue.push_back(s))?;
-            let mut matched = Vec::new();
-            agents.drain(|a| {
-                while student_queue.front().is_some_and(|s| s.tick < a.tick) {
-                    student_queue.pop_front();
-                }
-                if let Some(s) = student_queue.front().filter(|s| s.tick == a.tick) {
-                    matched.push((*s, a));
-                }
-            })?;
-            for (s, a) in matched {
+            students.drain(|s| pairs.push_student(s))?;
+            agents.drain(|a| pairs.push_agent(a))?;
+            for (s, a) in pairs.take() {
                 if coach.protocol.informs_skill(s.trial) {
                     coach.tally.add(student_controls(&s), agent_controls(&a));
                 }
             }
-            for e in over {
+            while let Some(e) = pending.front().copied() {
+                if SimEventKind::from_code(e.kind) == Some(SimEventKind::TrialOver)
+                    && !pairs.complete_through(e.tick)
+                {
+                    break;
+                }
+                pending.pop_front();
                 match SimEventKind::from_code(e.kind) {
                     Some(SimEventKind::Lap) => coach.lap_time = e.value,
                     Some(SimEventKind::TrialOver) => {

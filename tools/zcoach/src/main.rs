@@ -2,6 +2,7 @@
 //! prints tables or JSON.
 
 mod drive;
+mod expert_cmd;
 mod mcap_cmd;
 mod progress;
 mod track_cmd;
@@ -30,6 +31,11 @@ enum Command {
     },
     /// Drive one headless trial and print lap time, progress and lane invasions.
     Drive(drive::DriveArgs),
+    /// The expert's tuning: lap times over a grid of speed-profile settings.
+    Expert {
+        #[command(subcommand)]
+        command: expert_cmd::ExpertCommand,
+    },
     /// Run a session: start the process set under the supervisor (all arguments go to
     /// `zcoach-supervisor`; see `zcoach up --help`).
     #[command(disable_help_flag = true)]
@@ -58,6 +64,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Track { command } => track_cmd::run(command),
         Command::Drive(args) => drive::run(args),
+        Command::Expert { command } => expert_cmd::run(command),
         Command::Up { args } => up::run(&args),
         Command::Mcap { command } => mcap_cmd::run(command),
     };
