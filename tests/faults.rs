@@ -280,8 +280,9 @@ fn real_time_at_60_hz_holds_a_late_command_and_counts_it() {
     up.wait_for_line("running", Duration::from_secs(120))
         .unwrap();
     let running_at = std::time::Instant::now();
-    // Freeze the SA process for 0.3 s mid-session: about 18 periods without a command.
-    std::thread::sleep(Duration::from_millis(1500));
+    // Freeze the SA process for 0.3 s in the middle of the second 1.5 s trial (not at a trial
+    // boundary, where the sim waits for the coach anyway): about 18 periods without a command.
+    std::thread::sleep(Duration::from_millis(2100));
     let sa = Pid::from_raw(up.pid_of("sa").unwrap());
     kill(sa, Signal::SIGSTOP).unwrap();
     std::thread::sleep(Duration::from_millis(300));
