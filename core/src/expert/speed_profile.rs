@@ -10,8 +10,14 @@ use crate::vehicle::{G, VehicleParams};
 pub struct SpeedProfileParams {
     /// Fraction of the tyres' friction used in corners.
     pub grip_use: f64,
-    /// Fraction of the tyres' friction used for braking and accelerating.
+    /// Fraction of the tyres' friction used for accelerating. Kept low: the car is front-wheel
+    /// driven, and a profile it cannot accelerate to has the pilot on full throttle with the
+    /// front tyres saturated, running wide on corner exits.
     pub longitudinal_grip_use: f64,
+    /// Fraction of the tyres' friction used for braking. The expert alone laps both tracks
+    /// cleanly up to 0.7 (`zcoach expert sweep`), but the varied demonstrations and the agent
+    /// that follows them do not hold up beyond 0.4 yet.
+    pub braking_grip_use: f64,
     /// Curvature is averaged over this many neighbouring samples on each side, to keep
     /// sample-to-sample noise of the line from creating false braking points.
     pub curvature_smoothing: usize,
@@ -22,6 +28,7 @@ impl Default for SpeedProfileParams {
         Self {
             grip_use: 0.85,
             longitudinal_grip_use: 0.4,
+            braking_grip_use: 0.4,
             curvature_smoothing: 2,
         }
     }
@@ -74,8 +81,9 @@ impl SpeedProfile {
             }
         };
         // Longitudinal acceleration left by the friction circle at speed `v` on curvature `k`.
-        let a_long = params.longitudinal_grip_use * car.mu_asphalt * G;
-        let remaining = |speed: f64, k: f64| {
+        let a_accel = params.longitudinal_grip_use * car.mu_asphalt * G;
+        let a_brake = params.braking_grip_use * car.mu_asphalt * G;
+        let remaining = |a_long: f64, speed: f64, k: f64| {
             let lat = speed * speed * k;
             a_long * (1.0 - (lat / a_max).powi(2)).max(0.0).sqrt()
         };
@@ -85,13 +93,13 @@ impl SpeedProfile {
                 let vi = v[i];
                 let drive = car.best_drive_force(vi) / car.mass
                     - (car.drag(vi) / car.mass + car.rolling_resistance * G);
-                let acc = drive.min(remaining(vi, kappa[i])).max(0.0);
+                let acc = drive.min(remaining(a_accel, vi, kappa[i])).max(0.0);
                 v[j] = v[j].min((vi * vi + 2.0 * acc * ds(i)).sqrt());
             }
             for i in (0..n).rev() {
                 let j = (i + 1) % n;
                 let vj = v[j];
-                let dec = remaining(vj, kappa[j]) + car.drag(vj) / car.mass;
+                let dec = remaining(a_brake, vj, kappa[j]) + car.drag(vj) / car.mass;
                 v[i] = v[i].min((vj * vj + 2.0 * dec * ds(i)).sqrt());
             }
         }
