@@ -2,11 +2,12 @@
 //! cited R/Python `dtw` package calls `symmetric2` (its default):
 //!
 //! `g(i, j) = min(g(i-1, j) + d(i, j), g(i-1, j-1) + 2 d(i, j), g(i, j-1) + d(i, j))`,
-//! `g(1, 1) = 2 d(1, 1)`, with `d` the Euclidean distance. The normalised distance is
+//! `g(1, 1) = d(1, 1)` (the package starts from the local cost, not twice it), with `d` the
+//! Euclidean distance. Checked against dtw-python by `scripts/check_dtw_python.py` in CI. The normalised distance is
 //! `g(n, m) / (n + m)`, the package's `normalizedDistance` for this pattern (symmetric2 is
 //! normalisable by N + M). An optional Sakoe-Chiba band of half-width `w` restricts the
-//! warping to `|i - j * n / m| <= w` (the package's `window.type = "sakoechiba"` on the
-//! diagonal of the n x m grid).
+//! warping to `|i - j| <= w`, exactly the package's `window_type = "sakoechiba"` (with
+//! sequences of different lengths it needs `w >= |n - m|` to leave a path).
 
 use crate::geom::Vec2;
 
@@ -24,13 +25,7 @@ pub fn dtw(a: &[Vec2], b: &[Vec2], band: Option<usize>) -> Option<Dtw> {
     if n == 0 || m == 0 {
         return None;
     }
-    let inside = |i: usize, j: usize| match band {
-        None => true,
-        Some(w) => {
-            let diag = j as f64 * (n as f64 - 1.0) / (m as f64 - 1.0).max(1.0);
-            (i as f64 - diag).abs() <= w as f64
-        }
-    };
+    let inside = |i: usize, j: usize| band.is_none_or(|w| i.abs_diff(j) <= w);
     // Two rows of the cost matrix: O(m) memory.
     let mut prev = vec![f64::INFINITY; m];
     let mut cur = vec![f64::INFINITY; m];
@@ -42,7 +37,7 @@ pub fn dtw(a: &[Vec2], b: &[Vec2], band: Option<usize>) -> Option<Dtw> {
             }
             let d = (ai - b[j]).norm();
             cur[j] = if i == 0 && j == 0 {
-                2.0 * d
+                d
             } else {
                 let up = if i > 0 { prev[j] + d } else { f64::INFINITY };
                 let diag = if i > 0 && j > 0 {
@@ -79,10 +74,10 @@ mod tests {
         let a = line(&[0.0, 1.0, 2.0, 1.0]);
         assert_eq!(dtw(&a, &a, None).unwrap().distance, 0.0);
         let b: Vec<Vec2> = a.iter().map(|p| p + Vec2::new(0.0, 1.0)).collect();
-        // The diagonal costs 2 d per step under symmetric2: 2 * 4 * 1.
+        // The diagonal costs 2 d per step under symmetric2, the first cell d: 1 + 2 * 3.
         let r = dtw(&a, &b, None).unwrap();
-        assert!((r.distance - 8.0).abs() < 1e-12, "{r:?}");
-        assert!((r.normalized - 1.0).abs() < 1e-12);
+        assert!((r.distance - 7.0).abs() < 1e-12, "{r:?}");
+        assert!((r.normalized - 7.0 / 8.0).abs() < 1e-12);
     }
 
     #[test]
@@ -92,11 +87,18 @@ mod tests {
         let a = p(&[0.0, 0.0, 0.0, 1.0, 2.0]);
         let b = p(&[0.0, 1.0, 2.0]);
         assert_eq!(dtw(&a, &b, None).unwrap().distance, 0.0);
-        // By hand: within |i - 2j| <= 1 the best path is (0,0) (1,0) (2,1) (3,1) (4,2), which
-        // pays the diagonal step into (2,1) twice the distance 1.
-        assert_eq!(dtw(&a, &b, Some(1)).unwrap().distance, 2.0);
-        // A zero-width band on a 5 x 3 grid leaves no connected path.
-        assert!(dtw(&a, &b, Some(0)).is_none());
+        // By hand: within |i - j| <= 2 the free path (0,0) (1,0) (2,0) (3,1) (4,2) is allowed;
+        // the end point (4, 2) itself needs |4 - 2| <= w, so w = 1 leaves no path at all.
+        assert_eq!(dtw(&a, &b, Some(2)).unwrap().distance, 0.0);
+        assert!(dtw(&a, &b, Some(1)).is_none());
+        // Equal lengths: a zero-width band is the diagonal, 2 d per step.
+        let c = p(&[0.0, 1.0, 2.0, 3.0]);
+        let d = p(&[0.0, 0.0, 2.0, 2.0]);
+        assert_eq!(
+            dtw(&c, &d, Some(0)).unwrap().distance,
+            2.0 * 1.0 + 2.0 * 1.0
+        );
+        assert!(dtw(&c, &d, None).unwrap().distance < 4.0);
         assert!(dtw(&[], &b, None).is_none());
     }
 }

@@ -2,6 +2,7 @@
 //! prints tables or JSON.
 
 mod drive;
+mod dtw_cmd;
 mod expert_cmd;
 mod mcap_cmd;
 mod progress;
@@ -31,6 +32,8 @@ enum Command {
     },
     /// Drive one headless trial and print lap time, progress and lane invasions.
     Drive(drive::DriveArgs),
+    /// DTW distance between two trajectories (CSV), symmetric2, optional Sakoe-Chiba band.
+    Dtw(dtw_cmd::DtwArgs),
     /// The expert's tuning: lap times over a grid of speed-profile settings.
     Expert {
         #[command(subcommand)]
@@ -64,6 +67,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Track { command } => track_cmd::run(command),
         Command::Drive(args) => drive::run(args),
+        Command::Dtw(args) => dtw_cmd::run(args),
         Command::Expert { command } => expert_cmd::run(command),
         Command::Up { args } => up::run(&args),
         Command::Mcap { command } => mcap_cmd::run(command),

@@ -157,3 +157,40 @@ fn mcap_info_describes_the_sample_recording() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("not an MCAP file"));
 }
+
+#[test]
+fn dtw_of_two_csv_trajectories_and_bad_rows() {
+    let dir = std::env::temp_dir().join(format!("zcoach-dtw-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let a = dir.join("a.csv");
+    let b = dir.join("b.csv");
+    std::fs::write(&a, "x,y\n0,0\n1,0\n2,0\n").unwrap();
+    std::fs::write(&b, "x,y\n0,1\n1,1\n2,1\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .args(["dtw", "--json"])
+        .args([&a, &b])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // symmetric2 along the diagonal: d + 2d + 2d with d = 1.
+    assert_eq!(v["distance"], 5.0);
+    assert_eq!(v["normalized"], 5.0 / 6.0);
+    std::fs::write(&b, "x,y\n0,1\nfast,1\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .arg("dtw")
+        .args([&a, &b])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("line 3"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
