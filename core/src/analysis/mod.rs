@@ -1,3 +1,5 @@
 //! Trajectory analyses shared by the coach (online, zpd) and the offline tools.
 
 pub mod dtw;
+pub mod spectrum;
+pub mod stats;

@@ -3,7 +3,7 @@
 //! pattern, optionally in a Sakoe-Chiba band. For scripts, and for checking core against
 //! dtw-python (`scripts/check_dtw_python.py`).
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::Args;
 use std::path::{Path, PathBuf};
 use zcoach_core::analysis::dtw::dtw;
@@ -20,33 +20,11 @@ pub struct DtwArgs {
     json: bool,
 }
 
-/// The first two numeric columns of a CSV file as points; errors name the file and line.
 fn read_points(path: &Path) -> Result<Vec<Vec2>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut points = Vec::new();
-    for (n, line) in text.lines().enumerate() {
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        if line.trim().is_empty() {
-            continue;
-        }
-        let parsed: Result<Vec<f64>, _> = fields.iter().take(2).map(|f| f.parse::<f64>()).collect();
-        match parsed {
-            Ok(v) if v.len() == 2 && v.iter().all(|x| x.is_finite()) => {
-                points.push(Vec2::new(v[0], v[1]))
-            }
-            _ if n == 0 => continue, // a header
-            _ => bail!(
-                "{}: line {}: expected two numbers separated by a comma, got \"{line}\"",
-                path.display(),
-                n + 1
-            ),
-        }
-    }
-    if points.is_empty() {
-        bail!("{}: no points", path.display());
-    }
-    Ok(points)
+    Ok(crate::csv_input::read_rows(path, 2)?
+        .into_iter()
+        .map(|r| Vec2::new(r[0], r[1]))
+        .collect())
 }
 
 pub fn run(args: DtwArgs) -> Result<()> {

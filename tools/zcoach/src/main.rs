@@ -1,6 +1,8 @@
 //! `zcoach`: the Z-COACH command line. A thin shell: it reads files, calls `zcoach-core`, and
 //! prints tables or JSON.
 
+mod calc_cmd;
+mod csv_input;
 mod drive;
 mod dtw_cmd;
 mod expert_cmd;
@@ -34,6 +36,10 @@ enum Command {
     Drive(drive::DriveArgs),
     /// DTW distance between two trajectories (CSV), symmetric2, optional Sakoe-Chiba band.
     Dtw(dtw_cmd::DtwArgs),
+    /// Welch's t-test and t intervals of two groups of values (CSV, one per line).
+    Welch(calc_cmd::WelchArgs),
+    /// One-sided amplitude spectrum of a uniformly sampled signal (CSV, one per line).
+    Spectrum(calc_cmd::SpectrumArgs),
     /// The expert's tuning: lap times over a grid of speed-profile settings.
     Expert {
         #[command(subcommand)]
@@ -68,6 +74,8 @@ fn main() -> ExitCode {
         Command::Track { command } => track_cmd::run(command),
         Command::Drive(args) => drive::run(args),
         Command::Dtw(args) => dtw_cmd::run(args),
+        Command::Welch(args) => calc_cmd::welch_run(args),
+        Command::Spectrum(args) => calc_cmd::spectrum_run(args),
         Command::Expert { command } => expert_cmd::run(command),
         Command::Up { args } => up::run(&args),
         Command::Mcap { command } => mcap_cmd::run(command),

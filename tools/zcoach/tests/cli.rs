@@ -194,3 +194,42 @@ fn dtw_of_two_csv_trajectories_and_bad_rows() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn welch_and_spectrum_on_csv_values_and_their_errors() {
+    let dir = std::env::temp_dir().join(format!("zcoach-calc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let a = dir.join("a.csv");
+    let b = dir.join("b.csv");
+    std::fs::write(&a, "1\n2\n3\n4\n5\n").unwrap();
+    std::fs::write(&b, "3\n4\n5\n6\n7\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .args(["welch", "--json"])
+        .args([&a, &b])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((v["t"].as_f64().unwrap() + 2.0).abs() < 1e-12);
+    assert_eq!(v["df"].as_f64().unwrap().round(), 8.0);
+    std::fs::write(&b, "3\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .arg("welch")
+        .args([&a, &b])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("at least two values"));
+    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .args(["spectrum", "--dt", "0"])
+        .arg(&a)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--dt"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,0 +1,97 @@
+//! Group statistics of the paper's Table II: means with t-based 95 % intervals, Welch's t-test
+//! between two conditions (unequal variances, Welch-Satterthwaite degrees of freedom,
+//! two-sided p), and the Bonferroni correction. The t distribution is `statrs`'s; checked
+//! against scipy.stats by `scripts/check_stats_python.py` in CI.
+
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+/// Mean and unbiased (n - 1) variance; `None` with fewer than two values.
+fn mean_var(x: &[f64]) -> Option<(f64, f64)> {
+    let n = x.len();
+    if n < 2 {
+        return None;
+    }
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+    Some((mean, var))
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Welch {
+    pub t: f64,
+    pub df: f64,
+    /// Two-sided.
+    pub p: f64,
+}
+
+/// Welch's t-test of mean(a) = mean(b); `None` with fewer than two values in a group or no
+/// variance at all.
+pub fn welch(a: &[f64], b: &[f64]) -> Option<Welch> {
+    let (ma, va) = mean_var(a)?;
+    let (mb, vb) = mean_var(b)?;
+    let (sa, sb) = (va / a.len() as f64, vb / b.len() as f64);
+    let se2 = sa + sb;
+    if se2 <= 0.0 {
+        return None;
+    }
+    let t = (ma - mb) / se2.sqrt();
+    let df = se2 * se2 / (sa * sa / (a.len() - 1) as f64 + sb * sb / (b.len() - 1) as f64);
+    let dist = StudentsT::new(0.0, 1.0, df).ok()?;
+    let p = 2.0 * (1.0 - dist.cdf(t.abs()));
+    Some(Welch { t, df, p })
+}
+
+/// Mean with its two-sided t confidence interval at `level` (0.95 for 95 %).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeanInterval {
+    pub mean: f64,
+    pub low: f64,
+    pub high: f64,
+}
+
+pub fn mean_interval(x: &[f64], level: f64) -> Option<MeanInterval> {
+    let (mean, var) = mean_var(x)?;
+    let dist = StudentsT::new(0.0, 1.0, (x.len() - 1) as f64).ok()?;
+    let q = dist.inverse_cdf(0.5 + level / 2.0);
+    let half = q * (var / x.len() as f64).sqrt();
+    Some(MeanInterval {
+        mean,
+        low: mean - half,
+        high: mean + half,
+    })
+}
+
+/// Bonferroni: each of `tests` p-values multiplied by their number, capped at 1.
+pub fn bonferroni(p: f64, tests: usize) -> f64 {
+    (p * tests as f64).min(1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn welch_on_a_textbook_case() {
+        // Equal sizes and variances: Welch's t equals Student's, df = 2n - 2.
+        let a = [1.0, 2.0, 3.0, 4.0, 5.0];
+        let b = [3.0, 4.0, 5.0, 6.0, 7.0];
+        let w = welch(&a, &b).unwrap();
+        assert!((w.t + 2.0).abs() < 1e-12, "{w:?}");
+        assert!((w.df - 8.0).abs() < 1e-12);
+        // t(8) two-sided p for |t| = 2 is 0.0805 (tables).
+        assert!((w.p - 0.0805).abs() < 5e-4, "{w:?}");
+        assert!(welch(&[1.0], &b).is_none());
+        assert!(welch(&[1.0, 1.0], &[2.0, 2.0]).is_none());
+    }
+
+    #[test]
+    fn intervals_and_bonferroni() {
+        let x = [10.0, 12.0, 11.0, 13.0];
+        let ci = mean_interval(&x, 0.95).unwrap();
+        assert_eq!(ci.mean, 11.5);
+        // t(3, 0.975) = 3.182; sd = 1.291; half = 3.182 * 1.291 / 2.
+        assert!((ci.high - ci.mean - 2.054).abs() < 2e-3, "{ci:?}");
+        assert_eq!(bonferroni(0.02, 3), 0.06);
+        assert_eq!(bonferroni(0.5, 3), 1.0);
+    }
+}
