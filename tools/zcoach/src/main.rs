@@ -7,6 +7,7 @@ mod drive;
 mod dtw_cmd;
 mod expert_cmd;
 mod mcap_cmd;
+mod metrics_cmd;
 mod progress;
 mod track_cmd;
 mod up;
@@ -52,6 +53,8 @@ enum Command {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         args: Vec<String>,
     },
+    /// Table II's per-trial metrics and stage consistency from session recordings.
+    Metrics(metrics_cmd::MetricsArgs),
     /// Inspect or repair MCAP recordings.
     Mcap {
         #[command(subcommand)]
@@ -79,6 +82,7 @@ fn main() -> ExitCode {
         Command::Expert { command } => expert_cmd::run(command),
         Command::Up { args } => up::run(&args),
         Command::Mcap { command } => mcap_cmd::run(command),
+        Command::Metrics(args) => metrics_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -233,3 +233,38 @@ fn welch_and_spectrum_on_csv_values_and_their_errors() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--dt"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn metrics_of_the_sample_and_a_bad_file_beside_it() {
+    let sample = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../recordings/sample/P-05-sample.mcap"
+    );
+    let bad = std::env::temp_dir().join(format!("zcoach-bad-{}.mcap", std::process::id()));
+    std::fs::write(&bad, b"\x89MCAP0\r\ncut").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .args(["metrics", "--json"])
+        .arg(&bad)
+        .arg(sample)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "a bad file makes the exit non-zero");
+    assert!(stderr.contains(&bad.display().to_string()), "{stderr}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let reports = v.as_array().unwrap();
+    assert_eq!(reports.len(), 1, "the good file is still reported");
+    let trials = reports[0]["trials"].as_array().unwrap();
+    // Stages 1, 2, 3 and 5 (practice is not measured as a lap).
+    let stages: Vec<u64> = trials
+        .iter()
+        .map(|t| t["stage"].as_u64().unwrap())
+        .collect();
+    assert_eq!(stages, [1, 2, 3, 5]);
+    for t in trials {
+        assert!(t["expert_distance"].as_f64().unwrap() > 0.0);
+        assert!(t["jerk"].as_f64().unwrap() > 0.0);
+        assert!(t["progress"].as_f64().unwrap() > 0.0);
+    }
+    let _ = std::fs::remove_file(&bad);
+}

@@ -1,0 +1,292 @@
+//! `zcoach metrics FILE...`: Table II's per-trial metrics (success, progress, lap time, expert
+//! distance, jerk, lane invasions) and each stage's consistency, from session recordings.
+//! The expert demonstrations are rebuilt from the study config the recording carries (its
+//! `study.toml` attachment: the seed) on the track its `run` metadata names. Definitions are
+//! core's (`analysis::metrics`). A file that cannot be read is reported and the others are
+//! still processed; the exit status is then non-zero.
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use zcoach_core::analysis::metrics::{
+    TrialMetrics, TrialSamples, consistency, resample, trial_metrics,
+};
+use zcoach_core::expert::RacePlan;
+use zcoach_core::geom::Vec2;
+use zcoach_core::protocol::StudyConfig;
+use zcoach_core::session::expert_demonstrations;
+use zcoach_core::track::Track;
+use zcoach_core::vehicle::{CONTROL_PERIOD, VehicleParams};
+use zcoach_schemas::codes::ModeCode;
+use zcoach_schemas::{CoachCommand, SimState, cdr, text, topics};
+
+#[derive(Args)]
+pub struct MetricsArgs {
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Resampling period before DTW (s); the paper used 1.
+    #[arg(long, default_value_t = 1.0)]
+    resample: f64,
+    /// Track to use instead of the one the recording names (for a path that moved).
+    #[arg(long)]
+    track: Option<PathBuf>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct TrialRow {
+    participant: String,
+    trial: u32,
+    stage: u8,
+    mode: String,
+    #[serde(flatten)]
+    metrics: TrialMetrics,
+}
+
+#[derive(Serialize)]
+struct FileReport {
+    file: String,
+    trials: Vec<TrialRow>,
+    /// Stage number -> mean pairwise DTW (m).
+    consistency: BTreeMap<u8, f64>,
+}
+
+struct Recorded {
+    states: Vec<SimState>,
+    commands: Vec<CoachCommand>,
+    metadata: BTreeMap<String, BTreeMap<String, String>>,
+    study: Option<String>,
+}
+
+fn read(file: &Path) -> Result<Recorded> {
+    let bytes = std::fs::read(file).with_context(|| format!("cannot read {}", file.display()))?;
+    let summary = mcap::Summary::read(&bytes)
+        .map_err(|e| anyhow::anyhow!("{}: not a readable MCAP file ({e})", file.display()))?
+        .with_context(|| {
+            format!(
+                "{}: no summary (not finalised): repair it with `zcoach mcap recover`",
+                file.display()
+            )
+        })?;
+    let mut r = Recorded {
+        states: Vec::new(),
+        commands: Vec::new(),
+        metadata: BTreeMap::new(),
+        study: None,
+    };
+    for idx in &summary.metadata_indexes {
+        let md = mcap::read::metadata(&bytes, idx)?;
+        r.metadata.insert(md.name, md.metadata);
+    }
+    for idx in &summary.attachment_indexes {
+        let a = mcap::read::attachment(&bytes, idx)?;
+        if a.name == "study.toml" {
+            r.study = Some(String::from_utf8_lossy(&a.data).into_owned());
+        }
+    }
+    for m in mcap::MessageStream::new(&bytes)? {
+        let m = m.with_context(|| format!("{}: reading messages", file.display()))?;
+        let schema = m
+            .channel
+            .schema
+            .as_ref()
+            .map(|s| s.name.as_str())
+            .unwrap_or("");
+        match m.channel.topic.as_str() {
+            topics::SIM_STATE => {
+                if schema != "zcoach_msgs/msg/SimState" {
+                    bail!(
+                        "{}: sim/state has schema \"{schema}\", not zcoach_msgs/msg/SimState",
+                        file.display()
+                    );
+                }
+                r.states
+                    .push(cdr::decode(&m.data).with_context(|| file.display().to_string())?)
+            }
+            topics::COACH_COMMAND => r
+                .commands
+                .push(cdr::decode(&m.data).with_context(|| file.display().to_string())?),
+            _ => {}
+        }
+    }
+    if r.states.is_empty() {
+        bail!(
+            "{}: no sim/state messages: not a Z-COACH session recording",
+            file.display()
+        );
+    }
+    Ok(r)
+}
+
+fn report(file: &Path, args: &MetricsArgs) -> Result<FileReport> {
+    let rec = read(file)?;
+    let config: StudyConfig = match &rec.study {
+        Some(t) => toml::from_str(t)
+            .map_err(|e| anyhow::anyhow!("{}: study.toml attachment: {e}", file.display()))?,
+        None => StudyConfig::default(),
+    };
+    let track = match (
+        &args.track,
+        rec.metadata.get("run").and_then(|m| m.get("track")),
+    ) {
+        (Some(p), _) => zcoach_core::track::Track::from_xodr(
+            &p.display().to_string(),
+            &std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read track {}", p.display()))?,
+        )?,
+        (None, Some(t)) if !t.starts_with("embedded") => {
+            let text = std::fs::read_to_string(t).with_context(|| {
+                format!(
+                    "{}: the recording's track {t} cannot be read (give --track)",
+                    file.display()
+                )
+            })?;
+            Track::from_xodr(t, &text)?
+        }
+        _ => Track::default_circuit(),
+    };
+    let period = rec
+        .metadata
+        .get("run")
+        .and_then(|m| m.get("rate_hz"))
+        .and_then(|r| r.parse::<f64>().ok())
+        .map(|hz| if hz == 20.0 { CONTROL_PERIOD } else { 1.0 / hz })
+        .unwrap_or(CONTROL_PERIOD);
+    let car = VehicleParams::default();
+    let plan = Arc::new(RacePlan::compute(&track, &car));
+    let expert: Vec<Vec<Vec2>> = expert_demonstrations(&track, &car, plan, config.seed)
+        .iter()
+        .map(|d| {
+            let t: Vec<f64> = (0..d.points.len())
+                .map(|i| i as f64 * CONTROL_PERIOD)
+                .collect();
+            resample(&t, &d.points, args.resample)
+        })
+        .collect();
+    let participant = rec
+        .metadata
+        .get("session")
+        .and_then(|m| m.get("participant"))
+        .cloned()
+        .unwrap_or_default();
+    let mut by_trial: BTreeMap<u32, Vec<SimState>> = BTreeMap::new();
+    for s in rec.states {
+        by_trial.entry(s.trial).or_default().push(s);
+    }
+    let mut trials = Vec::new();
+    let mut stage_paths: BTreeMap<u8, Vec<Vec<Vec2>>> = BTreeMap::new();
+    for (trial, states) in by_trial {
+        let cmd = rec
+            .commands
+            .iter()
+            .find(|c| c.trial == trial && c.finished == 0);
+        // Practice runs restart at the start line: they are not laps to measure.
+        if cmd.is_some_and(|c| c.practice == 1) {
+            continue;
+        }
+        let samples = TrialSamples {
+            time: states.iter().map(|s| s.run_tick as f64 * period).collect(),
+            position: states.iter().map(|s| Vec2::new(s.x, s.y)).collect(),
+            accel: states.iter().map(|s| Vec2::new(s.ax, s.ay)).collect(),
+            progress: states.last().map_or(0.0, |s| s.progress),
+            lap_time: states
+                .iter()
+                .find(|s| s.lap_completed == 1)
+                .map(|s| s.lap_time),
+            lane_invasions: states.iter().map(|s| s.lane_invasion as u32).sum(),
+        };
+        let stage = states[0].stage;
+        stage_paths.entry(stage).or_default().push(resample(
+            &samples.time,
+            &samples.position,
+            args.resample,
+        ));
+        trials.push(TrialRow {
+            participant: cmd
+                .map(|c| text::unpack(&c.participant))
+                .unwrap_or_else(|| participant.clone()),
+            trial,
+            stage,
+            mode: cmd
+                .and_then(|c| ModeCode::from_code(c.mode))
+                .map(|m| m.name().to_string())
+                .unwrap_or_else(|| "unknown".into()),
+            metrics: trial_metrics(&samples, &expert, args.resample),
+        });
+    }
+    let consistency = stage_paths
+        .iter()
+        .map(|(stage, paths)| (*stage, consistency(paths)))
+        .collect();
+    Ok(FileReport {
+        file: file.display().to_string(),
+        trials,
+        consistency,
+    })
+}
+
+pub fn run(args: MetricsArgs) -> Result<()> {
+    if !(args.resample.is_finite() && args.resample > 0.0) {
+        bail!(
+            "--resample must be a positive number of seconds, got {}",
+            args.resample
+        );
+    }
+    let mut reports = Vec::new();
+    let mut failed = Vec::new();
+    for f in &args.files {
+        match report(f, &args) {
+            Ok(r) => reports.push(r),
+            Err(e) => {
+                eprintln!("error: {e:#}");
+                failed.push(f.display().to_string());
+            }
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&reports)?);
+    } else {
+        for r in &reports {
+            println!("{}", r.file);
+            println!(
+                "  trial stage mode           success progress  lap time  expert dist  jerk    invasions"
+            );
+            for t in &r.trials {
+                let m = &t.metrics;
+                println!(
+                    "  {:>5} {:>5} {:<14} {:<7} {:>7.1}%  {:>8}  {:>9.2} m  {:>6.2}  {:>9}",
+                    t.trial,
+                    t.stage,
+                    t.mode,
+                    if m.success { "yes" } else { "no" },
+                    m.progress * 100.0,
+                    m.lap_time
+                        .map(|v| format!("{v:.2} s"))
+                        .unwrap_or_else(|| "-".into()),
+                    m.expert_distance.unwrap_or(f64::NAN),
+                    m.jerk,
+                    m.lane_invasions
+                );
+            }
+            let c: Vec<String> = r
+                .consistency
+                .iter()
+                .map(|(s, v)| format!("stage {s}: {v:.2} m"))
+                .collect();
+            println!("  consistency (mean pairwise DTW): {}", c.join(", "));
+        }
+    }
+    if !failed.is_empty() {
+        bail!(
+            "{} of {} files could not be measured: {}",
+            failed.len(),
+            args.files.len(),
+            failed.join(", ")
+        );
+    }
+    Ok(())
+}
