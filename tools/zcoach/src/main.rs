@@ -6,9 +6,11 @@ mod csv_input;
 mod drive;
 mod dtw_cmd;
 mod expert_cmd;
+mod fft_cmd;
 mod mcap_cmd;
 mod metrics_cmd;
 mod progress;
+mod recording;
 mod track_cmd;
 mod up;
 
@@ -55,6 +57,8 @@ enum Command {
     },
     /// Table II's per-trial metrics and stage consistency from session recordings.
     Metrics(metrics_cmd::MetricsArgs),
+    /// Steering spectra per condition and stage, and their RMSE to the expert's.
+    Fft(fft_cmd::FftArgs),
     /// Inspect or repair MCAP recordings.
     Mcap {
         #[command(subcommand)]
@@ -83,6 +87,7 @@ fn main() -> ExitCode {
         Command::Up { args } => up::run(&args),
         Command::Mcap { command } => mcap_cmd::run(command),
         Command::Metrics(args) => metrics_cmd::run(args),
+        Command::Fft(args) => fft_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,23 +5,18 @@
 //! core's (`analysis::metrics`). A file that cannot be read is reported and the others are
 //! still processed; the exit status is then non-zero.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::Args;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use zcoach_core::analysis::metrics::{
     TrialMetrics, TrialSamples, consistency, resample, trial_metrics,
 };
-use zcoach_core::expert::RacePlan;
 use zcoach_core::geom::Vec2;
-use zcoach_core::protocol::StudyConfig;
-use zcoach_core::session::expert_demonstrations;
-use zcoach_core::track::Track;
-use zcoach_core::vehicle::{CONTROL_PERIOD, VehicleParams};
+use zcoach_core::vehicle::CONTROL_PERIOD;
 use zcoach_schemas::codes::ModeCode;
-use zcoach_schemas::{CoachCommand, SimState, cdr, text, topics};
+use zcoach_schemas::{SimState, text};
 
 #[derive(Args)]
 pub struct MetricsArgs {
@@ -55,110 +50,12 @@ struct FileReport {
     consistency: BTreeMap<u8, f64>,
 }
 
-struct Recorded {
-    states: Vec<SimState>,
-    commands: Vec<CoachCommand>,
-    metadata: BTreeMap<String, BTreeMap<String, String>>,
-    study: Option<String>,
-}
-
-fn read(file: &Path) -> Result<Recorded> {
-    let bytes = std::fs::read(file).with_context(|| format!("cannot read {}", file.display()))?;
-    let summary = mcap::Summary::read(&bytes)
-        .map_err(|e| anyhow::anyhow!("{}: not a readable MCAP file ({e})", file.display()))?
-        .with_context(|| {
-            format!(
-                "{}: no summary (not finalised): repair it with `zcoach mcap recover`",
-                file.display()
-            )
-        })?;
-    let mut r = Recorded {
-        states: Vec::new(),
-        commands: Vec::new(),
-        metadata: BTreeMap::new(),
-        study: None,
-    };
-    for idx in &summary.metadata_indexes {
-        let md = mcap::read::metadata(&bytes, idx)?;
-        r.metadata.insert(md.name, md.metadata);
-    }
-    for idx in &summary.attachment_indexes {
-        let a = mcap::read::attachment(&bytes, idx)?;
-        if a.name == "study.toml" {
-            r.study = Some(String::from_utf8_lossy(&a.data).into_owned());
-        }
-    }
-    for m in mcap::MessageStream::new(&bytes)? {
-        let m = m.with_context(|| format!("{}: reading messages", file.display()))?;
-        let schema = m
-            .channel
-            .schema
-            .as_ref()
-            .map(|s| s.name.as_str())
-            .unwrap_or("");
-        match m.channel.topic.as_str() {
-            topics::SIM_STATE => {
-                if schema != "zcoach_msgs/msg/SimState" {
-                    bail!(
-                        "{}: sim/state has schema \"{schema}\", not zcoach_msgs/msg/SimState",
-                        file.display()
-                    );
-                }
-                r.states
-                    .push(cdr::decode(&m.data).with_context(|| file.display().to_string())?)
-            }
-            topics::COACH_COMMAND => r
-                .commands
-                .push(cdr::decode(&m.data).with_context(|| file.display().to_string())?),
-            _ => {}
-        }
-    }
-    if r.states.is_empty() {
-        bail!(
-            "{}: no sim/state messages: not a Z-COACH session recording",
-            file.display()
-        );
-    }
-    Ok(r)
-}
-
 fn report(file: &Path, args: &MetricsArgs) -> Result<FileReport> {
-    let rec = read(file)?;
-    let config: StudyConfig = match &rec.study {
-        Some(t) => toml::from_str(t)
-            .map_err(|e| anyhow::anyhow!("{}: study.toml attachment: {e}", file.display()))?,
-        None => StudyConfig::default(),
-    };
-    let track = match (
-        &args.track,
-        rec.metadata.get("run").and_then(|m| m.get("track")),
-    ) {
-        (Some(p), _) => zcoach_core::track::Track::from_xodr(
-            &p.display().to_string(),
-            &std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read track {}", p.display()))?,
-        )?,
-        (None, Some(t)) if !t.starts_with("embedded") => {
-            let text = std::fs::read_to_string(t).with_context(|| {
-                format!(
-                    "{}: the recording's track {t} cannot be read (give --track)",
-                    file.display()
-                )
-            })?;
-            Track::from_xodr(t, &text)?
-        }
-        _ => Track::default_circuit(),
-    };
-    let period = rec
-        .metadata
-        .get("run")
-        .and_then(|m| m.get("rate_hz"))
-        .and_then(|r| r.parse::<f64>().ok())
-        .map(|hz| if hz == 20.0 { CONTROL_PERIOD } else { 1.0 / hz })
-        .unwrap_or(CONTROL_PERIOD);
-    let car = VehicleParams::default();
-    let plan = Arc::new(RacePlan::compute(&track, &car));
-    let expert: Vec<Vec<Vec2>> = expert_demonstrations(&track, &car, plan, config.seed)
+    let rec = crate::recording::read(file)?;
+    let world = rec.world(file, args.track.as_deref())?;
+    let period = world.period;
+    let expert: Vec<Vec<Vec2>> = world
+        .demonstrations
         .iter()
         .map(|d| {
             let t: Vec<f64> = (0..d.points.len())

@@ -268,3 +268,37 @@ fn metrics_of_the_sample_and_a_bad_file_beside_it() {
     }
     let _ = std::fs::remove_file(&bad);
 }
+
+#[test]
+fn fft_of_the_sample_puts_strong_assistance_closest_to_the_expert() {
+    let sample = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../recordings/sample/P-05-sample.mcap"
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .args(["fft", "--json", sample])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let n = v["frequency"].as_array().unwrap().len();
+    assert_eq!(n, 41, "0 to 2 Hz in 0.05 Hz steps");
+    assert_eq!(v["expert"].as_array().unwrap().len(), n);
+    let groups = v["groups"].as_array().unwrap();
+    let rmse = |stage: u64| {
+        groups.iter().find(|g| g["stage"] == stage).unwrap()["rmse_to_expert"]
+            .as_f64()
+            .unwrap()
+    };
+    // The sample's stage 2 is StrongSA: its steering is mostly the agent's.
+    assert!(
+        rmse(2) < rmse(1) / 3.0,
+        "stage 2 {} vs stage 1 {}",
+        rmse(2),
+        rmse(1)
+    );
+}

@@ -1,0 +1,171 @@
+//! `zcoach fft FILE...`: the steering spectrum of the paper's FFT analysis. Per trial
+//! (practice excluded) the one-sided amplitude spectrum of the applied steering command
+//! (core `analysis::spectrum`), put on a common frequency grid by linear interpolation; the
+//! mean spectrum of each (condition, stage) group over all files; and its RMSE to the mean
+//! spectrum of the expert demonstrations. Novices' low-frequency "swinging" shows as
+//! amplitude below about 0.5 Hz.
+
+use crate::recording::read;
+use anyhow::{Result, bail};
+use clap::Args;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use zcoach_core::analysis::spectrum::{Spectrum, amplitude_spectrum, rmse};
+use zcoach_core::vehicle::CONTROL_PERIOD;
+
+#[derive(Args)]
+pub struct FftArgs {
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Highest frequency of the common grid (Hz).
+    #[arg(long, default_value_t = 2.0)]
+    max_hz: f64,
+    /// Grid step (Hz).
+    #[arg(long, default_value_t = 0.05)]
+    step_hz: f64,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct Group {
+    condition: String,
+    stage: u8,
+    trials: usize,
+    amplitude: Vec<f64>,
+    rmse_to_expert: f64,
+}
+
+#[derive(Serialize)]
+struct Report {
+    frequency: Vec<f64>,
+    expert: Vec<f64>,
+    groups: Vec<Group>,
+}
+
+/// A spectrum's amplitude at `f` by linear interpolation (0 beyond its last bin).
+fn at(s: &Spectrum, f: f64) -> f64 {
+    let k = s.frequency.partition_point(|&x| x <= f);
+    if k == 0 || k >= s.frequency.len() {
+        return if k == 0 {
+            s.amplitude.first().copied().unwrap_or(0.0)
+        } else {
+            0.0
+        };
+    }
+    let (f0, f1) = (s.frequency[k - 1], s.frequency[k]);
+    let w = (f - f0) / (f1 - f0);
+    s.amplitude[k - 1] * (1.0 - w) + s.amplitude[k] * w
+}
+
+fn mean(rows: &[Vec<f64>]) -> Vec<f64> {
+    let n = rows.len().max(1) as f64;
+    let m = rows.first().map_or(0, Vec::len);
+    (0..m)
+        .map(|i| rows.iter().map(|r| r[i]).sum::<f64>() / n)
+        .collect()
+}
+
+pub fn run(args: FftArgs) -> Result<()> {
+    if !(args.step_hz > 0.0 && args.max_hz > args.step_hz) {
+        bail!("need 0 < --step-hz < --max-hz");
+    }
+    let grid: Vec<f64> = (0..=((args.max_hz / args.step_hz).round() as usize))
+        .map(|i| i as f64 * args.step_hz)
+        .collect();
+    let on_grid = |s: &Spectrum| grid.iter().map(|&f| at(s, f)).collect::<Vec<f64>>();
+    let mut groups: BTreeMap<(String, u8), Vec<Vec<f64>>> = BTreeMap::new();
+    let mut expert_rows = Vec::new();
+    let mut failed = Vec::new();
+    for file in &args.files {
+        let result = (|| -> Result<()> {
+            let rec = read(file)?;
+            let world = rec.world(file, None)?;
+            if expert_rows.is_empty() {
+                for steer in &world.expert_steer {
+                    expert_rows.push(on_grid(&amplitude_spectrum(steer, CONTROL_PERIOD)));
+                }
+            }
+            let condition = rec
+                .meta("session", "condition")
+                .unwrap_or("unknown")
+                .to_string();
+            let mut by_trial: BTreeMap<u32, Vec<f64>> = BTreeMap::new();
+            for a in &rec.applied {
+                by_trial.entry(a.trial).or_default().push(a.steer);
+            }
+            for (trial, steer) in by_trial {
+                let Some(cmd) = rec
+                    .commands
+                    .iter()
+                    .find(|c| c.trial == trial && c.finished == 0)
+                else {
+                    continue;
+                };
+                if cmd.practice == 1 {
+                    continue;
+                }
+                let s = amplitude_spectrum(&steer, world.period);
+                groups
+                    .entry((condition.clone(), cmd.stage))
+                    .or_default()
+                    .push(on_grid(&s));
+            }
+            Ok(())
+        })();
+        if let Err(e) = result {
+            eprintln!("error: {e:#}");
+            failed.push(file.display().to_string());
+        }
+    }
+    let expert = mean(&expert_rows);
+    let report = Report {
+        groups: groups
+            .into_iter()
+            .map(|((condition, stage), rows)| {
+                let amplitude = mean(&rows);
+                Group {
+                    rmse_to_expert: rmse(&amplitude, &expert).unwrap_or(f64::NAN),
+                    condition,
+                    stage,
+                    trials: rows.len(),
+                    amplitude,
+                }
+            })
+            .collect(),
+        frequency: grid,
+        expert,
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!(
+            "steering amplitude spectrum, 0-{} Hz; RMSE to the expert's",
+            args.max_hz
+        );
+        println!("  condition                  stage  trials  RMSE     peak (Hz)");
+        for g in &report.groups {
+            let peak = g
+                .amplitude
+                .iter()
+                .enumerate()
+                .skip(1)
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .map_or(0.0, |(i, _)| report.frequency[i]);
+            println!(
+                "  {:<26} {:>5}  {:>6}  {:.5}  {:.2}",
+                g.condition, g.stage, g.trials, g.rmse_to_expert, peak
+            );
+        }
+    }
+    if !failed.is_empty() {
+        bail!(
+            "{} of {} files could not be read: {}",
+            failed.len(),
+            args.files.len(),
+            failed.join(", ")
+        );
+    }
+    Ok(())
+}
