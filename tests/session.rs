@@ -404,6 +404,34 @@ fn with_a_skills_file_the_coach_ranks_skills_by_zpd_as_the_headless_session_does
         "zpd saw no segment: {:?}",
         choice.scores
     );
+    // Offline, from the recording: the same zpd as the coach computed live.
+    let out = std::process::Command::new(bin("zcoach"))
+        .args(["zpd", "--json", "--skills"])
+        .arg(&skills)
+        .arg(up.recording())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let offline: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let z = &offline[0]["zpd"]["scores"];
+    assert_eq!(
+        [
+            z["steer"].as_f64().unwrap(),
+            z["throttle"].as_f64().unwrap(),
+            z["brake"].as_f64().unwrap()
+        ],
+        choice.scores,
+        "zcoach zpd on the recording equals the coach's live scores"
+    );
+    assert_eq!(offline[0]["zpd"]["chosen"], choice.skill.name());
+    assert_eq!(
+        offline[0]["ablation"]["ranking"].as_array().unwrap().len(),
+        3
+    );
     let practice = rec.commands.iter().find(|c| c.stage == 4).unwrap();
     assert_eq!(
         ChannelCode::from_code(practice.skill).map(|c| c.name()),

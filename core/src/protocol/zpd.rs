@@ -140,13 +140,29 @@ fn mean_score(seg: &SkillSegment, expert: &[Vec2], trials: &[Trace]) -> Option<f
 
 /// zpd per channel and its argmax (ties go to the first channel).
 pub fn zpd(skills: &SkillsFile, assisted: &[Trace], unassisted: &[Trace]) -> SkillChoice {
+    zpd_with(skills, Some(assisted), unassisted, 0.0)
+}
+
+/// The paper's ablation: the tau_SA term replaced by the constant `constant`, so only the
+/// unassisted trials rank the skills (`sum_i p_{z,i} (constant - score(tau_student, seg_i))`).
+pub fn zpd_ablation(skills: &SkillsFile, unassisted: &[Trace], constant: f64) -> SkillChoice {
+    zpd_with(skills, None, unassisted, constant)
+}
+
+fn zpd_with(
+    skills: &SkillsFile,
+    assisted: Option<&[Trace]>,
+    unassisted: &[Trace],
+    constant: f64,
+) -> SkillChoice {
     let mut scores = [0.0; 3];
     for seg in &skills.segments {
         let expert: Vec<Vec2> = seg.expert.iter().map(|p| Vec2::new(p[0], p[1])).collect();
-        let (Some(sa), Some(st)) = (
-            mean_score(seg, &expert, assisted),
-            mean_score(seg, &expert, unassisted),
-        ) else {
+        let sa = match assisted {
+            Some(trials) => mean_score(seg, &expert, trials),
+            None => Some(constant),
+        };
+        let (Some(sa), Some(st)) = (sa, mean_score(seg, &expert, unassisted)) else {
             continue;
         };
         for (k, c) in Channel::ALL.into_iter().enumerate() {
@@ -216,6 +232,21 @@ mod tests {
         );
         assert!(c.scores[2] > 2.0, "{:?}", c.scores);
         assert_eq!(c.scores[1], 0.0);
+    }
+
+    #[test]
+    fn the_ablation_ranks_by_the_unassisted_trials_alone() {
+        let skills = SkillsFile {
+            format: SKILLS_FORMAT.into(),
+            segments: vec![
+                segment(0.0, 10.0, [1.0, 0.0, 0.0], 0.0),
+                segment(10.0, 21.0, [0.0, 0.0, 1.0], 0.0),
+            ],
+        };
+        // Unassisted: 3 m off on steering segments, 1 m on braking ones: steering is weakest.
+        let c = zpd_ablation(&skills, &[trace(3.0, 1.0)], 0.0);
+        assert_eq!(c.skill, Channel::Steer);
+        assert!(c.scores[0] > c.scores[2]);
     }
 
     #[test]

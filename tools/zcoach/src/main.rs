@@ -13,6 +13,7 @@ mod progress;
 mod recording;
 mod track_cmd;
 mod up;
+mod zpd_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -59,6 +60,8 @@ enum Command {
     Metrics(metrics_cmd::MetricsArgs),
     /// Steering spectra per condition and stage, and their RMSE to the expert's.
     Fft(fft_cmd::FftArgs),
+    /// zpd(z) per participant from a skills file, the ranking, and the ablation.
+    Zpd(zpd_cmd::ZpdArgs),
     /// Inspect or repair MCAP recordings.
     Mcap {
         #[command(subcommand)]
@@ -88,6 +91,7 @@ fn main() -> ExitCode {
         Command::Mcap { command } => mcap_cmd::run(command),
         Command::Metrics(args) => metrics_cmd::run(args),
         Command::Fft(args) => fft_cmd::run(args),
+        Command::Zpd(args) => zpd_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,146 @@
+//! `zcoach zpd --skills F FILE...`: zpd(z) of eq. 3 for each recorded participant, from their
+//! stage-1 to 3 trials (core `protocol::zpd`), the ranking of steer, throttle and brake, the
+//! skill SkillSA would practise, and the paper's ablation (the tau_SA term replaced by a
+//! constant). For a session coached with the same skills file, the ranking equals the one the
+//! coach published live (`zpd-scores` event).
+
+use crate::recording::read;
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use zcoach_core::control::Channel;
+use zcoach_core::geom::Vec2;
+use zcoach_core::protocol::{SkillChoice, SkillsFile, Trace, zpd, zpd_ablation};
+
+#[derive(Args)]
+pub struct ZpdArgs {
+    /// CompILE skills file (JSON, format zcoach-skills/1).
+    #[arg(long)]
+    skills: PathBuf,
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// The constant that replaces the assisted score in the ablation.
+    #[arg(long, default_value_t = 0.0)]
+    ablation_constant: f64,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct Ranking {
+    scores: BTreeMap<&'static str, f64>,
+    /// Channels from the largest zpd down.
+    ranking: Vec<&'static str>,
+    chosen: &'static str,
+}
+
+impl From<SkillChoice> for Ranking {
+    fn from(c: SkillChoice) -> Self {
+        let mut order: Vec<(Channel, f64)> = Channel::ALL.into_iter().zip(c.scores).collect();
+        order.sort_by(|a, b| b.1.total_cmp(&a.1));
+        Self {
+            scores: Channel::ALL
+                .into_iter()
+                .zip(c.scores)
+                .map(|(ch, v)| (ch.name(), v))
+                .collect(),
+            ranking: order.iter().map(|(ch, _)| ch.name()).collect(),
+            chosen: c.skill.name(),
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct Row {
+    file: String,
+    participant: String,
+    assisted_trials: usize,
+    unassisted_trials: usize,
+    zpd: Ranking,
+    ablation: Ranking,
+}
+
+pub fn run(args: ZpdArgs) -> Result<()> {
+    let text = std::fs::read_to_string(&args.skills)
+        .with_context(|| format!("cannot read skills file {}", args.skills.display()))?;
+    let skills = SkillsFile::parse(&args.skills.display().to_string(), &text)?;
+    let mut rows = Vec::new();
+    let mut failed = Vec::new();
+    for file in &args.files {
+        let result = (|| -> Result<Row> {
+            let rec = read(file)?;
+            let mut by_trial: BTreeMap<u32, (u8, Trace)> = BTreeMap::new();
+            for s in &rec.states {
+                if (1..=3).contains(&s.stage) {
+                    by_trial
+                        .entry(s.trial)
+                        .or_insert_with(|| (s.stage, Trace::default()))
+                        .1
+                        .push(s.s, Vec2::new(s.x, s.y));
+                }
+            }
+            let assisted: Vec<Trace> = by_trial
+                .values()
+                .filter(|(st, _)| *st == 2)
+                .map(|(_, t)| t.clone())
+                .collect();
+            let unassisted: Vec<Trace> = by_trial
+                .values()
+                .filter(|(st, _)| *st != 2)
+                .map(|(_, t)| t.clone())
+                .collect();
+            if assisted.is_empty() || unassisted.is_empty() {
+                bail!(
+                    "{}: zpd needs stage-2 (assisted) and stage-1 or 3 (unassisted) trials; found {} and {}",
+                    file.display(),
+                    assisted.len(),
+                    unassisted.len()
+                );
+            }
+            Ok(Row {
+                file: file.display().to_string(),
+                participant: rec.meta("session", "participant").unwrap_or("").to_string(),
+                assisted_trials: assisted.len(),
+                unassisted_trials: unassisted.len(),
+                zpd: zpd(&skills, &assisted, &unassisted).into(),
+                ablation: zpd_ablation(&skills, &unassisted, args.ablation_constant).into(),
+            })
+        })();
+        match result {
+            Ok(r) => rows.push(r),
+            Err(e) => {
+                eprintln!("error: {e:#}");
+                failed.push(file.display().to_string());
+            }
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        println!(
+            "participant  zpd steer  throttle  brake    ranking                 ablation ranking"
+        );
+        for r in &rows {
+            println!(
+                "{:<12} {:>9.4}  {:>8.4}  {:>7.4}  {:<22}  {}",
+                r.participant,
+                r.zpd.scores["steer"],
+                r.zpd.scores["throttle"],
+                r.zpd.scores["brake"],
+                r.zpd.ranking.join(" > "),
+                r.ablation.ranking.join(" > ")
+            );
+        }
+    }
+    if !failed.is_empty() {
+        bail!(
+            "{} of {} files could not be scored: {}",
+            failed.len(),
+            args.files.len(),
+            failed.join(", ")
+        );
+    }
+    Ok(())
+}
