@@ -439,3 +439,49 @@ fn with_a_skills_file_the_coach_ranks_skills_by_zpd_as_the_headless_session_does
         "coached practice leaves the zpd argmax to the student"
     );
 }
+
+#[test]
+fn a_small_study_gives_table_two_and_reports_a_bad_recording() {
+    let dir = scratch("study");
+    let study = dir.join("study.toml");
+    std::fs::write(
+        &study,
+        "seed = 5\ntime_limit = 8.0\npractice_duration = 4.0\nstage2 = [\"strong-sa\"]\nstage4 = [\"self-practice\", \"skill-sa\"]\n[trials]\nbaseline = 1\nassisted = 1\nunassisted = 1\npractice = 1\nevaluation = 1\n",
+    )
+    .unwrap();
+    for i in 1..=8 {
+        let mut up = Up::start(
+            &dir,
+            &unique_session("study"),
+            &format!("P-0{i}"),
+            &["--study", study.to_str().unwrap()],
+        )
+        .unwrap();
+        assert!(up.wait(Duration::from_secs(120)).unwrap().success());
+    }
+    std::fs::write(dir.join("broken.mcap"), b"\x89MCAP0\r\n").unwrap();
+    let out = std::process::Command::new(bin("zcoach"))
+        .args(["study", "report", "--json"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success(),
+        "the broken recording makes the exit non-zero"
+    );
+    assert!(stderr.contains("broken.mcap"), "{stderr}");
+    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 7, "the seven metrics of Table II");
+    let jerk = rows.iter().find(|r| r["metric"] == "jerk").unwrap();
+    let (na, nb) = (
+        jerk["a"]["n"].as_u64().unwrap(),
+        jerk["b"]["n"].as_u64().unwrap(),
+    );
+    assert_eq!(na + nb, 8, "every good recording counted once");
+    assert!(na >= 2 && nb >= 2, "both conditions drawn: {na} / {nb}");
+    let p = jerk["p"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&p));
+    assert!(jerk["p_bonferroni"].as_f64().unwrap() >= p);
+}

@@ -2,5 +2,6 @@
 
 pub mod dtw;
 pub mod metrics;
+pub mod report;
 pub mod spectrum;
 pub mod stats;

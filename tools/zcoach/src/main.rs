@@ -11,6 +11,7 @@ mod mcap_cmd;
 mod metrics_cmd;
 mod progress;
 mod recording;
+mod study_cmd;
 mod track_cmd;
 mod up;
 mod zpd_cmd;
@@ -62,6 +63,11 @@ enum Command {
     Fft(fft_cmd::FftArgs),
     /// zpd(z) per participant from a skills file, the ranking, and the ablation.
     Zpd(zpd_cmd::ZpdArgs),
+    /// Study-level results (Table II) from many recordings.
+    Study {
+        #[command(subcommand)]
+        command: study_cmd::StudyCommand,
+    },
     /// Inspect or repair MCAP recordings.
     Mcap {
         #[command(subcommand)]
@@ -92,6 +98,7 @@ fn main() -> ExitCode {
         Command::Metrics(args) => metrics_cmd::run(args),
         Command::Fft(args) => fft_cmd::run(args),
         Command::Zpd(args) => zpd_cmd::run(args),
+        Command::Study { command } => study_cmd::run(command),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -33,26 +33,29 @@ pub struct MetricsArgs {
 }
 
 #[derive(Serialize)]
-struct TrialRow {
-    participant: String,
-    trial: u32,
-    stage: u8,
-    mode: String,
+pub struct TrialRow {
+    pub participant: String,
+    pub trial: u32,
+    pub stage: u8,
+    pub mode: String,
     #[serde(flatten)]
-    metrics: TrialMetrics,
+    pub metrics: TrialMetrics,
 }
 
 #[derive(Serialize)]
-struct FileReport {
-    file: String,
-    trials: Vec<TrialRow>,
+pub struct FileReport {
+    pub file: String,
+    /// The participant's condition (`session` metadata), e.g. `strong-sa/skill-sa`.
+    pub condition: String,
+    pub trials: Vec<TrialRow>,
     /// Stage number -> mean pairwise DTW (m).
-    consistency: BTreeMap<u8, f64>,
+    pub consistency: BTreeMap<u8, f64>,
 }
 
-fn report(file: &Path, args: &MetricsArgs) -> Result<FileReport> {
+/// The metrics of one recording, resampled every `resample` seconds.
+pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result<FileReport> {
     let rec = crate::recording::read(file)?;
-    let world = rec.world(file, args.track.as_deref())?;
+    let world = rec.world(file, track)?;
     let period = world.period;
     let expert: Vec<Vec<Vec2>> = world
         .demonstrations
@@ -61,7 +64,7 @@ fn report(file: &Path, args: &MetricsArgs) -> Result<FileReport> {
             let t: Vec<f64> = (0..d.points.len())
                 .map(|i| i as f64 * CONTROL_PERIOD)
                 .collect();
-            resample(&t, &d.points, args.resample)
+            resample(&t, &d.points, resample_period)
         })
         .collect();
     let participant = rec
@@ -71,7 +74,7 @@ fn report(file: &Path, args: &MetricsArgs) -> Result<FileReport> {
         .cloned()
         .unwrap_or_default();
     let mut by_trial: BTreeMap<u32, Vec<SimState>> = BTreeMap::new();
-    for s in rec.states {
+    for s in rec.states.iter().copied() {
         by_trial.entry(s.trial).or_default().push(s);
     }
     let mut trials = Vec::new();
@@ -100,7 +103,7 @@ fn report(file: &Path, args: &MetricsArgs) -> Result<FileReport> {
         stage_paths.entry(stage).or_default().push(resample(
             &samples.time,
             &samples.position,
-            args.resample,
+            resample_period,
         ));
         trials.push(TrialRow {
             participant: cmd
@@ -112,7 +115,7 @@ fn report(file: &Path, args: &MetricsArgs) -> Result<FileReport> {
                 .and_then(|c| ModeCode::from_code(c.mode))
                 .map(|m| m.name().to_string())
                 .unwrap_or_else(|| "unknown".into()),
-            metrics: trial_metrics(&samples, &expert, args.resample),
+            metrics: trial_metrics(&samples, &expert, resample_period),
         });
     }
     let consistency = stage_paths
@@ -121,6 +124,10 @@ fn report(file: &Path, args: &MetricsArgs) -> Result<FileReport> {
         .collect();
     Ok(FileReport {
         file: file.display().to_string(),
+        condition: rec
+            .meta("session", "condition")
+            .unwrap_or("unknown")
+            .to_string(),
         trials,
         consistency,
     })
@@ -136,7 +143,7 @@ pub fn run(args: MetricsArgs) -> Result<()> {
     let mut reports = Vec::new();
     let mut failed = Vec::new();
     for f in &args.files {
-        match report(f, &args) {
+        match report(f, args.resample, args.track.as_deref()) {
             Ok(r) => reports.push(r),
             Err(e) => {
                 eprintln!("error: {e:#}");

@@ -1,0 +1,156 @@
+//! `zcoach study report DIR|FILE...`: Table II of the paper from a study's recordings. Per
+//! participant the change of each metric from Baseline (stage 1) to Evaluation (stage 5);
+//! per stage-4 condition (self-practice, Z-COACH = SkillSA) the mean change with its 95 %
+//! interval; Welch's t-test between them, Bonferroni-corrected over the metrics tested.
+
+use crate::metrics_cmd::{FileReport, report};
+use anyhow::{Result, bail};
+use clap::{Args, Subcommand};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use zcoach_core::analysis::report::{ParticipantChange, Side, table};
+
+#[derive(Subcommand)]
+pub enum StudyCommand {
+    /// Table II from a directory of session recordings (or the files given).
+    Report(ReportArgs),
+}
+
+#[derive(Args)]
+pub struct ReportArgs {
+    #[arg(required = true)]
+    paths: Vec<PathBuf>,
+    /// Resampling period before DTW (s).
+    #[arg(long, default_value_t = 1.0)]
+    resample: f64,
+    #[arg(long)]
+    json: bool,
+}
+
+const SELF: &str = "self-practice";
+const COACH: &str = "skill-sa";
+
+fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| anyhow::anyhow!("cannot list {}: {e}", p.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|x| x == "mcap"))
+                .collect();
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    if out.is_empty() {
+        bail!(
+            "no .mcap recordings in {}",
+            paths
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(out)
+}
+
+fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+/// Evaluation minus Baseline per metric for one recording.
+fn change(r: &FileReport) -> ParticipantChange {
+    let stage = |s: u8| r.trials.iter().filter(move |t| t.stage == s);
+    let per = |s: u8, f: &dyn Fn(&crate::metrics_cmd::TrialRow) -> Option<f64>| -> Option<f64> {
+        mean(&stage(s).filter_map(f).collect::<Vec<_>>())
+    };
+    let mut change = BTreeMap::new();
+    let metrics: [(
+        &'static str,
+        &dyn Fn(&crate::metrics_cmd::TrialRow) -> Option<f64>,
+    ); 6] = [
+        ("success rate", &|t| Some(t.metrics.success as u8 as f64)),
+        ("lap progress", &|t| Some(t.metrics.progress)),
+        ("lap time", &|t| t.metrics.lap_time),
+        ("expert distance", &|t| t.metrics.expert_distance),
+        ("jerk", &|t| Some(t.metrics.jerk)),
+        ("lane invasions", &|t| Some(t.metrics.lane_invasions as f64)),
+    ];
+    for (name, f) in metrics {
+        if let (Some(b), Some(e)) = (per(1, f), per(5, f)) {
+            change.insert(name, e - b);
+        }
+    }
+    if let (Some(b), Some(e)) = (r.consistency.get(&1), r.consistency.get(&5)) {
+        change.insert("consistency", e - b);
+    }
+    let condition = r.condition.rsplit('/').next().unwrap_or("").to_string();
+    ParticipantChange { condition, change }
+}
+
+fn cell(s: &Side) -> String {
+    match (s.mean, s.low, s.high) {
+        (Some(m), Some(l), Some(h)) => format!("{m:+.2} [{l:+.2}, {h:+.2}] n={}", s.n),
+        (Some(m), _, _) => format!("{m:+.2} n={}", s.n),
+        _ => "-".into(),
+    }
+}
+
+pub fn run(cmd: StudyCommand) -> Result<()> {
+    let StudyCommand::Report(args) = cmd;
+    let mut participants = Vec::new();
+    let mut failed = Vec::new();
+    let list = files(&args.paths)?;
+    for f in &list {
+        match report(f, args.resample, None) {
+            Ok(r) => participants.push(change(&r)),
+            Err(e) => {
+                eprintln!("error: {e:#}");
+                failed.push(f.display().to_string());
+            }
+        }
+    }
+    let rows = table(&participants, SELF, COACH);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        let count = |c: &str| participants.iter().filter(|p| p.condition == c).count();
+        println!(
+            "Table II: change from Baseline (stage 1) to Evaluation (stage 5); self-practice n = {}, Z-COACH n = {}",
+            count(SELF),
+            count(COACH)
+        );
+        println!(
+            "{:<16} {:<34} {:<34} {}",
+            "metric", "self-practice", "Z-COACH (SkillSA)", "p (Bonferroni)"
+        );
+        for r in &rows {
+            let p = match (r.p, r.p_bonferroni) {
+                (Some(p), Some(pb)) => {
+                    format!("{p:.4} ({pb:.4}){}", if pb < 0.05 { " *" } else { "" })
+                }
+                _ => "-".into(),
+            };
+            println!(
+                "{:<16} {:<34} {:<34} {}",
+                r.metric,
+                cell(&r.a),
+                cell(&r.b),
+                p
+            );
+        }
+    }
+    if !failed.is_empty() {
+        bail!(
+            "{} of {} recordings could not be read: {}",
+            failed.len(),
+            list.len(),
+            failed.join(", ")
+        );
+    }
+    Ok(())
+}
