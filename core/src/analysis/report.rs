@@ -64,25 +64,37 @@ pub fn table(participants: &[ParticipantChange], a: &str, b: &str) -> Vec<TableR
             .filter_map(|p| p.change.get(metric).copied())
             .collect()
     };
-    let tests: Vec<(&'static str, Vec<f64>, Vec<f64>, Option<Welch>)> = METRICS
+    /// One metric's two groups and their test.
+    struct Tested {
+        metric: &'static str,
+        a: Vec<f64>,
+        b: Vec<f64>,
+        welch: Option<Welch>,
+    }
+    let tests: Vec<Tested> = METRICS
         .iter()
         .map(|m| {
-            let (va, vb) = (values(a, m), values(b, m));
-            let w = welch(&va, &vb);
-            (*m, va, vb, w)
+            let (a, b) = (values(a, m), values(b, m));
+            let welch = welch(&a, &b);
+            Tested {
+                metric: m,
+                a,
+                b,
+                welch,
+            }
         })
         .collect();
-    let tested = tests.iter().filter(|t| t.3.is_some()).count();
+    let tested = tests.iter().filter(|t| t.welch.is_some()).count();
     tests
         .into_iter()
-        .map(|(metric, va, vb, w)| TableRow {
-            metric,
-            a: side(&va),
-            b: side(&vb),
-            t: w.map(|w| w.t),
-            df: w.map(|w| w.df),
-            p: w.map(|w| w.p),
-            p_bonferroni: w.map(|w| bonferroni(w.p, tested)),
+        .map(|t| TableRow {
+            metric: t.metric,
+            a: side(&t.a),
+            b: side(&t.b),
+            t: t.welch.map(|w| w.t),
+            df: t.welch.map(|w| w.df),
+            p: t.welch.map(|w| w.p),
+            p_bonferroni: t.welch.map(|w| bonferroni(w.p, tested)),
         })
         .collect()
 }

@@ -3,7 +3,7 @@
 //! per stage-4 condition (self-practice, Z-COACH = SkillSA) the mean change with its 95 %
 //! interval; Welch's t-test between them, Bonferroni-corrected over the metrics tested.
 
-use crate::metrics_cmd::{FileReport, report};
+use crate::metrics_cmd::{FileReport, TrialRow, report};
 use anyhow::{Result, bail};
 use clap::{Args, Subcommand};
 use std::collections::BTreeMap;
@@ -62,17 +62,15 @@ fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
+/// One metric's value in a trial.
+type Pick = &'static dyn Fn(&TrialRow) -> Option<f64>;
+
 /// Evaluation minus Baseline per metric for one recording.
 fn change(r: &FileReport) -> ParticipantChange {
     let stage = |s: u8| r.trials.iter().filter(move |t| t.stage == s);
-    let per = |s: u8, f: &dyn Fn(&crate::metrics_cmd::TrialRow) -> Option<f64>| -> Option<f64> {
-        mean(&stage(s).filter_map(f).collect::<Vec<_>>())
-    };
+    let per = |s: u8, f: Pick| -> Option<f64> { mean(&stage(s).filter_map(f).collect::<Vec<_>>()) };
     let mut change = BTreeMap::new();
-    let metrics: [(
-        &'static str,
-        &dyn Fn(&crate::metrics_cmd::TrialRow) -> Option<f64>,
-    ); 6] = [
+    let metrics: [(&'static str, Pick); 6] = [
         ("success rate", &|t| Some(t.metrics.success as u8 as f64)),
         ("lap progress", &|t| Some(t.metrics.progress)),
         ("lap time", &|t| t.metrics.lap_time),
@@ -125,8 +123,8 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
             count(COACH)
         );
         println!(
-            "{:<16} {:<34} {:<34} {}",
-            "metric", "self-practice", "Z-COACH (SkillSA)", "p (Bonferroni)"
+            "{:<16} {:<34} {:<34} p (Bonferroni)",
+            "metric", "self-practice", "Z-COACH (SkillSA)"
         );
         for r in &rows {
             let p = match (r.p, r.p_bonferroni) {
