@@ -25,30 +25,43 @@ pub fn dtw(a: &[Vec2], b: &[Vec2], band: Option<usize>) -> Option<Dtw> {
     if n == 0 || m == 0 {
         return None;
     }
-    let inside = |i: usize, j: usize| band.is_none_or(|w| i.abs_diff(j) <= w);
-    // Two rows of the cost matrix: O(m) memory.
+    // Two rows of the cost matrix: O(m) memory. Each row is computed only over its band
+    // [lo, hi]; everything else reads as infinity. `stale` is the range `cur` still holds
+    // from two rows back, cleared before it is reused.
     let mut prev = vec![f64::INFINITY; m];
     let mut cur = vec![f64::INFINITY; m];
+    let empty = (1usize, 0usize);
+    let mut stale = empty;
+    let mut prev_range = empty;
     for (i, ai) in a.iter().enumerate() {
-        for j in 0..m {
-            cur[j] = f64::INFINITY;
-            if !inside(i, j) {
-                continue;
-            }
-            let d = (ai - b[j]).norm();
-            cur[j] = if i == 0 && j == 0 {
-                d
-            } else {
-                let up = if i > 0 { prev[j] + d } else { f64::INFINITY };
-                let diag = if i > 0 && j > 0 {
-                    prev[j - 1] + 2.0 * d
-                } else {
-                    f64::INFINITY
-                };
-                let left = if j > 0 { cur[j - 1] + d } else { f64::INFINITY };
-                up.min(diag).min(left)
-            };
+        let (lo, hi) = match band {
+            None => (0, m - 1),
+            Some(w) => (i.saturating_sub(w), (i + w).min(m - 1)),
+        };
+        if stale.0 <= stale.1 {
+            cur[stale.0..=stale.1].fill(f64::INFINITY);
         }
+        if lo <= hi {
+            let mut left = f64::INFINITY;
+            for j in lo..=hi {
+                let d = (ai - b[j]).norm();
+                let g = if i == 0 && j == 0 {
+                    d
+                } else {
+                    let up = prev[j];
+                    let diag = if j > 0 {
+                        prev[j - 1] + d
+                    } else {
+                        f64::INFINITY
+                    };
+                    d + up.min(diag).min(left)
+                };
+                cur[j] = g;
+                left = g;
+            }
+        }
+        stale = prev_range;
+        prev_range = (lo, hi);
         std::mem::swap(&mut prev, &mut cur);
     }
     let g = prev[m - 1];
