@@ -18,7 +18,7 @@ use zcoach_system_tests::*;
 
 /// A participant (of seed 7) whose novice leaves the expert path by more than 20 m and gets a
 /// practice reset within these short trials, so the off-track rule and resets are exercised.
-const PARTICIPANT: &str = "P-05";
+const PARTICIPANT: &str = "P-17";
 
 fn run_short_session() -> (Recording, std::path::PathBuf) {
     let dir = scratch("session");

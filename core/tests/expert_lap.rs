@@ -38,8 +38,8 @@ fn expert_laps_the_default_circuit_cleanly() {
     let r = expert_lap(&Track::default_circuit());
     assert!(r.summary.completed, "{:?}", r.summary);
     assert_eq!(r.summary.lane_invasions, 0, "{:?}", r.summary);
-    // Measured 98.0 s from a standing start.
-    assert!(r.summary.lap_time.unwrap() < 105.0, "{:?}", r.summary);
+    // Measured 96.90 s from a standing start (`zcoach drive`).
+    assert!(r.summary.lap_time.unwrap() < 98.5, "{:?}", r.summary);
 }
 
 #[test]
@@ -47,6 +47,6 @@ fn expert_laps_thunderhill_cleanly() {
     let r = expert_lap(&common::thunderhill());
     assert!(r.summary.completed, "{:?}", r.summary);
     assert_eq!(r.summary.lane_invasions, 0, "{:?}", r.summary);
-    // Measured 155.2 s from a standing start (see README, "Known gaps").
-    assert!(r.summary.lap_time.unwrap() < 160.0, "{:?}", r.summary);
+    // Measured 153.60 s from a standing start, 26 s under the study's 180 s limit.
+    assert!(r.summary.lap_time.unwrap() < 155.0, "{:?}", r.summary);
 }

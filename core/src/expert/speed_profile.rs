@@ -14,9 +14,10 @@ pub struct SpeedProfileParams {
     /// driven, and a profile it cannot accelerate to has the pilot on full throttle with the
     /// front tyres saturated, running wide on corner exits.
     pub longitudinal_grip_use: f64,
-    /// Fraction of the tyres' friction used for braking. The expert alone laps both tracks
-    /// cleanly up to 0.7 (`zcoach expert sweep`), but the varied demonstrations and the agent
-    /// that follows them do not hold up beyond 0.4 yet.
+    /// Fraction of the tyres' friction used for braking in a straight line; in corners it
+    /// gives way to the lateral demand by `1 - (lat / lat_max)^2`. 0.55: the expert and the
+    /// five varied demonstrations lap both tracks cleanly up to 0.6 (`zcoach expert sweep`,
+    /// the demonstration test), and one of them leaves the lane at 0.65.
     pub braking_grip_use: f64,
     /// Curvature is averaged over this many neighbouring samples on each side, to keep
     /// sample-to-sample noise of the line from creating false braking points.
@@ -28,7 +29,7 @@ impl Default for SpeedProfileParams {
         Self {
             grip_use: 0.85,
             longitudinal_grip_use: 0.4,
-            braking_grip_use: 0.4,
+            braking_grip_use: 0.55,
             curvature_smoothing: 2,
         }
     }
@@ -99,7 +100,11 @@ impl SpeedProfile {
             for i in (0..n).rev() {
                 let j = (i + 1) % n;
                 let vj = v[j];
-                let dec = remaining(a_brake, vj, kappa[j]) + car.drag(vj) / car.mass;
+                // Braking gives way to cornering more steeply than the friction ellipse (no
+                // square root), so the pilot does not trail-brake to the limit mid-corner.
+                let lat = vj * vj * kappa[j];
+                let dec =
+                    a_brake * (1.0 - (lat / a_max).powi(2)).max(0.0) + car.drag(vj) / car.mass;
                 v[i] = v[i].min((vj * vj + 2.0 * dec * ds(i)).sqrt());
             }
         }
