@@ -118,22 +118,20 @@ fn missing_file_and_bad_mode_are_clear_errors() {
     assert!(stderr(&o).contains("unknown mode \"turbo\""));
 }
 
+/// The committed sample recording.
+const SAMPLE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../recordings/sample/P-05-sample.mcap"
+);
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", stderr(o));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
 #[test]
 fn mcap_info_describes_the_sample_recording() {
-    let sample = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../recordings/sample/P-05-sample.mcap"
-    );
-    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
-        .args(["mcap", "info", "--json", sample])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&zcoach(&["mcap", "info", "--json", SAMPLE]));
     assert_eq!(v["finalised"], true);
     let channels = v["channels"].as_array().unwrap();
     assert_eq!(channels.len(), 8);
@@ -145,113 +143,59 @@ fn mcap_info_describes_the_sample_recording() {
     assert_eq!(count("sim/state"), count("sa/applied"));
     assert!(count("sim/state") > 1000);
     assert_eq!(v["metadata"]["session"]["participant"], "P-05");
-    // Not an MCAP file: a clear error.
-    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
-        .args([
-            "mcap",
-            "info",
-            concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"),
-        ])
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not an MCAP file"));
+    let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml");
+    let o = zcoach(&["mcap", "info", manifest]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("not an MCAP file"));
 }
 
 #[test]
 fn dtw_of_two_csv_trajectories_and_bad_rows() {
-    let dir = std::env::temp_dir().join(format!("zcoach-dtw-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let a = dir.join("a.csv");
-    let b = dir.join("b.csv");
-    std::fs::write(&a, "x,y\n0,0\n1,0\n2,0\n").unwrap();
-    std::fs::write(&b, "x,y\n0,1\n1,1\n2,1\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
-        .args(["dtw", "--json"])
-        .args([&a, &b])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = scratch("dtw-a.csv", "x,y\n0,0\n1,0\n2,0\n");
+    let b = scratch("dtw-b.csv", "x,y\n0,1\n1,1\n2,1\n");
+    let v = json(&zcoach(&[
+        "dtw",
+        "--json",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+    ]));
     // symmetric2 along the diagonal: d + 2d + 2d with d = 1.
     assert_eq!(v["distance"], 5.0);
     assert_eq!(v["normalized"], 5.0 / 6.0);
-    std::fs::write(&b, "x,y\n0,1\nfast,1\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
-        .arg("dtw")
-        .args([&a, &b])
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("line 3"),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let _ = std::fs::remove_dir_all(&dir);
+    let bad = scratch("dtw-bad.csv", "x,y\n0,1\nfast,1\n");
+    let o = zcoach(&["dtw", a.to_str().unwrap(), bad.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("line 3"), "{}", stderr(&o));
 }
 
 #[test]
 fn welch_and_spectrum_on_csv_values_and_their_errors() {
-    let dir = std::env::temp_dir().join(format!("zcoach-calc-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let a = dir.join("a.csv");
-    let b = dir.join("b.csv");
-    std::fs::write(&a, "1\n2\n3\n4\n5\n").unwrap();
-    std::fs::write(&b, "3\n4\n5\n6\n7\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
-        .args(["welch", "--json"])
-        .args([&a, &b])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = scratch("welch-a.csv", "1\n2\n3\n4\n5\n");
+    let b = scratch("welch-b.csv", "3\n4\n5\n6\n7\n");
+    let v = json(&zcoach(&[
+        "welch",
+        "--json",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+    ]));
     assert!((v["t"].as_f64().unwrap() + 2.0).abs() < 1e-12);
     assert_eq!(v["df"].as_f64().unwrap().round(), 8.0);
-    std::fs::write(&b, "3\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
-        .arg("welch")
-        .args([&a, &b])
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("at least two values"));
-    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
-        .args(["spectrum", "--dt", "0"])
-        .arg(&a)
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--dt"));
-    let _ = std::fs::remove_dir_all(&dir);
+    let one = scratch("welch-one.csv", "3\n");
+    let o = zcoach(&["welch", a.to_str().unwrap(), one.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("at least two values"));
+    let o = zcoach(&["spectrum", "--dt", "0", a.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--dt"));
 }
 
 #[test]
 fn metrics_of_the_sample_and_a_bad_file_beside_it() {
-    let sample = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../recordings/sample/P-05-sample.mcap"
-    );
-    let bad = std::env::temp_dir().join(format!("zcoach-bad-{}.mcap", std::process::id()));
-    std::fs::write(&bad, b"\x89MCAP0\r\ncut").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
-        .args(["metrics", "--json"])
-        .arg(&bad)
-        .arg(sample)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "a bad file makes the exit non-zero");
-    assert!(stderr.contains(&bad.display().to_string()), "{stderr}");
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let bad = scratch("corrupt.mcap", "not an MCAP file");
+    let o = zcoach(&["metrics", "--json", bad.to_str().unwrap(), SAMPLE]);
+    assert!(!o.status.success(), "a bad file makes the exit non-zero");
+    assert!(stderr(&o).contains(bad.to_str().unwrap()), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let reports = v.as_array().unwrap();
     assert_eq!(reports.len(), 1, "the good file is still reported");
     let trials = reports[0]["trials"].as_array().unwrap();
@@ -266,25 +210,11 @@ fn metrics_of_the_sample_and_a_bad_file_beside_it() {
         assert!(t["jerk"].as_f64().unwrap() > 0.0);
         assert!(t["progress"].as_f64().unwrap() > 0.0);
     }
-    let _ = std::fs::remove_file(&bad);
 }
 
 #[test]
 fn fft_of_the_sample_puts_strong_assistance_closest_to_the_expert() {
-    let sample = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../recordings/sample/P-05-sample.mcap"
-    );
-    let out = Command::new(env!("CARGO_BIN_EXE_zcoach"))
-        .args(["fft", "--json", sample])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&zcoach(&["fft", "--json", SAMPLE]));
     let n = v["frequency"].as_array().unwrap().len();
     assert_eq!(n, 41, "0 to 2 Hz in 0.05 Hz steps");
     assert_eq!(v["expert"].as_array().unwrap().len(), n);
