@@ -258,3 +258,38 @@ pub fn contiguous(ticks: impl IntoIterator<Item = u64>) -> Result<(u64, u64)> {
     }
     Ok((first, last))
 }
+
+/// The check every process binary's own CLI test makes: `--help` works and names the common
+/// arguments, and a study config that cannot run is refused with its path and field. `extra`
+/// are arguments the binary requires besides. Returns the scratch directory used.
+pub fn help_and_bad_study(bin: &str, extra: &[&str]) -> PathBuf {
+    let help = Command::new(bin)
+        .arg("--help")
+        .output()
+        .expect("binary runs");
+    assert!(help.status.success());
+    assert!(String::from_utf8_lossy(&help.stdout).contains("--session"));
+    let name = Path::new(bin)
+        .file_name()
+        .unwrap()
+        .to_string_lossy()
+        .into_owned();
+    let dir = std::env::temp_dir().join(format!("{name}-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "stage2 = []\n").unwrap();
+    let out = Command::new(bin)
+        .args(["--session", "cli-test"])
+        .args(extra)
+        .arg("--study")
+        .arg(&bad)
+        .output()
+        .expect("binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{name} accepted a bad study config");
+    assert!(
+        stderr.contains("bad.toml") && stderr.contains("stage2"),
+        "{stderr}"
+    );
+    dir
+}
