@@ -370,9 +370,7 @@ fn stale_resources_of_a_killed_set_are_cleaned_on_the_next_start() {
     let _ = up.wait(Duration::from_secs(10));
     std::thread::sleep(Duration::from_millis(100));
     // The same session again: its iceoryx2 services still hold the dead processes' nodes.
-    let study = dir.join("study.toml");
     let short = short_study(&dir, 2.0, 2.0, "self-practice");
-    assert_eq!(study, short);
     let mut again = Up::start(
         &dir,
         &up.session,

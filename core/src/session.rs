@@ -7,8 +7,8 @@
 //! input and SA processes call, so both sides start from identical drivers.
 
 use crate::agent::{Agent, AgentParams, Demonstration};
-use crate::blend::{Alphas, Blend, Mode};
-use crate::control::{Channel, Controls};
+use crate::blend::{Alphas, Blend};
+use crate::control::Controls;
 use crate::drivers::Driver;
 use crate::drivers::pilot::Pilot;
 use crate::drivers::student::{Population, StudentProfile};
@@ -110,11 +110,6 @@ pub struct SessionRecord {
     pub ticks: Vec<TickRecord>,
 }
 
-/// Mode and blend of a trial; the SA process builds its blend the same way.
-pub fn blend_for(mode: Mode) -> Blend {
-    Blend::new(mode)
-}
-
 /// The SkillSA skill before coached practice: zpd (eq. 3) from the skills file when there is
 /// one, else the fallback tally. The coach process calls this too.
 pub fn choose_skill(
@@ -166,7 +161,7 @@ pub fn run_session(
         let plan = protocol
             .trial(trial, skill.map(|s| s.skill))
             .expect("trial inside the protocol");
-        let blend = blend_for(plan.mode);
+        let blend = Blend::new(plan.mode);
         let mut clock = TrialClock::new(
             plan.time_limit,
             plan.practice,
@@ -243,14 +238,11 @@ pub fn run_session(
     record
 }
 
-/// The channel practised, if the session had coached practice.
-pub fn practised_skill(record: &SessionRecord) -> Option<Channel> {
-    record.skill.map(|s| s.skill)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::blend::Mode;
+    use crate::control::Channel;
     use crate::protocol::{Stage4Mode, StageTrials};
 
     #[test]

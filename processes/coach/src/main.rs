@@ -11,19 +11,16 @@ use core::time::Duration;
 use std::collections::BTreeMap;
 use std::collections::VecDeque;
 use std::process::ExitCode;
-use zcoach_core::blend::Mode;
-use zcoach_core::control::Channel;
 use zcoach_core::geom::Vec2;
 use zcoach_core::protocol::{
-    DisagreementTally, Protocol, SkillChoice, SkillsFile, Stage, Stage2Mode, Stage4Mode, Trace,
-    TrialPlan,
+    DisagreementTally, Protocol, SkillChoice, SkillsFile, Stage, Trace, TrialPlan,
 };
 use zcoach_core::session::choose_skill;
-use zcoach_runtime::convert::{agent_controls, student_controls};
-use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
-use zcoach_schemas::codes::{
-    ChannelCode, CoachEventKind, ConditionCode, ModeCode, NO_CHANNEL, SimEventKind,
+use zcoach_runtime::convert::{
+    agent_controls, channel_code, condition_code, mode_code, student_controls,
 };
+use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
+use zcoach_schemas::codes::{CoachEventKind, ConditionCode, NO_CHANNEL, SimEventKind};
 use zcoach_schemas::{AgentCommand, CoachCommand, CoachEvent, SimEvent, SimState, StudentInput};
 
 #[derive(Parser, Debug)]
@@ -38,35 +35,6 @@ struct Cli {
     /// fallback.
     #[arg(long)]
     skills: Option<std::path::PathBuf>,
-}
-
-fn mode_code(m: Mode) -> (ModeCode, u8) {
-    match m {
-        Mode::Baseline => (ModeCode::Baseline, NO_CHANNEL),
-        Mode::StrongSa => (ModeCode::StrongSa, NO_CHANNEL),
-        Mode::WeakSa => (ModeCode::WeakSa, NO_CHANNEL),
-        Mode::SkillSa(c) => (ModeCode::SkillSa, channel_code(c)),
-        Mode::SelfPractice => (ModeCode::SelfPractice, NO_CHANNEL),
-        Mode::Custom(_) => (ModeCode::Custom, NO_CHANNEL),
-    }
-}
-
-fn channel_code(c: Channel) -> u8 {
-    match c {
-        Channel::Steer => ChannelCode::Steer.code(),
-        Channel::Throttle => ChannelCode::Throttle.code(),
-        Channel::Brake => ChannelCode::Brake.code(),
-    }
-}
-
-fn condition_code(p: &Protocol) -> ConditionCode {
-    let c = p.condition();
-    match (c.stage2, c.stage4) {
-        (Stage2Mode::StrongSa, Stage4Mode::SelfPractice) => ConditionCode::StrongSelfPractice,
-        (Stage2Mode::WeakSa, Stage4Mode::SelfPractice) => ConditionCode::WeakSelfPractice,
-        (Stage2Mode::StrongSa, Stage4Mode::SkillSa) => ConditionCode::StrongSkillSa,
-        (Stage2Mode::WeakSa, Stage4Mode::SkillSa) => ConditionCode::WeakSkillSa,
-    }
 }
 
 struct Coach {
@@ -181,7 +149,7 @@ fn run(cli: Cli) -> Result<()> {
     let students: Subscriber<StudentInput> = bus.subscriber()?;
     let agents: Subscriber<AgentCommand> = bus.subscriber()?;
     let mut coach = Coach {
-        condition: condition_code(&protocol),
+        condition: condition_code(protocol.condition()),
         protocol,
         participant,
         commands: bus.publisher()?,

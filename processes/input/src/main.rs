@@ -113,6 +113,8 @@ fn run(cli: Cli) -> Result<()> {
     ready::announce("input");
     let mut current: Option<(u32, u32)> = None;
     let mut first = true;
+    // Reused across wake-ups: no allocation per tick.
+    let mut batch: Vec<SimState> = Vec::with_capacity(64);
     let code = source.code().code();
     run_event_loop(
         &[states.listener(), commands.listener()],
@@ -121,14 +123,14 @@ fn run(cli: Cli) -> Result<()> {
         |wake| {
             let mut finished = false;
             commands.drain(|c| finished |= c.finished == 1)?;
-            let mut batch = Vec::new();
+            batch.clear();
             states.drain(|s| batch.push(s))?;
             // A restarted input answers only the newest state of the replayed history.
             if first && batch.len() > 1 {
                 batch.drain(..batch.len() - 1);
             }
             first = batch.is_empty() && first;
-            for s in batch {
+            for s in batch.iter().copied() {
                 if current != Some((s.trial, s.run)) {
                     source.new_run();
                     current = Some((s.trial, s.run));

@@ -47,11 +47,8 @@ impl CommonArgs {
         if !(self.rate.is_finite() && (1.0..=1000.0).contains(&self.rate)) {
             anyhow::bail!("--rate must be between 1 and 1000 Hz, got {}", self.rate);
         }
-        Ok(if self.rate == 20.0 {
-            zcoach_core::vehicle::CONTROL_PERIOD
-        } else {
-            1.0 / self.rate
-        })
+        // 1 / 20 rounds to the same double as the study's 0.05.
+        Ok(1.0 / self.rate)
     }
 
     /// The car, commanded at this session's rate.

@@ -1,9 +1,14 @@
 //! Between core's types and the wire types, field for field, so that a driver in another
 //! process sees bit-identical inputs to an in-process one.
 
-use zcoach_core::control::Controls;
+use zcoach_core::blend::{Alphas, Blend, Mode};
+use zcoach_core::control::{Channel, Controls};
+use zcoach_core::protocol::{Condition, EndReason, Stage2Mode, Stage4Mode};
 use zcoach_core::vehicle::VehicleState;
-use zcoach_schemas::{AgentCommand, AppliedCommand, SimState, StudentInput};
+use zcoach_schemas::codes::{
+    ChannelCode, ConditionCode, EndReason as WireReason, ModeCode, NO_CHANNEL,
+};
+use zcoach_schemas::{AgentCommand, AppliedCommand, CoachCommand, SimState, StudentInput};
 
 /// The vehicle state a `sim/state` carries.
 pub fn vehicle_state(m: &SimState) -> VehicleState {
@@ -62,9 +67,84 @@ pub fn applied_controls(m: &AppliedCommand) -> Controls {
     }
 }
 
+/// A channel's wire code.
+pub fn channel_code(c: Channel) -> u8 {
+    match c {
+        Channel::Steer => ChannelCode::Steer.code(),
+        Channel::Throttle => ChannelCode::Throttle.code(),
+        Channel::Brake => ChannelCode::Brake.code(),
+    }
+}
+
+/// A mode's wire code and its skill channel code (255 unless SkillSA).
+pub fn mode_code(m: Mode) -> (ModeCode, u8) {
+    match m {
+        Mode::Baseline => (ModeCode::Baseline, NO_CHANNEL),
+        Mode::StrongSa => (ModeCode::StrongSa, NO_CHANNEL),
+        Mode::WeakSa => (ModeCode::WeakSa, NO_CHANNEL),
+        Mode::SkillSa(c) => (ModeCode::SkillSa, channel_code(c)),
+        Mode::SelfPractice => (ModeCode::SelfPractice, NO_CHANNEL),
+        Mode::Custom(_) => (ModeCode::Custom, NO_CHANNEL),
+    }
+}
+
+pub fn condition_code(c: Condition) -> ConditionCode {
+    match (c.stage2, c.stage4) {
+        (Stage2Mode::StrongSa, Stage4Mode::SelfPractice) => ConditionCode::StrongSelfPractice,
+        (Stage2Mode::WeakSa, Stage4Mode::SelfPractice) => ConditionCode::WeakSelfPractice,
+        (Stage2Mode::StrongSa, Stage4Mode::SkillSa) => ConditionCode::StrongSkillSa,
+        (Stage2Mode::WeakSa, Stage4Mode::SkillSa) => ConditionCode::WeakSkillSa,
+    }
+}
+
+pub fn end_reason_code(r: EndReason) -> WireReason {
+    match r {
+        EndReason::LapComplete => WireReason::LapComplete,
+        EndReason::TimeLimit => WireReason::TimeLimit,
+        EndReason::PracticeOver => WireReason::PracticeOver,
+        EndReason::Stuck => WireReason::Stuck,
+        EndReason::ResetRequested => WireReason::ResetRequested,
+        EndReason::OffTrack => WireReason::OffTrack,
+    }
+}
+
+/// The blend a coach command asks for: its alphas are authoritative (the mode code only names
+/// them), with the default off-track distance.
+pub fn blend_of(cmd: &CoachCommand) -> Blend {
+    Blend::new(Mode::Custom(Alphas {
+        steer: cmd.alpha_steer,
+        throttle: cmd.alpha_throttle,
+        brake: cmd.alpha_brake,
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_commands_blend_has_exactly_its_modes_alphas() {
+        for mode in [
+            Mode::Baseline,
+            Mode::StrongSa,
+            Mode::WeakSa,
+            Mode::SkillSa(Channel::Brake),
+            Mode::SelfPractice,
+        ] {
+            let a = mode.alphas();
+            let cmd = CoachCommand {
+                alpha_steer: a.steer,
+                alpha_throttle: a.throttle,
+                alpha_brake: a.brake,
+                ..bytemuck::Zeroable::zeroed()
+            };
+            assert_eq!(blend_of(&cmd), Blend::new(mode), "{mode:?}");
+        }
+        assert_eq!(
+            mode_code(Mode::SkillSa(Channel::Throttle)).1,
+            ChannelCode::Throttle.code()
+        );
+    }
 
     #[test]
     fn vehicle_state_survives_the_wire_bit_for_bit() {

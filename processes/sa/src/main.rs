@@ -8,15 +8,14 @@ use core::time::Duration;
 use std::collections::{BTreeMap, VecDeque};
 use std::process::ExitCode;
 use std::sync::Arc;
-use zcoach_core::blend::{Alphas, Blend, Mode};
-use zcoach_core::control::Channel;
+use zcoach_core::blend::Blend;
 use zcoach_core::drivers::Observation;
 use zcoach_core::expert::RacePlan;
 use zcoach_core::session::{agent, expert_demonstrations};
 
-use zcoach_runtime::convert::{student_controls, vehicle_state};
+use zcoach_runtime::convert::{blend_of, student_controls, vehicle_state};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
-use zcoach_schemas::codes::{ChannelCode, ModeCode, NO_CHANNEL};
+use zcoach_schemas::codes::{ModeCode, NO_CHANNEL};
 use zcoach_schemas::{AgentCommand, AppliedCommand, CoachCommand, SimState, StudentInput};
 
 #[derive(Parser, Debug)]
@@ -24,30 +23,6 @@ use zcoach_schemas::{AgentCommand, AppliedCommand, CoachCommand, SimState, Stude
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
-}
-
-/// The blend a coach command asks for. The alphas on the wire are authoritative; the mode code
-/// only names them.
-fn blend_of(cmd: &CoachCommand) -> Blend {
-    let alphas = Alphas {
-        steer: cmd.alpha_steer,
-        throttle: cmd.alpha_throttle,
-        brake: cmd.alpha_brake,
-    };
-    let skill = ChannelCode::from_code(cmd.skill).map(|c| Channel::ALL[c.code() as usize]);
-    let mode = match (ModeCode::from_code(cmd.mode), skill) {
-        (Some(ModeCode::Baseline), _) => Mode::Baseline,
-        (Some(ModeCode::StrongSa), _) => Mode::StrongSa,
-        (Some(ModeCode::WeakSa), _) => Mode::WeakSa,
-        (Some(ModeCode::SelfPractice), _) => Mode::SelfPractice,
-        (Some(ModeCode::SkillSa), Some(c)) => Mode::SkillSa(c),
-        _ => Mode::Custom(alphas),
-    };
-    if mode.alphas() == alphas {
-        Blend::new(mode)
-    } else {
-        Blend::new(Mode::Custom(alphas))
-    }
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -67,7 +42,8 @@ fn run(cli: Cli) -> Result<()> {
     let mut agent_out: Publisher<AgentCommand> = bus.publisher()?;
     let mut applied_out: Publisher<AppliedCommand> = bus.publisher()?;
     ready::announce("sa");
-    let mut trial_commands: BTreeMap<u32, CoachCommand> = BTreeMap::new();
+    // Each trial's command and the blend it asks for, built once when the command arrives.
+    let mut trial_commands: BTreeMap<u32, (CoachCommand, Blend)> = BTreeMap::new();
     let mut pending_states: VecDeque<SimState> = VecDeque::new();
     let mut pending_students: VecDeque<StudentInput> = VecDeque::new();
     let mut current: Option<(u32, u32)> = None;
@@ -80,7 +56,7 @@ fn run(cli: Cli) -> Result<()> {
             let mut finished = false;
             commands.drain(|c| {
                 finished |= c.finished == 1;
-                trial_commands.insert(c.trial, c);
+                trial_commands.insert(c.trial, (c, blend_of(&c)));
             })?;
             let before = pending_states.len();
             states.drain(|s| pending_states.push_back(s))?;
@@ -105,7 +81,7 @@ fn run(cli: Cli) -> Result<()> {
                     pending_states.pop_front(); // its student command never came
                     continue;
                 }
-                let Some(cmd) = trial_commands.get(&state.trial).copied() else {
+                let Some((cmd, blend)) = trial_commands.get(&state.trial).copied() else {
                     break;
                 };
                 pending_states.pop_front();
@@ -123,7 +99,7 @@ fn run(cli: Cli) -> Result<()> {
                     track_d: state.d,
                 };
                 let out = agent.act(&obs);
-                let blended = blend_of(&cmd).apply(
+                let blended = blend.apply(
                     student_controls(&student),
                     out.controls,
                     out.distance_to_expert,

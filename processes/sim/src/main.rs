@@ -10,12 +10,12 @@ use std::collections::VecDeque;
 use std::process::ExitCode;
 use std::time::Instant;
 use zcoach_core::control::Controls;
-use zcoach_core::protocol::{EndReason, StudyConfig, TickOutcome, TrialClock};
+use zcoach_core::protocol::{StudyConfig, TickOutcome, TrialClock};
 use zcoach_core::session::START_S;
 use zcoach_core::sim::Sim;
 use zcoach_core::track::Track;
 use zcoach_core::vehicle::VehicleParams;
-use zcoach_runtime::convert::{applied_controls, put_vehicle_state};
+use zcoach_runtime::convert::{applied_controls, end_reason_code, put_vehicle_state};
 use zcoach_runtime::timing::LatencySummary;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::codes::{EndReason as WireReason, SimEventKind};
@@ -52,17 +52,6 @@ struct Stats {
     /// state -> input -> SA -> sim, with the student model, agent and blend in between.
     loop_latency: Option<LatencySummary>,
     trials: Vec<TrialTiming>,
-}
-
-fn wire_reason(r: EndReason) -> WireReason {
-    match r {
-        EndReason::LapComplete => WireReason::LapComplete,
-        EndReason::TimeLimit => WireReason::TimeLimit,
-        EndReason::PracticeOver => WireReason::PracticeOver,
-        EndReason::Stuck => WireReason::Stuck,
-        EndReason::ResetRequested => WireReason::ResetRequested,
-        EndReason::OffTrack => WireReason::OffTrack,
-    }
 }
 
 /// The trial being driven.
@@ -260,7 +249,7 @@ impl<'t> SimProcess<'t> {
                     trial,
                     run,
                     SimEventKind::Reset,
-                    wire_reason(reason),
+                    end_reason_code(reason),
                     0.0,
                 )?;
                 self.publish_state()
@@ -279,7 +268,7 @@ impl<'t> SimProcess<'t> {
                     trial,
                     run,
                     SimEventKind::TrialOver,
-                    wire_reason(reason),
+                    end_reason_code(reason),
                     time,
                 )
             }

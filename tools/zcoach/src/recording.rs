@@ -127,7 +127,7 @@ impl Recorded {
             .get("run")
             .and_then(|m| m.get("rate_hz"))
             .and_then(|r| r.parse::<f64>().ok())
-            .map(|hz| if hz == 20.0 { CONTROL_PERIOD } else { 1.0 / hz })
+            .map(|hz| 1.0 / hz)
             .unwrap_or(CONTROL_PERIOD);
         let car = VehicleParams::default();
         let plan = Arc::new(RacePlan::compute(&track, &car));
