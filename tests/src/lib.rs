@@ -5,13 +5,11 @@
 //! README's test command does that before `cargo test`).
 
 use anyhow::{Context, Result, bail};
-use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
-use zcoach_schemas::*;
 
 /// The directory cargo put the binaries in (the test binary lives in its `deps/`).
 pub fn bin_dir() -> PathBuf {
@@ -175,75 +173,7 @@ pub fn alive(pid: i32) -> bool {
     }
 }
 
-/// A recording decoded into typed messages.
-#[derive(Default)]
-pub struct Recording {
-    pub states: Vec<SimState>,
-    pub sim_events: Vec<SimEvent>,
-    pub students: Vec<StudentInput>,
-    pub agents: Vec<AgentCommand>,
-    pub applied: Vec<AppliedCommand>,
-    pub commands: Vec<CoachCommand>,
-    pub coach_events: Vec<CoachEvent>,
-    pub system_events: Vec<SystemEvent>,
-    /// Channels by topic: (schema name, schema encoding, message encoding).
-    pub channels: BTreeMap<String, (String, String, String)>,
-    pub metadata: BTreeMap<String, BTreeMap<String, String>>,
-    pub attachments: BTreeMap<String, Vec<u8>>,
-    /// Log time of every message, in file order, with its topic.
-    pub log_times: Vec<(String, u64)>,
-}
-
-fn push<M: Message>(v: &mut Vec<M>, data: &[u8]) -> Result<()> {
-    v.push(cdr::decode::<M>(data)?);
-    Ok(())
-}
-
-impl Recording {
-    /// Reads a finalised file (summary required: metadata and attachments come from it).
-    pub fn read(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path).with_context(|| format!("read {}", path.display()))?;
-        let mut r = Recording::default();
-        for m in mcap::MessageStream::new(&bytes)? {
-            let m = m?;
-            let topic = m.channel.topic.clone();
-            let schema = m
-                .channel
-                .schema
-                .as_ref()
-                .map(|s| (s.name.clone(), s.encoding.clone()));
-            let (sname, senc) = schema.unwrap_or_default();
-            r.channels.entry(topic.clone()).or_insert((
-                sname,
-                senc,
-                m.channel.message_encoding.clone(),
-            ));
-            r.log_times.push((topic.clone(), m.log_time));
-            let d = &m.data;
-            match topic.as_str() {
-                topics::SIM_STATE => push(&mut r.states, d)?,
-                topics::SIM_EVENT => push(&mut r.sim_events, d)?,
-                topics::INPUT_STUDENT => push(&mut r.students, d)?,
-                topics::SA_AGENT => push(&mut r.agents, d)?,
-                topics::SA_APPLIED => push(&mut r.applied, d)?,
-                topics::COACH_COMMAND => push(&mut r.commands, d)?,
-                topics::COACH_EVENT => push(&mut r.coach_events, d)?,
-                topics::SYSTEM_EVENT => push(&mut r.system_events, d)?,
-                other => bail!("unexpected topic {other}"),
-            }
-        }
-        let summary = mcap::Summary::read(&bytes)?.context("no summary: file not finalised")?;
-        for idx in &summary.metadata_indexes {
-            let md = mcap::read::metadata(&bytes, idx)?;
-            r.metadata.insert(md.name, md.metadata);
-        }
-        for idx in &summary.attachment_indexes {
-            let a = mcap::read::attachment(&bytes, idx)?;
-            r.attachments.insert(a.name, a.data.into_owned());
-        }
-        Ok(r)
-    }
-}
+pub use zcoach_recording::Recording;
 
 /// Ticks of a per-tick topic, checked contiguous; returns (first, last).
 pub fn contiguous(ticks: impl IntoIterator<Item = u64>) -> Result<(u64, u64)> {

@@ -14,8 +14,8 @@ use zcoach_core::session::simulated_student;
 use zcoach_core::track::Track;
 use zcoach_core::vehicle::VehicleParams;
 use zcoach_runtime::convert::{student_controls, vehicle_state};
+use zcoach_schemas::SimState;
 use zcoach_schemas::codes::InputSourceCode;
-use zcoach_schemas::{SimState, StudentInput, cdr, topics};
 
 pub trait Source {
     fn code(&self) -> InputSourceCode;
@@ -86,23 +86,14 @@ pub struct Replay {
 
 impl Replay {
     pub fn open(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path)
-            .with_context(|| format!("cannot read replay file {}", path.display()))?;
-        let mut keys: HashMap<u64, (u32, u32, u64)> = HashMap::new();
-        let mut students: Vec<StudentInput> = Vec::new();
-        let stream = mcap::MessageStream::new(&bytes)
-            .with_context(|| format!("replay file {}: not a readable MCAP", path.display()))?;
-        for m in stream {
-            let m = m.with_context(|| format!("replay file {}", path.display()))?;
-            match m.channel.topic.as_str() {
-                topics::SIM_STATE => {
-                    let s: SimState = cdr::decode(&m.data)?;
-                    keys.insert(s.tick, (s.trial, s.run, s.run_tick));
-                }
-                topics::INPUT_STUDENT => students.push(cdr::decode(&m.data)?),
-                _ => {}
-            }
-        }
+        let rec = zcoach_recording::Recording::read(path)
+            .with_context(|| format!("replay file {}", path.display()))?;
+        let keys: HashMap<u64, (u32, u32, u64)> = rec
+            .states
+            .iter()
+            .map(|s| (s.tick, (s.trial, s.run, s.run_tick)))
+            .collect();
+        let students = rec.students;
         let commands: HashMap<_, _> = students
             .iter()
             .filter_map(|u| keys.get(&u.tick).map(|k| (*k, student_controls(u))))

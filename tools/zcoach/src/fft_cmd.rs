@@ -5,7 +5,6 @@
 //! spectrum of the expert demonstrations. Novices' low-frequency "swinging" shows as
 //! amplitude below about 0.5 Hz.
 
-use crate::recording::read;
 use anyhow::{Result, bail};
 use clap::Args;
 use serde::Serialize;
@@ -13,6 +12,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use zcoach_core::analysis::spectrum::{Spectrum, amplitude_spectrum, rmse};
 use zcoach_core::vehicle::CONTROL_PERIOD;
+use zcoach_recording::Recording;
 
 #[derive(Args)]
 pub struct FftArgs {
@@ -80,8 +80,8 @@ pub fn run(args: FftArgs) -> Result<()> {
     let mut failed = Vec::new();
     for file in &args.files {
         let result = (|| -> Result<()> {
-            let rec = read(file)?;
-            let world = rec.world(file, None)?;
+            let rec = Recording::read(file)?;
+            let world = crate::recording::world(&rec, file, None)?;
             if expert_rows.is_empty() {
                 for steer in &world.expert_steer {
                     expert_rows.push(on_grid(&amplitude_spectrum(steer, CONTROL_PERIOD)));

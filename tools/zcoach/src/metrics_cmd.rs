@@ -54,8 +54,8 @@ pub struct FileReport {
 
 /// The metrics of one recording, resampled every `resample` seconds.
 pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result<FileReport> {
-    let rec = crate::recording::read(file)?;
-    let world = rec.world(file, track)?;
+    let rec = zcoach_recording::Recording::read(file)?;
+    let world = crate::recording::world(&rec, file, track)?;
     let period = world.period;
     let expert: Vec<Vec<Vec2>> = world
         .demonstrations

@@ -4,7 +4,6 @@
 //! constant). For a session coached with the same skills file, the ranking equals the one the
 //! coach published live (`zpd-scores` event).
 
-use crate::recording::read;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use serde::Serialize;
@@ -13,6 +12,7 @@ use std::path::PathBuf;
 use zcoach_core::control::Channel;
 use zcoach_core::geom::Vec2;
 use zcoach_core::protocol::{SkillChoice, SkillsFile, Trace, zpd, zpd_ablation};
+use zcoach_recording::Recording;
 
 #[derive(Args)]
 pub struct ZpdArgs {
@@ -70,7 +70,7 @@ pub fn run(args: ZpdArgs) -> Result<()> {
     let mut failed = Vec::new();
     for file in &args.files {
         let result = (|| -> Result<Row> {
-            let rec = read(file)?;
+            let rec = Recording::read(file)?;
             let mut by_trial: BTreeMap<u32, (u8, Trace)> = BTreeMap::new();
             for s in &rec.states {
                 if (1..=3).contains(&s.stage) {
