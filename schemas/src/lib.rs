@@ -59,3 +59,20 @@ macro_rules! message {
     };
 }
 pub(crate) use message;
+
+/// The schema name (`zcoach_msgs/msg/...`) a Z-COACH topic carries; `None` for other topics.
+pub fn schema_name_of(topic: &str) -> Option<&'static str> {
+    [
+        (SimState::TOPIC, SimState::SCHEMA_NAME),
+        (SimEvent::TOPIC, SimEvent::SCHEMA_NAME),
+        (StudentInput::TOPIC, StudentInput::SCHEMA_NAME),
+        (AgentCommand::TOPIC, AgentCommand::SCHEMA_NAME),
+        (AppliedCommand::TOPIC, AppliedCommand::SCHEMA_NAME),
+        (CoachCommand::TOPIC, CoachCommand::SCHEMA_NAME),
+        (CoachEvent::TOPIC, CoachEvent::SCHEMA_NAME),
+        (SystemEvent::TOPIC, SystemEvent::SCHEMA_NAME),
+    ]
+    .into_iter()
+    .find(|(t, _)| *t == topic)
+    .map(|(_, s)| s)
+}

@@ -131,7 +131,7 @@ impl Recorder {
         let versions = BTreeMap::from([
             ("zcoach".to_string(), env!("CARGO_PKG_VERSION").to_string()),
             ("iceoryx2".to_string(), "0.10".to_string()),
-            ("mcap".to_string(), "0.26".to_string()),
+            ("mcap".to_string(), "0.25".to_string()),
             ("schema_package".to_string(), "zcoach_msgs".to_string()),
         ]);
         self.writer.write_metadata(&Metadata {

@@ -6,11 +6,13 @@ mod csv_input;
 mod drive;
 mod dtw_cmd;
 mod expert_cmd;
+mod export_cmd;
 mod fft_cmd;
 mod mcap_cmd;
 mod metrics_cmd;
 mod progress;
 mod recording;
+mod rerun_cmd;
 mod study_cmd;
 mod track_cmd;
 mod up;
@@ -68,6 +70,13 @@ enum Command {
         #[command(subcommand)]
         command: study_cmd::StudyCommand,
     },
+    /// Recordings as Parquet datasets partitioned by participant and trial.
+    Export {
+        #[command(subcommand)]
+        command: export_cmd::ExportCommand,
+    },
+    /// Recordings and analyses in the rerun viewer (or an .rrd file), with a blueprint.
+    Rerun(rerun_cmd::RerunArgs),
     /// Inspect or repair MCAP recordings.
     Mcap {
         #[command(subcommand)]
@@ -99,6 +108,8 @@ fn main() -> ExitCode {
         Command::Fft(args) => fft_cmd::run(args),
         Command::Zpd(args) => zpd_cmd::run(args),
         Command::Study { command } => study_cmd::run(command),
+        Command::Export { command } => export_cmd::run(command),
+        Command::Rerun(args) => rerun_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -14,6 +14,7 @@ use zcoach_recording::Recording;
 
 /// The world a recording was made in.
 pub struct World {
+    pub track: Track,
     /// Seconds per tick.
     pub period: f64,
     pub demonstrations: Vec<Demonstration>,
@@ -65,6 +66,7 @@ pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Res
         config.seed,
     );
     Ok(World {
+        track,
         period,
         demonstrations: laps.iter().map(demonstrations::to_demonstration).collect(),
         expert_steer: laps

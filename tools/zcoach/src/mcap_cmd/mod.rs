@@ -1,9 +1,10 @@
-//! `zcoach mcap info|recover`: what a recording holds, and a readable file rebuilt from one
-//! cut short (a crashed or killed logger).
+//! `zcoach mcap info|cat|tables|recover`: what a recording holds (as messages or as Arrow
+//! tables), and a readable file rebuilt from one cut short (a crashed or killed logger).
 
 mod cat;
 mod info;
 mod recover;
+mod tables;
 
 use anyhow::{Context, Result};
 use clap::Subcommand;
@@ -28,6 +29,13 @@ pub enum McapCommand {
         #[arg(long)]
         limit: Option<usize>,
     },
+    /// Stream recordings into their Arrow tables: rows and columns per topic, read rate.
+    Tables {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
     /// Rebuild a complete, indexed file from one cut short: every whole chunk is kept.
     Recover {
         file: PathBuf,
@@ -42,6 +50,7 @@ pub fn run(cmd: McapCommand) -> Result<()> {
         McapCommand::Info { file, json } => info::run(&file, json),
         McapCommand::Cat { file, topic, limit } => cat::run(&file, topic.as_deref(), limit),
         McapCommand::Recover { file, output } => recover::run(&file, output),
+        McapCommand::Tables { files, json } => tables::run(&files, json),
     }
 }
 

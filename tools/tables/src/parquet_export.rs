@@ -1,0 +1,216 @@
+//! Recordings written as Parquet datasets for pandas, polars, DuckDB or DataFusion: one
+//! dataset directory per table, Hive-partitioned by participant and trial,
+//!
+//! ```text
+//! OUT/sim_state/participant=P-05/trial=3/P-05-sample.parquet
+//! OUT/ticks/participant=P-05/trial=3/P-05-sample.parquet      (the per-tick topics joined)
+//! OUT/system_event/participant=P-05/P-05-sample.parquet       (topics without a trial)
+//! ```
+//!
+//! The file is named after the recording, so several sessions share a dataset. The partition
+//! columns live in the paths only (readers add them back; a column in both places confuses
+//! some readers). Written streaming, a trial at a time; every file is written under a
+//! `.partial` name and renamed only when the whole recording has been read, so a recording
+//! that turns out corrupt leaves nothing behind.
+
+use crate::reader::{TableReader, TopicBatch};
+use crate::session::join_on_tick;
+use anyhow::{Context, Result};
+use arrow::array::RecordBatch;
+use arrow::compute::concat_batches;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::{Compression, ZstdLevel};
+use parquet::file::properties::WriterProperties;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use zcoach_schemas::topics;
+
+/// The dataset directory name of a topic (`sim/state` -> `sim_state`).
+pub fn dataset_name(topic: &str) -> String {
+    topic.replace('/', "_")
+}
+
+/// The joined per-tick dataset.
+pub const TICKS: &str = "ticks";
+
+/// What an export wrote.
+#[derive(Debug, Default)]
+pub struct Exported {
+    pub files: Vec<PathBuf>,
+    pub rows: usize,
+    pub bytes_read: u64,
+}
+
+/// Exports one recording into `out`.
+pub fn export(recording: &Path, out: &Path) -> Result<Exported> {
+    let stem = recording
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "recording".into());
+    let mut job = Job {
+        out: out.to_path_buf(),
+        stem,
+        partial: Vec::new(),
+        rows: 0,
+        pending: BTreeMap::new(),
+        per_tick: BTreeMap::new(),
+    };
+    let result = job.run(recording);
+    match result {
+        Ok(bytes_read) => {
+            let mut files = Vec::new();
+            for p in &job.partial {
+                let done = p.with_extension("");
+                std::fs::rename(p, &done)
+                    .with_context(|| format!("cannot rename {}", p.display()))?;
+                files.push(done);
+            }
+            Ok(Exported {
+                files,
+                rows: job.rows,
+                bytes_read,
+            })
+        }
+        Err(e) => {
+            for p in &job.partial {
+                let _ = std::fs::remove_file(p);
+            }
+            Err(e)
+        }
+    }
+}
+
+struct Job {
+    out: PathBuf,
+    stem: String,
+    /// Files written so far, still under their `.partial` names.
+    partial: Vec<PathBuf>,
+    rows: usize,
+    /// Per topic: the trial being gathered and its batches.
+    pending: BTreeMap<String, (Option<u32>, Vec<RecordBatch>)>,
+    /// Per trial: the finished per-tick topics' tables, joined once all four are there.
+    per_tick: BTreeMap<u32, BTreeMap<String, RecordBatch>>,
+}
+
+impl Job {
+    fn run(&mut self, recording: &Path) -> Result<u64> {
+        let mut reader = TableReader::open(recording)?;
+        while let Some(b) = reader.next() {
+            let b = b?;
+            let participant = participant(reader.metadata());
+            self.take(b, &participant)?;
+        }
+        let participant = participant(reader.metadata());
+        let topics: Vec<String> = self.pending.keys().cloned().collect();
+        for t in topics {
+            self.finish_topic(&t, &participant)?;
+        }
+        let trials: Vec<u32> = self.per_tick.keys().copied().collect();
+        for trial in trials {
+            self.write_ticks(trial, &participant)?;
+        }
+        Ok(reader.bytes_read())
+    }
+
+    /// Gathers a batch; a batch of a new trial first writes the topic's previous one.
+    fn take(&mut self, b: TopicBatch, participant: &str) -> Result<()> {
+        if let Some((trial, _)) = self.pending.get(&b.topic)
+            && *trial != b.trial
+        {
+            self.finish_topic(&b.topic, participant)?;
+        }
+        let entry = self
+            .pending
+            .entry(b.topic.clone())
+            .or_insert_with(|| (b.trial, Vec::new()));
+        entry.1.push(b.batch);
+        Ok(())
+    }
+
+    fn finish_topic(&mut self, topic: &str, participant: &str) -> Result<()> {
+        let Some((trial, batches)) = self.pending.remove(topic) else {
+            return Ok(());
+        };
+        let Some(first) = batches.first() else {
+            return Ok(());
+        };
+        let table = concat_batches(&first.schema(), &batches)?;
+        self.write(&dataset_name(topic), participant, trial, &table)?;
+        if let Some(trial) = trial
+            && topics::PER_TICK.contains(&topic)
+        {
+            let parts = self.per_tick.entry(trial).or_default();
+            parts.insert(topic.to_string(), table);
+            if parts.len() == topics::PER_TICK.len() {
+                self.write_ticks(trial, participant)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn write_ticks(&mut self, trial: u32, participant: &str) -> Result<()> {
+        let Some(parts) = self.per_tick.remove(&trial) else {
+            return Ok(());
+        };
+        let ordered: Vec<(&str, &RecordBatch)> = topics::PER_TICK
+            .iter()
+            .filter_map(|t| parts.get(*t).map(|b| (*t, b)))
+            .collect();
+        if ordered.first().map(|(t, _)| *t) != Some(topics::SIM_STATE) {
+            return Ok(());
+        }
+        let joined = join_on_tick(&ordered)?;
+        self.write(TICKS, participant, Some(trial), &joined)
+    }
+
+    fn write(
+        &mut self,
+        dataset: &str,
+        participant: &str,
+        trial: Option<u32>,
+        table: &RecordBatch,
+    ) -> Result<()> {
+        let mut dir = self
+            .out
+            .join(dataset)
+            .join(format!("participant={participant}"));
+        let mut table = table.clone();
+        if let Some(t) = trial {
+            dir = dir.join(format!("trial={t}"));
+            if let Ok(i) = table.schema().index_of("trial") {
+                table.remove_column(i);
+            }
+        }
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create {}", dir.display()))?;
+        let path = dir.join(format!("{}.parquet.partial", self.stem));
+        if path.with_extension("").exists() {
+            anyhow::bail!(
+                "{} exists already (export into an empty directory, or remove it)",
+                path.with_extension("").display()
+            );
+        }
+        let file =
+            File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
+        self.partial.push(path.clone());
+        let props = WriterProperties::builder()
+            .set_compression(Compression::ZSTD(ZstdLevel::default()))
+            .build();
+        let mut writer = ArrowWriter::try_new(file, table.schema(), Some(props))?;
+        writer.write(&table)?;
+        writer
+            .close()
+            .with_context(|| format!("writing {}", path.display()))?;
+        self.rows += table.num_rows();
+        Ok(())
+    }
+}
+
+fn participant(metadata: &BTreeMap<String, BTreeMap<String, String>>) -> String {
+    metadata
+        .get("session")
+        .and_then(|m| m.get("participant"))
+        .cloned()
+        .unwrap_or_else(|| "unknown".into())
+}

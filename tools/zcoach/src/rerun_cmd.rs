@@ -1,0 +1,129 @@
+//! `zcoach rerun FILE... [--save OUT.rrd | --connect ADDR | --spawn]`: session recordings
+//! and their analyses in the rerun viewer (entities and blueprint: `zcoach_rerun`). The track
+//! and the expert line come from the first readable recording's world. A file that cannot be
+//! read is reported and the others are still logged; the exit status is then non-zero. With
+//! `--save` the .rrd is written under a `.partial` name and renamed when complete.
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use std::path::PathBuf;
+use zcoach_core::analysis::spectrum::amplitude_spectrum;
+use zcoach_core::protocol::SkillsFile;
+use zcoach_core::vehicle::CONTROL_PERIOD;
+use zcoach_recording::Recording;
+use zcoach_rerun::{Scenery, SessionExtras};
+
+#[derive(Args)]
+#[command(group(clap::ArgGroup::new("sink").required(true).args(["save", "connect", "spawn"])))]
+pub struct RerunArgs {
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Write an .rrd file.
+    #[arg(long)]
+    save: Option<PathBuf>,
+    /// Stream to a running viewer (e.g. rerun+http://127.0.0.1:9876/proxy).
+    #[arg(long)]
+    connect: Option<String>,
+    /// Start a viewer (the `rerun` binary on PATH) and stream to it.
+    #[arg(long)]
+    spawn: bool,
+    /// CompILE skills file: also colour each path by skill segment.
+    #[arg(long)]
+    skills: Option<PathBuf>,
+    /// Track to use instead of the one the recordings name.
+    #[arg(long)]
+    track: Option<PathBuf>,
+}
+
+pub fn run(args: RerunArgs) -> Result<()> {
+    let skills = match &args.skills {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read skills file {}", p.display()))?;
+            Some(SkillsFile::parse(&p.display().to_string(), &text)?)
+        }
+        None => None,
+    };
+    let builder = rerun::RecordingStreamBuilder::new("zcoach");
+    let partial = args.save.as_ref().map(|p| {
+        let mut s = p.clone().into_os_string();
+        s.push(".partial");
+        PathBuf::from(s)
+    });
+    let rec = match (&partial, &args.connect) {
+        (Some(p), _) => builder
+            .save(p)
+            .with_context(|| format!("cannot write {}", p.display()))?,
+        (None, Some(addr)) => builder
+            .connect_grpc_opts(addr.clone())
+            .with_context(|| format!("cannot connect to {addr}"))?,
+        (None, None) => builder.spawn().context("cannot start the rerun viewer")?,
+    };
+    zcoach_rerun::send_blueprint(&rec)?;
+    let bar = crate::progress::bar(args.files.len() as u64, "logging");
+    let mut failed = Vec::new();
+    let mut scenery_logged = false;
+    for file in &args.files {
+        let result = (|| -> Result<()> {
+            let recording = Recording::read(file)?;
+            let world = crate::recording::world(&recording, file, args.track.as_deref())?;
+            if !scenery_logged {
+                let expert = world
+                    .demonstrations
+                    .first()
+                    .map(|d| d.points.clone())
+                    .unwrap_or_default();
+                let spectrum = world
+                    .expert_steer
+                    .first()
+                    .map(|s| amplitude_spectrum(s, CONTROL_PERIOD));
+                Scenery::new(&world.track, &expert, spectrum).log(&rec)?;
+                scenery_logged = true;
+            }
+            let mut spectra = Vec::new();
+            let mut trials: Vec<u32> = recording.applied.iter().map(|a| a.trial).collect();
+            trials.dedup();
+            for trial in trials {
+                let steer: Vec<f64> = recording
+                    .applied
+                    .iter()
+                    .filter(|a| a.trial == trial)
+                    .map(|a| a.steer)
+                    .collect();
+                spectra.push((trial, amplitude_spectrum(&steer, world.period)));
+            }
+            let extras = SessionExtras {
+                period: world.period,
+                spectra,
+                skills: skills.as_ref(),
+            };
+            zcoach_rerun::log_session(&rec, &recording, &extras)
+        })();
+        if let Err(e) = result {
+            bar.suspend(|| eprintln!("error: {}: {e:#}", file.display()));
+            failed.push(file.display().to_string());
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    rec.flush_blocking().context("flushing the rerun stream")?;
+    drop(rec);
+    if let (Some(p), Some(done)) = (&partial, &args.save) {
+        if failed.len() == args.files.len() {
+            let _ = std::fs::remove_file(p);
+        } else {
+            std::fs::rename(p, done)
+                .with_context(|| format!("cannot rename {} to {}", p.display(), done.display()))?;
+            println!("wrote {}", done.display());
+        }
+    }
+    if !failed.is_empty() {
+        bail!(
+            "{} of {} files could not be logged: {}",
+            failed.len(),
+            args.files.len(),
+            failed.join(", ")
+        );
+    }
+    Ok(())
+}
