@@ -214,12 +214,11 @@ impl Block<'_> {
             let [older, previous, current] = &mut bufs;
             current.clear_outside((lo <= hi).then(|| (lo - r0, hi - r0)));
             if lo <= hi {
-                if lo == r0 {
-                    if let Some(above) = above {
-                        previous.cells[0] = above.cost(k - 1);
-                        older.cells[0] =
-                            k.checked_sub(2).map_or(f64::INFINITY, |k2| above.cost(k2));
-                    }
+                if lo == r0
+                    && let Some(above) = above
+                {
+                    previous.cells[0] = above.cost(k - 1);
+                    older.cells[0] = k.checked_sub(2).map_or(f64::INFINITY, |k2| above.cost(k2));
                 }
                 let (l, h) = (lo - r0, hi - r0);
                 let len = h - l + 1;

@@ -95,7 +95,7 @@ pub fn join_on_tick(parts: &[(&str, &RecordBatch)]) -> Result<RecordBatch> {
             .enumerate()
             .map(|(i, t)| (*t, i as u32))
             .collect();
-        let index = UInt32Array::from_iter(ticks.iter().map(|t| rows.get(&t).copied()));
+        let index = UInt32Array::from_iter(ticks.iter().map(|t| rows.get(t).copied()));
         let prefix = join_prefix(topic);
         for (f, c) in table.schema().fields().iter().zip(table.columns()) {
             if matches!(
