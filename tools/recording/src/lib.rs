@@ -45,7 +45,8 @@ fn push<M: Message>(v: &mut Vec<M>, schema: &str, data: &[u8]) -> Result<()> {
 
 impl Recording {
     /// Reads a finalised recording (its summary holds the metadata and attachment indexes).
-    /// Errors name the file: unreadable, not MCAP, not finalised, an unknown topic or schema.
+    /// Errors name the file: unreadable, not MCAP, cut short, corrupt, a Z-COACH topic with
+    /// another schema, no `sim/state`. Other tools' topics are listed in `channels`, not decoded.
     pub fn read(path: &Path) -> Result<Self> {
         let bytes =
             std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
@@ -53,6 +54,16 @@ impl Recording {
     }
 
     fn from_bytes(bytes: &[u8]) -> Result<Self> {
+        let magic = mcap::MAGIC;
+        if bytes.len() < magic.len() || &bytes[..magic.len()] != magic {
+            bail!("not an MCAP file (no MCAP magic at the start)");
+        }
+        if bytes.len() < 2 * magic.len() || &bytes[bytes.len() - magic.len()..] != magic {
+            bail!(
+                "truncated MCAP: no footer at the end (the recording was cut short; repair it \
+                 with `zcoach mcap recover`)"
+            );
+        }
         let summary = mcap::Summary::read(bytes)
             .map_err(|e| anyhow::anyhow!("not a readable MCAP file ({e})"))?
             .context("no summary (not finalised): repair it with `zcoach mcap recover`")?;
@@ -66,7 +77,7 @@ impl Recording {
             r.attachments.insert(a.name, a.data.into_owned());
         }
         for m in mcap::MessageStream::new(bytes)? {
-            let m = m.context("reading messages")?;
+            let m = m.context("corrupt MCAP: a chunk cannot be read")?;
             let topic = m.channel.topic.as_str();
             let (schema, encoding) = m
                 .channel
@@ -74,6 +85,15 @@ impl Recording {
                 .as_ref()
                 .map(|s| (s.name.clone(), s.encoding.clone()))
                 .unwrap_or_default();
+            if !r.channels.contains_key(topic)
+                && (encoding != "ros2msg" || m.channel.message_encoding != "cdr")
+            {
+                bail!(
+                    "{topic}: schema {schema} is {encoding:?} with {:?} messages, expected \
+                     ros2msg with cdr",
+                    m.channel.message_encoding
+                );
+            }
             r.channels.entry(topic.to_string()).or_insert((
                 schema.clone(),
                 encoding,
@@ -90,7 +110,8 @@ impl Recording {
                 topics::COACH_COMMAND => push(&mut r.commands, &schema, d)?,
                 topics::COACH_EVENT => push(&mut r.coach_events, &schema, d)?,
                 topics::SYSTEM_EVENT => push(&mut r.system_events, &schema, d)?,
-                other => bail!("unknown topic \"{other}\": not a Z-COACH session recording"),
+                // Another tool's topic: listed in `channels`, not decoded.
+                _ => {}
             }
         }
         if r.states.is_empty() {
@@ -122,10 +143,11 @@ mod tests {
     #[test]
     fn bad_files_are_named_and_explained() {
         let e = Recording::from_bytes(b"not an mcap").err().unwrap();
-        assert!(
-            format!("{e:#}").contains("not a readable MCAP file"),
-            "{e:#}"
-        );
+        assert!(format!("{e:#}").contains("not an MCAP file"), "{e:#}");
+        let mut cut = mcap::MAGIC.to_vec();
+        cut.extend_from_slice(&[0; 32]);
+        let e = Recording::from_bytes(&cut).err().unwrap();
+        assert!(format!("{e:#}").contains("truncated MCAP"), "{e:#}");
         let e = Recording::read(Path::new("/nonexistent/x.mcap"))
             .err()
             .unwrap();

@@ -100,7 +100,7 @@ pub fn run(args: RerunArgs) -> Result<()> {
             zcoach_rerun::log_session(&rec, &recording, &extras)
         })();
         if let Err(e) = result {
-            bar.suspend(|| eprintln!("error: {}: {e:#}", file.display()));
+            bar.suspend(|| eprintln!("error: {e:#}"));
             failed.push(file.display().to_string());
         }
         bar.inc(1);

@@ -232,3 +232,100 @@ fn fft_of_the_sample_puts_strong_assistance_closest_to_the_expert() {
         rmse(1)
     );
 }
+
+/// Bad recordings beside the sample: cut short, corrupt chunks, no sim/state channel, a
+/// foreign schema on sim/state.
+fn bad_recordings() -> Vec<(PathBuf, &'static str)> {
+    let bytes = std::fs::read(SAMPLE).unwrap();
+    let dir = std::env::temp_dir().join(format!("zcoach-cli-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let truncated = dir.join("truncated.mcap");
+    std::fs::write(&truncated, &bytes[..bytes.len() * 2 / 3]).unwrap();
+    let mut flipped = bytes.clone();
+    for i in (bytes.len() / 5..bytes.len() * 4 / 5).step_by(10_000) {
+        flipped[i] ^= 0x5A;
+    }
+    let corrupt = dir.join("corrupt.mcap");
+    std::fs::write(&corrupt, &flipped).unwrap();
+    let write = |name: &str, topic: &str, schema: &str| {
+        let path = dir.join(name);
+        let file = std::io::BufWriter::new(std::fs::File::create(&path).unwrap());
+        let mut w = mcap::Writer::new(file).unwrap();
+        let s = w.add_schema(schema, "ros2msg", b"uint64 tick").unwrap();
+        let c = w.add_channel(s, topic, "cdr", &Default::default()).unwrap();
+        let header = mcap::records::MessageHeader {
+            channel_id: c,
+            sequence: 0,
+            log_time: 0,
+            publish_time: 0,
+        };
+        w.write_to_known_channel(&header, &[0, 1, 0, 0, 7, 0, 0, 0, 0, 0, 0, 0])
+            .unwrap();
+        w.finish().unwrap();
+        path
+    };
+    vec![
+        (truncated, "truncated"),
+        (corrupt, "corrupt"),
+        (
+            write("no-sim.mcap", "other/topic", "acme/msg/Tick"),
+            "sim/state",
+        ),
+        (
+            write("foreign.mcap", "sim/state", "acme/msg/Pose"),
+            "acme/msg/Pose",
+        ),
+    ]
+}
+
+#[test]
+fn every_analysis_reports_each_bad_recording_and_still_processes_the_good_one() {
+    let bad = bad_recordings();
+    let out = std::env::temp_dir().join(format!("zcoach-cli-bad-out-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let rrd = out.with_extension("rrd");
+    let (out_s, rrd_s) = (out.to_str().unwrap(), rrd.to_str().unwrap());
+    let commands: [&[&str]; 5] = [
+        &["metrics", "--json"],
+        &["fft", "--json"],
+        &["mcap", "tables", "--json"],
+        &["export", "parquet", "--json", "--out", out_s],
+        &["rerun", "--save", rrd_s],
+    ];
+    for command in commands {
+        let mut args: Vec<&str> = command.to_vec();
+        args.extend(bad.iter().map(|(p, _)| p.to_str().unwrap()));
+        args.push(SAMPLE);
+        let o = zcoach(&args);
+        let err = stderr(&o);
+        assert!(
+            !o.status.success(),
+            "{command:?}: bad files make the exit non-zero"
+        );
+        for (path, problem) in &bad {
+            let line = err
+                .lines()
+                .find(|l| l.contains(path.to_str().unwrap()) && !l.contains("could not"))
+                .unwrap_or_else(|| panic!("{command:?}: {} not reported:\n{err}", path.display()));
+            assert!(line.contains(problem), "{command:?}: {line}");
+        }
+        assert!(err.contains("4 of 5 files"), "{command:?}: {err}");
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            stdout.contains("P-05-sample") || command[0] == "fft" || command[0] == "rerun",
+            "{command:?}: {stdout}"
+        );
+    }
+    let fft: serde_json::Value =
+        serde_json::from_slice(&zcoach(&["fft", "--json", SAMPLE]).stdout).unwrap();
+    assert!(!fft["groups"].as_array().unwrap().is_empty());
+    assert!(rrd.exists(), "the .rrd of the good file is written");
+    let exported: Vec<_> = std::fs::read_dir(out.join("sim_state/participant=P-05"))
+        .unwrap()
+        .collect();
+    assert!(!exported.is_empty(), "the good file is exported");
+    assert!(
+        !out.join("sim_state/participant=P-05/trial=0/truncated.parquet")
+            .exists()
+    );
+}
