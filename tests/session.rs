@@ -432,6 +432,29 @@ fn with_a_skills_file_the_coach_ranks_skills_by_zpd_as_the_headless_session_does
         offline[0]["ablation"]["ranking"].as_array().unwrap().len(),
         3
     );
+    // The same as CSV: one row per skill with its score and rank; the chosen one ranks first.
+    let csv = std::process::Command::new(bin("zcoach"))
+        .args(["zpd", "--csv", "--skills"])
+        .arg(&skills)
+        .arg(up.recording())
+        .output()
+        .unwrap();
+    let text = String::from_utf8(csv.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "file,participant,skill,zpd,rank,chosen,ablation_zpd,ablation_rank"
+    );
+    assert_eq!(lines.len(), 4, "{text}");
+    let first: Vec<&str> = lines[1].split(',').collect();
+    assert_eq!(
+        (first[2], first[4], first[5]),
+        (choice.skill.name(), "1", "true")
+    );
+    assert_eq!(
+        first[3].parse::<f64>().unwrap(),
+        z[choice.skill.name()].as_f64().unwrap()
+    );
     let practice = rec.commands.iter().find(|c| c.stage == 4).unwrap();
     assert_eq!(
         ChannelCode::from_code(practice.skill).map(|c| c.name()),

@@ -24,8 +24,8 @@ pub struct FftArgs {
     /// Grid step (Hz).
     #[arg(long, default_value_t = 0.05)]
     step_hz: f64,
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    format: crate::output::Format,
 }
 
 #[derive(Serialize)]
@@ -137,8 +137,32 @@ pub fn run(args: FftArgs) -> Result<()> {
         frequency: grid,
         expert,
     };
-    if args.json {
+    if args.format.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
+    } else if args.format.csv {
+        // Long form: one row per (condition, stage, frequency).
+        #[derive(Serialize)]
+        struct CsvRow<'a> {
+            condition: &'a str,
+            stage: u8,
+            trials: usize,
+            frequency: f64,
+            amplitude: f64,
+            expert_amplitude: f64,
+            rmse_to_expert: f64,
+        }
+        crate::output::write_csv(report.groups.iter().flat_map(|g| {
+            let (f, e) = (&report.frequency, &report.expert);
+            g.amplitude.iter().enumerate().map(move |(i, a)| CsvRow {
+                condition: &g.condition,
+                stage: g.stage,
+                trials: g.trials,
+                frequency: f[i],
+                amplitude: *a,
+                expert_amplitude: e[i],
+                rmse_to_expert: g.rmse_to_expert,
+            })
+        }))?;
     } else {
         println!(
             "steering amplitude spectrum, 0-{} Hz; RMSE to the expert's",

@@ -10,6 +10,7 @@ mod export_cmd;
 mod fft_cmd;
 mod mcap_cmd;
 mod metrics_cmd;
+mod output;
 mod progress;
 mod recording;
 mod rerun_cmd;

@@ -28,8 +28,8 @@ pub struct MetricsArgs {
     /// Track to use instead of the one the recording names (for a path that moved).
     #[arg(long)]
     track: Option<PathBuf>,
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    format: crate::output::Format,
 }
 
 #[derive(Serialize)]
@@ -133,6 +133,24 @@ pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result
     })
 }
 
+/// One trial as a CSV row, with its stage's consistency.
+#[derive(Serialize)]
+struct CsvRow<'a> {
+    file: &'a str,
+    participant: &'a str,
+    condition: &'a str,
+    trial: u32,
+    stage: u8,
+    mode: &'a str,
+    success: bool,
+    progress: f64,
+    lap_time: Option<f64>,
+    expert_distance: Option<f64>,
+    jerk: f64,
+    lane_invasions: u32,
+    stage_consistency: Option<f64>,
+}
+
 pub fn run(args: MetricsArgs) -> Result<()> {
     if !(args.resample.is_finite() && args.resample > 0.0) {
         bail!(
@@ -151,8 +169,26 @@ pub fn run(args: MetricsArgs) -> Result<()> {
             }
         }
     }
-    if args.json {
+    if args.format.json {
         println!("{}", serde_json::to_string_pretty(&reports)?);
+    } else if args.format.csv {
+        crate::output::write_csv(reports.iter().flat_map(|r| {
+            r.trials.iter().map(move |t| CsvRow {
+                file: &r.file,
+                participant: &t.participant,
+                condition: &r.condition,
+                trial: t.trial,
+                stage: t.stage,
+                mode: &t.mode,
+                success: t.metrics.success,
+                progress: t.metrics.progress,
+                lap_time: t.metrics.lap_time,
+                expert_distance: t.metrics.expert_distance,
+                jerk: t.metrics.jerk,
+                lane_invasions: t.metrics.lane_invasions,
+                stage_consistency: r.consistency.get(&t.stage).copied(),
+            })
+        }))?;
     } else {
         for r in &reports {
             println!("{}", r.file);

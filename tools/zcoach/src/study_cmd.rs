@@ -23,8 +23,8 @@ pub struct ReportArgs {
     /// Resampling period before DTW (s).
     #[arg(long, default_value_t = 1.0)]
     resample: f64,
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    format: crate::output::Format,
 }
 
 const SELF: &str = "self-practice";
@@ -113,8 +113,40 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
         }
     }
     let rows = table(&participants, SELF, COACH);
-    if args.json {
+    if args.format.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else if args.format.csv {
+        #[derive(serde::Serialize)]
+        struct CsvRow {
+            metric: &'static str,
+            self_practice_n: usize,
+            self_practice_mean: Option<f64>,
+            self_practice_low: Option<f64>,
+            self_practice_high: Option<f64>,
+            zcoach_n: usize,
+            zcoach_mean: Option<f64>,
+            zcoach_low: Option<f64>,
+            zcoach_high: Option<f64>,
+            t: Option<f64>,
+            df: Option<f64>,
+            p: Option<f64>,
+            p_bonferroni: Option<f64>,
+        }
+        crate::output::write_csv(rows.iter().map(|r| CsvRow {
+            metric: r.metric,
+            self_practice_n: r.a.n,
+            self_practice_mean: r.a.mean,
+            self_practice_low: r.a.low,
+            self_practice_high: r.a.high,
+            zcoach_n: r.b.n,
+            zcoach_mean: r.b.mean,
+            zcoach_low: r.b.low,
+            zcoach_high: r.b.high,
+            t: r.t,
+            df: r.df,
+            p: r.p,
+            p_bonferroni: r.p_bonferroni,
+        }))?;
     } else {
         let count = |c: &str| participants.iter().filter(|p| p.condition == c).count();
         println!(

@@ -24,8 +24,8 @@ pub struct ZpdArgs {
     /// The constant that replaces the assisted score in the ablation.
     #[arg(long, default_value_t = 0.0)]
     ablation_constant: f64,
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    format: crate::output::Format,
 }
 
 #[derive(Serialize)]
@@ -116,8 +116,35 @@ pub fn run(args: ZpdArgs) -> Result<()> {
             }
         }
     }
-    if args.json {
+    if args.format.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else if args.format.csv {
+        // One row per (participant, skill): its score and rank, with and without the SA term.
+        #[derive(Serialize)]
+        struct CsvRow<'a> {
+            file: &'a str,
+            participant: &'a str,
+            skill: &'a str,
+            zpd: f64,
+            rank: usize,
+            chosen: bool,
+            ablation_zpd: f64,
+            ablation_rank: usize,
+        }
+        let rank =
+            |r: &Ranking, s: &str| r.ranking.iter().position(|x| *x == s).map_or(0, |i| i + 1);
+        crate::output::write_csv(rows.iter().flat_map(|r| {
+            r.zpd.ranking.iter().map(move |s| CsvRow {
+                file: &r.file,
+                participant: &r.participant,
+                skill: s,
+                zpd: r.zpd.scores[s],
+                rank: rank(&r.zpd, s),
+                chosen: r.zpd.chosen == *s,
+                ablation_zpd: r.ablation.scores[s],
+                ablation_rank: rank(&r.ablation, s),
+            })
+        }))?;
     } else {
         println!(
             "participant  zpd steer  throttle  brake    ranking                 ablation ranking"

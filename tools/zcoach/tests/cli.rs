@@ -329,3 +329,44 @@ fn every_analysis_reports_each_bad_recording_and_still_processes_the_good_one() 
             .exists()
     );
 }
+
+#[test]
+fn analyses_write_csv_with_the_json_values() {
+    let rows = |args: &[&str]| -> Vec<Vec<String>> {
+        let o = zcoach(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        String::from_utf8(o.stdout)
+            .unwrap()
+            .lines()
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    let metrics = rows(&["metrics", "--csv", SAMPLE]);
+    let report = json(&zcoach(&["metrics", "--json", SAMPLE]));
+    let trials = report[0]["trials"].as_array().unwrap();
+    assert_eq!(metrics.len(), 1 + trials.len());
+    let col = |name: &str| metrics[0].iter().position(|c| c == name).unwrap();
+    for (row, t) in metrics[1..].iter().zip(trials) {
+        assert_eq!(row[col("stage")], t["stage"].to_string());
+        // (serde_json's reader is not exact to the last bit; the CSV holds the shortest exact form.)
+        let jerk = row[col("jerk")].parse::<f64>().unwrap();
+        assert!((jerk - t["jerk"].as_f64().unwrap()).abs() <= 1e-12 * jerk.abs());
+        assert_eq!(row[col("participant")], "P-05");
+    }
+    let fft = rows(&["fft", "--csv", SAMPLE]);
+    let spectra = json(&zcoach(&["fft", "--json", SAMPLE]));
+    let groups = spectra["groups"].as_array().unwrap();
+    let grid = spectra["frequency"].as_array().unwrap().len();
+    assert_eq!(
+        fft.len(),
+        1 + groups.len() * grid,
+        "long form: a row per group and frequency"
+    );
+    assert_eq!(fft[0][3], "frequency");
+    let study = rows(&["study", "report", "--csv", SAMPLE]);
+    assert_eq!(study[0][0], "metric");
+    let metrics_tested: Vec<&str> = study[1..].iter().map(|r| r[0].as_str()).collect();
+    assert!(metrics_tested.contains(&"expert distance") && metrics_tested.contains(&"jerk"));
+    let both = zcoach(&["metrics", "--csv", "--json", SAMPLE]);
+    assert!(!both.status.success() && stderr(&both).contains("cannot be used with"));
+}
