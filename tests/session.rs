@@ -335,6 +335,7 @@ fn skills_file(dir: &std::path::Path) -> std::path::PathBuf {
             p_throttle: probs[i % 3][1],
             p_brake: probs[i % 3][2],
             expert: Vec::new(),
+            skill: None,
         })
         .collect();
     let mut hint = None;
@@ -428,6 +429,14 @@ fn with_a_skills_file_the_coach_ranks_skills_by_zpd_as_the_headless_session_does
         "zcoach zpd on the recording equals the coach's live scores"
     );
     assert_eq!(offline[0]["zpd"]["chosen"], choice.skill.name());
+    // The ranking over the segmentation's own skills: the unlabelled segments, largest first.
+    let over_skills = offline[0]["skills"].as_array().unwrap();
+    assert_eq!(over_skills.len(), segments_in(&skills));
+    let gains: Vec<f64> = over_skills
+        .iter()
+        .map(|s| s["zpd"].as_f64().unwrap())
+        .collect();
+    assert!(gains.windows(2).all(|w| w[0] >= w[1]), "{gains:?}");
     assert_eq!(
         offline[0]["ablation"]["ranking"].as_array().unwrap().len(),
         3
@@ -507,4 +516,13 @@ fn a_small_study_gives_table_two_and_reports_a_bad_recording() {
     let p = jerk["p"].as_f64().unwrap();
     assert!((0.0..=1.0).contains(&p));
     assert!(jerk["p_bonferroni"].as_f64().unwrap() >= p);
+}
+
+/// The number of segments in a skills file.
+fn segments_in(path: &std::path::Path) -> usize {
+    let text = std::fs::read_to_string(path).unwrap();
+    zcoach_core::protocol::SkillsFile::parse("skills", &text)
+        .unwrap()
+        .segments
+        .len()
 }

@@ -13,7 +13,9 @@ mod zpd;
 pub use clock::{EndReason, TickOutcome, TrialClock};
 pub use config::{ConfigError, Stage2Mode, Stage4Mode, StageTrials, StudyConfig};
 pub use skill::{DisagreementTally, SkillChoice};
-pub use zpd::{SKILLS_FORMAT, SkillSegment, SkillsError, SkillsFile, Trace, zpd, zpd_ablation};
+pub use zpd::{
+    SKILLS_FORMAT, SkillSegment, SkillsError, SkillsFile, Trace, zpd, zpd_ablation, zpd_over_skills,
+};
 
 use crate::blend::Mode;
 use crate::control::Channel;

@@ -37,6 +37,10 @@ pub struct SkillSegment {
     pub p_brake: f64,
     /// The expert's points over the segment (x, y in m).
     pub expert: Vec<[f64; 2]>,
+    /// The skill the segment expresses, as the segmentation names it (a CompILE latent skill
+    /// or its language-feedback cluster, e.g. "Braking"); optional.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub skill: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -149,6 +153,28 @@ pub fn zpd_ablation(skills: &SkillsFile, unassisted: &[Trace], constant: f64) ->
     zpd_with(skills, None, unassisted, constant)
 }
 
+/// Per segment, `score(tau_SA) - score(tau_student)` (or `constant - score(tau_student)`);
+/// `None` where a side reached no trial.
+fn gains(
+    skills: &SkillsFile,
+    assisted: Option<&[Trace]>,
+    unassisted: &[Trace],
+    constant: f64,
+) -> Vec<Option<f64>> {
+    skills
+        .segments
+        .iter()
+        .map(|seg| {
+            let expert: Vec<Vec2> = seg.expert.iter().map(|p| Vec2::new(p[0], p[1])).collect();
+            let sa = match assisted {
+                Some(trials) => mean_score(seg, &expert, trials),
+                None => Some(constant),
+            };
+            Some(sa? - mean_score(seg, &expert, unassisted)?)
+        })
+        .collect()
+}
+
 fn zpd_with(
     skills: &SkillsFile,
     assisted: Option<&[Trace]>,
@@ -156,17 +182,14 @@ fn zpd_with(
     constant: f64,
 ) -> SkillChoice {
     let mut scores = [0.0; 3];
-    for seg in &skills.segments {
-        let expert: Vec<Vec2> = seg.expert.iter().map(|p| Vec2::new(p[0], p[1])).collect();
-        let sa = match assisted {
-            Some(trials) => mean_score(seg, &expert, trials),
-            None => Some(constant),
-        };
-        let (Some(sa), Some(st)) = (sa, mean_score(seg, &expert, unassisted)) else {
-            continue;
-        };
+    for (seg, gain) in skills
+        .segments
+        .iter()
+        .zip(gains(skills, assisted, unassisted, constant))
+    {
+        let Some(gain) = gain else { continue };
         for (k, c) in Channel::ALL.into_iter().enumerate() {
-            scores[k] += seg.p(c) * (sa - st);
+            scores[k] += seg.p(c) * gain;
         }
     }
     let mut best = 0;
@@ -181,6 +204,34 @@ fn zpd_with(
     }
 }
 
+/// zpd over the segmentation's own skills (eq. 3 with `p_{z,i}` = 1 for the skill segment i
+/// is labelled with, 0 otherwise; an unlabelled segment is its own skill, "segment N"),
+/// ranked from the largest down (ties by name). With `assisted = None`, the ablation with
+/// `constant` in place of the SA term.
+pub fn zpd_over_skills(
+    skills: &SkillsFile,
+    assisted: Option<&[Trace]>,
+    unassisted: &[Trace],
+    constant: f64,
+) -> Vec<(String, f64)> {
+    let mut by_skill: std::collections::BTreeMap<String, f64> = Default::default();
+    for (i, (seg, gain)) in skills
+        .segments
+        .iter()
+        .zip(gains(skills, assisted, unassisted, constant))
+        .enumerate()
+    {
+        let name = seg.skill.clone().unwrap_or_else(|| format!("segment {i}"));
+        let total = by_skill.entry(name).or_default();
+        if let Some(g) = gain {
+            *total += g;
+        }
+    }
+    let mut ranked: Vec<(String, f64)> = by_skill.into_iter().collect();
+    ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
+    ranked
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -193,6 +244,7 @@ mod tests {
             p_throttle: p[1],
             p_brake: p[2],
             expert: (0..=10).map(|i| [start_s + i as f64, y]).collect(),
+            skill: None,
         }
     }
 
@@ -232,6 +284,38 @@ mod tests {
         );
         assert!(c.scores[2] > 2.0, "{:?}", c.scores);
         assert_eq!(c.scores[1], 0.0);
+    }
+
+    #[test]
+    fn the_ranking_over_the_segmentations_skills_sums_their_segments() {
+        let mut skills = SkillsFile {
+            format: SKILLS_FORMAT.into(),
+            segments: vec![
+                segment(0.0, 10.0, [1.0, 0.0, 0.0], 0.0),
+                segment(10.0, 21.0, [0.0, 0.0, 1.0], 0.0),
+            ],
+        };
+        let assisted = [trace(1.0, 0.0)];
+        let unassisted = [trace(2.0, 3.0)];
+        // Unlabelled: each segment is its own skill, the braking one gained most.
+        let ranked = zpd_over_skills(&skills, Some(&assisted), &unassisted, 0.0);
+        assert_eq!(ranked[0].0, "segment 1");
+        assert_eq!(ranked[1].0, "segment 0");
+        assert!(ranked[0].1 > ranked[1].1 && ranked[1].1 > 0.0, "{ranked:?}");
+        // Both labelled with one name: one skill with the sum of the two gains.
+        for s in &mut skills.segments {
+            s.skill = Some("Car handling".into());
+        }
+        let one = zpd_over_skills(&skills, Some(&assisted), &unassisted, 0.0);
+        assert_eq!(one.len(), 1);
+        assert!((one[0].1 - (ranked[0].1 + ranked[1].1)).abs() < 1e-12);
+        // Channels from the same gains: braking's probability carries segment 1's gain.
+        let c = zpd(&skills, &assisted, &unassisted);
+        assert!((c.scores[2] - ranked[0].1).abs() < 1e-12);
+        // A labelled skills file round-trips; an unlabelled one stays without the field.
+        let text = serde_json::to_string(&skills).unwrap();
+        assert!(text.contains("\"skill\":\"Car handling\""));
+        assert_eq!(SkillsFile::parse("t", &text).unwrap(), skills);
     }
 
     #[test]

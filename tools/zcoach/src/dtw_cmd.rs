@@ -16,6 +16,10 @@ pub struct DtwArgs {
     /// Sakoe-Chiba band half-width (|i - j| <= W).
     #[arg(long)]
     band: Option<usize>,
+    /// Run the DTW this many times and report the fastest run's time (for benchmarks against
+    /// other implementations on the same files, `scripts/bench_dtw_python.py`).
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
     #[arg(long)]
     json: bool,
 }
@@ -30,7 +34,14 @@ fn read_points(path: &Path) -> Result<Vec<Vec2>> {
 pub fn run(args: DtwArgs) -> Result<()> {
     let a = read_points(&args.a)?;
     let b = read_points(&args.b)?;
-    let Some(r) = dtw(&a, &b, args.band) else {
+    let mut best = f64::INFINITY;
+    let mut result = None;
+    for _ in 0..args.repeat.max(1) {
+        let start = std::time::Instant::now();
+        result = dtw(&a, &b, args.band);
+        best = best.min(start.elapsed().as_secs_f64());
+    }
+    let Some(r) = result else {
         bail!(
             "no warping path within a band of {} for {} and {} points (needs at least {})",
             args.band.unwrap_or(0),
@@ -48,15 +59,19 @@ pub fn run(args: DtwArgs) -> Result<()> {
                 "band": args.band,
                 "distance": r.distance,
                 "normalized": r.normalized,
+                "seconds": best,
+                "repeat": args.repeat.max(1),
             })
         );
     } else {
         println!(
-            "DTW (symmetric2) {} x {} points: distance {:.6}, normalised {:.6}",
+            "DTW (symmetric2) {} x {} points: distance {:.6}, normalised {:.6} ({:.2} ms{})",
             a.len(),
             b.len(),
             r.distance,
-            r.normalized
+            r.normalized,
+            best * 1e3,
+            if args.repeat > 1 { ", fastest run" } else { "" }
         );
     }
     Ok(())

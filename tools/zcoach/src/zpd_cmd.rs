@@ -2,7 +2,8 @@
 //! stage-1 to 3 trials (core `protocol::zpd`), the ranking of steer, throttle and brake, the
 //! skill SkillSA would practise, and the paper's ablation (the tau_SA term replaced by a
 //! constant). For a session coached with the same skills file, the ranking equals the one the
-//! coach published live (`zpd-scores` event).
+//! coach published live (`zpd-scores` event). Also the ranking over all the segmentation's own
+//! skills (the segments' `skill` labels; an unlabelled segment counts as its own skill).
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -11,7 +12,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use zcoach_core::control::Channel;
 use zcoach_core::geom::Vec2;
-use zcoach_core::protocol::{SkillChoice, SkillsFile, Trace, zpd, zpd_ablation};
+use zcoach_core::protocol::{SkillChoice, SkillsFile, Trace, zpd, zpd_ablation, zpd_over_skills};
 use zcoach_recording::Recording;
 
 #[derive(Args)]
@@ -60,6 +61,23 @@ struct Row {
     unassisted_trials: usize,
     zpd: Ranking,
     ablation: Ranking,
+    /// zpd over the segmentation's own skills (its segment labels), largest first.
+    skills: Vec<SkillScore>,
+    /// The same with the SA term replaced by the ablation constant.
+    skills_ablation: Vec<SkillScore>,
+}
+
+#[derive(Serialize)]
+struct SkillScore {
+    skill: String,
+    zpd: f64,
+}
+
+fn skill_scores(ranked: Vec<(String, f64)>) -> Vec<SkillScore> {
+    ranked
+        .into_iter()
+        .map(|(skill, zpd)| SkillScore { skill, zpd })
+        .collect()
 }
 
 pub fn run(args: ZpdArgs) -> Result<()> {
@@ -106,6 +124,13 @@ pub fn run(args: ZpdArgs) -> Result<()> {
                 unassisted_trials: unassisted.len(),
                 zpd: zpd(&skills, &assisted, &unassisted).into(),
                 ablation: zpd_ablation(&skills, &unassisted, args.ablation_constant).into(),
+                skills: skill_scores(zpd_over_skills(&skills, Some(&assisted), &unassisted, 0.0)),
+                skills_ablation: skill_scores(zpd_over_skills(
+                    &skills,
+                    None,
+                    &unassisted,
+                    args.ablation_constant,
+                )),
             })
         })();
         match result {
@@ -159,6 +184,13 @@ pub fn run(args: ZpdArgs) -> Result<()> {
                 r.zpd.ranking.join(" > "),
                 r.ablation.ranking.join(" > ")
             );
+            let top: Vec<String> = r
+                .skills
+                .iter()
+                .take(5)
+                .map(|s| format!("{} {:.3}", s.skill, s.zpd))
+                .collect();
+            println!("             skills: {}", top.join(" > "));
         }
     }
     if !failed.is_empty() {
