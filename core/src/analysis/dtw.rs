@@ -223,16 +223,29 @@ impl Block<'_> {
                 let (l, h) = (lo - r0, hi - r0);
                 let len = h - l + 1;
                 let rb = lo + m - 1 - k; // b's reversed index of the cell (lo, k - lo)
-                let sq = &mut squared[..len];
-                squared_distances(sq, self.a, self.b_reversed, lo, rb);
-                if k == 0 {
-                    current.cells[1] = sq[0].sqrt();
+                let out = &mut current.cells[l + 1..=h + 1];
+                let up = &previous.cells[l..=h];
+                let left = &previous.cells[l + 1..=h + 1];
+                let diag = &older.cells[l..=h];
+                if let ([ax, ay], [bx, by]) = (self.a, self.b_reversed) {
+                    // Points in the plane, the common case: distances computed in the same
+                    // pass (the same operations as the general path, so the same bits).
+                    let (ax, ay) = (&ax[lo..lo + len], &ay[lo..lo + len]);
+                    let (bx, by) = (&bx[rb..rb + len], &by[rb..rb + len]);
+                    if k == 0 {
+                        let (dx, dy) = (ax[0] - bx[0], ay[0] - by[0]);
+                        out[0] = (dx * dx + dy * dy).sqrt();
+                    } else {
+                        step_plane(out, up, left, diag, ax, ay, bx, by);
+                    }
                 } else {
-                    let out = &mut current.cells[l + 1..=h + 1];
-                    let up = &previous.cells[l..=h];
-                    let left = &previous.cells[l + 1..=h + 1];
-                    let diag = &older.cells[l..=h];
-                    step(out, up, left, diag, sq);
+                    let sq = &mut squared[..len];
+                    squared_distances(sq, self.a, self.b_reversed, lo, rb);
+                    if k == 0 {
+                        out[0] = sq[0].sqrt();
+                    } else {
+                        step(out, up, left, diag, sq);
+                    }
                 }
             }
             if let Some(below) = below {
@@ -304,14 +317,17 @@ macro_rules! widest_vectors {
         $(#[$doc])*
         fn $name($($arg: $ty),*) {
             #[inline(always)]
+            #[allow(clippy::too_many_arguments)]
             fn body($($arg: $ty),*) $body
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(enable = "avx512f")]
+                #[allow(clippy::too_many_arguments)]
                 fn avx512($($arg: $ty),*) {
                     body($($arg),*)
                 }
                 #[target_feature(enable = "avx2")]
+                #[allow(clippy::too_many_arguments)]
                 fn avx2($($arg: $ty),*) {
                     body($($arg),*)
                 }
@@ -349,6 +365,30 @@ widest_vectors! {
         for ((((o, &u), &l), &g), &s) in out.iter_mut().zip(up).zip(left).zip(diag).zip(sq) {
             let d = s.sqrt();
             *o = d + lesser(lesser(u, g + d), l);
+        }
+    }
+}
+
+widest_vectors! {
+    /// [`step`] for points in the plane, with `d` computed from the coordinates.
+    #[allow(clippy::too_many_arguments)]
+    fn step_plane(
+        out: &mut [f64],
+        up: &[f64],
+        left: &[f64],
+        diag: &[f64],
+        ax: &[f64],
+        ay: &[f64],
+        bx: &[f64],
+        by: &[f64]
+    ) {
+        let n = out.len();
+        let (up, left, diag) = (&up[..n], &left[..n], &diag[..n]);
+        let (ax, ay, bx, by) = (&ax[..n], &ay[..n], &bx[..n], &by[..n]);
+        for t in 0..n {
+            let (dx, dy) = (ax[t] - bx[t], ay[t] - by[t]);
+            let d = (dx * dx + dy * dy).sqrt();
+            out[t] = d + lesser(lesser(up[t], diag[t] + d), left[t]);
         }
     }
 }

@@ -2,7 +2,10 @@
 //! demonstrations), rebuilt for the analyses; the recording itself is `zcoach-recording`'s.
 
 use anyhow::{Context, Result};
+use std::cell::RefCell;
+use std::collections::HashMap;
 use std::path::Path;
+use std::rc::Rc;
 use std::sync::Arc;
 use zcoach_core::agent::Demonstration;
 use zcoach_core::expert::{RacePlan, demonstrations};
@@ -22,10 +25,16 @@ pub struct World {
     pub expert_steer: Vec<Vec<f64>>,
 }
 
+thread_local! {
+    /// Worlds already built, by (track, seed, period): the recordings of one study share one,
+    /// and the race plan and five demonstrations take longer than reading a recording.
+    static WORLDS: RefCell<HashMap<(String, u64, u64), Rc<World>>> = RefCell::new(HashMap::new());
+}
+
 /// Rebuilds the world of `rec`: the study config (its `study.toml`), the track (the one its
 /// `run` metadata names, or `track_override`), the control period and the expert
-/// demonstrations.
-pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Result<World> {
+/// demonstrations. Built once per (track, seed, period) in a process.
+pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Result<Rc<World>> {
     let config: StudyConfig = match &rec.attachment_text("study.toml") {
         Some(t) => toml::from_str(t)
             .map_err(|e| anyhow::anyhow!("{}: study.toml attachment: {e}", file.display()))?,
@@ -56,6 +65,10 @@ pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Res
         .and_then(|r| r.parse::<f64>().ok())
         .map(|hz| 1.0 / hz)
         .unwrap_or(CONTROL_PERIOD);
+    let key = (track.source().to_string(), config.seed, period.to_bits());
+    if let Some(w) = WORLDS.with(|c| c.borrow().get(&key).cloned()) {
+        return Ok(w);
+    }
     let car = VehicleParams::default();
     let plan = Arc::new(RacePlan::compute(&track, &car));
     let laps = demonstrations::record(
@@ -65,7 +78,7 @@ pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Res
         demonstrations::DEMONSTRATIONS,
         config.seed,
     );
-    Ok(World {
+    let world = Rc::new(World {
         track,
         period,
         demonstrations: laps.iter().map(demonstrations::to_demonstration).collect(),
@@ -73,5 +86,7 @@ pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Res
             .iter()
             .map(|l| l.trajectory.applied.steer.clone())
             .collect(),
-    })
+    });
+    WORLDS.with(|c| c.borrow_mut().insert(key, world.clone()));
+    Ok(world)
 }
