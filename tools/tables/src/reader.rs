@@ -152,8 +152,8 @@ struct State {
     bytes_read: u64,
     /// Schemas by id: (name, encoding, text).
     schemas: HashMap<u16, (String, String, String)>,
-    /// Channel id to table index.
-    channels: HashMap<u16, usize>,
+    /// Table index by channel id.
+    channels: Vec<Option<usize>>,
     tables: Vec<TableBuilder>,
     ready: VecDeque<TopicBatch>,
     metadata: BTreeMap<String, BTreeMap<String, String>>,
@@ -170,7 +170,11 @@ impl State {
                     .insert(header.id, (header.name, header.encoding, text));
             }
             Record::Channel(c) => {
-                if self.channels.contains_key(&c.id) {
+                if self
+                    .channels
+                    .get(c.id as usize)
+                    .is_some_and(Option::is_some)
+                {
                     return Ok(());
                 }
                 let Some((name, encoding, text)) = self.schemas.get(&c.schema_id) else {
@@ -198,10 +202,14 @@ impl State {
                         self.tables.len() - 1
                     }
                 };
-                self.channels.insert(c.id, index);
+                let slot = c.id as usize;
+                if self.channels.len() <= slot {
+                    self.channels.resize(slot + 1, None);
+                }
+                self.channels[slot] = Some(index);
             }
             Record::Message { header, data } => {
-                let Some(&index) = self.channels.get(&header.channel_id) else {
+                let Some(&Some(index)) = self.channels.get(header.channel_id as usize) else {
                     bail!("message on unknown channel id {}", header.channel_id);
                 };
                 let table = &mut self.tables[index];
@@ -269,13 +277,38 @@ impl Builder {
     }
 }
 
+/// The labels of a coded field by code, looked up per row without a map.
+struct Labels(Vec<Option<String>>);
+
+impl Labels {
+    fn new(labels: &BTreeMap<u64, String>) -> Self {
+        let len = labels
+            .keys()
+            .max()
+            .map_or(0, |m| *m as usize + 1)
+            .min(1 << 16);
+        let mut by_code = vec![None; len];
+        for (code, name) in labels {
+            if let Some(slot) = by_code.get_mut(*code as usize) {
+                *slot = Some(name.clone());
+            }
+        }
+        Labels(by_code)
+    }
+
+    fn get(&self, code: u64) -> Option<&str> {
+        self.0.get(code as usize).and_then(|l| l.as_deref())
+    }
+}
+
 /// A topic's rows being gathered.
 struct TableBuilder {
     topic: String,
     layout: Layout,
     log_time: UInt64Builder,
-    /// Per schema field: its builder and, for coded fields, the label column's.
-    columns: Vec<(Option<Builder>, Option<StringBuilder>)>,
+    /// Per schema field: its builder and, for coded fields, the label column's builder with
+    /// the labels by code.
+    columns: Vec<(Option<Builder>, Option<(StringBuilder, Labels)>)>,
     rows: usize,
     /// Offset of the `uint32 trial` field, when the topic has one.
     trial_offset: Option<usize>,
@@ -292,7 +325,9 @@ impl TableBuilder {
             .map(|f| match &f.column {
                 Column::Number { primitive, labels } => (
                     Some(Builder::new(*primitive)),
-                    labels.as_ref().map(|_| StringBuilder::new()),
+                    labels
+                        .as_ref()
+                        .map(|l| (StringBuilder::new(), Labels::new(l))),
                 ),
                 Column::Text { .. } => (Some(Builder::Text(StringBuilder::new())), None),
                 Column::Skip { .. } => (None, None),
@@ -385,14 +420,8 @@ impl TableBuilder {
                     0
                 }
             };
-            if let (
-                Some(lb),
-                Column::Number {
-                    labels: Some(l), ..
-                },
-            ) = (label, &f.column)
-            {
-                match l.get(&code) {
+            if let Some((lb, labels)) = label {
+                match labels.get(code) {
                     Some(name) => lb.append_value(name),
                     None => lb.append_null(),
                 }
@@ -412,7 +441,7 @@ impl TableBuilder {
             if let Some(b) = builder {
                 arrays.push(b.finish());
             }
-            if let Some(l) = label {
+            if let Some((l, _)) = label {
                 arrays.push(Arc::new(l.finish()));
             }
         }

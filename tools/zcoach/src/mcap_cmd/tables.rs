@@ -1,57 +1,86 @@
 //! `zcoach mcap tables FILE...`: each recording streamed into its Arrow tables (one per topic,
-//! `zcoach_tables`): rows and columns per table, and the read rate. A file that cannot be read
-//! is reported and the others are still read; the exit status is then non-zero.
+//! `zcoach_tables`): rows and columns per table, and the read rate. Files are read in
+//! parallel, one per core, and reported in the order given. A file that cannot be read is
+//! reported and the others are still read; the exit status is then non-zero.
 
 use anyhow::{Result, bail};
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 use zcoach_tables::TableReader;
 
+/// One file streamed through: its tables (topic, rows, columns) and the bytes read.
+fn read_one(f: &Path) -> (u64, Result<serde_json::Value>) {
+    let mut reader = match TableReader::open(f) {
+        Ok(r) => r,
+        Err(e) => return (0, Err(e)),
+    };
+    let mut rows: BTreeMap<String, usize> = BTreeMap::new();
+    for b in reader.by_ref() {
+        match b {
+            Ok(b) => *rows.entry(b.topic).or_default() += b.batch.num_rows(),
+            Err(e) => return (reader.bytes_read(), Err(e)),
+        }
+    }
+    let tables: Vec<_> = reader
+        .schemas()
+        .map(|(topic, schema)| {
+            let columns: Vec<String> = schema
+                .fields()
+                .iter()
+                .map(|c| format!("{}: {}", c.name(), c.data_type()))
+                .collect();
+            serde_json::json!({
+                "topic": topic,
+                "rows": rows.get(topic).copied().unwrap_or(0),
+                "columns": columns,
+            })
+        })
+        .collect();
+    let report = serde_json::json!({"file": f.display().to_string(), "tables": tables});
+    (reader.bytes_read(), Ok(report))
+}
+
 pub fn run(files: &[PathBuf], json: bool) -> Result<()> {
     let start = Instant::now();
+    let results: Vec<Mutex<Option<(u64, Result<serde_json::Value>)>>> =
+        files.iter().map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(files.len());
+    std::thread::scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(f) = files.get(i) else { break };
+                    let r = read_one(f);
+                    *results[i].lock().expect("a reader panicked") = Some(r);
+                }
+            });
+        }
+    });
+    let secs = start.elapsed().as_secs_f64();
     let mut bytes = 0u64;
     let mut failed = Vec::new();
     let mut reports = Vec::new();
-    for f in files {
-        let mut reader = match TableReader::open(f) {
-            Ok(r) => r,
+    for (f, r) in files.iter().zip(results) {
+        let (n, r) = r
+            .into_inner()
+            .expect("a reader panicked")
+            .expect("every file is read");
+        bytes += n;
+        match r {
+            Ok(report) => reports.push(report),
             Err(e) => {
                 eprintln!("error: {e:#}");
                 failed.push(f.display().to_string());
-                continue;
-            }
-        };
-        let mut rows: BTreeMap<String, usize> = BTreeMap::new();
-        let mut error = None;
-        for b in reader.by_ref() {
-            match b {
-                Ok(b) => *rows.entry(b.topic).or_default() += b.batch.num_rows(),
-                Err(e) => {
-                    error = Some(e);
-                    break;
-                }
             }
         }
-        bytes += reader.bytes_read();
-        if let Some(e) = error {
-            eprintln!("error: {e:#}");
-            failed.push(f.display().to_string());
-            continue;
-        }
-        let tables: Vec<_> = reader
-            .schemas()
-            .map(|(topic, schema)| {
-                serde_json::json!({
-                    "topic": topic,
-                    "rows": rows.get(topic).copied().unwrap_or(0),
-                    "columns": schema.fields().iter().map(|c| format!("{}: {}", c.name(), c.data_type())).collect::<Vec<_>>(),
-                })
-            })
-            .collect();
-        reports.push(serde_json::json!({"file": f.display().to_string(), "tables": tables}));
     }
-    let secs = start.elapsed().as_secs_f64();
     if json {
         println!(
             "{}",
@@ -70,7 +99,7 @@ pub fn run(files: &[PathBuf], json: bool) -> Result<()> {
             }
         }
         println!(
-            "read {:.1} MB in {secs:.3} s ({:.0} MB/s)",
+            "read {:.1} MB in {secs:.3} s ({:.0} MB/s, {workers} files at a time)",
             bytes as f64 / 1e6,
             bytes as f64 / 1e6 / secs.max(1e-9)
         );
