@@ -277,6 +277,9 @@ impl Builder {
     }
 }
 
+/// A coded field's text column: its builder and the labels by code.
+type LabelColumn = (StringBuilder, Labels);
+
 /// The labels of a coded field by code, looked up per row without a map.
 struct Labels(Vec<Option<String>>);
 
@@ -308,7 +311,7 @@ struct TableBuilder {
     log_time: UInt64Builder,
     /// Per schema field: its builder and, for coded fields, the label column's builder with
     /// the labels by code.
-    columns: Vec<(Option<Builder>, Option<(StringBuilder, Labels)>)>,
+    columns: Vec<(Option<Builder>, Option<LabelColumn>)>,
     rows: usize,
     /// Offset of the `uint32 trial` field, when the topic has one.
     trial_offset: Option<usize>,

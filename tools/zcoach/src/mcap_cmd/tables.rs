@@ -11,8 +11,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 use zcoach_tables::TableReader;
 
+/// What reading one file gave: the bytes read, and its report or why it failed.
+type Outcome = (u64, Result<serde_json::Value>);
+
 /// One file streamed through: its tables (topic, rows, columns) and the bytes read.
-fn read_one(f: &Path) -> (u64, Result<serde_json::Value>) {
+fn read_one(f: &Path) -> Outcome {
     let mut reader = match TableReader::open(f) {
         Ok(r) => r,
         Err(e) => return (0, Err(e)),
@@ -45,8 +48,7 @@ fn read_one(f: &Path) -> (u64, Result<serde_json::Value>) {
 
 pub fn run(files: &[PathBuf], json: bool) -> Result<()> {
     let start = Instant::now();
-    let results: Vec<Mutex<Option<(u64, Result<serde_json::Value>)>>> =
-        files.iter().map(|_| Mutex::new(None)).collect();
+    let results: Vec<Mutex<Option<Outcome>>> = files.iter().map(|_| Mutex::new(None)).collect();
     let next = AtomicUsize::new(0);
     let workers = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
