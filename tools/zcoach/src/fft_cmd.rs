@@ -78,6 +78,7 @@ pub fn run(args: FftArgs) -> Result<()> {
     let mut groups: BTreeMap<(String, u8), Vec<Vec<f64>>> = BTreeMap::new();
     let mut expert_rows = Vec::new();
     let mut failed = Vec::new();
+    let bar = crate::progress::bar(args.files.len() as u64, "spectra");
     for file in &args.files {
         let result = (|| -> Result<()> {
             let rec = Recording::read(file)?;
@@ -115,10 +116,12 @@ pub fn run(args: FftArgs) -> Result<()> {
             Ok(())
         })();
         if let Err(e) = result {
-            eprintln!("error: {e:#}");
+            bar.suspend(|| eprintln!("error: {e:#}"));
             failed.push(file.display().to_string());
         }
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     let expert = mean(&expert_rows);
     let report = Report {
         groups: groups

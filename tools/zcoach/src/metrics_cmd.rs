@@ -160,15 +160,18 @@ pub fn run(args: MetricsArgs) -> Result<()> {
     }
     let mut reports = Vec::new();
     let mut failed = Vec::new();
+    let bar = crate::progress::bar(args.files.len() as u64, "measuring");
     for f in &args.files {
         match report(f, args.resample, args.track.as_deref()) {
             Ok(r) => reports.push(r),
             Err(e) => {
-                eprintln!("error: {e:#}");
+                bar.suspend(|| eprintln!("error: {e:#}"));
                 failed.push(f.display().to_string());
             }
         }
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     if args.format.json {
         println!("{}", serde_json::to_string_pretty(&reports)?);
     } else if args.format.csv {

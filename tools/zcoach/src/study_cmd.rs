@@ -103,15 +103,18 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
     let mut participants = Vec::new();
     let mut failed = Vec::new();
     let list = files(&args.paths)?;
+    let bar = crate::progress::bar(list.len() as u64, "measuring");
     for f in &list {
         match report(f, args.resample, None) {
             Ok(r) => participants.push(change(&r)),
             Err(e) => {
-                eprintln!("error: {e:#}");
+                bar.suspend(|| eprintln!("error: {e:#}"));
                 failed.push(f.display().to_string());
             }
         }
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     let rows = table(&participants, SELF, COACH);
     if args.format.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);

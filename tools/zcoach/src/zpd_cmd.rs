@@ -86,6 +86,7 @@ pub fn run(args: ZpdArgs) -> Result<()> {
     let skills = SkillsFile::parse(&args.skills.display().to_string(), &text)?;
     let mut rows = Vec::new();
     let mut failed = Vec::new();
+    let bar = crate::progress::bar(args.files.len() as u64, "scoring");
     for file in &args.files {
         let result = (|| -> Result<Row> {
             let rec = Recording::read(file)?;
@@ -136,11 +137,13 @@ pub fn run(args: ZpdArgs) -> Result<()> {
         match result {
             Ok(r) => rows.push(r),
             Err(e) => {
-                eprintln!("error: {e:#}");
+                bar.suspend(|| eprintln!("error: {e:#}"));
                 failed.push(file.display().to_string());
             }
         }
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     if args.format.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else if args.format.csv {

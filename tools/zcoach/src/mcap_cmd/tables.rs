@@ -50,6 +50,7 @@ pub fn run(files: &[PathBuf], json: bool) -> Result<()> {
     let start = Instant::now();
     let results: Vec<Mutex<Option<Outcome>>> = files.iter().map(|_| Mutex::new(None)).collect();
     let next = AtomicUsize::new(0);
+    let bar = crate::progress::bar(files.len() as u64, "reading");
     let workers = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .min(files.len());
@@ -61,10 +62,12 @@ pub fn run(files: &[PathBuf], json: bool) -> Result<()> {
                     let Some(f) = files.get(i) else { break };
                     let r = read_one(f);
                     *results[i].lock().expect("a reader panicked") = Some(r);
+                    bar.inc(1);
                 }
             });
         }
     });
+    bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
     let mut bytes = 0u64;
     let mut failed = Vec::new();
