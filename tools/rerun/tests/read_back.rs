@@ -35,10 +35,19 @@ fn the_sample_session_reads_back_with_every_entity() {
         .log(&rec)
         .unwrap();
         let steer: Vec<f64> = recording.applied.iter().map(|a| a.steer).collect();
+        // Two segments over the first 200 m, steering then braking; the rest has none.
+        let skills = zcoach_core::protocol::SkillsFile::parse(
+            "skills",
+            r#"{"format": "zcoach-skills/1", "segments": [
+                {"start_s": 0, "end_s": 100, "p_steer": 0.8, "p_throttle": 0.1, "p_brake": 0.1, "expert": [[0, 0], [1, 0]]},
+                {"start_s": 100, "end_s": 200, "p_steer": 0.1, "p_throttle": 0.1, "p_brake": 0.8, "expert": [[0, 0], [1, 0]]}
+            ]}"#,
+        )
+        .unwrap();
         let extras = SessionExtras {
             period: 0.05,
             spectra: vec![(0, amplitude_spectrum(&steer, 0.05))],
-            skills: None,
+            skills: Some(&skills),
         };
         log_session(&rec, &recording, &extras).unwrap();
         rec.flush_blocking().unwrap();
@@ -73,6 +82,7 @@ fn the_sample_session_reads_back_with_every_entity() {
     for t in trials {
         assert_eq!(n(&format!("/sessions/P-05/trial_{t:02}/path")), 1);
         assert_eq!(n(&format!("/sessions/P-05/trial_{t:02}/lane_invasions")), 1);
+        assert_eq!(n(&format!("/sessions/P-05/trial_{t:02}/skill_segments")), 1);
     }
     for ch in ["steer", "throttle", "brake"] {
         assert_eq!(

@@ -44,7 +44,19 @@ pub fn run(args: RerunArgs) -> Result<()> {
         }
         None => None,
     };
-    let builder = rerun::RecordingStreamBuilder::new("zcoach");
+    // The recording id comes from the files, so logging the same files again replaces the
+    // recording in a running viewer instead of adding another one.
+    let stems: Vec<String> = args
+        .files
+        .iter()
+        .map(|f| {
+            f.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        })
+        .collect();
+    let builder = rerun::RecordingStreamBuilder::new("zcoach")
+        .recording_id(format!("zcoach:{}", stems.join("+")));
     let partial = args.save.as_ref().map(|p| {
         let mut s = p.clone().into_os_string();
         s.push(".partial");
