@@ -1,0 +1,282 @@
+//! One LSTM layer over a batch of sequences, forward and backward (backpropagation through
+//! time) with analytic gradients; the encoder of CompILE is built from it. Checked against
+//! central finite differences in the tests.
+//!
+//! Shapes (row-major): inputs `T x B x I` (step-major), hidden states `B x H` per step. The
+//! four gates sit side by side in the `4H` columns, in the order input, forget, cell, output:
+//! `z = x W_x + h_prev W_h + b`, `i, f, o = sigmoid(.)`, `g = tanh(.)`,
+//! `c = f c_prev + i g`, `h = o tanh(c)`. The initial state is zero.
+
+use crate::gemm::{Op, Real, gemm};
+
+/// The layer's parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lstm<T> {
+    pub input: usize,
+    pub hidden: usize,
+    /// `I x 4H`.
+    pub w_x: Vec<T>,
+    /// `H x 4H`.
+    pub w_h: Vec<T>,
+    /// `4H`.
+    pub b: Vec<T>,
+}
+
+/// What the forward pass keeps for the backward pass.
+#[derive(Debug, Clone)]
+pub struct Trace<T> {
+    pub steps: usize,
+    pub batch: usize,
+    /// Hidden states `h_0 .. h_T` (`h_0 = 0`), each `B x H`.
+    pub h: Vec<T>,
+    /// Cell states `c_0 .. c_T`.
+    pub c: Vec<T>,
+    /// Gate activations per step, `B x 4H`.
+    pub gates: Vec<T>,
+}
+
+impl<T> Trace<T> {
+    /// The hidden state after step `t` (1-based; 0 is the initial state).
+    pub fn h_at(&self, t: usize, hidden: usize) -> &[T] {
+        let n = self.batch * hidden;
+        &self.h[t * n..(t + 1) * n]
+    }
+}
+
+/// Gradients of the parameters and of the inputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gradients<T> {
+    pub w_x: Vec<T>,
+    pub w_h: Vec<T>,
+    pub b: Vec<T>,
+    /// `T x B x I`.
+    pub x: Vec<T>,
+}
+
+fn sigmoid<T: Real>(v: T) -> T {
+    T::ONE / (T::ONE + (-v).exp())
+}
+
+impl<T: Real> Lstm<T> {
+    /// A layer with every weight drawn from `init` (a seeded generator).
+    pub fn new(input: usize, hidden: usize, mut init: impl FnMut() -> T) -> Self {
+        Lstm {
+            input,
+            hidden,
+            w_x: (0..input * 4 * hidden).map(|_| init()).collect(),
+            w_h: (0..hidden * 4 * hidden).map(|_| init()).collect(),
+            b: (0..4 * hidden).map(|_| init()).collect(),
+        }
+    }
+
+    /// Runs the layer over `x` (`steps x batch x input`).
+    pub fn forward(&self, x: &[T], steps: usize, batch: usize) -> Trace<T> {
+        let (i_n, h_n) = (self.input, self.hidden);
+        assert_eq!(
+            x.len(),
+            steps * batch * i_n,
+            "inputs of {steps} x {batch} x {i_n}"
+        );
+        let bh = batch * h_n;
+        let g4 = 4 * h_n;
+        let mut h = vec![T::ZERO; (steps + 1) * bh];
+        let mut c = vec![T::ZERO; (steps + 1) * bh];
+        let mut gates = vec![T::ZERO; steps * batch * g4];
+        for t in 0..steps {
+            let z = &mut gates[t * batch * g4..(t + 1) * batch * g4];
+            let xt = &x[t * batch * i_n..(t + 1) * batch * i_n];
+            gemm(
+                Op::new(xt, batch, i_n),
+                Op::new(&self.w_x, i_n, g4),
+                T::ZERO,
+                z,
+            );
+            let (h_prev, h_rest) = h.split_at_mut((t + 1) * bh);
+            let h_prev = &h_prev[t * bh..];
+            gemm(
+                Op::new(h_prev, batch, h_n),
+                Op::new(&self.w_h, h_n, g4),
+                T::ONE,
+                z,
+            );
+            let (c_prev, c_rest) = c.split_at_mut((t + 1) * bh);
+            let c_prev = &c_prev[t * bh..];
+            let (h_new, c_new) = (&mut h_rest[..bh], &mut c_rest[..bh]);
+            for r in 0..batch {
+                let zr = &mut z[r * g4..(r + 1) * g4];
+                for j in 0..h_n {
+                    let ig = sigmoid(zr[j] + self.b[j]);
+                    let fg = sigmoid(zr[h_n + j] + self.b[h_n + j]);
+                    let gg = (zr[2 * h_n + j] + self.b[2 * h_n + j]).tanh();
+                    let og = sigmoid(zr[3 * h_n + j] + self.b[3 * h_n + j]);
+                    zr[j] = ig;
+                    zr[h_n + j] = fg;
+                    zr[2 * h_n + j] = gg;
+                    zr[3 * h_n + j] = og;
+                    let cv = fg * c_prev[r * h_n + j] + ig * gg;
+                    c_new[r * h_n + j] = cv;
+                    h_new[r * h_n + j] = og * cv.tanh();
+                }
+            }
+        }
+        Trace {
+            steps,
+            batch,
+            h,
+            c,
+            gates,
+        }
+    }
+
+    /// Backpropagation through time: `dh` is the loss's gradient with respect to each step's
+    /// output `h_1 .. h_T` (`T x B x H`).
+    pub fn backward(&self, x: &[T], trace: &Trace<T>, dh: &[T]) -> Gradients<T> {
+        let (i_n, h_n) = (self.input, self.hidden);
+        let (steps, batch) = (trace.steps, trace.batch);
+        let bh = batch * h_n;
+        let g4 = 4 * h_n;
+        assert_eq!(
+            dh.len(),
+            steps * bh,
+            "output gradients of {steps} x {batch} x {h_n}"
+        );
+        let mut grads = Gradients {
+            w_x: vec![T::ZERO; self.w_x.len()],
+            w_h: vec![T::ZERO; self.w_h.len()],
+            b: vec![T::ZERO; self.b.len()],
+            x: vec![T::ZERO; x.len()],
+        };
+        let mut dh_next = vec![T::ZERO; bh];
+        let mut dc_next = vec![T::ZERO; bh];
+        let mut dz = vec![T::ZERO; batch * g4];
+        for t in (0..steps).rev() {
+            let gates = &trace.gates[t * batch * g4..(t + 1) * batch * g4];
+            let c_prev = &trace.c[t * bh..(t + 1) * bh];
+            let c_now = &trace.c[(t + 1) * bh..(t + 2) * bh];
+            for r in 0..batch {
+                for j in 0..h_n {
+                    let k = r * h_n + j;
+                    let gr = &gates[r * g4..(r + 1) * g4];
+                    let (ig, fg, gg, og) = (gr[j], gr[h_n + j], gr[2 * h_n + j], gr[3 * h_n + j]);
+                    let d_h = dh[t * bh + k] + dh_next[k];
+                    let tc = c_now[k].tanh();
+                    let d_o = d_h * tc;
+                    let d_c = d_h * og * (T::ONE - tc * tc) + dc_next[k];
+                    dc_next[k] = d_c * fg;
+                    let dzr = &mut dz[r * g4..(r + 1) * g4];
+                    dzr[j] = d_c * gg * ig * (T::ONE - ig);
+                    dzr[h_n + j] = d_c * c_prev[k] * fg * (T::ONE - fg);
+                    dzr[2 * h_n + j] = d_c * ig * (T::ONE - gg * gg);
+                    dzr[3 * h_n + j] = d_o * og * (T::ONE - og);
+                }
+            }
+            let xt = &x[t * batch * i_n..(t + 1) * batch * i_n];
+            let h_prev = &trace.h[t * bh..(t + 1) * bh];
+            let dzm = Op::new(&dz, batch, g4);
+            gemm(Op::new(xt, batch, i_n).t(), dzm, T::ONE, &mut grads.w_x);
+            gemm(Op::new(h_prev, batch, h_n).t(), dzm, T::ONE, &mut grads.w_h);
+            for r in 0..batch {
+                for (db, d) in grads.b.iter_mut().zip(&dz[r * g4..(r + 1) * g4]) {
+                    *db += *d;
+                }
+            }
+            let dxt = &mut grads.x[t * batch * i_n..(t + 1) * batch * i_n];
+            gemm(dzm, Op::new(&self.w_x, i_n, g4).t(), T::ZERO, dxt);
+            gemm(dzm, Op::new(&self.w_h, h_n, g4).t(), T::ZERO, &mut dh_next);
+        }
+        grads
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A seeded sequence in [-1, 1) (xorshift), for test data.
+    fn noise(seed: u64) -> impl FnMut() -> f64 {
+        let mut s = seed.max(1);
+        move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// The test loss: sum over steps of <h_t, R_t>.
+    fn loss(l: &Lstm<f64>, x: &[f64], r: &[f64], steps: usize, batch: usize) -> f64 {
+        let tr = l.forward(x, steps, batch);
+        let bh = batch * l.hidden;
+        (0..steps)
+            .map(|t| {
+                tr.h_at(t + 1, l.hidden)
+                    .iter()
+                    .zip(&r[t * bh..(t + 1) * bh])
+                    .map(|(h, w)| h * w)
+                    .sum::<f64>()
+            })
+            .sum()
+    }
+
+    #[test]
+    fn gradients_agree_with_central_finite_differences() {
+        let (input, hidden, batch, steps) = (3, 4, 2, 5);
+        let mut rnd = noise(7);
+        let l = Lstm::new(input, hidden, || 0.8 * rnd());
+        let x: Vec<f64> = (0..steps * batch * input).map(|_| rnd()).collect();
+        let r: Vec<f64> = (0..steps * batch * hidden).map(|_| rnd()).collect();
+        let tr = l.forward(&x, steps, batch);
+        let g = l.backward(&x, &tr, &r);
+        let eps = 1e-6;
+        let check = |name: &str, analytic: &[f64], perturbed: &dyn Fn(usize, f64) -> f64| {
+            for (k, a) in analytic.iter().enumerate() {
+                let numeric = (perturbed(k, eps) - perturbed(k, -eps)) / (2.0 * eps);
+                let scale = a.abs().max(numeric.abs()).max(1e-3);
+                assert!(
+                    (a - numeric).abs() / scale < 1e-6,
+                    "{name}[{k}]: analytic {a}, numeric {numeric}"
+                );
+            }
+        };
+        check("w_x", &g.w_x, &|k, e| {
+            let mut m = l.clone();
+            m.w_x[k] += e;
+            loss(&m, &x, &r, steps, batch)
+        });
+        check("w_h", &g.w_h, &|k, e| {
+            let mut m = l.clone();
+            m.w_h[k] += e;
+            loss(&m, &x, &r, steps, batch)
+        });
+        check("b", &g.b, &|k, e| {
+            let mut m = l.clone();
+            m.b[k] += e;
+            loss(&m, &x, &r, steps, batch)
+        });
+        check("x", &g.x, &|k, e| {
+            let mut xp = x.clone();
+            xp[k] += e;
+            loss(&l, &xp, &r, steps, batch)
+        });
+        assert!(
+            g.w_h.iter().any(|v| v.abs() > 1e-3),
+            "non-trivial gradients"
+        );
+    }
+
+    #[test]
+    fn a_batch_is_its_rows_run_alone() {
+        let (input, hidden, steps) = (2, 3, 4);
+        let mut rnd = noise(3);
+        let l = Lstm::new(input, hidden, &mut rnd);
+        let x: Vec<f64> = (0..steps * 2 * input).map(|_| rnd()).collect();
+        let both = l.forward(&x, steps, 2);
+        let second: Vec<f64> = (0..steps)
+            .flat_map(|t| x[(t * 2 + 1) * input..(t * 2 + 2) * input].to_vec())
+            .collect();
+        let alone = l.forward(&second, steps, 1);
+        for t in 1..=steps {
+            assert_eq!(&both.h_at(t, hidden)[hidden..], alone.h_at(t, hidden));
+        }
+    }
+}
