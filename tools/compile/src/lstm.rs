@@ -33,6 +33,8 @@ pub struct Trace<T> {
     pub c: Vec<T>,
     /// Gate activations per step, `B x 4H`.
     pub gates: Vec<T>,
+    /// `tanh(c_t)` per step, `B x H` (the backward pass needs it again).
+    pub tanh_c: Vec<T>,
 }
 
 impl<T> Trace<T> {
@@ -82,6 +84,7 @@ impl<T: Real> Lstm<T> {
         let mut h = vec![T::ZERO; (steps + 1) * bh];
         let mut c = vec![T::ZERO; (steps + 1) * bh];
         let mut gates = vec![T::ZERO; steps * batch * g4];
+        let mut tanh_c = vec![T::ZERO; steps * bh];
         for t in 0..steps {
             let z = &mut gates[t * batch * g4..(t + 1) * batch * g4];
             let xt = &x[t * batch * i_n..(t + 1) * batch * i_n];
@@ -115,7 +118,9 @@ impl<T: Real> Lstm<T> {
                     zr[3 * h_n + j] = og;
                     let cv = fg * c_prev[r * h_n + j] + ig * gg;
                     c_new[r * h_n + j] = cv;
-                    h_new[r * h_n + j] = og * cv.tanh();
+                    let tc = cv.tanh();
+                    tanh_c[t * bh + r * h_n + j] = tc;
+                    h_new[r * h_n + j] = og * tc;
                 }
             }
         }
@@ -125,6 +130,7 @@ impl<T: Real> Lstm<T> {
             h,
             c,
             gates,
+            tanh_c,
         }
     }
 
@@ -152,14 +158,14 @@ impl<T: Real> Lstm<T> {
         for t in (0..steps).rev() {
             let gates = &trace.gates[t * batch * g4..(t + 1) * batch * g4];
             let c_prev = &trace.c[t * bh..(t + 1) * bh];
-            let c_now = &trace.c[(t + 1) * bh..(t + 2) * bh];
+            let tanh_c = &trace.tanh_c[t * bh..(t + 1) * bh];
             for r in 0..batch {
                 for j in 0..h_n {
                     let k = r * h_n + j;
                     let gr = &gates[r * g4..(r + 1) * g4];
                     let (ig, fg, gg, og) = (gr[j], gr[h_n + j], gr[2 * h_n + j], gr[3 * h_n + j]);
                     let d_h = dh[t * bh + k] + dh_next[k];
-                    let tc = c_now[k].tanh();
+                    let tc = tanh_c[k];
                     let d_o = d_h * tc;
                     let d_c = d_h * og * (T::ONE - tc * tc) + dc_next[k];
                     dc_next[k] = d_c * fg;
