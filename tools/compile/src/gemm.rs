@@ -47,15 +47,17 @@ pub trait Real:
 }
 
 macro_rules! real {
-    ($t:ty, $gemm:path) => {
+    ($t:ty, $gemm:path, $exp:path, $tanh:path) => {
         impl Real for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
+            #[inline(always)]
             fn exp(self) -> Self {
-                <$t>::exp(self)
+                $exp(self)
             }
+            #[inline(always)]
             fn tanh(self) -> Self {
-                <$t>::tanh(self)
+                $tanh(self)
             }
             fn from_f64(v: f64) -> Self {
                 v as $t
@@ -85,8 +87,39 @@ macro_rules! real {
         }
     };
 }
-real!(f32, matrixmultiply::sgemm);
-real!(f64, matrixmultiply::dgemm);
+// f64 (gradient checks) uses the platform's exact functions; f32 (training) the branch-free
+// ones below, which the compiler vectorises inside the layers' element-wise loops.
+real!(f32, matrixmultiply::sgemm, exp_f32, tanh_f32);
+real!(f64, matrixmultiply::dgemm, f64::exp, f64::tanh);
+
+/// `e^x` for f32 without branches: `x = n ln 2 + r` with `|r| <= ln 2 / 2`, `e^r` by the
+/// degree-6 minimax polynomial of Cephes' `expf`, `2^n` assembled in the exponent bits.
+/// Within 2 ulp of `f32::exp` on [-87, 88] (tested); saturates outside.
+#[inline(always)]
+pub fn exp_f32(x: f32) -> f32 {
+    let x = x.clamp(-87.0, 88.0);
+    // Round to nearest by adding and removing 1.5 * 2^23 (exact in IEEE arithmetic for
+    // |y| < 2^22; no libm call, so the loop stays vectorised).
+    const SHIFTER: f32 = 12_582_912.0;
+    let n = (x * std::f32::consts::LOG2_E + SHIFTER) - SHIFTER;
+    // ln 2 in two parts, so that x - n ln 2 keeps its precision.
+    let r = x - n * 0.693_359_4 + n * 2.121_944_4e-4;
+    let p = 1.987_569_1e-4_f32;
+    let p = p * r + 1.398_199_9e-3;
+    let p = p * r + 8.333_452e-3;
+    let p = p * r + 4.166_579_6e-2;
+    let p = p * r + 1.666_666_5e-1;
+    let p = p * r + 0.5;
+    let e = p * r * r + r + 1.0;
+    let scale = f32::from_bits(((n as i32 + 127) as u32) << 23);
+    e * scale
+}
+
+/// `tanh x = 1 - 2 / (e^{2x} + 1)` on [`exp_f32`]; within 1e-6 of `f32::tanh` (tested).
+#[inline(always)]
+pub fn tanh_f32(x: f32) -> f32 {
+    1.0 - 2.0 / (exp_f32(2.0 * x) + 1.0)
+}
 
 /// A row-major operand: `rows x cols` stored in `data`, read as is or transposed.
 #[derive(Clone, Copy)]
@@ -167,6 +200,24 @@ pub fn gemm<T: Real>(a: Op<T>, b: Op<T>, beta: T, c: &mut [T]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_fast_f32_functions_are_close_to_the_platforms() {
+        let mut worst_ulp = 0u32;
+        let mut x = -87.0f32;
+        while x < 88.0 {
+            let (a, b) = (exp_f32(x), x.exp());
+            worst_ulp = worst_ulp.max(a.to_bits().abs_diff(b.to_bits()));
+            let t = tanh_f32(x / 8.0);
+            assert!((t - (x / 8.0).tanh()).abs() < 1e-6, "tanh({})", x / 8.0);
+            x += 0.0137;
+        }
+        assert!(worst_ulp <= 2, "exp within 2 ulp, worst {worst_ulp}");
+        assert_eq!(exp_f32(0.0), 1.0);
+        assert!(exp_f32(-200.0) < 1e-37 && exp_f32(200.0).is_finite());
+        assert_eq!(tanh_f32(30.0), 1.0);
+        assert_eq!(tanh_f32(-30.0), -1.0);
+    }
 
     #[test]
     fn products_and_transposes_match_the_definition() {
