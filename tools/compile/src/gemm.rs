@@ -21,6 +21,8 @@ pub trait Real:
     const ONE: Self;
     fn exp(self) -> Self;
     fn tanh(self) -> Self;
+    fn ln(self) -> Self;
+    fn sqrt(self) -> Self;
     fn from_f64(v: f64) -> Self;
     fn to_f64(self) -> f64;
     /// `c = alpha * a b + beta * c` with strides (rows, columns) for each matrix.
@@ -58,6 +60,12 @@ macro_rules! real {
             #[inline(always)]
             fn tanh(self) -> Self {
                 $tanh(self)
+            }
+            fn ln(self) -> Self {
+                <$t>::ln(self)
+            }
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
             }
             fn from_f64(v: f64) -> Self {
                 v as $t

@@ -1,0 +1,312 @@
+//! The small layers around the LSTM: embedding, dense (linear) layer, ReLU, and the softmax
+//! cross-entropy of the decoder's predictions, each with its analytic gradient (checked against
+//! central finite differences in the tests). Row-major `rows x features` activations.
+
+use crate::gemm::{Op, Real, gemm};
+
+/// `y = x W + b`, `W` is `input x output`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Linear<T> {
+    pub input: usize,
+    pub output: usize,
+    pub w: Vec<T>,
+    pub b: Vec<T>,
+}
+
+/// The gradients of a [`Linear`] layer and of its input.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearGradients<T> {
+    pub w: Vec<T>,
+    pub b: Vec<T>,
+    pub x: Vec<T>,
+}
+
+impl<T: Real> Linear<T> {
+    /// A layer with every weight drawn from `init` (biases zero).
+    pub fn new(input: usize, output: usize, mut init: impl FnMut() -> T) -> Self {
+        Linear {
+            input,
+            output,
+            w: (0..input * output).map(|_| init()).collect(),
+            b: vec![T::ZERO; output],
+        }
+    }
+
+    /// `rows x output` outputs of `rows x input` inputs.
+    pub fn forward(&self, x: &[T], rows: usize) -> Vec<T> {
+        let mut y = Vec::with_capacity(rows * self.output);
+        for _ in 0..rows {
+            y.extend_from_slice(&self.b);
+        }
+        gemm(
+            Op::new(x, rows, self.input),
+            Op::new(&self.w, self.input, self.output),
+            T::ONE,
+            &mut y,
+        );
+        y
+    }
+
+    /// Gradients from the outputs' gradient `dy`.
+    pub fn backward(&self, x: &[T], dy: &[T], rows: usize) -> LinearGradients<T> {
+        let mut w = vec![T::ZERO; self.w.len()];
+        gemm(
+            Op::new(x, rows, self.input).t(),
+            Op::new(dy, rows, self.output),
+            T::ZERO,
+            &mut w,
+        );
+        let mut b = vec![T::ZERO; self.output];
+        for r in 0..rows {
+            for (bj, d) in b
+                .iter_mut()
+                .zip(&dy[r * self.output..(r + 1) * self.output])
+            {
+                *bj += *d;
+            }
+        }
+        let mut dx = vec![T::ZERO; rows * self.input];
+        gemm(
+            Op::new(dy, rows, self.output),
+            Op::new(&self.w, self.input, self.output).t(),
+            T::ZERO,
+            &mut dx,
+        );
+        LinearGradients { w, b, x: dx }
+    }
+}
+
+/// `max(x, 0)` in place.
+pub fn relu<T: Real>(x: &mut [T]) {
+    for v in x {
+        if *v < T::ZERO {
+            *v = T::ZERO;
+        }
+    }
+}
+
+/// The gradient through [`relu`], given its output `y`: `dy` where `y > 0`, else 0.
+pub fn relu_backward<T: Real>(y: &[T], dy: &mut [T]) {
+    for (d, v) in dy.iter_mut().zip(y) {
+        if *v <= T::ZERO {
+            *d = T::ZERO;
+        }
+    }
+}
+
+/// A lookup table of `vocabulary x width` vectors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Embedding<T> {
+    pub vocabulary: usize,
+    pub width: usize,
+    pub table: Vec<T>,
+}
+
+impl<T: Real> Embedding<T> {
+    pub fn new(vocabulary: usize, width: usize, mut init: impl FnMut() -> T) -> Self {
+        Embedding {
+            vocabulary,
+            width,
+            table: (0..vocabulary * width).map(|_| init()).collect(),
+        }
+    }
+
+    /// The vectors of `symbols`, one row each.
+    pub fn forward(&self, symbols: &[u32]) -> Vec<T> {
+        let mut out = Vec::with_capacity(symbols.len() * self.width);
+        for &s in symbols {
+            let s = s as usize;
+            assert!(s < self.vocabulary, "symbol {s} outside the vocabulary");
+            out.extend_from_slice(&self.table[s * self.width..(s + 1) * self.width]);
+        }
+        out
+    }
+
+    /// The table's gradient: each row's gradient added to its symbol's vector.
+    pub fn backward(&self, symbols: &[u32], dy: &[T]) -> Vec<T> {
+        let mut g = vec![T::ZERO; self.table.len()];
+        for (r, &s) in symbols.iter().enumerate() {
+            let s = s as usize;
+            for (gj, d) in g[s * self.width..(s + 1) * self.width]
+                .iter_mut()
+                .zip(&dy[r * self.width..(r + 1) * self.width])
+            {
+                *gj += *d;
+            }
+        }
+        g
+    }
+}
+
+/// Softmax cross-entropy of `rows x classes` logits against `targets`, each row weighted by
+/// `weights` (CompILE weights a step by its soft segment membership). Returns the weighted sum
+/// of the negative log-likelihoods and the logits' gradient.
+pub fn softmax_cross_entropy<T: Real>(
+    logits: &[T],
+    classes: usize,
+    targets: &[u32],
+    weights: &[T],
+) -> (T, Vec<T>) {
+    let rows = targets.len();
+    assert_eq!(logits.len(), rows * classes, "logits of {rows} x {classes}");
+    assert_eq!(weights.len(), rows, "one weight per row");
+    let mut loss = T::ZERO;
+    let mut grad = vec![T::ZERO; logits.len()];
+    for r in 0..rows {
+        let row = &logits[r * classes..(r + 1) * classes];
+        let max = row
+            .iter()
+            .copied()
+            .fold(row[0], |m, v| if v > m { v } else { m });
+        let mut sum = T::ZERO;
+        for &v in row {
+            sum += (v - max).exp();
+        }
+        let log_sum = sum.ln() + max;
+        let t = targets[r] as usize;
+        assert!(t < classes, "target {t} outside {classes} classes");
+        loss += weights[r] * (log_sum - row[t]);
+        let g = &mut grad[r * classes..(r + 1) * classes];
+        for (k, (gk, &v)) in g.iter_mut().zip(row).enumerate() {
+            let p = (v - log_sum).exp();
+            *gk = weights[r] * (p - if k == t { T::ONE } else { T::ZERO });
+        }
+    }
+    (loss, grad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn noise(seed: u64) -> impl FnMut() -> f64 {
+        let mut s = seed.max(1);
+        move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// Central differences of `f` at every element of `v`, against `analytic`.
+    fn check(name: &str, v: &[f64], analytic: &[f64], f: &dyn Fn(&[f64]) -> f64) {
+        let eps = 1e-6;
+        for k in 0..v.len() {
+            let (mut up, mut down) = (v.to_vec(), v.to_vec());
+            up[k] += eps;
+            down[k] -= eps;
+            let numeric = (f(&up) - f(&down)) / (2.0 * eps);
+            let scale = analytic[k].abs().max(numeric.abs()).max(1e-3);
+            assert!(
+                (analytic[k] - numeric).abs() / scale < 1e-6,
+                "{name}[{k}]: analytic {}, numeric {numeric}",
+                analytic[k]
+            );
+        }
+    }
+
+    #[test]
+    fn linear_relu_and_cross_entropy_gradients_agree_with_finite_differences() {
+        let (rows, input, hidden, classes) = (4, 3, 5, 6);
+        let mut rnd = noise(11);
+        let l1 = Linear::new(input, hidden, &mut rnd);
+        let mut l1 = l1;
+        l1.b = (0..hidden).map(|_| rnd()).collect();
+        let l2 = Linear::new(hidden, classes, &mut rnd);
+        let x: Vec<f64> = (0..rows * input).map(|_| rnd()).collect();
+        let targets = [0u32, 5, 2, 2];
+        let weights = [1.0, 0.5, 0.25, 2.0];
+        // loss(x, l1, l2) = CE(l2(relu(l1(x)))).
+        let loss = |l1: &Linear<f64>, l2: &Linear<f64>, x: &[f64]| {
+            let mut h = l1.forward(x, rows);
+            relu(&mut h);
+            let y = l2.forward(&h, rows);
+            softmax_cross_entropy(&y, classes, &targets, &weights).0
+        };
+        let mut h = l1.forward(&x, rows);
+        relu(&mut h);
+        let y = l2.forward(&h, rows);
+        let (_, dy) = softmax_cross_entropy(&y, classes, &targets, &weights);
+        let g2 = l2.backward(&h, &dy, rows);
+        let mut dh = g2.x.clone();
+        relu_backward(&h, &mut dh);
+        let g1 = l1.backward(&x, &dh, rows);
+        check("l2.w", &l2.w, &g2.w, &|w| {
+            loss(
+                &l1,
+                &Linear {
+                    w: w.to_vec(),
+                    ..l2.clone()
+                },
+                &x,
+            )
+        });
+        check("l2.b", &l2.b, &g2.b, &|b| {
+            loss(
+                &l1,
+                &Linear {
+                    b: b.to_vec(),
+                    ..l2.clone()
+                },
+                &x,
+            )
+        });
+        check("l1.w", &l1.w, &g1.w, &|w| {
+            loss(
+                &Linear {
+                    w: w.to_vec(),
+                    ..l1.clone()
+                },
+                &l2,
+                &x,
+            )
+        });
+        check("l1.b", &l1.b, &g1.b, &|b| {
+            loss(
+                &Linear {
+                    b: b.to_vec(),
+                    ..l1.clone()
+                },
+                &l2,
+                &x,
+            )
+        });
+        check("x", &x, &g1.x, &|x| loss(&l1, &l2, x));
+    }
+
+    #[test]
+    fn embedding_gradient_accumulates_per_symbol() {
+        let mut rnd = noise(5);
+        let e = Embedding::new(4, 3, &mut rnd);
+        let symbols = [2u32, 0, 2, 3];
+        let r: Vec<f64> = (0..symbols.len() * 3).map(|_| rnd()).collect();
+        let loss = |table: &[f64]| {
+            let e = Embedding {
+                table: table.to_vec(),
+                ..e.clone()
+            };
+            e.forward(&symbols)
+                .iter()
+                .zip(&r)
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+        };
+        let g = e.backward(&symbols, &r);
+        check("table", &e.table, &g, &loss);
+        assert!(
+            g[3..6].iter().all(|v| *v == 0.0),
+            "symbol 1 unused: no gradient"
+        );
+    }
+
+    #[test]
+    fn cross_entropy_is_the_negative_log_softmax() {
+        let logits = [0.0, 0.0, 0.0, 1000.0, 0.0, 0.0];
+        let (l, g) = softmax_cross_entropy(&logits, 3, &[1, 0], &[1.0, 1.0]);
+        // Row 1: uniform over 3, NLL ln 3. Row 2: all mass on class 0 (stable at 1000).
+        assert!((l - 3f64.ln()).abs() < 1e-12, "{l}");
+        assert!((g[0] - 1.0 / 3.0).abs() < 1e-12 && (g[1] + 2.0 / 3.0).abs() < 1e-12);
+        assert!(g[3].abs() < 1e-12 && g[4].abs() < 1e-12);
+    }
+}
