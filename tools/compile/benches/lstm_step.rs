@@ -20,7 +20,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("three_passes_forward_backward", |b| {
         b.iter(|| {
             for _ in 0..3 {
-                let tr = l.forward(&x, steps, batch);
+                let tr = l.forward(&x, steps, batch, None);
                 std::hint::black_box(l.backward(&x, &tr, &dh));
             }
         })

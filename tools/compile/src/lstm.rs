@@ -6,6 +6,10 @@
 //! four gates sit side by side in the `4H` columns, in the order input, forget, cell, output:
 //! `z = x W_x + h_prev W_h + b`, `i, f, o = sigmoid(.)`, `g = tanh(.)`,
 //! `c = f c_prev + i g`, `h = o tanh(c)`. The initial state is zero.
+//!
+//! An optional mask `m` (`B x T`, batch-major as CompILE keeps it) scales both states after
+//! each step, `h_t = m_t h~_t`, `c_t = m_t c~_t`, the way CompILE's masked encoder removes what
+//! earlier segments covered; the mask gets its gradient too (it depends on the boundaries).
 
 use crate::gemm::{Op, Real, gemm};
 
@@ -33,8 +37,12 @@ pub struct Trace<T> {
     pub c: Vec<T>,
     /// Gate activations per step, `B x 4H`.
     pub gates: Vec<T>,
-    /// `tanh(c_t)` per step, `B x H` (the backward pass needs it again).
+    /// `tanh(c~_t)` per step, `B x H` (the backward pass needs it again).
     pub tanh_c: Vec<T>,
+    /// The cell state before the mask, `c~_t`, per step (only kept with a mask).
+    pub c_unmasked: Vec<T>,
+    /// The mask, `B x T`.
+    pub mask: Option<Vec<T>>,
 }
 
 impl<T> Trace<T> {
@@ -53,6 +61,8 @@ pub struct Gradients<T> {
     pub b: Vec<T>,
     /// `T x B x I`.
     pub x: Vec<T>,
+    /// `B x T`, with a mask.
+    pub mask: Option<Vec<T>>,
 }
 
 fn sigmoid<T: Real>(v: T) -> T {
@@ -71,20 +81,25 @@ impl<T: Real> Lstm<T> {
         }
     }
 
-    /// Runs the layer over `x` (`steps x batch x input`).
-    pub fn forward(&self, x: &[T], steps: usize, batch: usize) -> Trace<T> {
+    /// Runs the layer over `x` (`steps x batch x input`), with an optional `batch x steps`
+    /// mask.
+    pub fn forward(&self, x: &[T], steps: usize, batch: usize, mask: Option<&[T]>) -> Trace<T> {
         let (i_n, h_n) = (self.input, self.hidden);
         assert_eq!(
             x.len(),
             steps * batch * i_n,
             "inputs of {steps} x {batch} x {i_n}"
         );
+        if let Some(m) = mask {
+            assert_eq!(m.len(), batch * steps, "mask of {batch} x {steps}");
+        }
         let bh = batch * h_n;
         let g4 = 4 * h_n;
         let mut h = vec![T::ZERO; (steps + 1) * bh];
         let mut c = vec![T::ZERO; (steps + 1) * bh];
         let mut gates = vec![T::ZERO; steps * batch * g4];
         let mut tanh_c = vec![T::ZERO; steps * bh];
+        let mut c_unmasked = vec![T::ZERO; if mask.is_some() { steps * bh } else { 0 }];
         for t in 0..steps {
             let z = &mut gates[t * batch * g4..(t + 1) * batch * g4];
             let xt = &x[t * batch * i_n..(t + 1) * batch * i_n];
@@ -117,10 +132,20 @@ impl<T: Real> Lstm<T> {
                     zr[2 * h_n + j] = gg;
                     zr[3 * h_n + j] = og;
                     let cv = fg * c_prev[r * h_n + j] + ig * gg;
-                    c_new[r * h_n + j] = cv;
                     let tc = cv.tanh();
                     tanh_c[t * bh + r * h_n + j] = tc;
-                    h_new[r * h_n + j] = og * tc;
+                    match mask {
+                        None => {
+                            c_new[r * h_n + j] = cv;
+                            h_new[r * h_n + j] = og * tc;
+                        }
+                        Some(m) => {
+                            let mv = m[r * steps + t];
+                            c_unmasked[t * bh + r * h_n + j] = cv;
+                            c_new[r * h_n + j] = mv * cv;
+                            h_new[r * h_n + j] = mv * og * tc;
+                        }
+                    }
                 }
             }
         }
@@ -131,6 +156,8 @@ impl<T: Real> Lstm<T> {
             c,
             gates,
             tanh_c,
+            c_unmasked,
+            mask: mask.map(<[T]>::to_vec),
         }
     }
 
@@ -151,6 +178,7 @@ impl<T: Real> Lstm<T> {
             w_h: vec![T::ZERO; self.w_h.len()],
             b: vec![T::ZERO; self.b.len()],
             x: vec![T::ZERO; x.len()],
+            mask: trace.mask.as_ref().map(|m| vec![T::ZERO; m.len()]),
         };
         let mut dh_next = vec![T::ZERO; bh];
         let mut dc_next = vec![T::ZERO; bh];
@@ -164,10 +192,19 @@ impl<T: Real> Lstm<T> {
                     let k = r * h_n + j;
                     let gr = &gates[r * g4..(r + 1) * g4];
                     let (ig, fg, gg, og) = (gr[j], gr[h_n + j], gr[2 * h_n + j], gr[3 * h_n + j]);
-                    let d_h = dh[t * bh + k] + dh_next[k];
                     let tc = tanh_c[k];
+                    // Gradients at the step's (masked) outputs, then through the mask.
+                    let mut d_h = dh[t * bh + k] + dh_next[k];
+                    let mut d_c_out = dc_next[k];
+                    if let (Some(m), Some(dm)) = (trace.mask.as_deref(), grads.mask.as_mut()) {
+                        let mv = m[r * steps + t];
+                        let cu = trace.c_unmasked[t * bh + k];
+                        dm[r * steps + t] += d_h * og * tc + d_c_out * cu;
+                        d_h = d_h * mv;
+                        d_c_out = d_c_out * mv;
+                    }
                     let d_o = d_h * tc;
-                    let d_c = d_h * og * (T::ONE - tc * tc) + dc_next[k];
+                    let d_c = d_h * og * (T::ONE - tc * tc) + d_c_out;
                     dc_next[k] = d_c * fg;
                     let dzr = &mut dz[r * g4..(r + 1) * g4];
                     dzr[j] = d_c * gg * ig * (T::ONE - ig);
@@ -211,7 +248,18 @@ mod tests {
 
     /// The test loss: sum over steps of <h_t, R_t>.
     fn loss(l: &Lstm<f64>, x: &[f64], r: &[f64], steps: usize, batch: usize) -> f64 {
-        let tr = l.forward(x, steps, batch);
+        masked_loss(l, x, r, steps, batch, None)
+    }
+
+    fn masked_loss(
+        l: &Lstm<f64>,
+        x: &[f64],
+        r: &[f64],
+        steps: usize,
+        batch: usize,
+        mask: Option<&[f64]>,
+    ) -> f64 {
+        let tr = l.forward(x, steps, batch, mask);
         let bh = batch * l.hidden;
         (0..steps)
             .map(|t| {
@@ -231,7 +279,7 @@ mod tests {
         let l = Lstm::new(input, hidden, || 0.8 * rnd());
         let x: Vec<f64> = (0..steps * batch * input).map(|_| rnd()).collect();
         let r: Vec<f64> = (0..steps * batch * hidden).map(|_| rnd()).collect();
-        let tr = l.forward(&x, steps, batch);
+        let tr = l.forward(&x, steps, batch, None);
         let g = l.backward(&x, &tr, &r);
         let eps = 1e-6;
         let check = |name: &str, analytic: &[f64], perturbed: &dyn Fn(usize, f64) -> f64| {
@@ -271,16 +319,65 @@ mod tests {
     }
 
     #[test]
+    fn masked_gradients_agree_with_finite_differences_mask_included() {
+        let (input, hidden, batch, steps) = (2, 3, 2, 4);
+        let mut rnd = noise(21);
+        let l = Lstm::new(input, hidden, || 0.8 * rnd());
+        let x: Vec<f64> = (0..steps * batch * input).map(|_| rnd()).collect();
+        let r: Vec<f64> = (0..steps * batch * hidden).map(|_| rnd()).collect();
+        // Soft masks in (0, 1), as CompILE's products of cumulative sums are.
+        let mask: Vec<f64> = (0..batch * steps).map(|_| 0.5 + 0.45 * rnd()).collect();
+        let tr = l.forward(&x, steps, batch, Some(&mask));
+        let g = l.backward(&x, &tr, &r);
+        let eps = 1e-6;
+        let close = |a: f64, n: f64| (a - n).abs() / a.abs().max(n.abs()).max(1e-3) < 1e-6;
+        let dm = g.mask.as_ref().unwrap();
+        for k in 0..mask.len() {
+            let (mut up, mut down) = (mask.clone(), mask.clone());
+            up[k] += eps;
+            down[k] -= eps;
+            let n = (masked_loss(&l, &x, &r, steps, batch, Some(&up))
+                - masked_loss(&l, &x, &r, steps, batch, Some(&down)))
+                / (2.0 * eps);
+            assert!(close(dm[k], n), "mask[{k}]: {} vs {n}", dm[k]);
+        }
+        for k in 0..l.w_h.len() {
+            let (mut up, mut down) = (l.clone(), l.clone());
+            up.w_h[k] += eps;
+            down.w_h[k] -= eps;
+            let n = (masked_loss(&up, &x, &r, steps, batch, Some(&mask))
+                - masked_loss(&down, &x, &r, steps, batch, Some(&mask)))
+                / (2.0 * eps);
+            assert!(close(g.w_h[k], n), "w_h[{k}]: {} vs {n}", g.w_h[k]);
+        }
+        for k in 0..x.len() {
+            let (mut up, mut down) = (x.clone(), x.clone());
+            up[k] += eps;
+            down[k] -= eps;
+            let n = (masked_loss(&l, &up, &r, steps, batch, Some(&mask))
+                - masked_loss(&l, &down, &r, steps, batch, Some(&mask)))
+                / (2.0 * eps);
+            assert!(close(g.x[k], n), "x[{k}]: {} vs {n}", g.x[k]);
+        }
+        // A zero mask at a step cuts the sequence: that step's state is zero.
+        let mut cut = vec![1.0; batch * steps];
+        cut[1] = 0.0; // row 0, step 1
+        let trc = l.forward(&x, steps, batch, Some(&cut));
+        assert!(trc.h_at(2, hidden)[..hidden].iter().all(|v| *v == 0.0));
+        assert!(trc.h_at(2, hidden)[hidden..].iter().any(|v| *v != 0.0));
+    }
+
+    #[test]
     fn a_batch_is_its_rows_run_alone() {
         let (input, hidden, steps) = (2, 3, 4);
         let mut rnd = noise(3);
         let l = Lstm::new(input, hidden, &mut rnd);
         let x: Vec<f64> = (0..steps * 2 * input).map(|_| rnd()).collect();
-        let both = l.forward(&x, steps, 2);
+        let both = l.forward(&x, steps, 2, None);
         let second: Vec<f64> = (0..steps)
             .flat_map(|t| x[(t * 2 + 1) * input..(t * 2 + 2) * input].to_vec())
             .collect();
-        let alone = l.forward(&second, steps, 1);
+        let alone = l.forward(&second, steps, 1, None);
         for t in 1..=steps {
             assert_eq!(&both.h_at(t, hidden)[hidden..], alone.h_at(t, hidden));
         }
