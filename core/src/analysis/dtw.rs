@@ -207,7 +207,9 @@ impl Block<'_> {
             Diagonal::new(rows),
             Diagonal::new(rows),
         ];
-        let mut squared = vec![0.0; rows];
+        // Squared distances of a diagonal, for points of other than two dimensions.
+        let plane = self.a.len() == 2;
+        let mut squared = vec![0.0; if plane { 0 } else { rows }];
         for k in 0..n + m - 1 {
             let (lo, hi) = range(k, n, m, self.band);
             let (lo, hi) = (lo.max(r0), hi.min(r1 - 1));

@@ -39,7 +39,13 @@ impl DisagreementTally {
     /// The choice; with no ticks at all, steering (the first channel) with zero scores.
     pub fn choose(&self) -> SkillChoice {
         let n = self.ticks.max(1) as f64;
-        let scores = self.sums.map(|s| s / n);
+        SkillChoice::from_scores(self.sums.map(|s| s / n))
+    }
+}
+
+impl SkillChoice {
+    /// The scores with their argmax (ties go to the first channel).
+    pub fn from_scores(scores: [f64; 3]) -> Self {
         let mut best = 0;
         for i in 1..3 {
             if scores[i] > scores[best] {

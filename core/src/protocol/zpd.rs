@@ -144,18 +144,22 @@ fn mean_score(seg: &SkillSegment, expert: &[Vec2], trials: &[Trace]) -> Option<f
 
 /// zpd per channel and its argmax (ties go to the first channel).
 pub fn zpd(skills: &SkillsFile, assisted: &[Trace], unassisted: &[Trace]) -> SkillChoice {
-    zpd_with(skills, Some(assisted), unassisted, 0.0)
+    rank_channels(
+        skills,
+        &segment_gains(skills, Some(assisted), unassisted, 0.0),
+    )
 }
 
 /// The paper's ablation: the tau_SA term replaced by the constant `constant`, so only the
 /// unassisted trials rank the skills (`sum_i p_{z,i} (constant - score(tau_student, seg_i))`).
 pub fn zpd_ablation(skills: &SkillsFile, unassisted: &[Trace], constant: f64) -> SkillChoice {
-    zpd_with(skills, None, unassisted, constant)
+    rank_channels(skills, &segment_gains(skills, None, unassisted, constant))
 }
 
-/// Per segment, `score(tau_SA) - score(tau_student)` (or `constant - score(tau_student)`);
-/// `None` where a side reached no trial.
-fn gains(
+/// Per segment, the bracket of eq. 3: `score(tau_SA) - score(tau_student)`, or with
+/// `assisted = None` the ablation's `constant - score(tau_student)`; `None` where a side
+/// reached no trial. Rank them with [`rank_channels`] and [`rank_skills`].
+pub fn segment_gains(
     skills: &SkillsFile,
     assisted: Option<&[Trace]>,
     unassisted: &[Trace],
@@ -175,57 +179,26 @@ fn gains(
         .collect()
 }
 
-fn zpd_with(
-    skills: &SkillsFile,
-    assisted: Option<&[Trace]>,
-    unassisted: &[Trace],
-    constant: f64,
-) -> SkillChoice {
+/// zpd per channel from the segments' gains, weighted by `p_{z,i}`, and its argmax.
+pub fn rank_channels(skills: &SkillsFile, gains: &[Option<f64>]) -> SkillChoice {
     let mut scores = [0.0; 3];
-    for (seg, gain) in skills
-        .segments
-        .iter()
-        .zip(gains(skills, assisted, unassisted, constant))
-    {
+    for (seg, gain) in skills.segments.iter().zip(gains) {
         let Some(gain) = gain else { continue };
         for (k, c) in Channel::ALL.into_iter().enumerate() {
             scores[k] += seg.p(c) * gain;
         }
     }
-    let mut best = 0;
-    for k in 1..3 {
-        if scores[k] > scores[best] {
-            best = k;
-        }
-    }
-    SkillChoice {
-        scores,
-        skill: Channel::ALL[best],
-    }
+    SkillChoice::from_scores(scores)
 }
 
 /// zpd over the segmentation's own skills (eq. 3 with `p_{z,i}` = 1 for the skill segment i
 /// is labelled with, 0 otherwise; an unlabelled segment is its own skill, "segment N"),
-/// ranked from the largest down (ties by name). With `assisted = None`, the ablation with
-/// `constant` in place of the SA term.
-pub fn zpd_over_skills(
-    skills: &SkillsFile,
-    assisted: Option<&[Trace]>,
-    unassisted: &[Trace],
-    constant: f64,
-) -> Vec<(String, f64)> {
+/// ranked from the largest down (ties by name).
+pub fn rank_skills(skills: &SkillsFile, gains: &[Option<f64>]) -> Vec<(String, f64)> {
     let mut by_skill: std::collections::BTreeMap<String, f64> = Default::default();
-    for (i, (seg, gain)) in skills
-        .segments
-        .iter()
-        .zip(gains(skills, assisted, unassisted, constant))
-        .enumerate()
-    {
+    for (i, (seg, gain)) in skills.segments.iter().zip(gains).enumerate() {
         let name = seg.skill.clone().unwrap_or_else(|| format!("segment {i}"));
-        let total = by_skill.entry(name).or_default();
-        if let Some(g) = gain {
-            *total += g;
-        }
+        *by_skill.entry(name).or_default() += gain.unwrap_or(0.0);
     }
     let mut ranked: Vec<(String, f64)> = by_skill.into_iter().collect();
     ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
@@ -298,7 +271,10 @@ mod tests {
         let assisted = [trace(1.0, 0.0)];
         let unassisted = [trace(2.0, 3.0)];
         // Unlabelled: each segment is its own skill, the braking one gained most.
-        let ranked = zpd_over_skills(&skills, Some(&assisted), &unassisted, 0.0);
+        let ranked = rank_skills(
+            &skills,
+            &segment_gains(&skills, Some(&assisted), &unassisted, 0.0),
+        );
         assert_eq!(ranked[0].0, "segment 1");
         assert_eq!(ranked[1].0, "segment 0");
         assert!(ranked[0].1 > ranked[1].1 && ranked[1].1 > 0.0, "{ranked:?}");
@@ -306,7 +282,10 @@ mod tests {
         for s in &mut skills.segments {
             s.skill = Some("Car handling".into());
         }
-        let one = zpd_over_skills(&skills, Some(&assisted), &unassisted, 0.0);
+        let one = rank_skills(
+            &skills,
+            &segment_gains(&skills, Some(&assisted), &unassisted, 0.0),
+        );
         assert_eq!(one.len(), 1);
         assert!((one[0].1 - (ranked[0].1 + ranked[1].1)).abs() < 1e-12);
         // Channels from the same gains: braking's probability carries segment 1's gain.

@@ -189,33 +189,7 @@ pub fn log_cumsum_backward<T: Real>(p: &[T], d: &[T], n: usize) -> Vec<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn noise(seed: u64) -> impl FnMut() -> f64 {
-        let mut s = seed.max(1);
-        move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
-    /// Central differences of the scalar `f` against `analytic`.
-    fn check(name: &str, v: &[f64], analytic: &[f64], f: &dyn Fn(&[f64]) -> f64) {
-        let eps = 1e-6;
-        for k in 0..v.len() {
-            let (mut up, mut down) = (v.to_vec(), v.to_vec());
-            up[k] += eps;
-            down[k] -= eps;
-            let numeric = (f(&up) - f(&down)) / (2.0 * eps);
-            let scale = analytic[k].abs().max(numeric.abs()).max(1e-3);
-            assert!(
-                (analytic[k] - numeric).abs() / scale < 1e-5,
-                "{name}[{k}]: analytic {}, numeric {numeric}",
-                analytic[k]
-            );
-        }
-    }
+    use crate::testing::{assert_gradient, uniform as noise};
 
     fn dot(a: &[f64], b: &[f64]) -> f64 {
         a.iter().zip(b).map(|(x, y)| x * y).sum()
@@ -231,7 +205,7 @@ mod tests {
         let temp = 0.7;
         let p = gumbel_softmax(&logits, &g, n, temp);
         let dl = gumbel_softmax_backward(&p, &w, n, temp);
-        check("gumbel", &logits, &dl, &|l| {
+        assert_gradient("gumbel", &logits, &dl, 1e-5, |l| {
             dot(&gumbel_softmax(l, &g, n, temp), &w)
         });
 
@@ -239,29 +213,29 @@ mod tests {
         let lv: Vec<f64> = (0..2 * n).map(|_| u() - 0.5).collect();
         let e: Vec<f64> = (0..2 * n).map(|_| u() - 0.5).collect();
         let (dmu, dlv) = gaussian_sample_backward(&lv, &e, &w);
-        check("gauss mu", &mu, &dmu, &|m| {
+        assert_gradient("gauss mu", &mu, &dmu, 1e-5, |m| {
             dot(&gaussian_sample(m, &lv, &e), &w)
         });
-        check("gauss log_var", &lv, &dlv, &|l| {
+        assert_gradient("gauss log_var", &lv, &dlv, 1e-5, |l| {
             dot(&gaussian_sample(&mu, l, &e), &w)
         });
 
         let (_, dmu, dlv) = kl_gaussian(&mu, &lv, n);
-        check("kl mu", &mu, &dmu, &|m| {
+        assert_gradient("kl mu", &mu, &dmu, 1e-5, |m| {
             kl_gaussian(m, &lv, n).0.iter().sum()
         });
-        check("kl log_var", &lv, &dlv, &|l| {
+        assert_gradient("kl log_var", &lv, &dlv, 1e-5, |l| {
             kl_gaussian(&mu, l, n).0.iter().sum()
         });
 
         let prior = poisson_log_prior(n, 3.0);
         let (_, dp) = kl_categorical(&p, &prior, n);
-        check("kl categorical", &p, &dp, &|q| {
+        assert_gradient("kl categorical", &p, &dp, 1e-5, |q| {
             kl_categorical(q, &prior, n).0.iter().sum()
         });
 
         let d = log_cumsum_backward(&p, &w, n);
-        check("log cumsum", &p, &d, &|q| dot(&log_cumsum(q, n), &w));
+        assert_gradient("log cumsum", &p, &d, 1e-5, |q| dot(&log_cumsum(q, n), &w));
     }
 
     #[test]

@@ -178,33 +178,7 @@ pub fn softmax_cross_entropy<T: Real>(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn noise(seed: u64) -> impl FnMut() -> f64 {
-        let mut s = seed.max(1);
-        move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
-    }
-
-    /// Central differences of `f` at every element of `v`, against `analytic`.
-    fn check(name: &str, v: &[f64], analytic: &[f64], f: &dyn Fn(&[f64]) -> f64) {
-        let eps = 1e-6;
-        for k in 0..v.len() {
-            let (mut up, mut down) = (v.to_vec(), v.to_vec());
-            up[k] += eps;
-            down[k] -= eps;
-            let numeric = (f(&up) - f(&down)) / (2.0 * eps);
-            let scale = analytic[k].abs().max(numeric.abs()).max(1e-3);
-            assert!(
-                (analytic[k] - numeric).abs() / scale < 1e-6,
-                "{name}[{k}]: analytic {}, numeric {numeric}",
-                analytic[k]
-            );
-        }
-    }
+    use crate::testing::{assert_gradient, signed as noise};
 
     #[test]
     fn linear_relu_and_cross_entropy_gradients_agree_with_finite_differences() {
@@ -232,7 +206,7 @@ mod tests {
         let mut dh = g2.x.clone();
         relu_backward(&h, &mut dh);
         let g1 = l1.backward(&x, &dh, rows);
-        check("l2.w", &l2.w, &g2.w, &|w| {
+        assert_gradient("l2.w", &l2.w, &g2.w, 1e-6, |w| {
             loss(
                 &l1,
                 &Linear {
@@ -242,7 +216,7 @@ mod tests {
                 &x,
             )
         });
-        check("l2.b", &l2.b, &g2.b, &|b| {
+        assert_gradient("l2.b", &l2.b, &g2.b, 1e-6, |b| {
             loss(
                 &l1,
                 &Linear {
@@ -252,7 +226,7 @@ mod tests {
                 &x,
             )
         });
-        check("l1.w", &l1.w, &g1.w, &|w| {
+        assert_gradient("l1.w", &l1.w, &g1.w, 1e-6, |w| {
             loss(
                 &Linear {
                     w: w.to_vec(),
@@ -262,7 +236,7 @@ mod tests {
                 &x,
             )
         });
-        check("l1.b", &l1.b, &g1.b, &|b| {
+        assert_gradient("l1.b", &l1.b, &g1.b, 1e-6, |b| {
             loss(
                 &Linear {
                     b: b.to_vec(),
@@ -272,7 +246,7 @@ mod tests {
                 &x,
             )
         });
-        check("x", &x, &g1.x, &|x| loss(&l1, &l2, x));
+        assert_gradient("x", &x, &g1.x, 1e-6, |x| loss(&l1, &l2, x));
     }
 
     #[test]
@@ -293,7 +267,7 @@ mod tests {
                 .sum::<f64>()
         };
         let g = e.backward(&symbols, &r);
-        check("table", &e.table, &g, &loss);
+        assert_gradient("table", &e.table, &g, 1e-6, loss);
         assert!(
             g[3..6].iter().all(|v| *v == 0.0),
             "symbol 1 unused: no gradient"

@@ -15,4 +15,6 @@ pub mod distributions;
 pub mod gemm;
 pub mod layers;
 pub mod lstm;
+#[cfg(test)]
+mod testing;
 pub mod toy;

@@ -234,17 +234,7 @@ impl<T: Real> Lstm<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A seeded sequence in [-1, 1) (xorshift), for test data.
-    fn noise(seed: u64) -> impl FnMut() -> f64 {
-        let mut s = seed.max(1);
-        move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
-    }
+    use crate::testing::{assert_gradient, signed as noise};
 
     /// The test loss: sum over steps of <h_t, R_t>.
     fn loss(l: &Lstm<f64>, x: &[f64], r: &[f64], steps: usize, batch: usize) -> f64 {
@@ -281,37 +271,22 @@ mod tests {
         let r: Vec<f64> = (0..steps * batch * hidden).map(|_| rnd()).collect();
         let tr = l.forward(&x, steps, batch, None);
         let g = l.backward(&x, &tr, &r);
-        let eps = 1e-6;
-        let check = |name: &str, analytic: &[f64], perturbed: &dyn Fn(usize, f64) -> f64| {
-            for (k, a) in analytic.iter().enumerate() {
-                let numeric = (perturbed(k, eps) - perturbed(k, -eps)) / (2.0 * eps);
-                let scale = a.abs().max(numeric.abs()).max(1e-3);
-                assert!(
-                    (a - numeric).abs() / scale < 1e-6,
-                    "{name}[{k}]: analytic {a}, numeric {numeric}"
-                );
-            }
+        let f = |m: &Lstm<f64>, x: &[f64]| loss(m, x, &r, steps, batch);
+        let with = |set: &dyn Fn(&mut Lstm<f64>)| {
+            let mut m = l.clone();
+            set(&mut m);
+            m
         };
-        check("w_x", &g.w_x, &|k, e| {
-            let mut m = l.clone();
-            m.w_x[k] += e;
-            loss(&m, &x, &r, steps, batch)
+        assert_gradient("w_x", &l.w_x, &g.w_x, 1e-6, |w| {
+            f(&with(&|m| m.w_x = w.to_vec()), &x)
         });
-        check("w_h", &g.w_h, &|k, e| {
-            let mut m = l.clone();
-            m.w_h[k] += e;
-            loss(&m, &x, &r, steps, batch)
+        assert_gradient("w_h", &l.w_h, &g.w_h, 1e-6, |w| {
+            f(&with(&|m| m.w_h = w.to_vec()), &x)
         });
-        check("b", &g.b, &|k, e| {
-            let mut m = l.clone();
-            m.b[k] += e;
-            loss(&m, &x, &r, steps, batch)
+        assert_gradient("b", &l.b, &g.b, 1e-6, |b| {
+            f(&with(&|m| m.b = b.to_vec()), &x)
         });
-        check("x", &g.x, &|k, e| {
-            let mut xp = x.clone();
-            xp[k] += e;
-            loss(&l, &xp, &r, steps, batch)
-        });
+        assert_gradient("x", &x, &g.x, 1e-6, |x| f(&l, x));
         assert!(
             g.w_h.iter().any(|v| v.abs() > 1e-3),
             "non-trivial gradients"
@@ -329,36 +304,17 @@ mod tests {
         let mask: Vec<f64> = (0..batch * steps).map(|_| 0.5 + 0.45 * rnd()).collect();
         let tr = l.forward(&x, steps, batch, Some(&mask));
         let g = l.backward(&x, &tr, &r);
-        let eps = 1e-6;
-        let close = |a: f64, n: f64| (a - n).abs() / a.abs().max(n.abs()).max(1e-3) < 1e-6;
+        let f = |m: &Lstm<f64>, x: &[f64], mask: &[f64]| {
+            masked_loss(m, x, &r, steps, batch, Some(mask))
+        };
         let dm = g.mask.as_ref().unwrap();
-        for k in 0..mask.len() {
-            let (mut up, mut down) = (mask.clone(), mask.clone());
-            up[k] += eps;
-            down[k] -= eps;
-            let n = (masked_loss(&l, &x, &r, steps, batch, Some(&up))
-                - masked_loss(&l, &x, &r, steps, batch, Some(&down)))
-                / (2.0 * eps);
-            assert!(close(dm[k], n), "mask[{k}]: {} vs {n}", dm[k]);
-        }
-        for k in 0..l.w_h.len() {
-            let (mut up, mut down) = (l.clone(), l.clone());
-            up.w_h[k] += eps;
-            down.w_h[k] -= eps;
-            let n = (masked_loss(&up, &x, &r, steps, batch, Some(&mask))
-                - masked_loss(&down, &x, &r, steps, batch, Some(&mask)))
-                / (2.0 * eps);
-            assert!(close(g.w_h[k], n), "w_h[{k}]: {} vs {n}", g.w_h[k]);
-        }
-        for k in 0..x.len() {
-            let (mut up, mut down) = (x.clone(), x.clone());
-            up[k] += eps;
-            down[k] -= eps;
-            let n = (masked_loss(&l, &up, &r, steps, batch, Some(&mask))
-                - masked_loss(&l, &down, &r, steps, batch, Some(&mask)))
-                / (2.0 * eps);
-            assert!(close(g.x[k], n), "x[{k}]: {} vs {n}", g.x[k]);
-        }
+        assert_gradient("mask", &mask, dm, 1e-6, |m| f(&l, &x, m));
+        assert_gradient("w_h", &l.w_h, &g.w_h, 1e-6, |w| {
+            let mut m = l.clone();
+            m.w_h = w.to_vec();
+            f(&m, &x, &mask)
+        });
+        assert_gradient("x", &x, &g.x, 1e-6, |x| f(&l, x, &mask));
         // A zero mask at a step cuts the sequence: that step's state is zero.
         let mut cut = vec![1.0; batch * steps];
         cut[1] = 0.0; // row 0, step 1

@@ -3,8 +3,8 @@
 //! A session recording (one MCAP written by the logger) read back: every topic decoded into
 //! its typed payloads, the metadata records and the attachments. One reader for everything
 //! that reads recordings: the offline commands, the replay input source, the system tests.
-//! The whole file is read at once (session files are tens of MB); streaming into Arrow tables
-//! is the next step (issue 4).
+//! The whole file is read at once (session files are tens of MB); for columns, streaming and
+//! Parquet, `zcoach-tables` reads the same files into Arrow tables.
 
 use anyhow::{Context, Result, bail};
 use std::collections::BTreeMap;

@@ -149,14 +149,9 @@ pub fn log_session(
     let top = recording.states.iter().map(|s| s.speed).fold(0.0, f64::max);
 
     // Paths per trial: segments coloured by speed, lane invasions, skill segments.
-    let mut trials: Vec<u32> = recording.states.iter().map(|s| s.trial).collect();
-    trials.dedup();
-    for trial in trials {
-        let states: Vec<_> = recording
-            .states
-            .iter()
-            .filter(|s| s.trial == trial)
-            .collect();
+    // A trial's states are contiguous.
+    for states in recording.states.chunk_by(|a, b| a.trial == b.trial) {
+        let trial = states[0].trial;
         let base = format!("sessions/{p}/trial_{trial:02}");
         let segments: Vec<[[f32; 2]; 2]> = states
             .windows(2)

@@ -3,7 +3,7 @@
 //! A file that cannot be read is reported, leaves nothing behind, and the others are still
 //! exported; the exit status is then non-zero.
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
 
@@ -26,20 +26,11 @@ pub struct ParquetArgs {
 
 pub fn run(command: ExportCommand) -> Result<()> {
     let ExportCommand::Parquet(args) = command;
-    let bar = crate::progress::bar(args.files.len() as u64, "exporting");
-    let mut failed = Vec::new();
-    let mut done = Vec::new();
-    for f in &args.files {
-        match zcoach_tables::parquet_export::export(f, &args.out) {
-            Ok(e) => done.push((f.display().to_string(), e)),
-            Err(e) => {
-                bar.suspend(|| eprintln!("error: {e:#}"));
-                failed.push(f.display().to_string());
-            }
-        }
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
+    let processed = crate::each_file::each_file(&args.files, "exporting", |f| {
+        let e = zcoach_tables::parquet_export::export(f, &args.out)?;
+        Ok((f.display().to_string(), e))
+    });
+    let done = &processed.done;
     if args.json {
         let rows: Vec<_> = done
             .iter()
@@ -52,20 +43,12 @@ pub fn run(command: ExportCommand) -> Result<()> {
             .collect();
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else {
-        for (f, e) in &done {
+        for (f, e) in done {
             println!("{f}: {} rows in {} Parquet files", e.rows, e.files.len());
         }
         if !done.is_empty() {
             println!("datasets in {}", args.out.display());
         }
     }
-    if !failed.is_empty() {
-        bail!(
-            "{} of {} files could not be exported: {}",
-            failed.len(),
-            args.files.len(),
-            failed.join(", ")
-        );
-    }
-    Ok(())
+    processed.outcome("exported")
 }

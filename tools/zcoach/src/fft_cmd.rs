@@ -77,51 +77,41 @@ pub fn run(args: FftArgs) -> Result<()> {
     let on_grid = |s: &Spectrum| grid.iter().map(|&f| at(s, f)).collect::<Vec<f64>>();
     let mut groups: BTreeMap<(String, u8), Vec<Vec<f64>>> = BTreeMap::new();
     let mut expert_rows = Vec::new();
-    let mut failed = Vec::new();
-    let bar = crate::progress::bar(args.files.len() as u64, "spectra");
-    for file in &args.files {
-        let result = (|| -> Result<()> {
-            let rec = Recording::read(file)?;
-            let world = crate::recording::world(&rec, file, None)?;
-            if expert_rows.is_empty() {
-                for steer in &world.expert_steer {
-                    expert_rows.push(on_grid(&amplitude_spectrum(steer, CONTROL_PERIOD)));
-                }
+    let processed = crate::each_file::each_file(&args.files, "spectra", |file| {
+        let rec = Recording::read(file)?;
+        let world = crate::recording::world(&rec, file, None)?;
+        if expert_rows.is_empty() {
+            for steer in &world.expert_steer {
+                expert_rows.push(on_grid(&amplitude_spectrum(steer, CONTROL_PERIOD)));
             }
-            let condition = rec
-                .meta("session", "condition")
-                .unwrap_or("unknown")
-                .to_string();
-            let mut by_trial: BTreeMap<u32, Vec<f64>> = BTreeMap::new();
-            for a in &rec.applied {
-                by_trial.entry(a.trial).or_default().push(a.steer);
-            }
-            for (trial, steer) in by_trial {
-                let Some(cmd) = rec
-                    .commands
-                    .iter()
-                    .find(|c| c.trial == trial && c.finished == 0)
-                else {
-                    continue;
-                };
-                if cmd.practice == 1 {
-                    continue;
-                }
-                let s = amplitude_spectrum(&steer, world.period);
-                groups
-                    .entry((condition.clone(), cmd.stage))
-                    .or_default()
-                    .push(on_grid(&s));
-            }
-            Ok(())
-        })();
-        if let Err(e) = result {
-            bar.suspend(|| eprintln!("error: {e:#}"));
-            failed.push(file.display().to_string());
         }
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
+        let condition = rec
+            .meta("session", "condition")
+            .unwrap_or("unknown")
+            .to_string();
+        let mut by_trial: BTreeMap<u32, Vec<f64>> = BTreeMap::new();
+        for a in &rec.applied {
+            by_trial.entry(a.trial).or_default().push(a.steer);
+        }
+        for (trial, steer) in by_trial {
+            let Some(cmd) = rec
+                .commands
+                .iter()
+                .find(|c| c.trial == trial && c.finished == 0)
+            else {
+                continue;
+            };
+            if cmd.practice == 1 {
+                continue;
+            }
+            let s = amplitude_spectrum(&steer, world.period);
+            groups
+                .entry((condition.clone(), cmd.stage))
+                .or_default()
+                .push(on_grid(&s));
+        }
+        Ok(())
+    });
     let expert = mean(&expert_rows);
     let report = Report {
         groups: groups
@@ -186,13 +176,5 @@ pub fn run(args: FftArgs) -> Result<()> {
             );
         }
     }
-    if !failed.is_empty() {
-        bail!(
-            "{} of {} files could not be read: {}",
-            failed.len(),
-            args.files.len(),
-            failed.join(", ")
-        );
-    }
-    Ok(())
+    processed.outcome("read")
 }

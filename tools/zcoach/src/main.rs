@@ -5,6 +5,7 @@ mod calc_cmd;
 mod csv_input;
 mod drive;
 mod dtw_cmd;
+mod each_file;
 mod expert_cmd;
 mod export_cmd;
 mod fft_cmd;

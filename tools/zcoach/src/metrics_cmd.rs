@@ -158,20 +158,10 @@ pub fn run(args: MetricsArgs) -> Result<()> {
             args.resample
         );
     }
-    let mut reports = Vec::new();
-    let mut failed = Vec::new();
-    let bar = crate::progress::bar(args.files.len() as u64, "measuring");
-    for f in &args.files {
-        match report(f, args.resample, args.track.as_deref()) {
-            Ok(r) => reports.push(r),
-            Err(e) => {
-                bar.suspend(|| eprintln!("error: {e:#}"));
-                failed.push(f.display().to_string());
-            }
-        }
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
+    let processed = crate::each_file::each_file(&args.files, "measuring", |f| {
+        report(f, args.resample, args.track.as_deref())
+    });
+    let reports = &processed.done;
     if args.format.json {
         println!("{}", serde_json::to_string_pretty(&reports)?);
     } else if args.format.csv {
@@ -193,7 +183,7 @@ pub fn run(args: MetricsArgs) -> Result<()> {
             })
         }))?;
     } else {
-        for r in &reports {
+        for r in reports {
             println!("{}", r.file);
             println!(
                 "  trial stage mode           success progress  lap time  expert dist  jerk    invasions"
@@ -223,13 +213,5 @@ pub fn run(args: MetricsArgs) -> Result<()> {
             println!("  consistency (mean pairwise DTW): {}", c.join(", "));
         }
     }
-    if !failed.is_empty() {
-        bail!(
-            "{} of {} files could not be measured: {}",
-            failed.len(),
-            args.files.len(),
-            failed.join(", ")
-        );
-    }
-    Ok(())
+    processed.outcome("measured")
 }

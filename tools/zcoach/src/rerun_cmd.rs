@@ -4,7 +4,7 @@
 //! read is reported and the others are still logged; the exit status is then non-zero. With
 //! `--save` the .rrd is written under a `.partial` name and renamed when complete.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::Args;
 use std::path::PathBuf;
 use zcoach_core::analysis::spectrum::amplitude_spectrum;
@@ -72,56 +72,43 @@ pub fn run(args: RerunArgs) -> Result<()> {
         (None, None) => builder.spawn().context("cannot start the rerun viewer")?,
     };
     zcoach_rerun::send_blueprint(&rec)?;
-    let bar = crate::progress::bar(args.files.len() as u64, "logging");
-    let mut failed = Vec::new();
     let mut scenery_logged = false;
-    for file in &args.files {
-        let result = (|| -> Result<()> {
-            let recording = Recording::read(file)?;
-            let world = crate::recording::world(&recording, file, args.track.as_deref())?;
-            if !scenery_logged {
-                let expert = world
-                    .demonstrations
-                    .first()
-                    .map(|d| d.points.clone())
-                    .unwrap_or_default();
-                let spectrum = world
-                    .expert_steer
-                    .first()
-                    .map(|s| amplitude_spectrum(s, CONTROL_PERIOD));
-                Scenery::new(&world.track, &expert, spectrum).log(&rec)?;
-                scenery_logged = true;
-            }
-            let mut spectra = Vec::new();
-            let mut trials: Vec<u32> = recording.applied.iter().map(|a| a.trial).collect();
-            trials.dedup();
-            for trial in trials {
-                let steer: Vec<f64> = recording
-                    .applied
-                    .iter()
-                    .filter(|a| a.trial == trial)
-                    .map(|a| a.steer)
-                    .collect();
-                spectra.push((trial, amplitude_spectrum(&steer, world.period)));
-            }
-            let extras = SessionExtras {
-                period: world.period,
-                spectra,
-                skills: skills.as_ref(),
-            };
-            zcoach_rerun::log_session(&rec, &recording, &extras)
-        })();
-        if let Err(e) = result {
-            bar.suspend(|| eprintln!("error: {e:#}"));
-            failed.push(file.display().to_string());
+    let processed = crate::each_file::each_file(&args.files, "logging", |file| {
+        let recording = Recording::read(file)?;
+        let world = crate::recording::world(&recording, file, args.track.as_deref())?;
+        if !scenery_logged {
+            let expert = world
+                .demonstrations
+                .first()
+                .map(|d| d.points.clone())
+                .unwrap_or_default();
+            let spectrum = world
+                .expert_steer
+                .first()
+                .map(|s| amplitude_spectrum(s, CONTROL_PERIOD));
+            Scenery::new(&world.track, &expert, spectrum).log(&rec)?;
+            scenery_logged = true;
         }
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
+        // Each trial's applied steering (a trial's commands are contiguous).
+        let spectra = recording
+            .applied
+            .chunk_by(|a, b| a.trial == b.trial)
+            .map(|run| {
+                let steer: Vec<f64> = run.iter().map(|a| a.steer).collect();
+                (run[0].trial, amplitude_spectrum(&steer, world.period))
+            })
+            .collect();
+        let extras = SessionExtras {
+            period: world.period,
+            spectra,
+            skills: skills.as_ref(),
+        };
+        zcoach_rerun::log_session(&rec, &recording, &extras)
+    });
     rec.flush_blocking().context("flushing the rerun stream")?;
     drop(rec);
     if let (Some(p), Some(done)) = (&partial, &args.save) {
-        if failed.len() == args.files.len() {
+        if processed.none_done() {
             let _ = std::fs::remove_file(p);
         } else {
             std::fs::rename(p, done)
@@ -129,13 +116,5 @@ pub fn run(args: RerunArgs) -> Result<()> {
             println!("wrote {}", done.display());
         }
     }
-    if !failed.is_empty() {
-        bail!(
-            "{} of {} files could not be logged: {}",
-            failed.len(),
-            args.files.len(),
-            failed.join(", ")
-        );
-    }
-    Ok(())
+    processed.outcome("logged")
 }

@@ -100,22 +100,12 @@ fn cell(s: &Side) -> String {
 
 pub fn run(cmd: StudyCommand) -> Result<()> {
     let StudyCommand::Report(args) = cmd;
-    let mut participants = Vec::new();
-    let mut failed = Vec::new();
     let list = files(&args.paths)?;
-    let bar = crate::progress::bar(list.len() as u64, "measuring");
-    for f in &list {
-        match report(f, args.resample, None) {
-            Ok(r) => participants.push(change(&r)),
-            Err(e) => {
-                bar.suspend(|| eprintln!("error: {e:#}"));
-                failed.push(f.display().to_string());
-            }
-        }
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-    let rows = table(&participants, SELF, COACH);
+    let processed = crate::each_file::each_file(&list, "measuring", |f| {
+        report(f, args.resample, None).map(|r| change(&r))
+    });
+    let participants = &processed.done;
+    let rows = table(participants, SELF, COACH);
     if args.format.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else if args.format.csv {
@@ -177,13 +167,5 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
             );
         }
     }
-    if !failed.is_empty() {
-        bail!(
-            "{} of {} recordings could not be read: {}",
-            failed.len(),
-            list.len(),
-            failed.join(", ")
-        );
-    }
-    Ok(())
+    processed.outcome("read")
 }

@@ -12,7 +12,9 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use zcoach_core::control::Channel;
 use zcoach_core::geom::Vec2;
-use zcoach_core::protocol::{SkillChoice, SkillsFile, Trace, zpd, zpd_ablation, zpd_over_skills};
+use zcoach_core::protocol::{
+    SkillChoice, SkillsFile, Trace, rank_channels, rank_skills, segment_gains,
+};
 use zcoach_recording::Recording;
 
 #[derive(Args)]
@@ -84,66 +86,51 @@ pub fn run(args: ZpdArgs) -> Result<()> {
     let text = std::fs::read_to_string(&args.skills)
         .with_context(|| format!("cannot read skills file {}", args.skills.display()))?;
     let skills = SkillsFile::parse(&args.skills.display().to_string(), &text)?;
-    let mut rows = Vec::new();
-    let mut failed = Vec::new();
-    let bar = crate::progress::bar(args.files.len() as u64, "scoring");
-    for file in &args.files {
-        let result = (|| -> Result<Row> {
-            let rec = Recording::read(file)?;
-            let mut by_trial: BTreeMap<u32, (u8, Trace)> = BTreeMap::new();
-            for s in &rec.states {
-                if (1..=3).contains(&s.stage) {
-                    by_trial
-                        .entry(s.trial)
-                        .or_insert_with(|| (s.stage, Trace::default()))
-                        .1
-                        .push(s.s, Vec2::new(s.x, s.y));
-                }
-            }
-            let assisted: Vec<Trace> = by_trial
-                .values()
-                .filter(|(st, _)| *st == 2)
-                .map(|(_, t)| t.clone())
-                .collect();
-            let unassisted: Vec<Trace> = by_trial
-                .values()
-                .filter(|(st, _)| *st != 2)
-                .map(|(_, t)| t.clone())
-                .collect();
-            if assisted.is_empty() || unassisted.is_empty() {
-                bail!(
-                    "{}: zpd needs stage-2 (assisted) and stage-1 or 3 (unassisted) trials; found {} and {}",
-                    file.display(),
-                    assisted.len(),
-                    unassisted.len()
-                );
-            }
-            Ok(Row {
-                file: file.display().to_string(),
-                participant: rec.meta("session", "participant").unwrap_or("").to_string(),
-                assisted_trials: assisted.len(),
-                unassisted_trials: unassisted.len(),
-                zpd: zpd(&skills, &assisted, &unassisted).into(),
-                ablation: zpd_ablation(&skills, &unassisted, args.ablation_constant).into(),
-                skills: skill_scores(zpd_over_skills(&skills, Some(&assisted), &unassisted, 0.0)),
-                skills_ablation: skill_scores(zpd_over_skills(
-                    &skills,
-                    None,
-                    &unassisted,
-                    args.ablation_constant,
-                )),
-            })
-        })();
-        match result {
-            Ok(r) => rows.push(r),
-            Err(e) => {
-                bar.suspend(|| eprintln!("error: {e:#}"));
-                failed.push(file.display().to_string());
+    let processed = crate::each_file::each_file(&args.files, "scoring", |file| {
+        let rec = Recording::read(file)?;
+        let mut by_trial: BTreeMap<u32, (u8, Trace)> = BTreeMap::new();
+        for s in &rec.states {
+            if (1..=3).contains(&s.stage) {
+                by_trial
+                    .entry(s.trial)
+                    .or_insert_with(|| (s.stage, Trace::default()))
+                    .1
+                    .push(s.s, Vec2::new(s.x, s.y));
             }
         }
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
+        let assisted: Vec<Trace> = by_trial
+            .values()
+            .filter(|(st, _)| *st == 2)
+            .map(|(_, t)| t.clone())
+            .collect();
+        let unassisted: Vec<Trace> = by_trial
+            .values()
+            .filter(|(st, _)| *st != 2)
+            .map(|(_, t)| t.clone())
+            .collect();
+        if assisted.is_empty() || unassisted.is_empty() {
+            bail!(
+                "{}: zpd needs stage-2 (assisted) and stage-1 or 3 (unassisted) trials; found {} and {}",
+                file.display(),
+                assisted.len(),
+                unassisted.len()
+            );
+        }
+        // Each segment's gain once, ranked over the channels and over the skills.
+        let gains = segment_gains(&skills, Some(&assisted), &unassisted, 0.0);
+        let ablation = segment_gains(&skills, None, &unassisted, args.ablation_constant);
+        Ok(Row {
+            file: file.display().to_string(),
+            participant: rec.meta("session", "participant").unwrap_or("").to_string(),
+            assisted_trials: assisted.len(),
+            unassisted_trials: unassisted.len(),
+            zpd: rank_channels(&skills, &gains).into(),
+            ablation: rank_channels(&skills, &ablation).into(),
+            skills: skill_scores(rank_skills(&skills, &gains)),
+            skills_ablation: skill_scores(rank_skills(&skills, &ablation)),
+        })
+    });
+    let rows = &processed.done;
     if args.format.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else if args.format.csv {
@@ -177,7 +164,7 @@ pub fn run(args: ZpdArgs) -> Result<()> {
         println!(
             "participant  zpd steer  throttle  brake    ranking                 ablation ranking"
         );
-        for r in &rows {
+        for r in rows {
             println!(
                 "{:<12} {:>9.4}  {:>8.4}  {:>7.4}  {:<22}  {}",
                 r.participant,
@@ -196,13 +183,5 @@ pub fn run(args: ZpdArgs) -> Result<()> {
             println!("             skills: {}", top.join(" > "));
         }
     }
-    if !failed.is_empty() {
-        bail!(
-            "{} of {} files could not be scored: {}",
-            failed.len(),
-            args.files.len(),
-            failed.join(", ")
-        );
-    }
-    Ok(())
+    processed.outcome("scored")
 }

@@ -54,8 +54,7 @@ pub fn run(cmd: McapCommand) -> Result<()> {
     }
 }
 
-/// The whole file (recordings of a session are tens of MB at most; streaming readers arrive
-/// with the analysis tools).
+/// The whole file (recordings of a session are tens of MB at most; `mcap tables` streams).
 fn read(file: &Path) -> Result<Vec<u8>> {
     let bytes = std::fs::read(file).with_context(|| format!("cannot read {}", file.display()))?;
     if bytes.len() < 8 || &bytes[..8] != mcap::MAGIC {
