@@ -15,6 +15,8 @@ pub mod distributions;
 pub mod gemm;
 pub mod layers;
 pub mod lstm;
+pub mod model;
 #[cfg(test)]
 mod testing;
 pub mod toy;
+pub mod train;

@@ -8,6 +8,9 @@ use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::model::{Batch, CompIle, Config, Mode};
+use crate::train::Trainer;
+
 /// Symbols a sequence draws from (`1..=SYMBOLS`); the model's vocabulary adds EOS/padding.
 pub const SYMBOLS: u32 = 5;
 /// Runs per sequence.
@@ -68,6 +71,98 @@ impl ToyBatch {
     }
 }
 
+/// The reference training run's settings (`train.py`'s defaults) and the seed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToyRun {
+    pub iterations: usize,
+    pub batch: usize,
+    pub learning_rate: f64,
+    /// Evaluate (and report) every this many iterations, as the reference's `--log-interval`.
+    pub log_interval: usize,
+    pub seed: u64,
+}
+
+impl Default for ToyRun {
+    fn default() -> Self {
+        ToyRun {
+            iterations: 100,
+            batch: 512,
+            learning_rate: 1e-2,
+            log_interval: 5,
+            seed: 1,
+        }
+    }
+}
+
+/// What a logged iteration reports, as the reference prints it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToyLog {
+    pub step: usize,
+    /// The training pass's reconstruction NLL (before the update).
+    pub nll_train: f64,
+    /// Evaluation-mode reconstruction accuracy on the same batch after the update.
+    pub rec_acc_eval: f64,
+}
+
+/// The end of a run: accuracy in evaluation mode on a fresh batch the model never saw, and the
+/// share of its sequences whose three segments are exactly the true runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ToyReport {
+    pub held_out_accuracy: f64,
+    pub exact_segmentations: f64,
+    pub logs: Vec<ToyLog>,
+    pub model: CompIle<f32>,
+}
+
+/// A batch seed for iteration `step` of a run seeded `seed` (`u64::MAX` is the held-out one).
+fn batch_seed(seed: u64, step: u64) -> u64 {
+    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ step
+}
+
+/// Trains CompILE on the toy task as the reference's `train.py` does (a fresh batch each
+/// iteration, f32), calling `log` every `log_interval` iterations.
+pub fn train_toy(run: ToyRun, threads: usize, mut log: impl FnMut(&ToyLog)) -> ToyReport {
+    let config = Config::toy();
+    let model = CompIle::<f32>::new(config, run.seed);
+    let mut trainer = Trainer::new(model, run.learning_rate, run.seed.wrapping_add(1))
+        .with_threads(threads);
+    let mut logs = Vec::new();
+    for step in 0..run.iterations {
+        let toy = ToyBatch::generate(run.batch, batch_seed(run.seed, step as u64));
+        let batch = Batch::from_toy(&toy);
+        let losses = trainer.step(&batch);
+        if step % run.log_interval.max(1) == 0 {
+            let pass = trainer.model.forward(&batch, Mode::Eval);
+            let entry = ToyLog {
+                step,
+                nll_train: losses.reconstruction,
+                rec_acc_eval: trainer.model.reconstruction_accuracy(&batch, &pass),
+            };
+            log(&entry);
+            logs.push(entry);
+        }
+    }
+    let toy = ToyBatch::generate(run.batch, batch_seed(run.seed, u64::MAX));
+    let batch = Batch::from_toy(&toy);
+    let pass = trainer.model.forward(&batch, Mode::Eval);
+    let held_out_accuracy = trainer.model.reconstruction_accuracy(&batch, &pass);
+    let exact = trainer
+        .model
+        .boundaries(&pass)
+        .iter()
+        .zip(&toy.runs)
+        .filter(|(ends, runs)| {
+            ends[0] == runs[0] && ends[1] == runs[0] + runs[1] && ends[2] == runs.iter().sum()
+        })
+        .count();
+    ToyReport {
+        held_out_accuracy,
+        exact_segmentations: exact as f64 / toy.batch as f64,
+        logs,
+        model: trainer.model,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,5 +207,22 @@ mod tests {
         // Seeded: the same seed gives the same batch, another seed another.
         assert_eq!(ToyBatch::generate(512, 1), b);
         assert_ne!(ToyBatch::generate(512, 2), b);
+    }
+
+    #[test]
+    fn compile_learns_the_toy_task_as_the_reference_does() {
+        // The reference's settings: 100 iterations of 512 fresh sequences, lr 1e-2.
+        let report = train_toy(ToyRun::default(), 2, |_| {});
+        assert!(
+            report.held_out_accuracy >= 0.99,
+            "evaluation accuracy {} on a held-out batch",
+            report.held_out_accuracy
+        );
+        assert!(report.logs.len() == 20 && report.logs[0].rec_acc_eval < 0.9);
+        assert!(
+            report.exact_segmentations > 0.9,
+            "segments found exactly: {}",
+            report.exact_segmentations
+        );
     }
 }

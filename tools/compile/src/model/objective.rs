@@ -1,0 +1,403 @@
+//! The training objective of the authors' `get_losses`, with the paper's language term, and
+//! its gradient by hand (reverse mode through the whole pass, checked against finite
+//! differences in the tests).
+//!
+//! Per segment `i`, each step `t` (but the padded width's last column, the end marker of the
+//! longest sequence, as the authors leave it out) is weighted by the soft segment membership
+//! `(1 - cumsum(b_i))_t * mask_{i-1, t}` and costs the reconstruction of the step from the
+//! segment's prediction (plus the language cluster's cross-entropy times its weight); the sum
+//! over steps is averaged over sequences and summed over segments. Added: `beta_z` times the
+//! latents' KL against N(0, I), and `beta_b` times M times the first boundary's KL against the
+//! normalised Poisson(rate) prior over its position (first position left out).
+
+use super::forward::{Pass, split_latent, step_major_features, to_step_major};
+use super::{Batch, CompIle, Embed, Inputs, Reconstruction, Targets};
+use crate::distributions::{
+    gumbel_softmax_backward, kl_categorical, kl_gaussian, log_cumsum_backward,
+    poisson_log_prior, softmax,
+};
+use crate::gemm::Real;
+use crate::layers::{Linear, LinearGradients, relu_backward};
+
+/// The loss and its parts, each averaged over the batch's sequences.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Losses {
+    /// What the optimiser minimises.
+    pub total: f64,
+    /// Negative log-likelihood (tokens) or squared error (continuous) of the reconstruction,
+    /// weighted by segment membership: the authors' `nll`.
+    pub reconstruction: f64,
+    /// Cross-entropy of the language clusters (before its weight), 0 without the term.
+    pub language: f64,
+    pub kl_z: f64,
+    pub kl_b: f64,
+}
+
+/// `ln sum exp` of a row, and the row's softmax written into `p`.
+fn log_softmax_parts<T: Real>(row: &[T], p: &mut [T]) -> T {
+    let max = row
+        .iter()
+        .copied()
+        .fold(row[0], |m, v| if v > m { v } else { m });
+    let mut sum = T::ZERO;
+    for (pi, &v) in p.iter_mut().zip(row) {
+        *pi = (v - max).exp();
+        sum += *pi;
+    }
+    for pi in p.iter_mut() {
+        *pi = *pi / sum;
+    }
+    sum.ln() + max
+}
+
+impl<T: Real> CompIle<T> {
+    /// Each sequence's soft membership of segment `seg`, `rows x steps`.
+    fn segment_weights(&self, pass: &Pass<T>, seg: usize) -> Vec<T> {
+        let s = pass.steps;
+        let mut w = Vec::with_capacity(pass.rows * s);
+        let b = &pass.segments[seg].b;
+        let prev = seg
+            .checked_sub(1)
+            .and_then(|p| pass.segments[p].mask.as_deref());
+        for r in 0..pass.rows {
+            let mut cum = T::ZERO;
+            for t in 0..s {
+                cum += b[r * s + t];
+                let m = prev.map_or(T::ONE, |m| m[r * s + t]);
+                w.push((T::ONE - cum) * m);
+            }
+        }
+        w
+    }
+
+    /// The costs of step `t` of sequence `r` under the prediction `pred`: (reconstruction,
+    /// language cross-entropy). With `grad = Some((g, scale))`, adds `scale` times the
+    /// gradient of `reconstruction + weight * language` with respect to `pred` into `g`.
+    fn step_costs(
+        &self,
+        batch: &Batch<T>,
+        r: usize,
+        t: usize,
+        pred: &[T],
+        scratch: &mut [T],
+        grad: Option<(&mut [T], T)>,
+    ) -> (T, T) {
+        let at = r * batch.steps + t;
+        let rec_width = self.config.reconstruction.width();
+        let mut grad = grad;
+        let rec = match (&batch.targets, self.config.reconstruction) {
+            (Targets::Tokens(tokens), Reconstruction::Tokens { classes }) => {
+                let target = tokens[at] as usize;
+                let lse = log_softmax_parts(&pred[..classes], &mut scratch[..classes]);
+                if let Some((g, scale)) = grad.as_mut() {
+                    for k in 0..classes {
+                        let one = if k == target { T::ONE } else { T::ZERO };
+                        g[k] += *scale * (scratch[k] - one);
+                    }
+                }
+                lse - pred[target]
+            }
+            (
+                Targets::Continuous { actions, states },
+                Reconstruction::Continuous {
+                    actions: a,
+                    states: s,
+                    beta_s,
+                },
+            ) => {
+                let beta_s = T::from_f64(beta_s);
+                let two = T::from_f64(2.0);
+                let mut cost = T::ZERO;
+                for k in 0..a {
+                    let d = pred[k] - actions[at * a + k];
+                    cost += d * d;
+                    if let Some((g, scale)) = grad.as_mut() {
+                        g[k] += *scale * two * d;
+                    }
+                }
+                for k in 0..s {
+                    let d = pred[a + k] - states[at * s + k];
+                    cost += beta_s * d * d;
+                    if let Some((g, scale)) = grad.as_mut() {
+                        g[a + k] += *scale * two * beta_s * d;
+                    }
+                }
+                cost
+            }
+            _ => panic!("targets do not match the model's reconstruction (Batch::check)"),
+        };
+        let lang = match (&batch.labels, self.config.language) {
+            (Some(labels), Some(language)) => {
+                let n = language.clusters;
+                let label = labels[at] as usize;
+                let logits = &pred[rec_width..rec_width + n];
+                let lse = log_softmax_parts(logits, &mut scratch[..n]);
+                if let Some((g, scale)) = grad.as_mut() {
+                    let s = *scale * T::from_f64(language.weight);
+                    for k in 0..n {
+                        let one = if k == label { T::ONE } else { T::ZERO };
+                        g[rec_width + k] += s * (scratch[k] - one);
+                    }
+                }
+                lse - logits[label]
+            }
+            _ => T::ZERO,
+        };
+        (rec, lang)
+    }
+
+    /// The first boundary's KL against the Poisson prior, summed over sequences, and its
+    /// gradient in that segment's boundary logits.
+    fn boundary_kl(&self, pass: &Pass<T>) -> (f64, Vec<T>) {
+        let s = pass.steps;
+        let logits = &pass.segments[0].logits_b;
+        let p = softmax(logits, s);
+        let prior: Vec<T> = poisson_log_prior(s, self.config.prior_rate)
+            .into_iter()
+            .map(T::from_f64)
+            .collect();
+        let mut total = 0.0;
+        let mut dp = vec![T::ZERO; p.len()];
+        for r in 0..pass.rows {
+            let row = &p[r * s + 1..(r + 1) * s];
+            let (kl, g) = kl_categorical(row, &prior[1..], s - 1);
+            total += kl[0].to_f64();
+            dp[r * s + 1..(r + 1) * s].copy_from_slice(&g);
+        }
+        (total, gumbel_softmax_backward(&p, &dp, s, T::ONE))
+    }
+
+    /// The loss of a pass (training or evaluation).
+    pub fn losses(&self, batch: &Batch<T>, pass: &Pass<T>) -> Losses {
+        let cfg = &self.config;
+        let (rows, steps) = (pass.rows, pass.steps);
+        let mut scratch = vec![T::ZERO; cfg.output_width()];
+        let (mut rec, mut lang, mut kl_z) = (0.0, 0.0, 0.0);
+        let width = cfg.output_width();
+        for (seg, sp) in pass.segments.iter().enumerate() {
+            let w = self.segment_weights(pass, seg);
+            for r in 0..rows {
+                let pred = &sp.prediction[r * width..(r + 1) * width];
+                for t in 0..steps - 1 {
+                    let (c, l) = self.step_costs(batch, r, t, pred, &mut scratch, None);
+                    rec += (w[r * steps + t] * c).to_f64();
+                    lang += (w[r * steps + t] * l).to_f64();
+                }
+            }
+            kl_z += self.latent_kl(sp).0.iter().map(|v| v.to_f64()).sum::<f64>();
+        }
+        let kl_b = if cfg.segments > 1 {
+            cfg.segments as f64 * self.boundary_kl(pass).0
+        } else {
+            0.0
+        };
+        let n = rows as f64;
+        let (rec, lang, kl_z, kl_b) = (rec / n, lang / n, kl_z / n, kl_b / n);
+        Losses {
+            total: rec
+                + cfg.language.map_or(0.0, |l| l.weight) * lang
+                + cfg.beta_z * kl_z
+                + cfg.beta_b * kl_b,
+            reconstruction: rec,
+            language: lang,
+            kl_z,
+            kl_b,
+        }
+    }
+
+    /// The Gaussian KL of a segment's latents per sequence, with its gradients in the mean and
+    /// the log-variance.
+    fn latent_kl(&self, sp: &super::forward::SegmentPass<T>) -> (Vec<T>, Vec<T>, Vec<T>) {
+        let l = self.config.latent;
+        let (mu, lv) = split_latent(&sp.logits_z, l);
+        kl_gaussian(&mu, &lv, l)
+    }
+
+    /// The loss of a training pass and its gradient with respect to every parameter.
+    pub fn gradients(&self, batch: &Batch<T>, pass: &Pass<T>) -> (Losses, CompIle<T>) {
+        assert!(pass.training, "gradients of a training pass");
+        let cfg = &self.config;
+        let (rows, steps, h, l) = (pass.rows, pass.steps, cfg.hidden, cfg.latent);
+        let m = cfg.segments;
+        let width = cfg.output_width();
+        let inv_rows = T::from_f64(1.0 / rows as f64);
+        let mut g = self.zeros_like();
+        let mut dx = vec![T::ZERO; pass.x.len()];
+        // The gradient of each mask (after segment k), filled by the later segments.
+        let mut d_mask: Vec<Vec<T>> = (0..m.saturating_sub(1))
+            .map(|_| vec![T::ZERO; rows * steps])
+            .collect();
+        // Running sum over k >= seg of the gradients of the masks' logs.
+        let mut d_log_mask_sum = vec![T::ZERO; rows * steps];
+        let mut scratch = vec![T::ZERO; width];
+        for seg in (0..m).rev() {
+            let sp = &pass.segments[seg];
+            let last = seg + 1 == m;
+            let w = self.segment_weights(pass, seg);
+            // The reconstruction: the prediction's gradient and each weight's.
+            let mut d_pred = vec![T::ZERO; rows * width];
+            let mut d_w = vec![T::ZERO; rows * steps];
+            let lang_weight = T::from_f64(cfg.language.map_or(0.0, |l| l.weight));
+            for r in 0..rows {
+                let pred = &sp.prediction[r * width..(r + 1) * width];
+                for t in 0..steps - 1 {
+                    let k = r * steps + t;
+                    let (c, lg) = self.step_costs(
+                        batch,
+                        r,
+                        t,
+                        pred,
+                        &mut scratch,
+                        Some((&mut d_pred[r * width..(r + 1) * width], w[k] * inv_rows)),
+                    );
+                    d_w[k] = (c + lang_weight * lg) * inv_rows;
+                }
+            }
+            // Decoder, then the latent's sample and KL, then the latent head.
+            let d2 = self.decode2.backward(&sp.decode_hidden, &d_pred, rows);
+            accumulate(&mut g.decode2, &d2);
+            let mut d_hidden = d2.x;
+            relu_backward(&sp.decode_hidden, &mut d_hidden);
+            let d1 = self.decode1.backward(&sp.z, &d_hidden, rows);
+            accumulate(&mut g.decode1, &d1);
+            let (mu, _) = split_latent(&sp.logits_z, l);
+            let (_, kl_mu, kl_lv) = self.latent_kl(sp);
+            let beta_z = T::from_f64(cfg.beta_z) * inv_rows;
+            let half = T::from_f64(0.5);
+            let mut d_logits_z = vec![T::ZERO; rows * 2 * l];
+            for r in 0..rows {
+                for k in 0..l {
+                    let dz = d1.x[r * l + k];
+                    // z = mu + exp(lv / 2) eps, so dz/dlv = (z - mu) / 2.
+                    let noise_part = sp.z[r * l + k] - mu[r * l + k];
+                    d_logits_z[r * 2 * l + k] = dz + beta_z * kl_mu[r * l + k];
+                    d_logits_z[r * 2 * l + l + k] =
+                        dz * half * noise_part + beta_z * kl_lv[r * l + k];
+                }
+            }
+            let dz2 = self.head_z2.backward(&sp.head_z, &d_logits_z, rows);
+            accumulate(&mut g.head_z2, &dz2);
+            let mut d_head_z = dz2.x;
+            relu_backward(&sp.head_z, &mut d_head_z);
+            let dz1 = self.head_z1.backward(&sp.readout, &d_head_z, rows);
+            accumulate(&mut g.head_z1, &dz1);
+            let d_readout = dz1.x;
+            // The read-out: into the encodings and (but for the last) the boundary.
+            let enc = &sp.trace.h[rows * h..];
+            let mut d_enc = vec![T::ZERO; steps * rows * h];
+            let mut d_b = vec![T::ZERO; rows * steps];
+            for t in 0..steps - 1 {
+                for r in 0..rows {
+                    let at = (t * rows + r) * h;
+                    let bw = sp.b[r * steps + t + 1];
+                    let dr = &d_readout[r * h..(r + 1) * h];
+                    let mut dot = T::ZERO;
+                    for ((de, e), d) in d_enc[at..at + h].iter_mut().zip(&enc[at..at + h]).zip(dr)
+                    {
+                        *de += bw * *d;
+                        dot += *e * *d;
+                    }
+                    d_b[r * steps + t + 1] += dot;
+                }
+            }
+            // The segment weights (1 - cumsum b) * previous mask.
+            let prev = seg
+                .checked_sub(1)
+                .and_then(|p| pass.segments[p].mask.as_deref());
+            for r in 0..rows {
+                let mut cum = T::ZERO;
+                let mut acc = T::ZERO;
+                let row = r * steps;
+                let mut one_minus_cum = vec![T::ZERO; steps];
+                for t in 0..steps {
+                    cum += sp.b[row + t];
+                    one_minus_cum[t] = T::ONE - cum;
+                }
+                for t in (0..steps).rev() {
+                    let pm = prev.map_or(T::ONE, |m| m[row + t]);
+                    acc += -(d_w[row + t] * pm);
+                    d_b[row + t] += acc;
+                    if seg > 0 {
+                        d_mask[seg - 1][row + t] += d_w[row + t] * one_minus_cum[t];
+                    }
+                }
+            }
+            if !last {
+                // Through the masks of this and the later segments.
+                let mask = sp.mask.as_ref().expect("a mask after every segment but the last");
+                for ((acc, dm), mv) in d_log_mask_sum.iter_mut().zip(&d_mask[seg]).zip(mask) {
+                    *acc += *dm * *mv;
+                }
+                for (db, v) in d_b
+                    .iter_mut()
+                    .zip(log_cumsum_backward(&sp.b, &d_log_mask_sum, steps))
+                {
+                    *db += v;
+                }
+                let mut d_logits =
+                    gumbel_softmax_backward(&sp.b, &d_b, steps, T::from_f64(cfg.temp_b));
+                if seg == 0 {
+                    let scale = T::from_f64(cfg.beta_b * m as f64) * inv_rows;
+                    for (d, k) in d_logits.iter_mut().zip(self.boundary_kl(pass).1) {
+                        *d += scale * k;
+                    }
+                }
+                for (r, &len) in batch.lengths.iter().enumerate() {
+                    d_logits[r * steps] = T::ZERO;
+                    if cfg.mask_padding {
+                        d_logits[r * steps + len..(r + 1) * steps].fill(T::ZERO);
+                    }
+                }
+                let d_logits = to_step_major(&d_logits, rows, steps);
+                let db2 = self.head_b2.backward(&sp.head_b, &d_logits, steps * rows);
+                accumulate(&mut g.head_b2, &db2);
+                let mut d_head_b = db2.x;
+                relu_backward(&sp.head_b, &mut d_head_b);
+                let db1 = self.head_b1.backward(enc, &d_head_b, steps * rows);
+                accumulate(&mut g.head_b1, &db1);
+                for (de, v) in d_enc.iter_mut().zip(&db1.x) {
+                    *de += *v;
+                }
+            }
+            // The encoder pass.
+            let lg = self.lstm.backward(&pass.x, &sp.trace, &d_enc);
+            for (a, b) in [
+                (&mut g.lstm.w_x, &lg.w_x),
+                (&mut g.lstm.w_h, &lg.w_h),
+                (&mut g.lstm.b, &lg.b),
+                (&mut dx, &lg.x),
+            ] {
+                for (x, y) in a.iter_mut().zip(b) {
+                    *x += *y;
+                }
+            }
+            if let Some(dm) = lg.mask {
+                for (a, b) in d_mask[seg - 1].iter_mut().zip(dm) {
+                    *a += b;
+                }
+            }
+        }
+        // The input layer.
+        match (&self.embed, &mut g.embed, &batch.inputs) {
+            (Embed::Tokens(e), Embed::Tokens(ge), Inputs::Tokens(symbols)) => {
+                ge.table = e.backward(&to_step_major(symbols, rows, steps), &dx);
+            }
+            (Embed::Features(lin), Embed::Features(gl), Inputs::Features(f)) => {
+                let step_major = step_major_features(f, rows, steps, lin.input);
+                let d = lin.backward(&step_major, &dx, rows * steps);
+                accumulate(gl, &d);
+            }
+            _ => panic!("inputs do not match the model's encoding (Batch::check)"),
+        }
+        (self.losses(batch, pass), g)
+    }
+}
+
+fn accumulate<T: Real>(into: &mut Linear<T>, g: &LinearGradients<T>) {
+    for (a, b) in into.w.iter_mut().zip(&g.w) {
+        *a += *b;
+    }
+    for (a, b) in into.b.iter_mut().zip(&g.b) {
+        *a += *b;
+    }
+}
