@@ -11,6 +11,7 @@
 //! boundary and latent heads, the decoder, the loss and training follow.
 
 pub mod adam;
+pub mod denormals;
 pub mod distributions;
 pub mod gemm;
 pub mod layers;

@@ -35,7 +35,7 @@ pub struct Trace<T> {
     pub h: Vec<T>,
     /// Cell states `c_0 .. c_T`.
     pub c: Vec<T>,
-    /// Gate activations per step, `B x 4H`.
+    /// Gate activations per step, `B x 4H` (the bias is inside the projection).
     pub gates: Vec<T>,
     /// `tanh(c~_t)` per step, `B x H` (the backward pass needs it again).
     pub tanh_c: Vec<T>,
@@ -69,6 +69,24 @@ fn sigmoid<T: Real>(v: T) -> T {
     T::ONE / (T::ONE + (-v).exp())
 }
 
+/// The gradients of the recurrent part of a pass: the recurrent weights, the mask, and the
+/// gate pre-activations `dz` (`T x B x 4H`), from which [`Lstm::projection_backward`] gives
+/// the input weights', the bias's and the inputs' gradients.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecurrentGradients<T> {
+    pub w_h: Vec<T>,
+    pub mask: Option<Vec<T>>,
+    pub dz: Vec<T>,
+}
+
+/// Gradients through [`Lstm::project`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProjectionGradients<T> {
+    pub w_x: Vec<T>,
+    pub b: Vec<T>,
+    pub x: Vec<T>,
+}
+
 impl<T: Real> Lstm<T> {
     /// A layer with every weight drawn from `init` (a seeded generator).
     pub fn new(input: usize, hidden: usize, mut init: impl FnMut() -> T) -> Self {
@@ -81,34 +99,84 @@ impl<T: Real> Lstm<T> {
         }
     }
 
+    /// The inputs' share of every gate, `x W_x + b`, for all `rows` (steps times batch) at
+    /// once: one large product instead of one per step, and reusable by passes that share
+    /// their inputs (CompILE's segments do).
+    pub fn project(&self, x: &[T], rows: usize) -> Vec<T> {
+        let g4 = 4 * self.hidden;
+        assert_eq!(
+            x.len(),
+            rows * self.input,
+            "inputs of {rows} x {}",
+            self.input
+        );
+        let mut z = Vec::with_capacity(rows * g4);
+        for _ in 0..rows {
+            z.extend_from_slice(&self.b);
+        }
+        gemm(
+            Op::new(x, rows, self.input),
+            Op::new(&self.w_x, self.input, g4),
+            T::ONE,
+            &mut z,
+        );
+        z
+    }
+
+    /// The gradients through [`project`](Self::project) from the pre-activations' gradient.
+    pub fn projection_backward(&self, x: &[T], dz: &[T], rows: usize) -> ProjectionGradients<T> {
+        let g4 = 4 * self.hidden;
+        let dzm = Op::new(dz, rows, g4);
+        let mut w_x = vec![T::ZERO; self.w_x.len()];
+        gemm(Op::new(x, rows, self.input).t(), dzm, T::ZERO, &mut w_x);
+        let mut b = vec![T::ZERO; g4];
+        for row in dz.chunks(g4) {
+            for (bj, d) in b.iter_mut().zip(row) {
+                *bj += *d;
+            }
+        }
+        let mut dx = vec![T::ZERO; rows * self.input];
+        gemm(
+            dzm,
+            Op::new(&self.w_x, self.input, g4).t(),
+            T::ZERO,
+            &mut dx,
+        );
+        ProjectionGradients { w_x, b, x: dx }
+    }
+
     /// Runs the layer over `x` (`steps x batch x input`), with an optional `batch x steps`
     /// mask.
     pub fn forward(&self, x: &[T], steps: usize, batch: usize, mask: Option<&[T]>) -> Trace<T> {
-        let (i_n, h_n) = (self.input, self.hidden);
+        self.forward_projected(&self.project(x, steps * batch), steps, batch, mask)
+    }
+
+    /// [`forward`](Self::forward) from the inputs' projection ([`project`](Self::project)).
+    pub fn forward_projected(
+        &self,
+        projected: &[T],
+        steps: usize,
+        batch: usize,
+        mask: Option<&[T]>,
+    ) -> Trace<T> {
+        let h_n = self.hidden;
+        let g4 = 4 * h_n;
         assert_eq!(
-            x.len(),
-            steps * batch * i_n,
-            "inputs of {steps} x {batch} x {i_n}"
+            projected.len(),
+            steps * batch * g4,
+            "projections of {steps} x {batch} x {g4}"
         );
         if let Some(m) = mask {
             assert_eq!(m.len(), batch * steps, "mask of {batch} x {steps}");
         }
         let bh = batch * h_n;
-        let g4 = 4 * h_n;
         let mut h = vec![T::ZERO; (steps + 1) * bh];
         let mut c = vec![T::ZERO; (steps + 1) * bh];
-        let mut gates = vec![T::ZERO; steps * batch * g4];
+        let mut gates = projected.to_vec();
         let mut tanh_c = vec![T::ZERO; steps * bh];
         let mut c_unmasked = vec![T::ZERO; if mask.is_some() { steps * bh } else { 0 }];
         for t in 0..steps {
             let z = &mut gates[t * batch * g4..(t + 1) * batch * g4];
-            let xt = &x[t * batch * i_n..(t + 1) * batch * i_n];
-            gemm(
-                Op::new(xt, batch, i_n),
-                Op::new(&self.w_x, i_n, g4),
-                T::ZERO,
-                z,
-            );
             let (h_prev, h_rest) = h.split_at_mut((t + 1) * bh);
             let h_prev = &h_prev[t * bh..];
             gemm(
@@ -120,31 +188,39 @@ impl<T: Real> Lstm<T> {
             let (c_prev, c_rest) = c.split_at_mut((t + 1) * bh);
             let c_prev = &c_prev[t * bh..];
             let (h_new, c_new) = (&mut h_rest[..bh], &mut c_rest[..bh]);
+            let tanh_t = &mut tanh_c[t * bh..(t + 1) * bh];
             for r in 0..batch {
-                let zr = &mut z[r * g4..(r + 1) * g4];
+                let (zi, rest) = z[r * g4..(r + 1) * g4].split_at_mut(h_n);
+                let (zf, rest) = rest.split_at_mut(h_n);
+                let (zg, zo) = rest.split_at_mut(h_n);
+                // Simple loops over contiguous gates, so that they vectorise.
+                for gate in [&mut *zi, &mut *zf, &mut *zo] {
+                    for v in gate.iter_mut() {
+                        *v = sigmoid(*v);
+                    }
+                }
+                for v in zg.iter_mut() {
+                    *v = v.tanh();
+                }
+                let row = r * h_n..(r + 1) * h_n;
+                let mv = mask.map_or(T::ONE, |m| m[r * steps + t]);
+                let (cp, cn, hn, tc) = (
+                    &c_prev[row.clone()],
+                    &mut c_new[row.clone()],
+                    &mut h_new[row.clone()],
+                    &mut tanh_t[row.clone()],
+                );
                 for j in 0..h_n {
-                    let ig = sigmoid(zr[j] + self.b[j]);
-                    let fg = sigmoid(zr[h_n + j] + self.b[h_n + j]);
-                    let gg = (zr[2 * h_n + j] + self.b[2 * h_n + j]).tanh();
-                    let og = sigmoid(zr[3 * h_n + j] + self.b[3 * h_n + j]);
-                    zr[j] = ig;
-                    zr[h_n + j] = fg;
-                    zr[2 * h_n + j] = gg;
-                    zr[3 * h_n + j] = og;
-                    let cv = fg * c_prev[r * h_n + j] + ig * gg;
-                    let tc = cv.tanh();
-                    tanh_c[t * bh + r * h_n + j] = tc;
-                    match mask {
-                        None => {
-                            c_new[r * h_n + j] = cv;
-                            h_new[r * h_n + j] = og * tc;
-                        }
-                        Some(m) => {
-                            let mv = m[r * steps + t];
-                            c_unmasked[t * bh + r * h_n + j] = cv;
-                            c_new[r * h_n + j] = mv * cv;
-                            h_new[r * h_n + j] = mv * og * tc;
-                        }
+                    let cv = zf[j] * cp[j] + zi[j] * zg[j];
+                    let th = cv.tanh();
+                    tc[j] = th;
+                    cn[j] = mv * cv;
+                    hn[j] = mv * zo[j] * th;
+                }
+                if mask.is_some() {
+                    let cu = &mut c_unmasked[t * bh + row.start..t * bh + row.end];
+                    for j in 0..h_n {
+                        cu[j] = zf[j] * cp[j] + zi[j] * zg[j];
                     }
                 }
             }
@@ -164,7 +240,21 @@ impl<T: Real> Lstm<T> {
     /// Backpropagation through time: `dh` is the loss's gradient with respect to each step's
     /// output `h_1 .. h_T` (`T x B x H`).
     pub fn backward(&self, x: &[T], trace: &Trace<T>, dh: &[T]) -> Gradients<T> {
-        let (i_n, h_n) = (self.input, self.hidden);
+        let rec = self.backward_recurrent(trace, dh);
+        let proj = self.projection_backward(x, &rec.dz, trace.steps * trace.batch);
+        Gradients {
+            w_x: proj.w_x,
+            w_h: rec.w_h,
+            b: proj.b,
+            x: proj.x,
+            mask: rec.mask,
+        }
+    }
+
+    /// The recurrent half of [`backward`](Self::backward): everything but the input
+    /// projection's gradients, which the caller may sum over passes first.
+    pub fn backward_recurrent(&self, trace: &Trace<T>, dh: &[T]) -> RecurrentGradients<T> {
+        let h_n = self.hidden;
         let (steps, batch) = (trace.steps, trace.batch);
         let bh = batch * h_n;
         let g4 = 4 * h_n;
@@ -173,61 +263,81 @@ impl<T: Real> Lstm<T> {
             steps * bh,
             "output gradients of {steps} x {batch} x {h_n}"
         );
-        let mut grads = Gradients {
-            w_x: vec![T::ZERO; self.w_x.len()],
-            w_h: vec![T::ZERO; self.w_h.len()],
-            b: vec![T::ZERO; self.b.len()],
-            x: vec![T::ZERO; x.len()],
-            mask: trace.mask.as_ref().map(|m| vec![T::ZERO; m.len()]),
-        };
+        let mut mask_grad = trace.mask.as_ref().map(|m| vec![T::ZERO; m.len()]);
         let mut dh_next = vec![T::ZERO; bh];
         let mut dc_next = vec![T::ZERO; bh];
-        let mut dz = vec![T::ZERO; batch * g4];
+        let mut dz_all = vec![T::ZERO; steps * batch * g4];
+        let mut d_h = vec![T::ZERO; h_n];
+        let mut d_c_out = vec![T::ZERO; h_n];
         for t in (0..steps).rev() {
             let gates = &trace.gates[t * batch * g4..(t + 1) * batch * g4];
             let c_prev = &trace.c[t * bh..(t + 1) * bh];
             let tanh_c = &trace.tanh_c[t * bh..(t + 1) * bh];
+            let dz = &mut dz_all[t * batch * g4..(t + 1) * batch * g4];
             for r in 0..batch {
+                let row = r * h_n..(r + 1) * h_n;
+                let gr = &gates[r * g4..(r + 1) * g4];
+                let (ig, fg, gg, og) = (
+                    &gr[..h_n],
+                    &gr[h_n..2 * h_n],
+                    &gr[2 * h_n..3 * h_n],
+                    &gr[3 * h_n..],
+                );
+                let tc = &tanh_c[row.clone()];
+                let dht = &dh[t * bh + row.start..t * bh + row.end];
                 for j in 0..h_n {
-                    let k = r * h_n + j;
-                    let gr = &gates[r * g4..(r + 1) * g4];
-                    let (ig, fg, gg, og) = (gr[j], gr[h_n + j], gr[2 * h_n + j], gr[3 * h_n + j]);
-                    let tc = tanh_c[k];
-                    // Gradients at the step's (masked) outputs, then through the mask.
-                    let mut d_h = dh[t * bh + k] + dh_next[k];
-                    let mut d_c_out = dc_next[k];
-                    if let (Some(m), Some(dm)) = (trace.mask.as_deref(), grads.mask.as_mut()) {
-                        let mv = m[r * steps + t];
-                        let cu = trace.c_unmasked[t * bh + k];
-                        dm[r * steps + t] += d_h * og * tc + d_c_out * cu;
-                        d_h = d_h * mv;
-                        d_c_out = d_c_out * mv;
+                    d_h[j] = dht[j] + dh_next[row.start + j];
+                    d_c_out[j] = dc_next[row.start + j];
+                }
+                // Through the mask: the step's outputs were scaled by it.
+                if let (Some(m), Some(dm)) = (trace.mask.as_deref(), mask_grad.as_mut()) {
+                    let mv = m[r * steps + t];
+                    let cu = &trace.c_unmasked[t * bh + row.start..t * bh + row.end];
+                    let mut acc = T::ZERO;
+                    for j in 0..h_n {
+                        acc += d_h[j] * og[j] * tc[j] + d_c_out[j] * cu[j];
+                        d_h[j] = d_h[j] * mv;
+                        d_c_out[j] = d_c_out[j] * mv;
                     }
-                    let d_o = d_h * tc;
-                    let d_c = d_h * og * (T::ONE - tc * tc) + d_c_out;
-                    dc_next[k] = d_c * fg;
-                    let dzr = &mut dz[r * g4..(r + 1) * g4];
-                    dzr[j] = d_c * gg * ig * (T::ONE - ig);
-                    dzr[h_n + j] = d_c * c_prev[k] * fg * (T::ONE - fg);
-                    dzr[2 * h_n + j] = d_c * ig * (T::ONE - gg * gg);
-                    dzr[3 * h_n + j] = d_o * og * (T::ONE - og);
+                    dm[r * steps + t] += acc;
+                }
+                let cp = &c_prev[row.clone()];
+                let dcn = &mut dc_next[row.clone()];
+                let dzr = &mut dz[r * g4..(r + 1) * g4];
+                let (dzi, rest) = dzr.split_at_mut(h_n);
+                let (dzf, rest) = rest.split_at_mut(h_n);
+                let (dzg, dzo) = rest.split_at_mut(h_n);
+                for j in 0..h_n {
+                    let d_o = d_h[j] * tc[j];
+                    let d_c = d_h[j] * og[j] * (T::ONE - tc[j] * tc[j]) + d_c_out[j];
+                    dcn[j] = d_c * fg[j];
+                    dzi[j] = d_c * gg[j] * ig[j] * (T::ONE - ig[j]);
+                    dzf[j] = d_c * cp[j] * fg[j] * (T::ONE - fg[j]);
+                    dzg[j] = d_c * ig[j] * (T::ONE - gg[j] * gg[j]);
+                    dzo[j] = d_o * og[j] * (T::ONE - og[j]);
                 }
             }
-            let xt = &x[t * batch * i_n..(t + 1) * batch * i_n];
-            let h_prev = &trace.h[t * bh..(t + 1) * bh];
-            let dzm = Op::new(&dz, batch, g4);
-            gemm(Op::new(xt, batch, i_n).t(), dzm, T::ONE, &mut grads.w_x);
-            gemm(Op::new(h_prev, batch, h_n).t(), dzm, T::ONE, &mut grads.w_h);
-            for r in 0..batch {
-                for (db, d) in grads.b.iter_mut().zip(&dz[r * g4..(r + 1) * g4]) {
-                    *db += *d;
-                }
-            }
-            let dxt = &mut grads.x[t * batch * i_n..(t + 1) * batch * i_n];
-            gemm(dzm, Op::new(&self.w_x, i_n, g4).t(), T::ZERO, dxt);
-            gemm(dzm, Op::new(&self.w_h, h_n, g4).t(), T::ZERO, &mut dh_next);
+            gemm(
+                Op::new(dz, batch, g4),
+                Op::new(&self.w_h, h_n, g4).t(),
+                T::ZERO,
+                &mut dh_next,
+            );
         }
-        grads
+        // The recurrent weights' gradient in one product over all steps: h_0 .. h_{T-1} are
+        // stored contiguously.
+        let mut w_h = vec![T::ZERO; self.w_h.len()];
+        gemm(
+            Op::new(&trace.h[..steps * bh], steps * batch, h_n).t(),
+            Op::new(&dz_all, steps * batch, g4),
+            T::ZERO,
+            &mut w_h,
+        );
+        RecurrentGradients {
+            w_h,
+            mask: mask_grad,
+            dz: dz_all,
+        }
     }
 }
 

@@ -8,7 +8,7 @@ use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::model::{Batch, CompIle, Config, Mode};
+use crate::model::{Batch, CompIle, Config};
 use crate::train::Trainer;
 
 /// Symbols a sequence draws from (`1..=SYMBOLS`); the model's vocabulary adds EOS/padding.
@@ -124,15 +124,15 @@ fn batch_seed(seed: u64, step: u64) -> u64 {
 pub fn train_toy(run: ToyRun, threads: usize, mut log: impl FnMut(&ToyLog)) -> ToyReport {
     let config = Config::toy();
     let model = CompIle::<f32>::new(config, run.seed);
-    let mut trainer = Trainer::new(model, run.learning_rate, run.seed.wrapping_add(1))
-        .with_threads(threads);
+    let mut trainer =
+        Trainer::new(model, run.learning_rate, run.seed.wrapping_add(1)).with_threads(threads);
     let mut logs = Vec::new();
     for step in 0..run.iterations {
         let toy = ToyBatch::generate(run.batch, batch_seed(run.seed, step as u64));
         let batch = Batch::from_toy(&toy);
         let losses = trainer.step(&batch);
         if step % run.log_interval.max(1) == 0 {
-            let pass = trainer.model.forward(&batch, Mode::Eval);
+            let pass = trainer.evaluate(&batch);
             let entry = ToyLog {
                 step,
                 nll_train: losses.reconstruction,
@@ -144,7 +144,7 @@ pub fn train_toy(run: ToyRun, threads: usize, mut log: impl FnMut(&ToyLog)) -> T
     }
     let toy = ToyBatch::generate(run.batch, batch_seed(run.seed, u64::MAX));
     let batch = Batch::from_toy(&toy);
-    let pass = trainer.model.forward(&batch, Mode::Eval);
+    let pass = trainer.evaluate(&batch);
     let held_out_accuracy = trainer.model.reconstruction_accuracy(&batch, &pass);
     let exact = trainer
         .model

@@ -6,12 +6,13 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::adam::Adam;
+use crate::denormals::flushed;
 use crate::gemm::Real;
-use crate::model::{Batch, CompIle, Losses, Mode, Noise};
+use crate::model::{Batch, CompIle, Losses, Mode, Noise, Pass};
 
 /// Sequences per shard: big enough for the matrix kernels, small enough to spread a batch of
 /// 512 over a few cores.
-pub const SHARD_ROWS: usize = 128;
+pub const SHARD_ROWS: usize = 256;
 
 /// A model with its optimiser and its noise generator.
 #[derive(Debug, Clone)]
@@ -50,8 +51,10 @@ impl<T: Real> Trainer<T> {
         let one = |&(from, to): &(usize, usize)| {
             let part = batch.rows_between(from, to);
             let part_noise = noise.rows_between(rows, from, to);
-            let pass = model.forward(&part, Mode::Train(&part_noise));
-            model.gradients(&part, &pass)
+            flushed(|| {
+                let pass = model.forward(&part, Mode::Train(&part_noise));
+                model.gradients(&part, &pass)
+            })
         };
         let results: Vec<(Losses, CompIle<T>)> = if self.threads == 1 || shards.len() == 1 {
             shards.iter().map(one).collect()
@@ -103,6 +106,11 @@ impl<T: Real> Trainer<T> {
             losses.kl_b += share * l.kl_b;
         }
         (losses, total)
+    }
+
+    /// An evaluation pass of the current model (argmax boundaries, mean latents).
+    pub fn evaluate(&self, batch: &Batch<T>) -> Pass<T> {
+        flushed(|| self.model.forward(batch, Mode::Eval))
     }
 
     /// One training step on `batch` (already checked against the model): fresh noise, the

@@ -15,6 +15,7 @@ mod output;
 mod progress;
 mod recording;
 mod rerun_cmd;
+mod segments_cmd;
 mod study_cmd;
 mod track_cmd;
 mod up;
@@ -79,6 +80,11 @@ enum Command {
     },
     /// Recordings and analyses in the rerun viewer (or an .rrd file), with a blueprint.
     Rerun(rerun_cmd::RerunArgs),
+    /// CompILE skill discovery: the reference toy task, training on expert laps, skills files.
+    Segments {
+        #[command(subcommand)]
+        command: segments_cmd::SegmentsCommand,
+    },
     /// Inspect or repair MCAP recordings.
     Mcap {
         #[command(subcommand)]
@@ -112,6 +118,7 @@ fn main() -> ExitCode {
         Command::Study { command } => study_cmd::run(command),
         Command::Export { command } => export_cmd::run(command),
         Command::Rerun(args) => rerun_cmd::run(args),
+        Command::Segments { command } => segments_cmd::run(command),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

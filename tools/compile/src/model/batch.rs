@@ -23,7 +23,10 @@ pub enum Inputs<T> {
 pub enum Targets<T> {
     Tokens(Vec<u32>),
     /// `rows x steps x actions` and `rows x steps x states`.
-    Continuous { actions: Vec<T>, states: Vec<T> },
+    Continuous {
+        actions: Vec<T>,
+        states: Vec<T>,
+    },
 }
 
 /// Padded sequences. Each sequence's last element (at `lengths[r] - 1`) is its end marker:

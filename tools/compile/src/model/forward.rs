@@ -52,6 +52,8 @@ pub struct Pass<T> {
     pub training: bool,
     /// The embedded inputs, `steps x rows x hidden`.
     pub x: Vec<T>,
+    /// Their projection into the LSTM's gates, shared by every segment's pass.
+    pub projected: Vec<T>,
     pub segments: Vec<SegmentPass<T>>,
 }
 
@@ -130,12 +132,15 @@ impl<T: Real> CompIle<T> {
         let cfg = &self.config;
         let (rows, steps, h) = (batch.rows, batch.steps, cfg.hidden);
         let x = self.embed(batch);
+        let projected = self.lstm.project(&x, steps * rows);
         let mut segments: Vec<SegmentPass<T>> = Vec::with_capacity(cfg.segments);
         let mut log_mask = vec![T::ZERO; rows * steps];
         for seg in 0..cfg.segments {
             let last = seg + 1 == cfg.segments;
             let prev_mask = segments.last().and_then(|s| s.mask.as_deref());
-            let trace = self.lstm.forward(&x, steps, rows, prev_mask);
+            let trace = self
+                .lstm
+                .forward_projected(&projected, steps, rows, prev_mask);
             let enc = &trace.h[rows * h..];
             let (head_b, logits_b, b) = if last {
                 let mut b = vec![T::ZERO; rows * steps];
@@ -146,7 +151,8 @@ impl<T: Real> CompIle<T> {
             } else {
                 let mut hb = self.head_b1.forward(enc, steps * rows);
                 relu(&mut hb);
-                let mut logits = to_batch_major(&self.head_b2.forward(&hb, steps * rows), rows, steps);
+                let mut logits =
+                    to_batch_major(&self.head_b2.forward(&hb, steps * rows), rows, steps);
                 for (r, &len) in batch.lengths.iter().enumerate() {
                     logits[r * steps] = T::from_f64(NEG_INF);
                     if cfg.mask_padding {
@@ -156,12 +162,9 @@ impl<T: Real> CompIle<T> {
                     }
                 }
                 let b = match mode {
-                    Mode::Train(noise) => gumbel_softmax(
-                        &logits,
-                        &noise.gumbel[seg],
-                        steps,
-                        T::from_f64(cfg.temp_b),
-                    ),
+                    Mode::Train(noise) => {
+                        gumbel_softmax(&logits, &noise.gumbel[seg], steps, T::from_f64(cfg.temp_b))
+                    }
                     Mode::Eval => {
                         let mut b = vec![T::ZERO; rows * steps];
                         for (r, row) in logits.chunks(steps).enumerate() {
@@ -219,6 +222,7 @@ impl<T: Real> CompIle<T> {
             steps,
             training: matches!(mode, Mode::Train(_)),
             x,
+            projected,
             segments,
         }
     }

@@ -207,11 +207,7 @@ impl<T: Real> CompIle<T> {
             Embed::Tokens(e) => vec![&mut e.table],
             Embed::Features(l) => vec![&mut l.w, &mut l.b],
         };
-        v.extend([
-            &mut self.lstm.w_x[..],
-            &mut self.lstm.w_h,
-            &mut self.lstm.b,
-        ]);
+        v.extend([&mut self.lstm.w_x[..], &mut self.lstm.w_h, &mut self.lstm.b]);
         for l in [
             &mut self.head_b1,
             &mut self.head_b2,

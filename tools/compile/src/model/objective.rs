@@ -13,8 +13,8 @@
 use super::forward::{Pass, split_latent, step_major_features, to_step_major};
 use super::{Batch, CompIle, Embed, Inputs, Reconstruction, Targets};
 use crate::distributions::{
-    gumbel_softmax_backward, kl_categorical, kl_gaussian, log_cumsum_backward,
-    poisson_log_prior, softmax,
+    gumbel_softmax_backward, kl_categorical, kl_gaussian, log_cumsum_backward, poisson_log_prior,
+    softmax,
 };
 use crate::gemm::Real;
 use crate::layers::{Linear, LinearGradients, relu_backward};
@@ -222,7 +222,7 @@ impl<T: Real> CompIle<T> {
         let width = cfg.output_width();
         let inv_rows = T::from_f64(1.0 / rows as f64);
         let mut g = self.zeros_like();
-        let mut dx = vec![T::ZERO; pass.x.len()];
+        let mut dz_sum = vec![T::ZERO; pass.projected.len()];
         // The gradient of each mask (after segment k), filled by the later segments.
         let mut d_mask: Vec<Vec<T>> = (0..m.saturating_sub(1))
             .map(|_| vec![T::ZERO; rows * steps])
@@ -292,8 +292,7 @@ impl<T: Real> CompIle<T> {
                     let bw = sp.b[r * steps + t + 1];
                     let dr = &d_readout[r * h..(r + 1) * h];
                     let mut dot = T::ZERO;
-                    for ((de, e), d) in d_enc[at..at + h].iter_mut().zip(&enc[at..at + h]).zip(dr)
-                    {
+                    for ((de, e), d) in d_enc[at..at + h].iter_mut().zip(&enc[at..at + h]).zip(dr) {
                         *de += bw * *d;
                         dot += *e * *d;
                     }
@@ -305,14 +304,15 @@ impl<T: Real> CompIle<T> {
                 .checked_sub(1)
                 .and_then(|p| pass.segments[p].mask.as_deref());
             for r in 0..rows {
-                let mut cum = T::ZERO;
                 let mut acc = T::ZERO;
                 let row = r * steps;
-                let mut one_minus_cum = vec![T::ZERO; steps];
-                for t in 0..steps {
-                    cum += sp.b[row + t];
-                    one_minus_cum[t] = T::ONE - cum;
-                }
+                let one_minus_cum: Vec<T> = sp.b[row..row + steps]
+                    .iter()
+                    .scan(T::ZERO, |cum, b| {
+                        *cum += *b;
+                        Some(T::ONE - *cum)
+                    })
+                    .collect();
                 for t in (0..steps).rev() {
                     let pm = prev.map_or(T::ONE, |m| m[row + t]);
                     acc += -(d_w[row + t] * pm);
@@ -324,13 +324,16 @@ impl<T: Real> CompIle<T> {
             }
             if !last {
                 // Through the masks of this and the later segments.
-                let mask = sp.mask.as_ref().expect("a mask after every segment but the last");
+                let mask = sp
+                    .mask
+                    .as_ref()
+                    .expect("a mask after every segment but the last");
                 for ((acc, dm), mv) in d_log_mask_sum.iter_mut().zip(&d_mask[seg]).zip(mask) {
                     *acc += *dm * *mv;
                 }
-                for (db, v) in d_b
-                    .iter_mut()
-                    .zip(log_cumsum_backward(&sp.b, &d_log_mask_sum, steps))
+                for (db, v) in
+                    d_b.iter_mut()
+                        .zip(log_cumsum_backward(&sp.b, &d_log_mask_sum, steps))
                 {
                     *db += v;
                 }
@@ -359,17 +362,13 @@ impl<T: Real> CompIle<T> {
                     *de += *v;
                 }
             }
-            // The encoder pass.
-            let lg = self.lstm.backward(&pass.x, &sp.trace, &d_enc);
-            for (a, b) in [
-                (&mut g.lstm.w_x, &lg.w_x),
-                (&mut g.lstm.w_h, &lg.w_h),
-                (&mut g.lstm.b, &lg.b),
-                (&mut dx, &lg.x),
-            ] {
-                for (x, y) in a.iter_mut().zip(b) {
-                    *x += *y;
-                }
+            // The encoder pass (its input projection's gradient summed over passes first).
+            let lg = self.lstm.backward_recurrent(&sp.trace, &d_enc);
+            for (x, y) in g.lstm.w_h.iter_mut().zip(&lg.w_h) {
+                *x += *y;
+            }
+            for (x, y) in dz_sum.iter_mut().zip(&lg.dz) {
+                *x += *y;
             }
             if let Some(dm) = lg.mask {
                 for (a, b) in d_mask[seg - 1].iter_mut().zip(dm) {
@@ -377,6 +376,12 @@ impl<T: Real> CompIle<T> {
                 }
             }
         }
+        let proj = self
+            .lstm
+            .projection_backward(&pass.x, &dz_sum, steps * rows);
+        g.lstm.w_x = proj.w_x;
+        g.lstm.b = proj.b;
+        let dx = proj.x;
         // The input layer.
         match (&self.embed, &mut g.embed, &batch.inputs) {
             (Embed::Tokens(e), Embed::Tokens(ge), Inputs::Tokens(symbols)) => {
