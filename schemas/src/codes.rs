@@ -142,6 +142,7 @@ codes! {
         Gamepad = 1 => "gamepad",
         Keyboard = 2 => "keyboard",
         Replay = 3 => "replay",
+        Expert = 4 => "expert",
     }
 }
 

@@ -20,6 +20,9 @@ use zcoach_schemas::{CoachCommand, SimState, StudentInput};
 pub enum SourceKind {
     /// Core's simulated novice for this participant (seeded).
     Simulated,
+    /// The expert pilot: trial k is driven as expert demonstration k (the seeded human-like
+    /// variation of core's `expert::demonstrations`), to record expert laps.
+    Expert,
     /// The student channel of an earlier recording (`--replay FILE`).
     Replay,
     /// A game controller or a wheel with pedals (`--mapping FILE.toml`, e.g. config/input/g29.toml).
@@ -98,6 +101,9 @@ fn run(cli: Cli) -> Result<()> {
             &track,
             &cli.common.car()?,
         )),
+        (SourceKind::Expert, _) => {
+            Box::new(sources::Expert::new(&config, &track, &cli.common.car()?))
+        }
         (SourceKind::Replay, Some(path)) => Box::new(sources::Replay::open(path)?),
         (SourceKind::Replay, None) => bail!("--source replay needs --replay FILE.mcap"),
         (SourceKind::Gamepad, _) => match &cli.mapping {

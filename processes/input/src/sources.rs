@@ -8,7 +8,7 @@ use std::sync::Arc;
 use zcoach_core::control::Controls;
 use zcoach_core::drivers::pilot::Pilot;
 use zcoach_core::drivers::{Driver, Observation};
-use zcoach_core::expert::RacePlan;
+use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::protocol::StudyConfig;
 use zcoach_core::session::simulated_student;
 use zcoach_core::track::Track;
@@ -72,6 +72,62 @@ impl Source for Simulated {
             track_d: s.d,
         };
         self.pilot.act(&obs)
+    }
+}
+
+/// The expert pilot, trial k driven with demonstration k's seeded variation, so that the
+/// laps recorded are the expert demonstrations the agent follows.
+pub struct Expert {
+    plan: Arc<RacePlan>,
+    car: VehicleParams,
+    seed: u64,
+    trial: Option<u32>,
+    pilot: Option<Pilot>,
+}
+
+impl Expert {
+    pub fn new(config: &StudyConfig, track: &Track, car: &VehicleParams) -> Self {
+        Self {
+            plan: Arc::new(RacePlan::compute(track, car)),
+            car: car.clone(),
+            seed: config.seed,
+            trial: None,
+            pilot: None,
+        }
+    }
+}
+
+impl Source for Expert {
+    fn code(&self) -> InputSourceCode {
+        InputSourceCode::Expert
+    }
+
+    fn new_run(&mut self) {
+        if let Some(p) = &mut self.pilot {
+            p.reset();
+        }
+    }
+
+    fn command(&mut self, s: &SimState) -> Controls {
+        if self.trial != Some(s.trial) || self.pilot.is_none() {
+            let k = s.trial as usize;
+            self.pilot = Some(Pilot::new(
+                self.plan.clone(),
+                self.car.clone(),
+                demonstrations::variation(self.seed, k),
+                self.seed + k as u64,
+            ));
+            self.trial = Some(s.trial);
+        }
+        let vs = vehicle_state(s);
+        let obs = Observation {
+            tick: s.run_tick,
+            time: s.run_tick as f64 * self.car.control_period,
+            state: &vs,
+            track_s: s.s,
+            track_d: s.d,
+        };
+        self.pilot.as_mut().expect("created above").act(&obs)
     }
 }
 

@@ -15,8 +15,8 @@ pub const INPUT_SOURCES: [&str; 4] = [
 
 /// The input process's arguments for an `--input` value, checked before anything starts.
 pub fn input_source_args(input: &str) -> Result<Vec<String>> {
-    if input == "simulated" {
-        return Ok(vec!["--source".into(), "simulated".into()]);
+    if input == "simulated" || input == "expert" {
+        return Ok(vec!["--source".into(), input.into()]);
     }
     if let Some(path) = input.strip_prefix("replay:") {
         let mut magic = [0u8; 8];

@@ -33,7 +33,9 @@ use zcoach_schemas::{CoachEvent, SimEvent, SystemEvent};
 pub struct Cli {
     #[command(flatten)]
     common: CommonArgs,
-    /// Student input: `simulated` (core's novice for the participant), `replay:FILE.mcap`
+    /// Student input: `simulated` (core's novice for the participant), `expert` (the expert
+    /// pilot, trial k driven as expert demonstration k: laps for `zcoach segments train`),
+    /// `replay:FILE.mcap`
     /// (the student channel of a recording) or `gamepad:MAPPING.toml` (a game controller or a
     /// wheel with pedals; mappings in config/input/) or `keyboard`. A person at the controls
     /// implies the real-time clock.
