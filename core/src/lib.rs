@@ -12,6 +12,7 @@
 //! - [`blend`]: shared autonomy (eq. 1), modes and the off-track rule.
 //! - [`events`]: lap, progress, lane invasion and off-track events.
 //! - [`sim`] and [`runner`]: the world stepped per control period, and the headless trial.
+//! - [`feedback`]: the virtual coach's utterances, their clustering, and psi(s).
 //! - [`protocol`]: the study's stages, trials, conditions, trial ends and skill choice.
 //! - [`session`]: a whole session in lockstep, in the order the process set runs it.
 
@@ -22,6 +23,7 @@ pub mod control;
 pub mod drivers;
 pub mod events;
 pub mod expert;
+pub mod feedback;
 pub mod geom;
 pub mod protocol;
 pub mod runner;
