@@ -13,6 +13,8 @@ use crate::drivers::Driver;
 use crate::drivers::pilot::Pilot;
 use crate::drivers::student::{Population, StudentProfile};
 use crate::expert::{RacePlan, demonstrations};
+use crate::feedback::reference::ExpertReference;
+use crate::feedback::virtual_coach::{CoachParams, VirtualCoach};
 use crate::geom::Vec2;
 use crate::protocol::{
     Condition, DisagreementTally, EndReason, Protocol, SkillChoice, SkillsFile, Stage, StudyConfig,
@@ -56,6 +58,33 @@ pub fn expert_demonstrations(
         .iter()
         .map(demonstrations::to_demonstration)
         .collect()
+}
+
+/// The virtual coach of a participant: it keeps the study's first expert demonstration lap in
+/// mind (recorded at 20 Hz like the agent's) and speaks at the session's control period,
+/// seeded by the study seed and the participant id.
+pub fn virtual_coach(
+    track: &Track,
+    car: &VehicleParams,
+    plan: Arc<RacePlan>,
+    config: &StudyConfig,
+    participant: &str,
+) -> VirtualCoach {
+    let demo_car = VehicleParams {
+        control_period: crate::vehicle::CONTROL_PERIOD,
+        ..car.clone()
+    };
+    let lap = demonstrations::record(track, &demo_car, plan, 1, config.seed);
+    let reference = ExpertReference::from_lap(&lap[0].trajectory, track.length());
+    let params = CoachParams {
+        period: car.control_period,
+        ..CoachParams::default()
+    };
+    VirtualCoach::new(
+        reference,
+        params,
+        participant_seed(config.seed, participant) ^ 0xC0AC_4FEE_DBAC_0001,
+    )
 }
 
 /// A fresh agent over the demonstrations, commanding every `control_period` seconds.

@@ -115,3 +115,47 @@ uint8 from_skills
 uint8[3] reserved
 "
 );
+
+/// Bytes of a feedback utterance's text.
+pub const FEEDBACK_TEXT_LEN: usize = 64;
+
+/// What the (virtual) coach said to the student, where the car was (core `feedback`). The
+/// skill discovery learns from these (`zcoach feedback cluster`, `zcoach segments train`).
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable, ZeroCopySend, serde::Serialize)]
+#[type_name("zcoach_msgs/msg/CoachFeedback")]
+#[repr(C)]
+pub struct CoachFeedback {
+    pub tick: u64,
+    /// Track station and position of the car (m).
+    pub s: f64,
+    pub x: f64,
+    pub y: f64,
+    pub trial: u32,
+    /// What the coach saw (core `feedback::Category` code).
+    pub category: u8,
+    /// The category of what it said (another one when it misattributed the mistake).
+    pub said: u8,
+    pub reserved: [u8; 2],
+    /// NUL-padded UTF-8.
+    #[serde(serialize_with = "crate::text::serialize_padded")]
+    pub text: [u8; FEEDBACK_TEXT_LEN],
+}
+
+message!(
+    CoachFeedback,
+    topics::COACH_FEEDBACK,
+    "CoachFeedback",
+    "# What the coach said, where the car was (Z-COACH coach/feedback)
+# category: 0 braking-late, 1 braking-early, 2 off-the-line, 3 too-much-steering, 4 too-little-steering, 5 hesitant-throttle, 6 encouragement
+# said: 0 braking-late, 1 braking-early, 2 off-the-line, 3 too-much-steering, 4 too-little-steering, 5 hesitant-throttle, 6 encouragement
+uint64 tick
+float64 s
+float64 x
+float64 y
+uint32 trial
+uint8 category
+uint8 said
+uint8[2] reserved
+uint8[64] text
+"
+);

@@ -25,7 +25,7 @@ pub mod system;
 pub mod text;
 pub mod topics;
 
-pub use coach::{CoachCommand, CoachEvent};
+pub use coach::{CoachCommand, CoachEvent, CoachFeedback};
 pub use input::StudentInput;
 pub use sa::{AgentCommand, AppliedCommand};
 pub use sim::{SimEvent, SimState};
@@ -70,6 +70,7 @@ pub fn schema_name_of(topic: &str) -> Option<&'static str> {
         (AppliedCommand::TOPIC, AppliedCommand::SCHEMA_NAME),
         (CoachCommand::TOPIC, CoachCommand::SCHEMA_NAME),
         (CoachEvent::TOPIC, CoachEvent::SCHEMA_NAME),
+        (CoachFeedback::TOPIC, CoachFeedback::SCHEMA_NAME),
         (SystemEvent::TOPIC, SystemEvent::SCHEMA_NAME),
     ]
     .into_iter()

@@ -36,9 +36,36 @@ pub fn unpack(field: &[u8]) -> String {
     String::from_utf8_lossy(&field[..end]).into_owned()
 }
 
+/// Free text into a fixed field, cut at a character boundary to fit (the rest NUL).
+pub fn pack_lossy<const N: usize>(text: &str) -> [u8; N] {
+    let mut end = text.len().min(N);
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    let mut out = [0u8; N];
+    out[..end].copy_from_slice(&text.as_bytes()[..end]);
+    out
+}
+
+/// Serialises a NUL-padded field as its text (serde has no impl for long arrays).
+pub fn serialize_padded<S: serde::Serializer, const N: usize>(
+    field: &[u8; N],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    serializer.serialize_str(&unpack(field))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn free_text_is_cut_at_a_character_boundary() {
+        let p: [u8; 4] = pack_lossy("ab\u{e9}c"); // a b é(2 bytes) c: 5 bytes
+        assert_eq!(unpack(&p), "ab\u{e9}");
+        let q: [u8; 4] = pack_lossy("abc\u{e9}");
+        assert_eq!(unpack(&q), "abc");
+    }
 
     #[test]
     fn packs_and_refuses() {

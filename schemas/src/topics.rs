@@ -7,10 +7,11 @@ pub const SA_AGENT: &str = "sa/agent";
 pub const SA_APPLIED: &str = "sa/applied";
 pub const COACH_COMMAND: &str = "coach/command";
 pub const COACH_EVENT: &str = "coach/event";
+pub const COACH_FEEDBACK: &str = "coach/feedback";
 pub const SYSTEM_EVENT: &str = "system/event";
 
 /// Every topic, for the logger and for checks that none is forgotten.
-pub const ALL: [&str; 8] = [
+pub const ALL: [&str; 9] = [
     SIM_STATE,
     SIM_EVENT,
     INPUT_STUDENT,
@@ -18,6 +19,7 @@ pub const ALL: [&str; 8] = [
     SA_APPLIED,
     COACH_COMMAND,
     COACH_EVENT,
+    COACH_FEEDBACK,
     SYSTEM_EVENT,
 ];
 

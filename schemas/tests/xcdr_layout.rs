@@ -402,6 +402,32 @@ fn coach_event() {
 }
 
 #[test]
+fn coach_feedback() {
+    let m = CoachFeedback {
+        tick: 1234,
+        s: f(1),
+        x: -f(2),
+        y: f(3),
+        trial: 4,
+        category: 2,
+        said: 5,
+        reserved: [0; 2],
+        text: zcoach_schemas::text::pack_lossy("stay on the racing line"),
+    };
+    Cdr::new(CoachFeedback::SCHEMA)
+        .one("tick", V::U64(m.tick))
+        .one("s", V::F64(m.s))
+        .one("x", V::F64(m.x))
+        .one("y", V::F64(m.y))
+        .one("trial", V::U32(m.trial))
+        .one("category", V::U8(m.category))
+        .one("said", V::U8(m.said))
+        .bytes("reserved", &m.reserved)
+        .bytes("text", &m.text)
+        .finish(&m);
+}
+
+#[test]
 fn system_event() {
     let m = SystemEvent {
         tick: 500,
@@ -435,6 +461,7 @@ fn schema_names_are_ros2_style_and_unique() {
         AppliedCommand::SCHEMA_NAME,
         CoachCommand::SCHEMA_NAME,
         CoachEvent::SCHEMA_NAME,
+        CoachFeedback::SCHEMA_NAME,
         SystemEvent::SCHEMA_NAME,
     ];
     let mut sorted = names.to_vec();

@@ -71,6 +71,28 @@ pub enum SurfaceKind {
     Grass,
 }
 
+/// What identifies a circuit in files made from it (skills and feedback files): its name and
+/// its length, so that a file made on another track is refused.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackId {
+    pub name: String,
+    pub length_m: f64,
+}
+
+impl TrackId {
+    /// The same circuit: the same name and a length within 0.5 m.
+    pub fn matches(&self, other: &TrackId) -> bool {
+        self.name == other.name && (self.length_m - other.length_m).abs() < 0.5
+    }
+}
+
+impl std::fmt::Display for TrackId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ({:.1} m)", self.name, self.length_m)
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Track {
     source: String,
@@ -204,6 +226,13 @@ impl Track {
     /// The centre of the driving lane.
     pub fn centre(&self) -> &Path {
         &self.centre
+    }
+
+    pub fn id(&self) -> TrackId {
+        TrackId {
+            name: self.name.clone(),
+            length_m: self.length(),
+        }
     }
 
     pub fn source(&self) -> &str {

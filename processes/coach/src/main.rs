@@ -1,9 +1,11 @@
 //! zcoach-coach: runs the study protocol. Publishes the command of each trial, waits for the
 //! sim's trial-over event, reports trial results, and before coached practice chooses the
 //! SkillSA skill (core's fallback: agent disagreement over stages 1 and 3, see
-//! `zcoach_core::protocol::skill`). Ends the session with a `finished` command.
+//! `zcoach_core::protocol::skill`). Ends the session with a `finished` command. The virtual
+//! coach watches every tick and publishes what it says on `coach/feedback` (`voice`).
 
 mod pairs;
+mod voice;
 
 use anyhow::Result;
 use clap::Parser;
@@ -166,6 +168,13 @@ fn run(cli: Cli) -> Result<()> {
     if !coach.start(0, 0)? {
         return Ok(());
     }
+    let track = cli.common.track()?;
+    let car = cli.common.car()?;
+    let plan = std::sync::Arc::new(zcoach_core::expert::RacePlan::compute(&track, &car));
+    let mut voice = voice::Voice::new(
+        zcoach_core::session::virtual_coach(&track, &car, plan, &config, &cli.common.participant),
+        bus.publisher()?,
+    );
     let mut pairs = pairs::Pairs::default();
     // Trial-over events wait here until every tick of their trial has been paired.
     let mut pending: VecDeque<SimEvent> = VecDeque::new();
@@ -183,6 +192,7 @@ fn run(cli: Cli) -> Result<()> {
                 // Hands the history to a restarted subscriber (SA, logger).
                 coach.commands.update_connections()?;
                 coach.events.update_connections()?;
+                voice.update_connections()?;
             }
             // Events first: every state the sim published before an event is already queued
             // when the event is read, so the drains below see the whole trial. The student
@@ -200,10 +210,12 @@ fn run(cli: Cli) -> Result<()> {
                         .push(s.s, Vec2::new(s.x, s.y));
                 }
                 coach.last_state = Some(s);
+                voice.state(s);
             })?;
             students.drain(|s| pairs.push_student(s))?;
             agents.drain(|a| pairs.push_agent(a))?;
             for (s, a) in pairs.take() {
+                voice.student(&s)?;
                 if coach.protocol.informs_skill(s.trial) {
                     coach.tally.add(student_controls(&s), agent_controls(&a));
                 }

@@ -36,8 +36,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::{
-    AgentCommand, AppliedCommand, CoachCommand, CoachEvent, Message, SimEvent, SimState,
-    StudentInput, SystemEvent,
+    AgentCommand, AppliedCommand, CoachCommand, CoachEvent, CoachFeedback, Message, SimEvent,
+    SimState, StudentInput, SystemEvent,
 };
 
 #[derive(Parser, Debug)]
@@ -83,6 +83,7 @@ fn run(cli: Cli) -> Result<()> {
     let applied: Subscriber<AppliedCommand> = bus.subscriber_with_buffer(buffer)?;
     let command: Subscriber<CoachCommand> = bus.subscriber_with_buffer(buffer)?;
     let coach_event: Subscriber<CoachEvent> = bus.subscriber_with_buffer(buffer)?;
+    let feedback: Subscriber<CoachFeedback> = bus.subscriber_with_buffer(buffer)?;
     let system: Subscriber<SystemEvent> = bus.subscriber_with_buffer(buffer)?;
     ready::announce("logger");
     let flush_every = Duration::from_millis(cli.flush_ms.max(1));
@@ -96,6 +97,7 @@ fn run(cli: Cli) -> Result<()> {
         applied.listener(),
         command.listener(),
         coach_event.listener(),
+        feedback.listener(),
         system.listener(),
     ];
     let drain_all = |rec: &mut recorder::Recorder| -> Result<bool> {
@@ -112,6 +114,7 @@ fn run(cli: Cli) -> Result<()> {
         take(rec, &applied)?;
         take(rec, &sim_event)?;
         take(rec, &coach_event)?;
+        take(rec, &feedback)?;
         take(rec, &system)?;
         while let Some(c) = command.receive()? {
             finished |= c.finished == 1;

@@ -12,8 +12,8 @@ use std::path::{Path, PathBuf};
 use zcoach_runtime::CommonArgs;
 use zcoach_schemas::codes::{ConditionCode, ProcessCode, SystemEventKind};
 use zcoach_schemas::{
-    AgentCommand, AppliedCommand, CoachCommand, CoachEvent, Message, SimEvent, SimState,
-    StudentInput, SystemEvent, cdr, text, topics,
+    AgentCommand, AppliedCommand, CoachCommand, CoachEvent, CoachFeedback, Message, SimEvent,
+    SimState, StudentInput, SystemEvent, cdr, text, topics,
 };
 
 /// Chunks are closed at this size at the latest (the flush interval usually comes first).
@@ -93,6 +93,7 @@ impl Recorder {
         rec.add::<AppliedCommand>()?;
         rec.add::<CoachCommand>()?;
         rec.add::<CoachEvent>()?;
+        rec.add::<CoachFeedback>()?;
         rec.add::<SystemEvent>()?;
         Ok(rec)
     }

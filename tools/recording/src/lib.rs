@@ -21,6 +21,7 @@ pub struct Recording {
     pub applied: Vec<AppliedCommand>,
     pub commands: Vec<CoachCommand>,
     pub coach_events: Vec<CoachEvent>,
+    pub feedback: Vec<CoachFeedback>,
     pub system_events: Vec<SystemEvent>,
     /// Channels by topic: (schema name, schema encoding, message encoding).
     pub channels: BTreeMap<String, (String, String, String)>,
@@ -110,6 +111,7 @@ impl Recording {
                 topics::COACH_COMMAND => push(&mut r.commands, &schema, d)?,
                 topics::COACH_EVENT => push(&mut r.coach_events, &schema, d)?,
                 topics::SYSTEM_EVENT => push(&mut r.system_events, &schema, d)?,
+                topics::COACH_FEEDBACK => push(&mut r.feedback, &schema, d)?,
                 // Another tool's topic: listed in `channels`, not decoded.
                 _ => {}
             }

@@ -219,6 +219,7 @@ mod tests {
         check::<StudentInput>();
         check::<AgentCommand>();
         check::<CoachEvent>();
+        check::<CoachFeedback>();
         check::<SystemEvent>();
         let applied = check::<AppliedCommand>();
         assert!(applied.has("mode_name") && applied.has("skill_name"));

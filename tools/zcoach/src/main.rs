@@ -8,6 +8,7 @@ mod dtw_cmd;
 mod each_file;
 mod expert_cmd;
 mod export_cmd;
+mod feedback_cmd;
 mod fft_cmd;
 mod mcap_cmd;
 mod metrics_cmd;
@@ -80,6 +81,11 @@ enum Command {
     },
     /// Recordings and analyses in the rerun viewer (or an .rrd file), with a blueprint.
     Rerun(rerun_cmd::RerunArgs),
+    /// Coaching feedback in recordings: the language-model prompt, and clustering it.
+    Feedback {
+        #[command(subcommand)]
+        command: feedback_cmd::FeedbackCommand,
+    },
     /// CompILE skill discovery: the reference toy task, training on expert laps, skills files.
     Segments {
         #[command(subcommand)]
@@ -119,6 +125,7 @@ fn main() -> ExitCode {
         Command::Export { command } => export_cmd::run(command),
         Command::Rerun(args) => rerun_cmd::run(args),
         Command::Segments { command } => segments_cmd::run(command),
+        Command::Feedback { command } => feedback_cmd::run(command),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -134,12 +134,13 @@ fn mcap_info_describes_the_sample_recording() {
     let v = json(&zcoach(&["mcap", "info", "--json", SAMPLE]));
     assert_eq!(v["finalised"], true);
     let channels = v["channels"].as_array().unwrap();
-    assert_eq!(channels.len(), 8);
+    assert_eq!(channels.len(), 9);
     let count = |t: &str| {
         channels.iter().find(|c| c["topic"] == t).unwrap()["messages"]
             .as_u64()
             .unwrap()
     };
+    assert!(count("coach/feedback") > 0, "the virtual coach spoke");
     assert_eq!(count("sim/state"), count("sa/applied"));
     assert!(count("sim/state") > 1000);
     assert_eq!(v["metadata"]["session"]["participant"], "P-05");

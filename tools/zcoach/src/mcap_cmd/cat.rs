@@ -21,6 +21,7 @@ pub fn decode(topic: &str, data: &[u8]) -> Result<serde_json::Value> {
         topics::SA_APPLIED => decode_json::<AppliedCommand>(data),
         topics::COACH_COMMAND => decode_json::<CoachCommand>(data),
         topics::COACH_EVENT => decode_json::<CoachEvent>(data),
+        topics::COACH_FEEDBACK => decode_json::<CoachFeedback>(data),
         topics::SYSTEM_EVENT => decode_json::<SystemEvent>(data),
         other => bail!("topic {other} is not a Z-COACH topic"),
     }
