@@ -6,7 +6,7 @@
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal, StandardUniform};
 
-use super::{Config, Encoding, Reconstruction};
+use super::{Config, Encoding, Latent, Reconstruction};
 use crate::distributions::gumbel_noise;
 use crate::gemm::Real;
 
@@ -140,12 +140,12 @@ impl<T: Real> Batch<T> {
 }
 
 /// The noise of one training pass: per segment, Gumbel noise over the boundary positions
-/// (`rows x steps`, for all but the last segment) and standard normal noise for the latent
-/// (`rows x latent`).
+/// (`rows x steps`, for all but the last segment) and the latent's noise (`rows x latent`:
+/// standard normal for Gaussian latents, Gumbel for concrete ones).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Noise<T> {
     pub gumbel: Vec<Vec<T>>,
-    pub gaussian: Vec<Vec<T>>,
+    pub latent: Vec<Vec<T>>,
 }
 
 impl<T: Real> Noise<T> {
@@ -158,14 +158,20 @@ impl<T: Real> Noise<T> {
                 gumbel_noise(&u).into_iter().map(T::from_f64).collect()
             })
             .collect();
-        let gaussian = (0..config.segments)
-            .map(|_| {
-                (0..rows * config.latent)
+        let latent = (0..config.segments)
+            .map(|_| match config.latent_dist {
+                Latent::Gaussian => (0..rows * config.latent)
                     .map(|_| T::from_f64(StandardNormal.sample(rng)))
-                    .collect()
+                    .collect(),
+                Latent::Concrete { .. } => {
+                    let u: Vec<f64> = (0..rows * config.latent)
+                        .map(|_| StandardUniform.sample(rng))
+                        .collect();
+                    gumbel_noise(&u).into_iter().map(T::from_f64).collect()
+                }
             })
             .collect();
-        Noise { gumbel, gaussian }
+        Noise { gumbel, latent }
     }
 }
 
@@ -208,7 +214,7 @@ impl<T: Real> Noise<T> {
         let part = |v: &Vec<T>| row_slice(v, from, to, v.len() / rows);
         Noise {
             gumbel: self.gumbel.iter().map(part).collect(),
-            gaussian: self.gaussian.iter().map(part).collect(),
+            latent: self.latent.iter().map(part).collect(),
         }
     }
 }

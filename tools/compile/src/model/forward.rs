@@ -7,7 +7,7 @@
 //! Layouts: the LSTM works step-major (`steps x rows x hidden`); boundaries, masks and
 //! segment weights are batch-major (`rows x steps`), as the authors keep them.
 
-use super::{Batch, CompIle, Embed, Inputs, Noise};
+use super::{Batch, CompIle, Embed, Inputs, Latent, Noise};
 use crate::distributions::{NEG_INF, gaussian_sample, gumbel_softmax, log_cumsum};
 use crate::gemm::Real;
 use crate::layers::relu;
@@ -127,6 +127,28 @@ impl<T: Real> CompIle<T> {
         }
     }
 
+    /// A segment's latent from the latent head's output.
+    fn latent_sample(&self, logits_z: &[T], mode: Mode<T>, seg: usize) -> Vec<T> {
+        let l = self.config.latent;
+        match (self.config.latent_dist, mode) {
+            (Latent::Gaussian, Mode::Train(noise)) => {
+                let (mu, log_var) = split_latent(logits_z, l);
+                gaussian_sample(&mu, &log_var, &noise.latent[seg])
+            }
+            (Latent::Gaussian, Mode::Eval) => split_latent(logits_z, l).0,
+            (Latent::Concrete { temp }, Mode::Train(noise)) => {
+                gumbel_softmax(logits_z, &noise.latent[seg], l, T::from_f64(temp))
+            }
+            (Latent::Concrete { .. }, Mode::Eval) => {
+                let mut z = vec![T::ZERO; logits_z.len()];
+                for (r, row) in logits_z.chunks(l).enumerate() {
+                    z[r * l + argmax(row)] = T::ONE;
+                }
+                z
+            }
+        }
+    }
+
     /// Runs the model over `batch` (checked with [`Batch::check`] beforehand).
     pub fn forward(&self, batch: &Batch<T>, mode: Mode<T>) -> Pass<T> {
         let cfg = &self.config;
@@ -189,11 +211,7 @@ impl<T: Real> CompIle<T> {
             let mut head_z = self.head_z1.forward(&readout, rows);
             relu(&mut head_z);
             let logits_z = self.head_z2.forward(&head_z, rows);
-            let (mu, log_var) = split_latent(&logits_z, cfg.latent);
-            let z = match mode {
-                Mode::Train(noise) => gaussian_sample(&mu, &log_var, &noise.gaussian[seg]),
-                Mode::Eval => mu,
-            };
+            let z = self.latent_sample(&logits_z, mode, seg);
             let mut decode_hidden = self.decode1.forward(&z, rows);
             relu(&mut decode_hidden);
             let prediction = self.decode2.forward(&decode_hidden, rows);

@@ -64,6 +64,16 @@ pub struct Language {
     pub weight: f64,
 }
 
+/// The latents' distribution, as the authors' `--latent-dist`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Latent {
+    /// Gaussian, against N(0, I); evaluation takes the mean.
+    Gaussian,
+    /// Concrete (Gumbel-softmax) over `latent` discrete skills at temperature `temp`, against
+    /// the uniform prior; evaluation takes the argmax. `p_{z,i}` is the softmax of the logits.
+    Concrete { temp: f64 },
+}
+
 /// Everything that fixes the model's shape and loss.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Config {
@@ -71,8 +81,9 @@ pub struct Config {
     pub reconstruction: Reconstruction,
     pub language: Option<Language>,
     pub hidden: usize,
-    /// Gaussian latent dimension.
+    /// Latent dimension (the number of skills for concrete latents).
     pub latent: usize,
+    pub latent_dist: Latent,
     /// Segments per sequence, M.
     pub segments: usize,
     /// Gumbel-softmax temperature of the boundaries.
@@ -99,12 +110,21 @@ impl Config {
             language: None,
             hidden: 64,
             latent: 32,
+            latent_dist: Latent::Gaussian,
             segments: crate::toy::SEGMENTS,
             temp_b: 1.0,
             beta_b: 0.1,
             beta_z: 0.1,
             prior_rate: 3.0,
             mask_padding: false,
+        }
+    }
+
+    /// The latent head's output width: mean and log-variance, or one logit per skill.
+    pub fn latent_logits(&self) -> usize {
+        match self.latent_dist {
+            Latent::Gaussian => 2 * self.latent,
+            Latent::Concrete { .. } => self.latent,
         }
     }
 
@@ -173,7 +193,7 @@ impl<T: Real> CompIle<T> {
             head_b1: linear(h, h, &mut rng),
             head_b2: linear(h, 1, &mut rng),
             head_z1: linear(h, h, &mut rng),
-            head_z2: linear(h, 2 * config.latent, &mut rng),
+            head_z2: linear(h, config.latent_logits(), &mut rng),
             decode1: linear(config.latent, h, &mut rng),
             decode2: linear(h, config.output_width(), &mut rng),
         }

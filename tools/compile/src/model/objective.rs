@@ -11,7 +11,7 @@
 //! normalised Poisson(rate) prior over its position (first position left out).
 
 use super::forward::{Pass, split_latent, step_major_features, to_step_major};
-use super::{Batch, CompIle, Embed, Inputs, Reconstruction, Targets};
+use super::{Batch, CompIle, Embed, Inputs, Latent, Reconstruction, Targets};
 use crate::distributions::{
     gumbel_softmax_backward, kl_categorical, kl_gaussian, log_cumsum_backward, poisson_log_prior,
     softmax,
@@ -205,12 +205,29 @@ impl<T: Real> CompIle<T> {
         }
     }
 
-    /// The Gaussian KL of a segment's latents per sequence, with its gradients in the mean and
-    /// the log-variance.
-    fn latent_kl(&self, sp: &super::forward::SegmentPass<T>) -> (Vec<T>, Vec<T>, Vec<T>) {
+    /// The KL of a segment's latents against their prior, per sequence, and its gradient in
+    /// the latent head's output (`rows x latent_logits`). Concrete latents: the authors'
+    /// `kl_categorical_uniform` (the constant ln K left out).
+    fn latent_kl(&self, sp: &super::forward::SegmentPass<T>) -> (Vec<T>, Vec<T>) {
         let l = self.config.latent;
-        let (mu, lv) = split_latent(&sp.logits_z, l);
-        kl_gaussian(&mu, &lv, l)
+        match self.config.latent_dist {
+            Latent::Gaussian => {
+                let (mu, lv) = split_latent(&sp.logits_z, l);
+                let (kl, d_mu, d_lv) = kl_gaussian(&mu, &lv, l);
+                let mut d = Vec::with_capacity(sp.logits_z.len());
+                for (m, v) in d_mu.chunks(l).zip(d_lv.chunks(l)) {
+                    d.extend_from_slice(m);
+                    d.extend_from_slice(v);
+                }
+                (kl, d)
+            }
+            Latent::Concrete { .. } => {
+                let p = softmax(&sp.logits_z, l);
+                let zero = vec![T::ZERO; l];
+                let (kl, dp) = kl_categorical(&p, &zero, l);
+                (kl, gumbel_softmax_backward(&p, &dp, l, T::ONE))
+            }
+        }
     }
 
     /// The loss of a training pass and its gradient with respect to every parameter.
@@ -260,20 +277,29 @@ impl<T: Real> CompIle<T> {
             relu_backward(&sp.decode_hidden, &mut d_hidden);
             let d1 = self.decode1.backward(&sp.z, &d_hidden, rows);
             accumulate(&mut g.decode1, &d1);
-            let (mu, _) = split_latent(&sp.logits_z, l);
-            let (_, kl_mu, kl_lv) = self.latent_kl(sp);
+            let (_, kl_grad) = self.latent_kl(sp);
             let beta_z = T::from_f64(cfg.beta_z) * inv_rows;
-            let half = T::from_f64(0.5);
-            let mut d_logits_z = vec![T::ZERO; rows * 2 * l];
-            for r in 0..rows {
-                for k in 0..l {
-                    let dz = d1.x[r * l + k];
-                    // z = mu + exp(lv / 2) eps, so dz/dlv = (z - mu) / 2.
-                    let noise_part = sp.z[r * l + k] - mu[r * l + k];
-                    d_logits_z[r * 2 * l + k] = dz + beta_z * kl_mu[r * l + k];
-                    d_logits_z[r * 2 * l + l + k] =
-                        dz * half * noise_part + beta_z * kl_lv[r * l + k];
+            let mut d_logits_z: Vec<T> = match cfg.latent_dist {
+                Latent::Gaussian => {
+                    let (mu, _) = split_latent(&sp.logits_z, l);
+                    let half = T::from_f64(0.5);
+                    let mut d = vec![T::ZERO; rows * 2 * l];
+                    for r in 0..rows {
+                        for k in 0..l {
+                            let dz = d1.x[r * l + k];
+                            // z = mu + exp(lv / 2) eps, so dz/dlv = (z - mu) / 2.
+                            d[r * 2 * l + k] = dz;
+                            d[r * 2 * l + l + k] = dz * half * (sp.z[r * l + k] - mu[r * l + k]);
+                        }
+                    }
+                    d
                 }
+                Latent::Concrete { temp } => {
+                    gumbel_softmax_backward(&sp.z, &d1.x, l, T::from_f64(temp))
+                }
+            };
+            for (d, k) in d_logits_z.iter_mut().zip(&kl_grad) {
+                *d += beta_z * *k;
             }
             let dz2 = self.head_z2.backward(&sp.head_z, &d_logits_z, rows);
             accumulate(&mut g.head_z2, &dz2);

@@ -17,6 +17,7 @@ fn tiny_tokens() -> (Config, Batch<f64>) {
         }),
         hidden: 3,
         latent: 2,
+        latent_dist: Latent::Gaussian,
         segments: 3,
         temp_b: 0.8,
         beta_b: 0.3,
@@ -57,7 +58,8 @@ fn tiny_trajectories() -> (Config, Batch<f64>) {
             weight: 1.3,
         }),
         hidden: 3,
-        latent: 2,
+        latent: 3,
+        latent_dist: Latent::Concrete { temp: 0.7 },
         segments: 3,
         temp_b: 1.0,
         beta_b: 0.1,
@@ -88,7 +90,8 @@ fn check_all_gradients(config: Config, batch: Batch<f64>, seed: u64) {
     let noise = Noise::draw(&config, batch.rows, batch.steps, &mut rng);
     let pass = model.forward(&batch, Mode::Train(&noise));
     let (losses, grads) = model.gradients(&batch, &pass);
-    assert!(losses.kl_b > 0.0 && losses.kl_z > 0.0 && losses.language > 0.0);
+    // (The concrete KL leaves out its constant ln K, so it is negative.)
+    assert!(losses.kl_b > 0.0 && losses.kl_z != 0.0 && losses.language > 0.0);
     assert!((losses.total - model.losses(&batch, &pass).total).abs() < 1e-12);
     let tensors = model.tensors();
     let analytic = grads.tensors();
