@@ -321,7 +321,7 @@ fn replaying_the_sample_recordings_student_channel_reproduces_the_session() {
 /// that rotate, as the CompILE tool would write one.
 fn skills_file(dir: &std::path::Path) -> std::path::PathBuf {
     use zcoach_core::expert::RacePlan;
-    use zcoach_core::protocol::{SKILLS_FORMAT, SkillSegment, SkillsFile};
+    use zcoach_core::protocol::{SkillSegment, SkillsFile};
     let track = Track::default_circuit();
     let plan = RacePlan::compute(&track, &VehicleParams::default());
     let seg_len = 300.0;
@@ -345,10 +345,7 @@ fn skills_file(dir: &std::path::Path) -> std::path::PathBuf {
         let i = ((proj.s / seg_len) as usize).min(n - 1);
         segments[i].expert.push([p.x, p.y]);
     }
-    let file = SkillsFile {
-        format: SKILLS_FORMAT.into(),
-        segments,
-    };
+    let file = SkillsFile::new(segments);
     let path = dir.join("skills.json");
     std::fs::write(&path, serde_json::to_string(&file).unwrap()).unwrap();
     path

@@ -20,6 +20,7 @@ use super::skill::SkillChoice;
 use crate::analysis::dtw::dtw;
 use crate::control::Channel;
 use crate::geom::Vec2;
+use crate::track::TrackId;
 use serde::{Deserialize, Serialize};
 
 /// The format tag a skills file carries.
@@ -47,7 +48,60 @@ pub struct SkillSegment {
 #[serde(deny_unknown_fields)]
 pub struct SkillsFile {
     pub format: String,
+    /// The segmentation zpd uses: the segments of one expert lap (the fastest).
     pub segments: Vec<SkillSegment>,
+    /// The circuit the skills were learnt on; a file made elsewhere is refused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track: Option<TrackId>,
+    /// CompILE's latent skills: what each one's decoder most associates with it.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub latents: Vec<LatentSkill>,
+    /// Every expert lap's segmentation.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub laps: Vec<LapSegmentation>,
+}
+
+/// A latent skill z of a CompILE model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LatentSkill {
+    pub latent: usize,
+    /// The name segments of this skill carry (the feedback cluster's description, or `z<k>`).
+    pub name: String,
+    /// The feedback cluster the decoder's language logits favour for z, and its probability.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cluster: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cluster_description: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cluster_p: Option<f64>,
+    /// How much the expert works each channel (steer, throttle, brake) in segments of z,
+    /// normalised to sum 1: what SkillSA coaching of z would hand the student.
+    pub channel_p: [f64; 3],
+}
+
+/// One expert lap cut into segments.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LapSegmentation {
+    /// The recording and trial the lap comes from.
+    pub source: String,
+    pub trial: u32,
+    pub lap_time: f64,
+    pub segments: Vec<LapSegment>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LapSegment {
+    /// Resampled step range `[start_index, end_index)` and the station range it covers (m).
+    pub start_index: usize,
+    pub end_index: usize,
+    pub start_s: f64,
+    pub end_s: f64,
+    /// The most likely latent skill, and p_{z,i} over all of them.
+    pub latent: usize,
+    pub p_z: Vec<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -74,6 +128,18 @@ impl SkillsFile {
         if f.segments.is_empty() {
             return Err(err("no segments".into()));
         }
+        for (l, lap) in f.laps.iter().enumerate() {
+            for (i, s) in lap.segments.iter().enumerate() {
+                let bad_p = s.p_z.iter().any(|p| !(0.0..=1.0 + 1e-9).contains(p))
+                    || (s.p_z.iter().sum::<f64>() - 1.0).abs() > 1e-6;
+                if s.start_index > s.end_index || bad_p || s.latent >= s.p_z.len() {
+                    return Err(err(format!(
+                        "lap {l}, segment {i}: index range {}..{}, latent {}, p_z {:?}",
+                        s.start_index, s.end_index, s.latent, s.p_z
+                    )));
+                }
+            }
+        }
         for (i, s) in f.segments.iter().enumerate() {
             let p = [s.p_steer, s.p_throttle, s.p_brake];
             if p.iter().any(|v| !(0.0..=1.0).contains(v))
@@ -90,6 +156,31 @@ impl SkillsFile {
             }
         }
         Ok(f)
+    }
+}
+
+impl SkillsFile {
+    /// A file with only the zpd segmentation.
+    pub fn new(segments: Vec<SkillSegment>) -> Self {
+        SkillsFile {
+            format: SKILLS_FORMAT.into(),
+            segments,
+            track: None,
+            latents: Vec::new(),
+            laps: Vec::new(),
+        }
+    }
+
+    /// Refuses a file learnt on another circuit than `track` (a file without a track, written
+    /// by hand or by an older tool, is accepted).
+    pub fn check_track(&self, source_name: &str, track: &TrackId) -> Result<(), SkillsError> {
+        match &self.track {
+            Some(t) if !t.matches(track) => Err(SkillsError {
+                source_name: source_name.to_string(),
+                problem: format!("learnt on {t}, but this is {track}"),
+            }),
+            _ => Ok(()),
+        }
     }
 }
 
@@ -237,13 +328,10 @@ mod tests {
 
     #[test]
     fn assistance_that_helps_on_braking_segments_ranks_braking_first() {
-        let skills = SkillsFile {
-            format: SKILLS_FORMAT.into(),
-            segments: vec![
-                segment(0.0, 10.0, [1.0, 0.0, 0.0], 0.0),
-                segment(10.0, 21.0, [0.0, 0.0, 1.0], 0.0),
-            ],
-        };
+        let skills = SkillsFile::new(vec![
+            segment(0.0, 10.0, [1.0, 0.0, 0.0], 0.0),
+            segment(10.0, 21.0, [0.0, 0.0, 1.0], 0.0),
+        ]);
         // Assisted: 1 m off in the steering segment, on the line in the braking one.
         // Unassisted: 1 m off in the steering segment too, 3 m off in the braking one.
         let assisted = [trace(1.0, 0.0)];
@@ -261,13 +349,10 @@ mod tests {
 
     #[test]
     fn the_ranking_over_the_segmentations_skills_sums_their_segments() {
-        let mut skills = SkillsFile {
-            format: SKILLS_FORMAT.into(),
-            segments: vec![
-                segment(0.0, 10.0, [1.0, 0.0, 0.0], 0.0),
-                segment(10.0, 21.0, [0.0, 0.0, 1.0], 0.0),
-            ],
-        };
+        let mut skills = SkillsFile::new(vec![
+            segment(0.0, 10.0, [1.0, 0.0, 0.0], 0.0),
+            segment(10.0, 21.0, [0.0, 0.0, 1.0], 0.0),
+        ]);
         let assisted = [trace(1.0, 0.0)];
         let unassisted = [trace(2.0, 3.0)];
         // Unlabelled: each segment is its own skill, the braking one gained most.
@@ -299,13 +384,10 @@ mod tests {
 
     #[test]
     fn the_ablation_ranks_by_the_unassisted_trials_alone() {
-        let skills = SkillsFile {
-            format: SKILLS_FORMAT.into(),
-            segments: vec![
-                segment(0.0, 10.0, [1.0, 0.0, 0.0], 0.0),
-                segment(10.0, 21.0, [0.0, 0.0, 1.0], 0.0),
-            ],
-        };
+        let skills = SkillsFile::new(vec![
+            segment(0.0, 10.0, [1.0, 0.0, 0.0], 0.0),
+            segment(10.0, 21.0, [0.0, 0.0, 1.0], 0.0),
+        ]);
         // Unassisted: 3 m off on steering segments, 1 m on braking ones: steering is weakest.
         let c = zpd_ablation(&skills, &[trace(3.0, 1.0)], 0.0);
         assert_eq!(c.skill, Channel::Steer);
@@ -316,20 +398,19 @@ mod tests {
     fn segments_not_reached_are_left_out_and_stations_wrap() {
         let wrap = segment(95.0, 5.0, [0.0, 1.0, 0.0], 0.0);
         assert!(wrap.contains(99.0) && wrap.contains(1.0) && !wrap.contains(50.0));
-        let skills = SkillsFile {
-            format: SKILLS_FORMAT.into(),
-            segments: vec![segment(500.0, 510.0, [0.0, 1.0, 0.0], 0.0)],
-        };
+        let skills = SkillsFile::new(vec![segment(500.0, 510.0, [0.0, 1.0, 0.0], 0.0)]);
         let c = zpd(&skills, &[trace(0.0, 0.0)], &[trace(2.0, 2.0)]);
         assert_eq!(c.scores, [0.0; 3]);
     }
 
     #[test]
     fn bad_skills_files_name_the_problem() {
-        let ok = serde_json::to_string(&SkillsFile {
-            format: SKILLS_FORMAT.into(),
-            segments: vec![segment(0.0, 10.0, [0.5, 0.25, 0.25], 0.0)],
-        })
+        let ok = serde_json::to_string(&SkillsFile::new(vec![segment(
+            0.0,
+            10.0,
+            [0.5, 0.25, 0.25],
+            0.0,
+        )]))
         .unwrap();
         assert!(SkillsFile::parse("s.json", &ok).is_ok());
         let e = SkillsFile::parse("s.json", &ok.replace("0.25", "0.3")).unwrap_err();
