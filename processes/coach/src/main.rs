@@ -140,10 +140,11 @@ fn run(cli: Cli) -> Result<()> {
     let config = cli.common.study()?;
     let participant = cli.common.participant_field()?;
     let protocol = Protocol::new(&config, &cli.common.participant);
+    let track = cli.common.track()?;
     let skills = cli
         .skills
         .as_deref()
-        .map(zcoach_runtime::args::load_skills)
+        .map(|p| zcoach_runtime::args::load_skills(p, &track))
         .transpose()?;
     let bus = Bus::new(&cli.common.session, "coach")?;
     let sim_events: Subscriber<SimEvent> = bus.subscriber()?;
@@ -168,7 +169,6 @@ fn run(cli: Cli) -> Result<()> {
     if !coach.start(0, 0)? {
         return Ok(());
     }
-    let track = cli.common.track()?;
     let car = cli.common.car()?;
     let plan = std::sync::Arc::new(zcoach_core::expert::RacePlan::compute(&track, &car));
     let mut voice = voice::Voice::new(

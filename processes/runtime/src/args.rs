@@ -83,8 +83,12 @@ pub fn load_track(path: &Path) -> Result<Track> {
 }
 
 /// Reads and checks a CompILE skills file (JSON).
-pub fn load_skills(path: &Path) -> Result<SkillsFile> {
+/// Reads a skills file and refuses one learnt on another track than `track`.
+pub fn load_skills(path: &Path, track: &Track) -> Result<SkillsFile> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read skills file {}", path.display()))?;
-    Ok(SkillsFile::parse(&path.display().to_string(), &text)?)
+    let name = path.display().to_string();
+    let skills = SkillsFile::parse(&name, &text)?;
+    skills.check_track(&name, &track.id())?;
+    Ok(skills)
 }

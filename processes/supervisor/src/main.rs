@@ -328,12 +328,12 @@ fn say(bar: &ProgressBar, line: String) {
 fn run(cli: Cli) -> Result<ExitCode> {
     // Everything that can be checked is checked before anything starts.
     cli.common.study()?;
-    cli.common.track()?;
+    let track = cli.common.track()?;
     cli.common.participant_field()?;
     cli.common.control_period()?;
     let input_source = input_source_args(&cli.input)?;
     if let Some(path) = &cli.skills {
-        zcoach_runtime::args::load_skills(path)?;
+        zcoach_runtime::args::load_skills(path, &track)?;
     }
     let human = cli.input == "keyboard" || cli.input.starts_with("gamepad:");
     let keyboard = cli.input == "keyboard";

@@ -17,6 +17,7 @@ pub mod gemm;
 pub mod layers;
 pub mod lstm;
 pub mod model;
+pub mod skills;
 #[cfg(test)]
 mod testing;
 pub mod toy;

@@ -152,7 +152,9 @@ pub fn train_toy(run: ToyRun, threads: usize, mut log: impl FnMut(&ToyLog)) -> T
         .iter()
         .zip(&toy.runs)
         .filter(|(ends, runs)| {
-            ends[0] == runs[0] && ends[1] == runs[0] + runs[1] && ends[2] == runs.iter().sum()
+            ends[0] == runs[0]
+                && ends[1] == runs[0] + runs[1]
+                && ends[2] == runs.iter().sum::<usize>()
         })
         .count();
     ToyReport {

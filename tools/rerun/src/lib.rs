@@ -8,6 +8,7 @@
 //! |---|---|---|
 //! | `track/edges` | LineStrips2D (static) | the driving lane's two edges |
 //! | `track/expert_line` | LineStrips2D (static) | the first expert demonstration |
+//! | `track/expert_skills` | LineStrips2D (static) | the skills file's expert lap, one strip per segment coloured and labelled by its skill (with a skills file) |
 //! | `sessions/P/trial_NN/path` | LineStrips2D (static) | the car's path, one segment per tick coloured by speed |
 //! | `sessions/P/trial_NN/skill_segments` | LineStrips2D (static) | the path coloured by the skill segment it is in (with a skills file) |
 //! | `sessions/P/trial_NN/lane_invasions` | Points2D (static) | where a wheel crossed the lane edge |
@@ -90,6 +91,54 @@ impl Scenery {
         }
         Ok(())
     }
+}
+
+/// A colour per latent skill (cycled).
+const LATENT_COLOURS: [(u8, u8, u8); 8] = [
+    (230, 25, 75),
+    (60, 180, 75),
+    (255, 225, 25),
+    (0, 130, 200),
+    (245, 130, 48),
+    (145, 30, 180),
+    (70, 240, 240),
+    (240, 50, 230),
+];
+
+/// The skills file's expert lap, each segment a strip coloured by its skill (segments of the
+/// same skill share a colour) and labelled with the skill's name.
+pub fn log_expert_skills(rec: &RecordingStream, skills: &SkillsFile) -> Result<()> {
+    let mut names: Vec<&str> = Vec::new();
+    let mut strips = Vec::new();
+    let mut colours = Vec::new();
+    let mut labels = Vec::new();
+    for s in &skills.segments {
+        let name = s.skill.as_deref().unwrap_or("segment");
+        let k = match names.iter().position(|n| *n == name) {
+            Some(k) => k,
+            None => {
+                names.push(name);
+                names.len() - 1
+            }
+        };
+        let (r, g, b) = LATENT_COLOURS[k % LATENT_COLOURS.len()];
+        strips.push(
+            s.expert
+                .iter()
+                .map(|p| [p[0] as f32, p[1] as f32])
+                .collect::<Vec<_>>(),
+        );
+        colours.push(rerun::Color::from_rgb(r, g, b));
+        labels.push(name.to_string());
+    }
+    rec.log_static(
+        "track/expert_skills",
+        &rerun::LineStrips2D::new(strips)
+            .with_colors(colours)
+            .with_labels(labels)
+            .with_radii([0.8]),
+    )?;
+    Ok(())
 }
 
 /// One session's extra inputs: its steering spectra per trial, and the skills file.

@@ -7,6 +7,7 @@ mod drive;
 mod dtw_cmd;
 mod each_file;
 mod expert_cmd;
+mod expert_laps;
 mod export_cmd;
 mod feedback_cmd;
 mod fft_cmd;

@@ -27,7 +27,8 @@ pub struct RerunArgs {
     /// Start a viewer (the `rerun` binary on PATH) and stream to it.
     #[arg(long)]
     spawn: bool,
-    /// CompILE skills file: also colour each path by skill segment.
+    /// CompILE skills file: also colour each path by skill segment, and the expert's lap by
+    /// its segments' skills.
     #[arg(long)]
     skills: Option<PathBuf>,
     /// Track to use instead of the one the recordings name.
@@ -87,6 +88,10 @@ pub fn run(args: RerunArgs) -> Result<()> {
                 .first()
                 .map(|s| amplitude_spectrum(s, CONTROL_PERIOD));
             Scenery::new(&world.track, &expert, spectrum).log(&rec)?;
+            if let (Some(s), Some(p)) = (&skills, &args.skills) {
+                s.check_track(&p.display().to_string(), &world.track.id())?;
+                zcoach_rerun::log_expert_skills(&rec, s)?;
+            }
             scenery_logged = true;
         }
         // Each trial's applied steering (a trial's commands are contiguous).

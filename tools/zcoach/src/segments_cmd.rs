@@ -1,11 +1,25 @@
 //! `zcoach segments ...`: CompILE skill discovery. `toy` runs the reference toy task with the
 //! authors' settings (and reports what their `train.py` prints, plus the time per iteration);
-//! `train` learns skills from expert laps; `show` prints a skills file.
+//! `train` learns skills from expert laps and writes the model and the skills file; `compare`
+//! trains with and without the language term over several seeds; `show` prints a skills file.
 
-use anyhow::Result;
+use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
+use serde::Serialize;
+use std::path::PathBuf;
 use std::time::Instant;
+use zcoach_compile::skills::dataset::{Dataset, Lap};
+use zcoach_compile::skills::discover::{Discovery, Settings, discover};
+use zcoach_compile::skills::model_file::ModelFile;
+use zcoach_compile::skills::readout::{
+    Readout, compression_ratio, latent_clusters, read_out, reconstruction_mse, skills_file,
+};
 use zcoach_compile::toy::{ToyRun, train_toy};
+use zcoach_core::feedback::file::FeedbackFile;
+use zcoach_core::feedback::labels::FeedbackMap;
+use zcoach_core::geom::Vec2;
+use zcoach_core::protocol::SkillsFile;
+use zcoach_core::track::Track;
 
 #[derive(Subcommand)]
 pub enum SegmentsCommand {
@@ -13,6 +27,115 @@ pub enum SegmentsCommand {
     /// reports training NLL and evaluation accuracy every 5 iterations, then the accuracy on a
     /// held-out batch and the time per iteration.
     Toy(ToyArgs),
+    /// Learn skills from expert laps (recordings, e.g. from `zcoach up --input expert`),
+    /// optionally guided by clustered feedback; write the model and the skills file.
+    Train(TrainArgs),
+    /// Train with and without the language term on the same seeds: MSE and compression ratio.
+    Compare(CompareArgs),
+    /// Print a skills file: every lap's segments and the latent skills.
+    Show(ShowArgs),
+}
+
+#[derive(Args, Clone)]
+pub struct DiscoveryArgs {
+    /// Recordings holding expert laps.
+    #[arg(long, required = true, num_args = 1..)]
+    expert: Vec<PathBuf>,
+    /// Clustered feedback (`zcoach feedback cluster`): adds the language term.
+    #[arg(long)]
+    feedback: Option<PathBuf>,
+    /// Segments per lap, M.
+    #[arg(long, default_value_t = 8)]
+    segments: usize,
+    /// Latent skills, K.
+    #[arg(long, default_value_t = 8)]
+    latents: usize,
+    /// Resampling rate of the laps (Hz; the paper: 1).
+    #[arg(long, default_value_t = 1.0)]
+    resample: f64,
+    #[arg(long, default_value_t = 64)]
+    hidden: usize,
+    #[arg(long, default_value_t = 5e-3)]
+    learning_rate: f64,
+    /// Weight of the language term.
+    #[arg(long, default_value_t = 1.0)]
+    language_weight: f64,
+    /// Weight of the state reconstruction.
+    #[arg(long, default_value_t = 0.1)]
+    beta_s: f64,
+    /// Weight of the boundaries' KL against the Poisson length prior.
+    #[arg(long, default_value_t = 0.1)]
+    beta_b: f64,
+    /// Weight of the latents' KL.
+    #[arg(long, default_value_t = 0.1)]
+    beta_z: f64,
+    /// Gumbel-softmax temperature of the boundaries.
+    #[arg(long, default_value_t = 1.0)]
+    temp_b: f64,
+    /// Gumbel-softmax temperature of concrete latents.
+    #[arg(long, default_value_t = 1.0)]
+    temp_z: f64,
+    /// Latent distribution: concrete (K discrete skills) or gaussian (skills = k-means
+    /// clusters of the segments' latent means).
+    #[arg(long, value_enum, default_value = "concrete")]
+    latent_dist: LatentDist,
+    /// Poisson rate of segment lengths in steps (default: steps per lap over segments).
+    #[arg(long)]
+    prior_rate: Option<f64>,
+    #[arg(long, default_value_t = 4000)]
+    max_iterations: usize,
+    /// Stop when the smoothed loss has not improved by 0.5 % for this many iterations.
+    #[arg(long, default_value_t = 400)]
+    patience: usize,
+    /// The OpenDRIVE track the recordings were made on, if not the one they name.
+    #[arg(long)]
+    track: Option<PathBuf>,
+    /// Print the losses every N iterations (to stderr).
+    #[arg(long)]
+    log_every: Option<usize>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum LatentDist {
+    Concrete,
+    Gaussian,
+}
+
+#[derive(Args)]
+pub struct TrainArgs {
+    #[command(flatten)]
+    discovery: DiscoveryArgs,
+    /// Train without the language term even with --feedback (labels unused).
+    #[arg(long)]
+    no_language: bool,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// The skills file to write.
+    #[arg(long)]
+    out: PathBuf,
+    /// The model file to write (default: the skills file's name with `.model.json`).
+    #[arg(long)]
+    model: Option<PathBuf>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    discovery: DiscoveryArgs,
+    /// Seeds, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    seeds: Vec<u64>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+pub struct ShowArgs {
+    file: PathBuf,
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -35,6 +158,9 @@ pub struct ToyArgs {
 pub fn run(command: SegmentsCommand) -> Result<()> {
     match command {
         SegmentsCommand::Toy(args) => toy(args),
+        SegmentsCommand::Train(args) => train(args),
+        SegmentsCommand::Compare(args) => compare(args),
+        SegmentsCommand::Show(args) => show(args),
     }
 }
 
@@ -92,6 +218,355 @@ fn toy(args: ToyArgs) -> Result<()> {
             run.iterations,
             seconds,
             per_iteration * 1e3
+        );
+    }
+    Ok(())
+}
+
+/// The inputs of a discovery run: laps and (optionally) feedback, checked.
+struct Inputs {
+    track: Track,
+    laps: Vec<Lap>,
+    feedback: Option<FeedbackFile>,
+}
+
+fn inputs(a: &DiscoveryArgs) -> Result<Inputs> {
+    let (track, laps) = crate::expert_laps::read(&a.expert, a.track.as_deref())?;
+    let feedback = match &a.feedback {
+        None => None,
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read feedback file {}", p.display()))?;
+            let f =
+                FeedbackFile::parse(&p.display().to_string(), &text).map_err(anyhow::Error::msg)?;
+            if !f.track.matches(&track.id()) {
+                bail!(
+                    "feedback file {}: given on {}, but the expert laps are on {}",
+                    p.display(),
+                    f.track,
+                    track.id()
+                );
+            }
+            Some(f)
+        }
+    };
+    Ok(Inputs {
+        track,
+        laps,
+        feedback,
+    })
+}
+
+fn settings(a: &DiscoveryArgs, seed: u64) -> Result<Settings> {
+    if a.segments < 2 || a.latents < 1 {
+        bail!("--segments must be at least 2 and --latents at least 1");
+    }
+    Ok(Settings {
+        segments: a.segments,
+        latents: a.latents,
+        hidden: a.hidden,
+        learning_rate: a.learning_rate,
+        beta_s: a.beta_s,
+        beta_b: a.beta_b,
+        beta_z: a.beta_z,
+        temp_b: a.temp_b,
+        temp_z: a.temp_z,
+        gaussian: matches!(a.latent_dist, LatentDist::Gaussian),
+        prior_rate: a.prior_rate,
+        language_weight: a.language_weight,
+        max_iterations: a.max_iterations,
+        patience: a.patience,
+        seed,
+        ..Settings::default()
+    })
+}
+
+/// One trained model and what it says.
+struct Trained {
+    dataset: Dataset,
+    discovery: Discovery,
+    readout: Readout,
+    clusters: Vec<Option<(u32, f64)>>,
+    mse: f64,
+    compression: f64,
+    seconds: f64,
+}
+
+fn train_once(
+    inputs: &Inputs,
+    a: &DiscoveryArgs,
+    seed: u64,
+    language: bool,
+    bar_message: &'static str,
+) -> Result<Trained> {
+    let settings = settings(a, seed)?;
+    let feedback = inputs.feedback.as_ref().filter(|_| language);
+    let map = feedback.and_then(|f| {
+        FeedbackMap::new(
+            f.utterances
+                .iter()
+                .map(|u| (Vec2::new(u.x, u.y), u.cluster))
+                .collect(),
+        )
+    });
+    let dataset =
+        Dataset::new(inputs.laps.clone(), a.resample, map.as_ref()).map_err(anyhow::Error::msg)?;
+    let config = settings.config(&dataset, feedback.map(|f| f.clusters.len()));
+    let bar = crate::progress::bar(settings.max_iterations as u64, bar_message);
+    let start = Instant::now();
+    let discovery = discover(&dataset, config, &settings, |it, l| {
+        bar.set_position(it as u64 + 1);
+        if it % 50 == 0 {
+            bar.set_message(format!("loss {:.3}", l.total));
+        }
+        if a.log_every.is_some_and(|n| it % n.max(1) == 0) {
+            bar.suspend(|| {
+                eprintln!(
+                    "iteration {it}: loss {:.4}, reconstruction {:.4}, language {:.4}, kl_z \
+                     {:.4}, kl_b {:.4}",
+                    l.total, l.reconstruction, l.language, l.kl_z, l.kl_b
+                )
+            });
+        }
+    })
+    .map_err(anyhow::Error::msg)?;
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    let readout = read_out(&discovery.model, &dataset, settings.latents, seed);
+    Ok(Trained {
+        mse: reconstruction_mse(&discovery.model, &dataset, &readout),
+        compression: compression_ratio(&readout.laps),
+        clusters: latent_clusters(&discovery.model, &readout.skills),
+        dataset,
+        discovery,
+        readout,
+        seconds,
+    })
+}
+
+#[derive(Serialize)]
+struct TrainReport {
+    skills: String,
+    model: String,
+    laps: usize,
+    steps_per_lap: Vec<usize>,
+    language: bool,
+    iterations: usize,
+    plateau: bool,
+    seconds: f64,
+    reconstruction_mse: f64,
+    compression_ratio: f64,
+    loss: f64,
+}
+
+fn train(a: TrainArgs) -> Result<()> {
+    let model_path = a.model.clone().unwrap_or_else(|| {
+        let mut s = a.out.as_os_str().to_owned();
+        s.push(".model.json");
+        PathBuf::from(s)
+    });
+    for p in [&a.out, &model_path] {
+        if p.exists() {
+            bail!("{} exists already: refusing to overwrite it", p.display());
+        }
+    }
+    let inputs = inputs(&a.discovery)?;
+    let language = inputs.feedback.is_some() && !a.no_language;
+    let t = train_once(&inputs, &a.discovery, a.seed, language, "training")?;
+    let descriptions: Option<Vec<String>> = inputs
+        .feedback
+        .as_ref()
+        .filter(|_| language)
+        .map(|f| f.clusters.iter().map(|c| c.description.clone()).collect());
+    let track = inputs.track.id();
+    let skills = skills_file(
+        &t.dataset,
+        &t.readout,
+        &t.clusters,
+        descriptions.as_deref(),
+        &track,
+    );
+    let settings = settings(&a.discovery, a.seed)?;
+    let model = ModelFile::new(
+        &t.discovery.model,
+        track.clone(),
+        a.discovery.resample,
+        t.dataset.normalisation.clone(),
+        descriptions,
+        settings,
+    );
+    crate::output::write_new_file(&model_path, serde_json::to_string(&model)?.as_bytes())?;
+    crate::output::write_new_file(&a.out, serde_json::to_string_pretty(&skills)?.as_bytes())?;
+    let report = TrainReport {
+        skills: a.out.display().to_string(),
+        model: model_path.display().to_string(),
+        laps: t.dataset.laps.len(),
+        steps_per_lap: t.dataset.kept.iter().map(Vec::len).collect(),
+        language,
+        iterations: t.discovery.iterations,
+        plateau: t.discovery.plateau,
+        seconds: t.seconds,
+        reconstruction_mse: t.mse,
+        compression_ratio: t.compression,
+        loss: t.discovery.last.total,
+    };
+    if a.json {
+        println!("{}", serde_json::to_string(&report)?);
+        return Ok(());
+    }
+    println!(
+        "{} expert laps on {}, {} steps each at {} Hz; {} segments, {} latent skills{}",
+        report.laps,
+        track,
+        t.dataset
+            .kept
+            .iter()
+            .map(|k| k.len().to_string())
+            .collect::<Vec<_>>()
+            .join("/"),
+        a.discovery.resample,
+        a.discovery.segments,
+        a.discovery.latents,
+        if language {
+            ", with the language term"
+        } else {
+            ""
+        }
+    );
+    println!(
+        "trained {} iterations in {:.1} s ({}); reconstruction MSE {:.4}, compression ratio {:.3}",
+        report.iterations,
+        report.seconds,
+        if report.plateau {
+            "plateau"
+        } else {
+            "iteration limit"
+        },
+        report.reconstruction_mse,
+        report.compression_ratio
+    );
+    print_skills(&skills);
+    println!("wrote {} and {}", a.out.display(), model_path.display());
+    Ok(())
+}
+
+fn print_skills(skills: &SkillsFile) {
+    println!("latent skills (channel shares steer/throttle/brake):");
+    for z in &skills.latents {
+        println!(
+            "  {:<28} {:.2}/{:.2}/{:.2}{}",
+            z.name,
+            z.channel_p[0],
+            z.channel_p[1],
+            z.channel_p[2],
+            z.cluster_p
+                .map(|p| format!("  (cluster p {p:.2})"))
+                .unwrap_or_default()
+        );
+    }
+    for lap in &skills.laps {
+        println!(
+            "{} trial {} ({:.2} s):",
+            lap.source, lap.trial, lap.lap_time
+        );
+        for s in &lap.segments {
+            println!(
+                "  steps {:>3}..{:<3}  s {:>7.1} .. {:<7.1}  z{}  p {:.2}",
+                s.start_index, s.end_index, s.start_s, s.end_s, s.latent, s.p_z[s.latent]
+            );
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct CompareRow {
+    seed: u64,
+    language: bool,
+    reconstruction_mse: f64,
+    compression_ratio: f64,
+    iterations: usize,
+    seconds: f64,
+}
+
+fn compare(a: CompareArgs) -> Result<()> {
+    let inputs = inputs(&a.discovery)?;
+    if inputs.feedback.is_none() {
+        bail!("compare needs --feedback (the language term's labels)");
+    }
+    let mut rows = Vec::new();
+    for &seed in &a.seeds {
+        for language in [false, true] {
+            let t = train_once(&inputs, &a.discovery, seed, language, "training")?;
+            rows.push(CompareRow {
+                seed,
+                language,
+                reconstruction_mse: t.mse,
+                compression_ratio: t.compression,
+                iterations: t.discovery.iterations,
+                seconds: t.seconds,
+            });
+        }
+    }
+    if a.json {
+        println!("{}", serde_json::to_string(&rows)?);
+        return Ok(());
+    }
+    println!("seed  language  MSE     compression  iterations  seconds");
+    for r in &rows {
+        println!(
+            "{:>4}  {:<8}  {:.4}  {:>11.3}  {:>10}  {:>7.1}",
+            r.seed,
+            if r.language { "with" } else { "without" },
+            r.reconstruction_mse,
+            r.compression_ratio,
+            r.iterations,
+            r.seconds
+        );
+    }
+    for language in [false, true] {
+        let sel: Vec<&CompareRow> = rows.iter().filter(|r| r.language == language).collect();
+        let mean =
+            |f: fn(&CompareRow) -> f64| sel.iter().map(|r| f(r)).sum::<f64>() / sel.len() as f64;
+        let sd = |f: fn(&CompareRow) -> f64| {
+            let m = mean(f);
+            (sel.iter().map(|r| (f(r) - m).powi(2)).sum::<f64>() / (sel.len().max(2) - 1) as f64)
+                .sqrt()
+        };
+        println!(
+            "mean {:<8}  MSE {:.4} +- {:.4}, compression {:.3} +- {:.3} ({} seeds)",
+            if language { "with" } else { "without" },
+            mean(|r| r.reconstruction_mse),
+            sd(|r| r.reconstruction_mse),
+            mean(|r| r.compression_ratio),
+            sd(|r| r.compression_ratio),
+            sel.len()
+        );
+    }
+    Ok(())
+}
+
+fn show(a: ShowArgs) -> Result<()> {
+    let text = std::fs::read_to_string(&a.file)
+        .with_context(|| format!("cannot read {}", a.file.display()))?;
+    let skills = SkillsFile::parse(&a.file.display().to_string(), &text)?;
+    if a.json {
+        println!("{}", serde_json::to_string(&skills)?);
+        return Ok(());
+    }
+    if let Some(t) = &skills.track {
+        println!("learnt on {t}");
+    }
+    print_skills(&skills);
+    println!("zpd segments (fastest lap):");
+    for s in &skills.segments {
+        println!(
+            "  s {:>7.1} .. {:<7.1}  p steer/throttle/brake {:.2}/{:.2}/{:.2}  {}",
+            s.start_s,
+            s.end_s,
+            s.p_steer,
+            s.p_throttle,
+            s.p_brake,
+            s.skill.as_deref().unwrap_or("")
         );
     }
     Ok(())

@@ -88,6 +88,8 @@ pub fn run(args: ZpdArgs) -> Result<()> {
     let skills = SkillsFile::parse(&args.skills.display().to_string(), &text)?;
     let processed = crate::each_file::each_file(&args.files, "scoring", |file| {
         let rec = Recording::read(file)?;
+        let world = crate::recording::world(&rec, file, None)?;
+        skills.check_track(&args.skills.display().to_string(), &world.track.id())?;
         let mut by_trial: BTreeMap<u32, (u8, Trace)> = BTreeMap::new();
         for s in &rec.states {
             if (1..=3).contains(&s.stage) {

@@ -23,7 +23,7 @@ pub use forward::{Mode, Pass};
 pub use objective::Losses;
 
 /// What the encoder reads at each step.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Encoding {
     /// Symbols `0..vocabulary`, embedded (the toy task; 0 is EOS and padding).
     Tokens { vocabulary: usize },
@@ -32,7 +32,7 @@ pub enum Encoding {
 }
 
 /// What the decoder reconstructs from a segment's latent, at every step of the segment.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Reconstruction {
     /// The step's symbol, by softmax cross-entropy.
     Tokens { classes: usize },
@@ -58,14 +58,14 @@ impl Reconstruction {
 
 /// The paper's addition: the decoder also predicts each step's language-feedback cluster
 /// psi(s), by cross-entropy weighted `weight`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Language {
     pub clusters: usize,
     pub weight: f64,
 }
 
 /// The latents' distribution, as the authors' `--latent-dist`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Latent {
     /// Gaussian, against N(0, I); evaluation takes the mean.
     Gaussian,
@@ -75,7 +75,7 @@ pub enum Latent {
 }
 
 /// Everything that fixes the model's shape and loss.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Config {
     pub encoding: Encoding,
     pub reconstruction: Reconstruction,
