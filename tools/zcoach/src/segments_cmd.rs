@@ -12,8 +12,13 @@ use zcoach_compile::skills::dataset::{Dataset, Lap};
 use zcoach_compile::skills::discover::{Discovery, Settings, discover};
 use zcoach_compile::skills::model_file::ModelFile;
 use zcoach_compile::skills::readout::{
-    Readout, compression_ratio, latent_clusters, read_out, reconstruction_mse, skills_file,
+    Readout, boundary_alignment, compression_ratio, latent_clusters, read_out, reconstruction_mse,
+    skills_file,
 };
+
+/// |curvature| above which the track is in a corner (1/m: a radius under 200 m), for the
+/// boundary alignment report.
+const CORNER_CURVATURE: f64 = 0.005;
 use zcoach_compile::toy::{ToyRun, train_toy};
 use zcoach_core::feedback::file::FeedbackFile;
 use zcoach_core::feedback::labels::FeedbackMap;
@@ -55,7 +60,7 @@ pub struct DiscoveryArgs {
     resample: f64,
     #[arg(long, default_value_t = 64)]
     hidden: usize,
-    #[arg(long, default_value_t = 5e-3)]
+    #[arg(long, default_value_t = 1e-3)]
     learning_rate: f64,
     /// Weight of the language term.
     #[arg(long, default_value_t = 1.0)]
@@ -69,15 +74,16 @@ pub struct DiscoveryArgs {
     /// Weight of the latents' KL.
     #[arg(long, default_value_t = 0.1)]
     beta_z: f64,
-    /// Gumbel-softmax temperature of the boundaries.
-    #[arg(long, default_value_t = 1.0)]
+    /// Gumbel-softmax temperature of the boundaries (soft boundaries keep their gradient on
+    /// laps of a hundred steps, where 1 saturates them early).
+    #[arg(long, default_value_t = 5.0)]
     temp_b: f64,
     /// Gumbel-softmax temperature of concrete latents.
     #[arg(long, default_value_t = 1.0)]
     temp_z: f64,
     /// Latent distribution: concrete (K discrete skills) or gaussian (skills = k-means
     /// clusters of the segments' latent means).
-    #[arg(long, value_enum, default_value = "concrete")]
+    #[arg(long, value_enum, default_value = "gaussian")]
     latent_dist: LatentDist,
     /// Poisson rate of segment lengths in steps (default: steps per lap over segments).
     #[arg(long)]
@@ -289,6 +295,8 @@ struct Trained {
     clusters: Vec<Option<(u32, f64)>>,
     mse: f64,
     compression: f64,
+    /// Boundaries near a change of braking or curvature, and the share random ones would get.
+    alignment: (f64, f64),
     seconds: f64,
 }
 
@@ -336,6 +344,7 @@ fn train_once(
     Ok(Trained {
         mse: reconstruction_mse(&discovery.model, &dataset, &readout),
         compression: compression_ratio(&readout.laps),
+        alignment: boundary_alignment(&dataset, &readout.laps, CORNER_CURVATURE, 1),
         clusters: latent_clusters(&discovery.model, &readout.skills),
         dataset,
         discovery,
@@ -356,6 +365,10 @@ struct TrainReport {
     seconds: f64,
     reconstruction_mse: f64,
     compression_ratio: f64,
+    /// Share of segment boundaries within one step of a change of braking or curvature.
+    boundaries_near_changes: f64,
+    /// The same share for boundaries placed at random.
+    random_near_changes: f64,
     loss: f64,
 }
 
@@ -408,6 +421,8 @@ fn train(a: TrainArgs) -> Result<()> {
         seconds: t.seconds,
         reconstruction_mse: t.mse,
         compression_ratio: t.compression,
+        boundaries_near_changes: t.alignment.0,
+        random_near_changes: t.alignment.1,
         loss: t.discovery.last.total,
     };
     if a.json {
@@ -444,6 +459,12 @@ fn train(a: TrainArgs) -> Result<()> {
         },
         report.reconstruction_mse,
         report.compression_ratio
+    );
+    println!(
+        "{:.0} % of the boundaries within one step of a change of braking or curvature (random \
+         boundaries: {:.0} %)",
+        100.0 * report.boundaries_near_changes,
+        100.0 * report.random_near_changes
     );
     print_skills(&skills);
     println!("wrote {} and {}", a.out.display(), model_path.display());
@@ -484,6 +505,7 @@ struct CompareRow {
     language: bool,
     reconstruction_mse: f64,
     compression_ratio: f64,
+    boundaries_near_changes: f64,
     iterations: usize,
     seconds: f64,
 }
@@ -502,6 +524,7 @@ fn compare(a: CompareArgs) -> Result<()> {
                 language,
                 reconstruction_mse: t.mse,
                 compression_ratio: t.compression,
+                boundaries_near_changes: t.alignment.0,
                 iterations: t.discovery.iterations,
                 seconds: t.seconds,
             });
@@ -511,14 +534,15 @@ fn compare(a: CompareArgs) -> Result<()> {
         println!("{}", serde_json::to_string(&rows)?);
         return Ok(());
     }
-    println!("seed  language  MSE     compression  iterations  seconds");
+    println!("seed  language  MSE     compression  near changes  iterations  seconds");
     for r in &rows {
         println!(
-            "{:>4}  {:<8}  {:.4}  {:>11.3}  {:>10}  {:>7.1}",
+            "{:>4}  {:<8}  {:.4}  {:>11.3}  {:>11.0}%  {:>10}  {:>7.1}",
             r.seed,
             if r.language { "with" } else { "without" },
             r.reconstruction_mse,
             r.compression_ratio,
+            100.0 * r.boundaries_near_changes,
             r.iterations,
             r.seconds
         );

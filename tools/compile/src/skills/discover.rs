@@ -44,14 +44,14 @@ impl Default for Settings {
             segments: 8,
             latents: 8,
             hidden: 64,
-            learning_rate: 5e-3,
+            learning_rate: 1e-3,
             beta_b: 0.1,
             beta_z: 0.1,
             beta_s: 0.1,
             prior_rate: None,
-            temp_b: 1.0,
+            temp_b: 5.0,
             temp_z: 1.0,
-            gaussian: false,
+            gaussian: true,
             language_weight: 1.0,
             max_iterations: 4000,
             patience: 400,
@@ -131,7 +131,7 @@ pub fn discover(
         }
         let s = smoothed.map_or(l.total, |s| 0.95 * s + 0.05 * l.total);
         smoothed = Some(s);
-        if s < best - settings.min_improvement * best.abs().max(1e-9) {
+        if !best.is_finite() || s < best - settings.min_improvement * best.abs().max(1e-9) {
             best = s;
             best_at = it;
         }
