@@ -1,0 +1,194 @@
+//! Skill discovery end to end on the default track, through the real process set and the CLI:
+//! five expert laps recorded by `zcoach up --input expert`, a student session whose virtual
+//! coach speaks on `coach/feedback`, the feedback clustered, CompILE trained on the laps with
+//! the language term to the plateau, and the skills file read back. Most segment boundaries
+//! must fall near a change of braking or curvature (far more than random boundaries would).
+//! Then the bad inputs: a skills or feedback file from another track, an empty feedback file.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::Duration;
+use zcoach_core::protocol::SkillsFile;
+use zcoach_system_tests::{Up, bin, scratch, short_study, unique_session};
+
+fn zcoach(args: &[&str]) -> Output {
+    Command::new(bin("zcoach"))
+        .args(args)
+        .output()
+        .expect("zcoach runs")
+}
+
+fn ok_json(args: &[&str]) -> serde_json::Value {
+    let o = zcoach(args);
+    assert!(
+        o.status.success(),
+        "zcoach {args:?} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).expect("JSON report")
+}
+
+fn failure(args: &[&str]) -> String {
+    let o = zcoach(args);
+    assert!(!o.status.success(), "zcoach {args:?} should fail");
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn session(out: &Path, participant: &str, extra: &[&str]) -> PathBuf {
+    let mut up = Up::start(out, &unique_session(participant), participant, extra).unwrap();
+    let status = up.wait(Duration::from_secs(300)).unwrap();
+    assert!(status.success(), "{participant}: {:?}", up.lines());
+    up.recording()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn skills_are_learnt_from_expert_laps_with_feedback_and_line_up_with_the_track() {
+    let dir = scratch("skills");
+    let expert_study = dir.join("expert.toml");
+    std::fs::write(
+        &expert_study,
+        "seed = 1\n[trials]\nbaseline = 5\nassisted = 0\nunassisted = 0\npractice = 0\nevaluation = 0\n",
+    )
+    .unwrap();
+    let expert = session(
+        &dir,
+        "EXPERT",
+        &["--study", s(&expert_study), "--input", "expert"],
+    );
+    let student_study = short_study(&dir, 120.0, 60.0, "skill-sa");
+    let student = session(&dir, "P-01", &["--study", s(&student_study)]);
+
+    let feedback = dir.join("feedback.json");
+    let f = ok_json(&[
+        "feedback",
+        "cluster",
+        s(&student),
+        "--out",
+        s(&feedback),
+        "--json",
+    ]);
+    assert!(f["utterances"].as_u64().unwrap() >= 10, "{f}");
+    assert!(f["agreement"]["purity_seen"].as_f64().unwrap() > 0.5, "{f}");
+
+    let skills = dir.join("skills.json");
+    let r = ok_json(&[
+        "segments",
+        "train",
+        "--expert",
+        s(&expert),
+        "--feedback",
+        s(&feedback),
+        "--out",
+        s(&skills),
+        "--json",
+    ]);
+    assert_eq!(r["laps"], 5);
+    assert_eq!(r["language"], true);
+    assert_eq!(r["plateau"], true, "trained to the plateau: {r}");
+    let near = r["boundaries_near_changes"].as_f64().unwrap();
+    let random = r["random_near_changes"].as_f64().unwrap();
+    assert!(
+        near >= 0.6 && near > random + 0.15,
+        "boundaries near braking or curvature changes: {near} (random {random})"
+    );
+    assert!(r["compression_ratio"].as_f64().unwrap() >= 1.0);
+    assert!(r["reconstruction_mse"].as_f64().unwrap() < 1.0);
+
+    // The skills file: every lap's segments, the skills' clusters, the zpd segmentation.
+    let file = SkillsFile::parse("skills.json", &std::fs::read_to_string(&skills).unwrap())
+        .expect("a valid skills file");
+    assert_eq!(file.laps.len(), 5);
+    assert_eq!(file.latents.len(), 8);
+    assert!(file.latents.iter().all(|z| z.cluster.is_some()));
+    assert!(file.segments.len() >= 3 && file.track.is_some());
+    let model = dir.join("skills.json.model.json");
+    assert!(model.exists());
+    let show = zcoach(&["segments", "show", s(&skills)]);
+    assert!(show.status.success());
+    assert!(String::from_utf8_lossy(&show.stdout).contains("zpd segments"));
+    // zpd runs on it for the student.
+    let z = ok_json(&["zpd", "--skills", s(&skills), s(&student), "--json"]);
+    assert!(z.to_string().contains("ranking"), "{z}");
+
+    // A skills file from another track is refused by zpd, rerun and up.
+    let text = std::fs::read_to_string(&skills).unwrap();
+    let name = file.track.as_ref().unwrap().name.clone();
+    let elsewhere = dir.join("elsewhere.json");
+    std::fs::write(
+        &elsewhere,
+        text.replace(&format!("\"name\": \"{name}\""), "\"name\": \"Elsewhere\""),
+    )
+    .unwrap();
+    let e = failure(&["zpd", "--skills", s(&elsewhere), s(&student)]);
+    assert!(e.contains("learnt on Elsewhere"), "{e}");
+    let rrd = dir.join("x.rrd");
+    let e = failure(&[
+        "rerun",
+        s(&student),
+        "--skills",
+        s(&elsewhere),
+        "--save",
+        s(&rrd),
+    ]);
+    assert!(e.contains("learnt on Elsewhere"), "{e}");
+    assert!(!rrd.exists(), "no .rrd left behind");
+    let e = failure(&[
+        "up",
+        "--participant",
+        "P-02",
+        "--out",
+        s(&dir),
+        "--skills",
+        s(&elsewhere),
+    ]);
+    assert!(e.contains("learnt on Elsewhere"), "{e}");
+
+    // Feedback from another track, and an empty feedback file.
+    let fb_text = std::fs::read_to_string(&feedback).unwrap();
+    let fb_elsewhere = dir.join("fb-elsewhere.json");
+    std::fs::write(
+        &fb_elsewhere,
+        fb_text.replace(&format!("\"name\": \"{name}\""), "\"name\": \"Elsewhere\""),
+    )
+    .unwrap();
+    let out2 = dir.join("skills2.json");
+    let e = failure(&[
+        "segments",
+        "train",
+        "--expert",
+        s(&expert),
+        "--feedback",
+        s(&fb_elsewhere),
+        "--out",
+        s(&out2),
+    ]);
+    assert!(e.contains("given on Elsewhere"), "{e}");
+    let empty = dir.join("empty.json");
+    std::fs::write(&empty, "").unwrap();
+    let e = failure(&[
+        "segments",
+        "train",
+        "--expert",
+        s(&expert),
+        "--feedback",
+        s(&empty),
+        "--out",
+        s(&out2),
+    ]);
+    assert!(e.contains("empty file"), "{e}");
+    assert!(!out2.exists(), "nothing written on bad input");
+    // A recording without expert laps.
+    let e = failure(&[
+        "segments",
+        "train",
+        "--expert",
+        s(&feedback),
+        "--out",
+        s(&out2),
+    ]);
+    assert!(e.contains("not an MCAP file"), "{e}");
+}
