@@ -336,5 +336,35 @@ mod tests {
         assert!(words.len() >= 4, "synonyms used: {words:?}");
         assert_eq!(run(4), said);
         assert_ne!(run(5), said);
+        // Misses: the same mistakes without the miss rate are commented on more often, by
+        // about 1 / (1 - 0.3).
+        let mut always = params;
+        always.miss_rate = 0.0;
+        let mut coach = VirtualCoach::new(reference.clone(), always, 4);
+        let mut all = 0usize;
+        for trial in 0..10 {
+            for i in 0..lap.len() {
+                let mut o = observed(
+                    lap,
+                    i,
+                    Controls {
+                        steer: lap.applied.steer[i],
+                        throttle: 1.0,
+                        brake: 0.0,
+                    },
+                );
+                o.trial = trial;
+                o.speed += 5.0;
+                all += coach
+                    .observe(&o)
+                    .is_some_and(|u| u.category != Category::Encouragement)
+                    as usize;
+            }
+        }
+        let kept = mistakes.len() as f64 / all as f64;
+        assert!(
+            (0.55..0.85).contains(&kept),
+            "commented {kept} of the mistakes"
+        );
     }
 }

@@ -227,3 +227,82 @@ fn build_batch(
         labels: feedback.map(|_| labels),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A lap of `n` ticks at 20 Hz whose features ramp.
+    pub(crate) fn lap(n: usize) -> Lap {
+        let f = |k: f64| (0..n).map(|i| k * i as f64).collect::<Vec<_>>();
+        Lap {
+            source: "test.mcap".into(),
+            trial: 3,
+            lap_time: n as f64 * 0.05,
+            period: 0.05,
+            s: f(1.0),
+            x: f(1.0),
+            y: f(0.0),
+            speed: f(0.2),
+            d: f(0.01),
+            curvature: f(1e-4),
+            yaw_rate: f(1e-3),
+            steer: f(1e-3),
+            throttle: (0..n).map(|i| (i % 7) as f64 / 7.0).collect(),
+            brake: (0..n).map(|i| (i % 5 == 0) as u8 as f64).collect(),
+        }
+    }
+
+    #[test]
+    fn laps_become_z_scored_sequences_with_an_end_marker_and_labels() {
+        let laps = vec![lap(200), lap(180)];
+        let feedback =
+            FeedbackMap::new(vec![(Vec2::new(0.0, 0.0), 1), (Vec2::new(150.0, 0.0), 2)]).unwrap();
+        let d = Dataset::new(laps, 1.0, Some(&feedback)).unwrap();
+        // 1 Hz at 20 Hz ticks: every 20th tick.
+        assert_eq!(d.kept[0], (0..200).step_by(20).collect::<Vec<_>>());
+        assert_eq!(d.batch.lengths, vec![11, 10]);
+        assert_eq!(d.batch.steps, 11);
+        let Inputs::Features(f) = &d.batch.inputs else {
+            panic!("features")
+        };
+        // The end marker's flag, and nothing else on it.
+        let end = &f[10 * INPUT_WIDTH..11 * INPUT_WIDTH];
+        assert_eq!(end[INPUT_WIDTH - 1], 1.0);
+        assert!(end[..INPUT_WIDTH - 1].iter().all(|v| *v == 0.0));
+        // z-scored: the speed column has mean 0 over the kept steps.
+        let speed: f64 = (0..2)
+            .flat_map(|r| (0..d.kept[r].len()).map(move |t| (r, t)))
+            .map(|(r, t)| f[(r * 11 + t) * INPUT_WIDTH] as f64)
+            .sum();
+        assert!(speed.abs() < 1e-4, "{speed}");
+        // Labels: the nearest feedback by position (x = tick index).
+        let labels = d.batch.labels.as_ref().unwrap();
+        assert_eq!(labels[0], 1);
+        assert_eq!(labels[9], 2); // tick 180, nearer x = 150
+    }
+
+    #[test]
+    fn bad_laps_are_named_with_the_column_and_tick() {
+        let mut l = lap(100);
+        l.brake[42] = f64::NAN;
+        let e = Dataset::new(vec![lap(100), l], 1.0, None).unwrap_err();
+        assert!(
+            e.contains("test.mcap trial 3") && e.contains("brake") && e.contains("tick 42"),
+            "{e}"
+        );
+        let mut short = lap(100);
+        short.steer.pop();
+        assert!(short.check().unwrap_err().contains("steer has 99 values"));
+        assert!(
+            Dataset::new(vec![], 1.0, None)
+                .unwrap_err()
+                .contains("no expert laps")
+        );
+        assert!(
+            Dataset::new(vec![lap(15)], 1.0, None)
+                .unwrap_err()
+                .contains("only 1 samples at 1 Hz")
+        );
+    }
+}

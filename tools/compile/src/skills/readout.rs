@@ -375,3 +375,47 @@ pub fn boundary_alignment(
         near_steps as f64 / steps.max(1) as f64,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seg(start: usize, end: usize, latent: usize) -> Segment {
+        Segment {
+            start,
+            end,
+            latent,
+            p_z: vec![],
+        }
+    }
+
+    #[test]
+    fn the_compression_ratio_counts_runs_of_the_same_skill() {
+        // 4 segments in 2 runs, and 3 segments in 3 runs: (2 + 1) / 2.
+        let laps = vec![
+            vec![seg(0, 2, 1), seg(2, 4, 1), seg(4, 5, 3), seg(5, 9, 3)],
+            vec![seg(0, 2, 1), seg(2, 4, 2), seg(4, 5, 1)],
+        ];
+        assert_eq!(compression_ratio(&laps), 1.5);
+        assert_eq!(compression_ratio(&[]), 0.0);
+    }
+
+    #[test]
+    fn gaussian_skills_are_clusters_of_latents_with_soft_membership() {
+        let means = vec![
+            vec![0.0, 0.0],
+            vec![0.1, 0.0],
+            vec![5.0, 5.0],
+            vec![5.1, 5.0],
+        ];
+        let (p, centres) = gaussian_skills(&means, 2, 1);
+        assert_eq!(centres.len(), 2);
+        for row in &p {
+            assert!((row.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+        }
+        let argmax = |r: &Vec<f64>| crate::model::forward::argmax(r);
+        assert_eq!(argmax(&p[0]), argmax(&p[1]));
+        assert_ne!(argmax(&p[0]), argmax(&p[2]));
+        assert!(p[0][argmax(&p[0])] > 0.99);
+    }
+}
