@@ -3,6 +3,7 @@
 //! alone. `scripts/bench_compile_toy.sh` compares the whole run with the authors' PyTorch.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use zcoach_compile::denormals::flushed;
 use zcoach_compile::model::{Batch, CompIle, Config, Mode};
 use zcoach_compile::toy::ToyBatch;
 use zcoach_compile::train::Trainer;
@@ -13,7 +14,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("compile_toy_batch_512");
     g.sample_size(10);
     g.bench_function("forward_eval", |b| {
-        b.iter(|| std::hint::black_box(model.forward(&batch, Mode::Eval)))
+        b.iter(|| std::hint::black_box(flushed(|| model.forward(&batch, Mode::Eval))))
     });
     for threads in [1, 2] {
         let mut trainer = Trainer::new(model.clone(), 1e-2, 3).with_threads(threads);

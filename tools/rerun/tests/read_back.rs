@@ -44,6 +44,7 @@ fn the_sample_session_reads_back_with_every_entity() {
             ]}"#,
         )
         .unwrap();
+        zcoach_rerun::log_expert_skills(&rec, &skills).unwrap();
         let extras = SessionExtras {
             period: 0.05,
             spectra: vec![(0, amplitude_spectrum(&steer, 0.05))],
@@ -71,6 +72,7 @@ fn the_sample_session_reads_back_with_every_entity() {
     for e in [
         "/track/edges",
         "/track/expert_line",
+        "/track/expert_skills",
         "/spectra/expert",
         "/zpd/P-05",
         "/spectra/P-05/trial_00",
