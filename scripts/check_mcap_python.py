@@ -46,6 +46,12 @@ def check(zcoach, path):
             if r["log_time"] != message.log_time:
                 problems.append(f"{key}: log time {message.log_time} vs {r['log_time']}")
             py = fields_of(decoded)
+            # zcoach prints NUL-padded text fields (uint8[N], e.g. the feedback's text) as
+            # text: compare them as the UTF-8 up to the first NUL.
+            for k, v in r["message"].items():
+                if isinstance(v, str) and isinstance(py.get(k), list):
+                    raw = bytes(py[k])
+                    py[k] = raw[: raw.index(0) if 0 in raw else len(raw)].decode("utf-8")
             if py != r["message"]:
                 diff = {k: (py.get(k), r["message"].get(k)) for k in set(py) | set(r["message"]) if py.get(k) != r["message"].get(k)}
                 problems.append(f"{key}: fields differ (python, rust): {diff}")
