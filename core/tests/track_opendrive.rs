@@ -163,3 +163,22 @@ fn a_gap_between_roads_is_an_error() {
         "{msg}"
     );
 }
+
+#[test]
+fn a_circuit_is_identified_by_its_name_or_file_and_its_length() {
+    let zpark = Track::default_circuit().id();
+    assert_eq!(zpark.name, "Z-Park");
+    let text = zcoach_core::track::DEFAULT_TRACK_XODR.replace("name=\"Z-Park\"", "name=\"\"");
+    let unnamed = Track::from_xodr("some/dir/Loop.xodr", &text).unwrap().id();
+    assert_eq!(
+        unnamed.name, "Loop",
+        "the file's stem when the header names none"
+    );
+    assert!((unnamed.length_m - zpark.length_m).abs() < 1e-9);
+    assert!(!unnamed.matches(&zpark));
+    let shorter = zcoach_core::track::TrackId {
+        length_m: zpark.length_m - 3.0,
+        ..zpark.clone()
+    };
+    assert!(!shorter.matches(&zpark) && zpark.matches(&zpark));
+}

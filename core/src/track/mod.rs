@@ -228,9 +228,17 @@ impl Track {
         &self.centre
     }
 
+    /// The circuit's name (the file's stem when its header names none) and length.
     pub fn id(&self) -> TrackId {
+        let name = if self.name.trim().is_empty() {
+            std::path::Path::new(&self.source)
+                .file_stem()
+                .map_or_else(|| self.source.clone(), |s| s.to_string_lossy().into_owned())
+        } else {
+            self.name.clone()
+        };
         TrackId {
-            name: self.name.clone(),
+            name,
             length_m: self.length(),
         }
     }
