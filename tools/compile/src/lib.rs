@@ -1,14 +1,16 @@
 //! # zcoach-compile
 //!
-//! CompILE (compositional imitation learning and execution) for Z-COACH's skill discovery,
-//! issue 5. Built on hand-written layers with analytic gradients over `matrixmultiply`'s
-//! packed matrix kernels, every gradient checked against finite differences in the tests.
-//! So far: the matrix products ([`gemm`]), the LSTM layer of the encoder with CompILE's state
-//! mask ([`lstm`]), the embedding, dense layers, ReLU and weighted softmax cross-entropy
-//! ([`layers`]), Gumbel-softmax and Gaussian samples, the KL terms, the Poisson length prior
-//! and the log cumulative sum of the masks ([`distributions`]), the Adam optimiser ([`adam`])
-//! and the reference toy task's data ([`toy`]); the
-//! boundary and latent heads, the decoder, the loss and training follow.
+//! CompILE (compositional imitation learning and execution, Kipf et al. 2019) for Z-COACH's
+//! skill discovery, with the paper's language term. Hand-written layers with analytic
+//! gradients over `matrixmultiply`'s packed matrix kernels, every gradient checked against
+//! finite differences in the tests; linked by the CLI only, never by a process binary.
+//!
+//! - [`gemm`], [`lstm`], [`layers`], [`distributions`], [`adam`]: the parts.
+//! - [`model`]: the model (configuration, forward pass, loss and gradient, evaluation).
+//! - [`train`]: training steps over all cores; [`denormals`]: subnormals flushed meanwhile.
+//! - [`toy`]: the reference toy task and its training run.
+//! - [`skills`]: expert laps as sequences, training to the plateau, the read-out of segments
+//!   and skills, the model file.
 
 pub mod adam;
 pub mod denormals;
