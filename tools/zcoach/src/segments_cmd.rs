@@ -99,6 +99,10 @@ pub struct DiscoveryArgs {
     /// Print the losses every N iterations (to stderr).
     #[arg(long)]
     log_every: Option<usize>,
+    /// Train this many times from different seeds and keep the model with the lowest
+    /// evaluation loss.
+    #[arg(long, default_value_t = 1)]
+    restarts: usize,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -300,7 +304,42 @@ struct Trained {
     seconds: f64,
 }
 
+/// Trains `--restarts` times (seeds `seed`, `seed + 1000`, ...) and keeps the model with the
+/// lowest evaluation-mode loss: CompILE's segmentation depends on where training starts.
 fn train_once(
+    inputs: &Inputs,
+    a: &DiscoveryArgs,
+    seed: u64,
+    language: bool,
+    bar_message: &'static str,
+) -> Result<Trained> {
+    let mut best: Option<(f64, Trained)> = None;
+    let mut seconds = 0.0;
+    for r in 0..a.restarts.max(1) as u64 {
+        let t = train_one(
+            inputs,
+            a,
+            seed.wrapping_add(1000 * r),
+            language,
+            bar_message,
+        )?;
+        seconds += t.seconds;
+        let loss = t
+            .discovery
+            .model
+            .losses(&t.dataset.batch, &t.readout.pass)
+            .total;
+        if best.as_ref().is_none_or(|b| loss < b.0) {
+            best = Some((loss, t));
+        }
+    }
+    let mut kept = best.expect("at least one run").1;
+    // The time of all the runs, not only the kept one's.
+    kept.seconds = seconds;
+    Ok(kept)
+}
+
+fn train_one(
     inputs: &Inputs,
     a: &DiscoveryArgs,
     seed: u64,
