@@ -34,6 +34,17 @@ fn failure(args: &[&str]) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// A copy of a JSON file learnt on the track named `name`, said to be from "Elsewhere".
+fn from_elsewhere(file: &Path, name: &str, copy: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(file).unwrap();
+    std::fs::write(
+        copy,
+        text.replace(&format!("\"name\": \"{name}\""), "\"name\": \"Elsewhere\""),
+    )
+    .unwrap();
+    copy.to_path_buf()
+}
+
 fn session(out: &Path, participant: &str, extra: &[&str]) -> PathBuf {
     let mut up = Up::start(out, &unique_session(participant), participant, extra).unwrap();
     let status = up.wait(Duration::from_secs(300)).unwrap();
@@ -115,14 +126,8 @@ fn skills_are_learnt_from_expert_laps_with_feedback_and_line_up_with_the_track()
     assert!(z.to_string().contains("ranking"), "{z}");
 
     // A skills file from another track is refused by zpd, rerun and up.
-    let text = std::fs::read_to_string(&skills).unwrap();
     let name = file.track.as_ref().unwrap().name.clone();
-    let elsewhere = dir.join("elsewhere.json");
-    std::fs::write(
-        &elsewhere,
-        text.replace(&format!("\"name\": \"{name}\""), "\"name\": \"Elsewhere\""),
-    )
-    .unwrap();
+    let elsewhere = from_elsewhere(&skills, &name, &dir.join("elsewhere.json"));
     let e = failure(&["zpd", "--skills", s(&elsewhere), s(&student)]);
     assert!(e.contains("learnt on Elsewhere"), "{e}");
     let rrd = dir.join("x.rrd");
@@ -147,48 +152,28 @@ fn skills_are_learnt_from_expert_laps_with_feedback_and_line_up_with_the_track()
     ]);
     assert!(e.contains("learnt on Elsewhere"), "{e}");
 
-    // Feedback from another track, and an empty feedback file.
-    let fb_text = std::fs::read_to_string(&feedback).unwrap();
-    let fb_elsewhere = dir.join("fb-elsewhere.json");
-    std::fs::write(
-        &fb_elsewhere,
-        fb_text.replace(&format!("\"name\": \"{name}\""), "\"name\": \"Elsewhere\""),
-    )
-    .unwrap();
-    let out2 = dir.join("skills2.json");
-    let e = failure(&[
-        "segments",
-        "train",
-        "--expert",
-        s(&expert),
-        "--feedback",
-        s(&fb_elsewhere),
-        "--out",
-        s(&out2),
-    ]);
-    assert!(e.contains("given on Elsewhere"), "{e}");
+    // Feedback from another track, an empty feedback file, a file that is not a recording:
+    // refused, and nothing written.
+    let fb_elsewhere = from_elsewhere(&feedback, &name, &dir.join("fb-elsewhere.json"));
     let empty = dir.join("empty.json");
     std::fs::write(&empty, "").unwrap();
-    let e = failure(&[
-        "segments",
-        "train",
-        "--expert",
-        s(&expert),
-        "--feedback",
-        s(&empty),
-        "--out",
-        s(&out2),
-    ]);
-    assert!(e.contains("empty file"), "{e}");
-    assert!(!out2.exists(), "nothing written on bad input");
-    // A recording without expert laps.
-    let e = failure(&[
-        "segments",
-        "train",
-        "--expert",
-        s(&feedback),
-        "--out",
-        s(&out2),
-    ]);
-    assert!(e.contains("not an MCAP file"), "{e}");
+    let out2 = dir.join("skills2.json");
+    for (expert_file, feedback_file, expected) in [
+        (&expert, &fb_elsewhere, "given on Elsewhere"),
+        (&expert, &empty, "empty file"),
+        (&feedback, &feedback, "not an MCAP file"),
+    ] {
+        let e = failure(&[
+            "segments",
+            "train",
+            "--expert",
+            s(expert_file),
+            "--feedback",
+            s(feedback_file),
+            "--out",
+            s(&out2),
+        ]);
+        assert!(e.contains(expected), "{e}");
+        assert!(!out2.exists(), "nothing written on bad input");
+    }
 }

@@ -301,7 +301,7 @@ mod tests {
             ..CoachParams::default()
         };
         // Late on the brakes everywhere: full throttle, no brake, the whole lap, ten times.
-        let run = |seed: u64| {
+        let run_with = |params: CoachParams, seed: u64| {
             let mut coach = VirtualCoach::new(reference.clone(), params, seed);
             let mut said = Vec::new();
             for trial in 0..10 {
@@ -322,6 +322,7 @@ mod tests {
             }
             said
         };
+        let run = |seed: u64| run_with(params, seed);
         let said = run(4);
         let mistakes: Vec<&Utterance> = said
             .iter()
@@ -340,27 +341,10 @@ mod tests {
         // about 1 / (1 - 0.3).
         let mut always = params;
         always.miss_rate = 0.0;
-        let mut coach = VirtualCoach::new(reference.clone(), always, 4);
-        let mut all = 0usize;
-        for trial in 0..10 {
-            for i in 0..lap.len() {
-                let mut o = observed(
-                    lap,
-                    i,
-                    Controls {
-                        steer: lap.applied.steer[i],
-                        throttle: 1.0,
-                        brake: 0.0,
-                    },
-                );
-                o.trial = trial;
-                o.speed += 5.0;
-                all += coach
-                    .observe(&o)
-                    .is_some_and(|u| u.category != Category::Encouragement)
-                    as usize;
-            }
-        }
+        let all = run_with(always, 4)
+            .iter()
+            .filter(|u| u.category != Category::Encouragement)
+            .count();
         let kept = mistakes.len() as f64 / all as f64;
         assert!(
             (0.55..0.85).contains(&kept),

@@ -10,9 +10,6 @@ use zcoach_runtime::convert::student_controls;
 use zcoach_schemas::text::pack_lossy;
 use zcoach_schemas::{CoachFeedback, SimState, StudentInput};
 
-/// States kept waiting for their student command at most this many ticks.
-const STATE_WINDOW: u64 = 4096;
-
 pub struct Voice {
     coach: VirtualCoach,
     states: BTreeMap<u64, SimState>,
@@ -34,11 +31,18 @@ impl Voice {
 
     /// The student's command of a tick: the coach watches that tick.
     pub fn student(&mut self, u: &StudentInput) -> Result<()> {
+        // Commands come in tick order: a state older than this one never gets its command (a
+        // tick a restarted process skipped), so it goes.
+        while self
+            .states
+            .first_key_value()
+            .is_some_and(|(&t, _)| t < u.tick)
+        {
+            self.states.pop_first();
+        }
         let Some(s) = self.states.remove(&u.tick) else {
             return Ok(());
         };
-        // Older states never got their command (a skipped tick): drop them.
-        self.states = self.states.split_off(&u.tick.saturating_sub(STATE_WINDOW));
         let observed = Observed {
             tick: s.tick,
             trial: s.trial,

@@ -1,5 +1,5 @@
 //! The small layers around the LSTM: embedding, dense (linear) layer, ReLU, and the softmax
-//! cross-entropy of the decoder's predictions, each with its analytic gradient (checked against
+//! the decoder's cross-entropies use, each with its analytic gradient (checked against
 //! central finite differences in the tests). Row-major `rows x features` activations.
 
 use crate::gemm::{Op, Real, gemm};
@@ -138,41 +138,22 @@ impl<T: Real> Embedding<T> {
     }
 }
 
-/// Softmax cross-entropy of `rows x classes` logits against `targets`, each row weighted by
-/// `weights` (CompILE weights a step by its soft segment membership). Returns the weighted sum
-/// of the negative log-likelihoods and the logits' gradient.
-pub fn softmax_cross_entropy<T: Real>(
-    logits: &[T],
-    classes: usize,
-    targets: &[u32],
-    weights: &[T],
-) -> (T, Vec<T>) {
-    let rows = targets.len();
-    assert_eq!(logits.len(), rows * classes, "logits of {rows} x {classes}");
-    assert_eq!(weights.len(), rows, "one weight per row");
-    let mut loss = T::ZERO;
-    let mut grad = vec![T::ZERO; logits.len()];
-    for r in 0..rows {
-        let row = &logits[r * classes..(r + 1) * classes];
-        let max = row
-            .iter()
-            .copied()
-            .fold(row[0], |m, v| if v > m { v } else { m });
-        let mut sum = T::ZERO;
-        for &v in row {
-            sum += (v - max).exp();
-        }
-        let log_sum = sum.ln() + max;
-        let t = targets[r] as usize;
-        assert!(t < classes, "target {t} outside {classes} classes");
-        loss += weights[r] * (log_sum - row[t]);
-        let g = &mut grad[r * classes..(r + 1) * classes];
-        for (k, (gk, &v)) in g.iter_mut().zip(row).enumerate() {
-            let p = (v - log_sum).exp();
-            *gk = weights[r] * (p - if k == t { T::ONE } else { T::ZERO });
-        }
+/// The softmax of a row written into `p`, and the row's `ln sum exp` (so that a class's
+/// negative log-likelihood is `lse - row[class]` and its gradient `p - onehot`).
+pub fn softmax_log_sum<T: Real>(row: &[T], p: &mut [T]) -> T {
+    let max = row
+        .iter()
+        .copied()
+        .fold(row[0], |m, v| if v > m { v } else { m });
+    let mut sum = T::ZERO;
+    for (pi, &v) in p.iter_mut().zip(row) {
+        *pi = (v - max).exp();
+        sum += *pi;
     }
-    (loss, grad)
+    for pi in p.iter_mut() {
+        *pi = *pi / sum;
+    }
+    sum.ln() + max
 }
 
 #[cfg(test)]
@@ -181,7 +162,7 @@ mod tests {
     use crate::testing::{assert_gradient, signed as noise};
 
     #[test]
-    fn linear_relu_and_cross_entropy_gradients_agree_with_finite_differences() {
+    fn linear_and_relu_gradients_agree_with_finite_differences() {
         let (rows, input, hidden, classes) = (4, 3, 5, 6);
         let mut rnd = noise(11);
         let l1 = Linear::new(input, hidden, &mut rnd);
@@ -189,19 +170,17 @@ mod tests {
         l1.b = (0..hidden).map(|_| rnd()).collect();
         let l2 = Linear::new(hidden, classes, &mut rnd);
         let x: Vec<f64> = (0..rows * input).map(|_| rnd()).collect();
-        let targets = [0u32, 5, 2, 2];
-        let weights = [1.0, 0.5, 0.25, 2.0];
-        // loss(x, l1, l2) = CE(l2(relu(l1(x)))).
+        let r: Vec<f64> = (0..rows * classes).map(|_| rnd()).collect();
+        // loss(x, l1, l2) = <l2(relu(l1(x))), R>.
         let loss = |l1: &Linear<f64>, l2: &Linear<f64>, x: &[f64]| {
             let mut h = l1.forward(x, rows);
             relu(&mut h);
             let y = l2.forward(&h, rows);
-            softmax_cross_entropy(&y, classes, &targets, &weights).0
+            y.iter().zip(&r).map(|(a, b)| a * b).sum::<f64>()
         };
         let mut h = l1.forward(&x, rows);
         relu(&mut h);
-        let y = l2.forward(&h, rows);
-        let (_, dy) = softmax_cross_entropy(&y, classes, &targets, &weights);
+        let dy = r.clone();
         let g2 = l2.backward(&h, &dy, rows);
         let mut dh = g2.x.clone();
         relu_backward(&h, &mut dh);
@@ -275,12 +254,13 @@ mod tests {
     }
 
     #[test]
-    fn cross_entropy_is_the_negative_log_softmax() {
-        let logits = [0.0, 0.0, 0.0, 1000.0, 0.0, 0.0];
-        let (l, g) = softmax_cross_entropy(&logits, 3, &[1, 0], &[1.0, 1.0]);
-        // Row 1: uniform over 3, NLL ln 3. Row 2: all mass on class 0 (stable at 1000).
-        assert!((l - 3f64.ln()).abs() < 1e-12, "{l}");
-        assert!((g[0] - 1.0 / 3.0).abs() < 1e-12 && (g[1] + 2.0 / 3.0).abs() < 1e-12);
-        assert!(g[3].abs() < 1e-12 && g[4].abs() < 1e-12);
+    fn softmax_and_log_sum_have_their_defining_values() {
+        let mut p = [0.0; 3];
+        // Uniform over 3: ln sum exp = ln 3.
+        let lse = softmax_log_sum(&[0.0, 0.0, 0.0], &mut p);
+        assert!((lse - 3f64.ln()).abs() < 1e-12 && (p[1] - 1.0 / 3.0).abs() < 1e-12);
+        // All mass on the first, stable at 1000.
+        let lse = softmax_log_sum(&[1000.0, 0.0, 0.0], &mut p);
+        assert!((lse - 1000.0).abs() < 1e-9 && p[0] > 1.0 - 1e-12 && p[1] < 1e-300);
     }
 }

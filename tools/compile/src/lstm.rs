@@ -175,6 +175,7 @@ impl<T: Real> Lstm<T> {
         let mut gates = projected.to_vec();
         let mut tanh_c = vec![T::ZERO; steps * bh];
         let mut c_unmasked = vec![T::ZERO; if mask.is_some() { steps * bh } else { 0 }];
+        let mut scratch = vec![T::ZERO; h_n];
         for t in 0..steps {
             let z = &mut gates[t * batch * g4..(t + 1) * batch * g4];
             let (h_prev, h_rest) = h.split_at_mut((t + 1) * bh);
@@ -210,18 +211,20 @@ impl<T: Real> Lstm<T> {
                     &mut h_new[row.clone()],
                     &mut tanh_t[row.clone()],
                 );
+                // The cell state before the mask is kept for the backward pass when there is
+                // a mask; without one it goes to a scratch row.
+                let cu = if mask.is_some() {
+                    &mut c_unmasked[t * bh + row.start..t * bh + row.end]
+                } else {
+                    &mut scratch[..]
+                };
                 for j in 0..h_n {
                     let cv = zf[j] * cp[j] + zi[j] * zg[j];
                     let th = cv.tanh();
+                    cu[j] = cv;
                     tc[j] = th;
                     cn[j] = mv * cv;
                     hn[j] = mv * zo[j] * th;
-                }
-                if mask.is_some() {
-                    let cu = &mut c_unmasked[t * bh + row.start..t * bh + row.end];
-                    for j in 0..h_n {
-                        cu[j] = zf[j] * cp[j] + zi[j] * zg[j];
-                    }
                 }
             }
         }

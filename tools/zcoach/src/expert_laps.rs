@@ -12,20 +12,12 @@ use zcoach_recording::Recording;
 /// The laps of `files`, all on one track (which is returned).
 pub fn read(files: &[PathBuf], track: Option<&Path>) -> Result<(Track, Vec<Lap>)> {
     let mut found: Option<Track> = None;
+    let mut same_track = crate::recording::SameTrack::default();
     let mut laps = Vec::new();
     let processed = crate::each_file::each_file(files, "reading", |f| {
         let rec = Recording::read(f)?;
         let world = crate::recording::world(&rec, f, track)?;
-        if let Some(t) = &found
-            && !t.id().matches(&world.track.id())
-        {
-            bail!(
-                "{}: recorded on {}, the others on {}",
-                f.display(),
-                world.track.id(),
-                t.id()
-            );
-        }
+        same_track.check(f, &world.track)?;
         let practice: Vec<u32> = rec
             .commands
             .iter()
@@ -84,9 +76,7 @@ pub fn read(files: &[PathBuf], track: Option<&Path>) -> Result<(Track, Vec<Lap>)
         if laps.len() == before {
             bail!("{}: no completed lap in any trial", f.display());
         }
-        if found.is_none() {
-            found = Some(world.track.clone());
-        }
+        found.get_or_insert_with(|| world.track.clone());
         Ok(())
     });
     processed.outcome("read")?;

@@ -70,57 +70,44 @@ pub fn run(command: FeedbackCommand) -> Result<()> {
     }
 }
 
-/// The utterances of a set of recordings, and the track they were made on.
+/// The utterances of a set of recordings (cluster 0 until clustered), the category of what
+/// was said for each, and the track they were made on.
 struct Collected {
     track: TrackId,
-    utterances: Vec<(ClusteredUtterance, Option<Category>, Option<Category>)>,
+    utterances: Vec<ClusteredUtterance>,
+    said: Vec<Option<Category>>,
 }
 
 fn collect(files: &[PathBuf], track: Option<&Path>) -> Result<Collected> {
-    let mut out: Option<Collected> = None;
+    let mut same_track = crate::recording::SameTrack::default();
+    let (mut utterances, mut said) = (Vec::new(), Vec::new());
     let processed = crate::each_file::each_file(files, "reading", |f| {
         let rec = Recording::read(f)?;
         let world = crate::recording::world(&rec, f, track)?;
-        let id = world.track.id();
-        let participant = rec
-            .metadata
-            .get("session")
-            .and_then(|m| m.get("participant"))
-            .cloned()
-            .unwrap_or_default();
-        let c = out.get_or_insert_with(|| Collected {
-            track: id.clone(),
-            utterances: Vec::new(),
-        });
-        if !c.track.matches(&id) {
-            bail!(
-                "{}: recorded on {id}, the others on {}",
-                f.display(),
-                c.track
-            );
-        }
+        same_track.check(f, &world.track)?;
+        let participant = rec.meta("session", "participant").unwrap_or_default();
         for m in &rec.feedback {
-            let category = Category::from_code(m.category);
-            c.utterances.push((
-                ClusteredUtterance {
-                    participant: participant.clone(),
-                    trial: m.trial,
-                    tick: m.tick,
-                    s: m.s,
-                    x: m.x,
-                    y: m.y,
-                    text: unpack(&m.text),
-                    cluster: 0,
-                    category,
-                },
-                category,
-                Category::from_code(m.said),
-            ));
+            utterances.push(ClusteredUtterance {
+                participant: participant.to_string(),
+                trial: m.trial,
+                tick: m.tick,
+                s: m.s,
+                x: m.x,
+                y: m.y,
+                text: unpack(&m.text),
+                cluster: 0,
+                category: Category::from_code(m.category),
+            });
+            said.push(Category::from_code(m.said));
         }
         Ok(())
     });
     processed.outcome("read")?;
-    let c = out.context("no recording could be read")?;
+    let c = Collected {
+        track: same_track.track().context("no recording could be read")?,
+        utterances,
+        said,
+    };
     if c.utterances.is_empty() {
         bail!("the recordings hold no coach/feedback messages: nothing to cluster");
     }
@@ -139,7 +126,7 @@ fn prompt_text(n: usize) -> String {
 
 fn prompt(a: PromptArgs) -> Result<()> {
     let c = collect(&a.files, None)?;
-    let texts: BTreeSet<&str> = c.utterances.iter().map(|u| u.0.text.as_str()).collect();
+    let texts: BTreeSet<&str> = c.utterances.iter().map(|u| u.text.as_str()).collect();
     println!("{}", prompt_text(a.clusters));
     println!(
         "Answer with one JSON object: {{\"clusters\": {{\"<feedback>\": \"<cluster id>\", ...}}, \
@@ -207,7 +194,7 @@ fn cluster(a: ClusterArgs) -> Result<()> {
     if a.clusters == 0 {
         bail!("--clusters must be at least 1");
     }
-    let c = collect(&a.files, a.track.as_deref())?;
+    let mut c = collect(&a.files, a.track.as_deref())?;
     let (clustering, method) = match &a.mapping {
         Some(p) => (read_mapping(p)?, format!("mapping:{}", p.display())),
         None => {
@@ -215,8 +202,8 @@ fn cluster(a: ClusterArgs) -> Result<()> {
                 .utterances
                 .iter()
                 .map(|u| Said {
-                    text: u.0.text.clone(),
-                    lap_fraction: Some(u.0.s / c.track.length_m),
+                    text: u.text.clone(),
+                    lap_fraction: Some(u.s / c.track.length_m),
                 })
                 .collect();
             (
@@ -226,16 +213,13 @@ fn cluster(a: ClusterArgs) -> Result<()> {
             )
         }
     };
-    let mut utterances = Vec::with_capacity(c.utterances.len());
-    for (u, _, _) in &c.utterances {
+    for u in &mut c.utterances {
         let Some(&k) = clustering.of_text.get(&u.text) else {
             bail!("the mapping gives no cluster for \"{}\"", u.text);
         };
-        utterances.push(ClusteredUtterance {
-            cluster: k as u32,
-            ..u.clone()
-        });
+        u.cluster = k as u32;
     }
+    let utterances = c.utterances;
     let clusters: Vec<ClusterInfo> = clustering
         .descriptions
         .iter()
@@ -246,10 +230,13 @@ fn cluster(a: ClusterArgs) -> Result<()> {
             size: utterances.iter().filter(|u| u.cluster == k as u32).count(),
         })
         .collect();
-    let agreement = (c.utterances.iter().all(|u| u.1.is_some() && u.2.is_some())).then(|| {
+    let seen: Option<Vec<usize>> = utterances
+        .iter()
+        .map(|u| u.category.map(|k| k as usize))
+        .collect();
+    let said: Option<Vec<usize>> = c.said.iter().map(|k| k.map(|k| k as usize)).collect();
+    let agreement = seen.zip(said).map(|(seen, said)| {
         let got: Vec<usize> = utterances.iter().map(|u| u.cluster as usize).collect();
-        let seen: Vec<usize> = c.utterances.iter().map(|u| u.1.unwrap() as usize).collect();
-        let said: Vec<usize> = c.utterances.iter().map(|u| u.2.unwrap() as usize).collect();
         Agreement {
             ari_seen: adjusted_rand_index(&got, &seen),
             purity_seen: purity(&got, &seen),

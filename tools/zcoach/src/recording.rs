@@ -90,3 +90,31 @@ pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Res
     WORLDS.with(|c| c.borrow_mut().insert(key, world.clone()));
     Ok(world)
 }
+
+/// The track of the first recording of a command, and the check that every later one was made
+/// on it (analyses that pool recordings need one circuit).
+#[derive(Default)]
+pub struct SameTrack(Option<zcoach_core::track::TrackId>);
+
+impl SameTrack {
+    pub fn check(&mut self, file: &Path, track: &Track) -> Result<()> {
+        let id = track.id();
+        match &self.0 {
+            Some(first) if !first.matches(&id) => {
+                anyhow::bail!(
+                    "{}: recorded on {id}, the others on {first}",
+                    file.display()
+                )
+            }
+            Some(_) => Ok(()),
+            None => {
+                self.0 = Some(id);
+                Ok(())
+            }
+        }
+    }
+
+    pub fn track(self) -> Option<zcoach_core::track::TrackId> {
+        self.0
+    }
+}

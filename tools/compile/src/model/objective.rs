@@ -17,7 +17,7 @@ use crate::distributions::{
     softmax,
 };
 use crate::gemm::Real;
-use crate::layers::{Linear, LinearGradients, relu_backward};
+use crate::layers::{Linear, LinearGradients, relu_backward, softmax_log_sum};
 
 /// The loss and its parts, each averaged over the batch's sequences.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,41 +33,39 @@ pub struct Losses {
     pub kl_b: f64,
 }
 
-/// `ln sum exp` of a row, and the row's softmax written into `p`.
-fn log_softmax_parts<T: Real>(row: &[T], p: &mut [T]) -> T {
-    let max = row
-        .iter()
-        .copied()
-        .fold(row[0], |m, v| if v > m { v } else { m });
-    let mut sum = T::ZERO;
-    for (pi, &v) in p.iter_mut().zip(row) {
-        *pi = (v - max).exp();
-        sum += *pi;
-    }
-    for pi in p.iter_mut() {
-        *pi = *pi / sum;
-    }
-    sum.ln() + max
+/// A segment's soft membership and its factors.
+struct SegmentWeights<'p, T> {
+    weights: Vec<T>,
+    /// `1 - cumsum(b)`.
+    remaining: Vec<T>,
+    previous_mask: Option<&'p [T]>,
 }
 
 impl<T: Real> CompIle<T> {
-    /// Each sequence's soft membership of segment `seg`, `rows x steps`.
-    fn segment_weights(&self, pass: &Pass<T>, seg: usize) -> Vec<T> {
+    /// Each sequence's soft membership of segment `seg` (`rows x steps`): `(1 - cumsum b) *
+    /// previous mask`, with its first factor (which the gradient needs) and the mask.
+    fn segment_weights<'p>(&self, pass: &'p Pass<T>, seg: usize) -> SegmentWeights<'p, T> {
         let s = pass.steps;
-        let mut w = Vec::with_capacity(pass.rows * s);
+        let mut weights = Vec::with_capacity(pass.rows * s);
+        let mut remaining = Vec::with_capacity(pass.rows * s);
         let b = &pass.segments[seg].b;
-        let prev = seg
+        let previous_mask = seg
             .checked_sub(1)
             .and_then(|p| pass.segments[p].mask.as_deref());
         for r in 0..pass.rows {
             let mut cum = T::ZERO;
             for t in 0..s {
                 cum += b[r * s + t];
-                let m = prev.map_or(T::ONE, |m| m[r * s + t]);
-                w.push((T::ONE - cum) * m);
+                let m = previous_mask.map_or(T::ONE, |m| m[r * s + t]);
+                remaining.push(T::ONE - cum);
+                weights.push((T::ONE - cum) * m);
             }
         }
-        w
+        SegmentWeights {
+            weights,
+            remaining,
+            previous_mask,
+        }
     }
 
     /// The costs of step `t` of sequence `r` under the prediction `pred`: (reconstruction,
@@ -88,7 +86,7 @@ impl<T: Real> CompIle<T> {
         let rec = match (&batch.targets, self.config.reconstruction) {
             (Targets::Tokens(tokens), Reconstruction::Tokens { classes }) => {
                 let target = tokens[at] as usize;
-                let lse = log_softmax_parts(&pred[..classes], &mut scratch[..classes]);
+                let lse = softmax_log_sum(&pred[..classes], &mut scratch[..classes]);
                 if let Some((g, scale)) = grad.as_mut() {
                     for k in 0..classes {
                         let one = if k == target { T::ONE } else { T::ZERO };
@@ -131,7 +129,7 @@ impl<T: Real> CompIle<T> {
                 let n = language.clusters;
                 let label = labels[at] as usize;
                 let logits = &pred[rec_width..rec_width + n];
-                let lse = log_softmax_parts(logits, &mut scratch[..n]);
+                let lse = softmax_log_sum(logits, &mut scratch[..n]);
                 if let Some((g, scale)) = grad.as_mut() {
                     let s = *scale * T::from_f64(language.weight);
                     for k in 0..n {
@@ -175,7 +173,7 @@ impl<T: Real> CompIle<T> {
         let (mut rec, mut lang, mut kl_z) = (0.0, 0.0, 0.0);
         let width = cfg.output_width();
         for (seg, sp) in pass.segments.iter().enumerate() {
-            let w = self.segment_weights(pass, seg);
+            let w = self.segment_weights(pass, seg).weights;
             for r in 0..rows {
                 let pred = &sp.prediction[r * width..(r + 1) * width];
                 for t in 0..steps - 1 {
@@ -191,6 +189,12 @@ impl<T: Real> CompIle<T> {
         } else {
             0.0
         };
+        self.assemble(rows, rec, lang, kl_z, kl_b)
+    }
+
+    /// The losses from their sums over the batch's `rows` sequences.
+    fn assemble(&self, rows: usize, rec: f64, lang: f64, kl_z: f64, kl_b: f64) -> Losses {
+        let cfg = &self.config;
         let n = rows as f64;
         let (rec, lang, kl_z, kl_b) = (rec / n, lang / n, kl_z / n, kl_b / n);
         Losses {
@@ -247,10 +251,13 @@ impl<T: Real> CompIle<T> {
         // Running sum over k >= seg of the gradients of the masks' logs.
         let mut d_log_mask_sum = vec![T::ZERO; rows * steps];
         let mut scratch = vec![T::ZERO; width];
+        // The loss's sums, gathered on the way (`losses` gives the same).
+        let (mut rec, mut lang, mut kl_z, mut kl_b) = (0.0, 0.0, 0.0, 0.0);
         for seg in (0..m).rev() {
             let sp = &pass.segments[seg];
             let last = seg + 1 == m;
-            let w = self.segment_weights(pass, seg);
+            let sw = self.segment_weights(pass, seg);
+            let w = &sw.weights;
             // The reconstruction: the prediction's gradient and each weight's.
             let mut d_pred = vec![T::ZERO; rows * width];
             let mut d_w = vec![T::ZERO; rows * steps];
@@ -268,6 +275,8 @@ impl<T: Real> CompIle<T> {
                         Some((&mut d_pred[r * width..(r + 1) * width], w[k] * inv_rows)),
                     );
                     d_w[k] = (c + lang_weight * lg) * inv_rows;
+                    rec += (w[k] * c).to_f64();
+                    lang += (w[k] * lg).to_f64();
                 }
             }
             // Decoder, then the latent's sample and KL, then the latent head.
@@ -277,7 +286,8 @@ impl<T: Real> CompIle<T> {
             relu_backward(&sp.decode_hidden, &mut d_hidden);
             let d1 = self.decode1.backward(&sp.z, &d_hidden, rows);
             accumulate(&mut g.decode1, &d1);
-            let (_, kl_grad) = self.latent_kl(sp);
+            let (kl, kl_grad) = self.latent_kl(sp);
+            kl_z += kl.iter().map(|v| v.to_f64()).sum::<f64>();
             let beta_z = T::from_f64(cfg.beta_z) * inv_rows;
             let mut d_logits_z: Vec<T> = match cfg.latent_dist {
                 Latent::Gaussian => {
@@ -326,25 +336,14 @@ impl<T: Real> CompIle<T> {
                 }
             }
             // The segment weights (1 - cumsum b) * previous mask.
-            let prev = seg
-                .checked_sub(1)
-                .and_then(|p| pass.segments[p].mask.as_deref());
             for r in 0..rows {
                 let mut acc = T::ZERO;
-                let row = r * steps;
-                let one_minus_cum: Vec<T> = sp.b[row..row + steps]
-                    .iter()
-                    .scan(T::ZERO, |cum, b| {
-                        *cum += *b;
-                        Some(T::ONE - *cum)
-                    })
-                    .collect();
-                for t in (0..steps).rev() {
-                    let pm = prev.map_or(T::ONE, |m| m[row + t]);
-                    acc += -(d_w[row + t] * pm);
-                    d_b[row + t] += acc;
+                for k in (r * steps..(r + 1) * steps).rev() {
+                    let pm = sw.previous_mask.map_or(T::ONE, |m| m[k]);
+                    acc += -(d_w[k] * pm);
+                    d_b[k] += acc;
                     if seg > 0 {
-                        d_mask[seg - 1][row + t] += d_w[row + t] * one_minus_cum[t];
+                        d_mask[seg - 1][k] += d_w[k] * sw.remaining[k];
                     }
                 }
             }
@@ -367,7 +366,9 @@ impl<T: Real> CompIle<T> {
                     gumbel_softmax_backward(&sp.b, &d_b, steps, T::from_f64(cfg.temp_b));
                 if seg == 0 {
                     let scale = T::from_f64(cfg.beta_b * m as f64) * inv_rows;
-                    for (d, k) in d_logits.iter_mut().zip(self.boundary_kl(pass).1) {
+                    let (kl, grad) = self.boundary_kl(pass);
+                    kl_b = m as f64 * kl;
+                    for (d, k) in d_logits.iter_mut().zip(grad) {
                         *d += scale * k;
                     }
                 }
@@ -420,7 +421,7 @@ impl<T: Real> CompIle<T> {
             }
             _ => panic!("inputs do not match the model's encoding (Batch::check)"),
         }
-        (self.losses(batch, pass), g)
+        (self.assemble(rows, rec, lang, kl_z, kl_b), g)
     }
 }
 

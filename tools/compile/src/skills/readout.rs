@@ -234,10 +234,20 @@ pub fn skills_file(
 ) -> SkillsFile {
     let latents = clusters.len();
     let shares = channel_shares(dataset, &readout.laps, latents);
-    let names: Vec<String> = (0..latents)
-        .map(|k| match (clusters[k], descriptions) {
-            (Some((c, _)), Some(d)) => format!("z{k}: {}", d[c as usize]),
-            _ => format!("z{k}"),
+    // Each skill's feedback cluster description, and the name its segments carry.
+    let cluster_descriptions: Vec<Option<String>> = clusters
+        .iter()
+        .map(|c| match (c, descriptions) {
+            (Some((c, _)), Some(d)) => Some(d[*c as usize].clone()),
+            _ => None,
+        })
+        .collect();
+    let names: Vec<String> = cluster_descriptions
+        .iter()
+        .enumerate()
+        .map(|(k, d)| match d {
+            Some(d) => format!("z{k}: {d}"),
+            None => format!("z{k}"),
         })
         .collect();
     let station = |lap: usize, step: usize| {
@@ -317,10 +327,7 @@ pub fn skills_file(
                 latent: k,
                 name: names[k].clone(),
                 cluster: clusters[k].map(|c| c.0),
-                cluster_description: match (clusters[k], descriptions) {
-                    (Some((c, _)), Some(d)) => Some(d[c as usize].clone()),
-                    _ => None,
-                },
+                cluster_description: cluster_descriptions[k].clone(),
                 cluster_p: clusters[k].map(|c| c.1),
                 channel_p: shares[k],
             })
