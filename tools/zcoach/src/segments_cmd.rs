@@ -65,6 +65,10 @@ pub struct DiscoveryArgs {
     /// Weight of the language term.
     #[arg(long, default_value_t = 1.0)]
     language_weight: f64,
+    /// psi(s) = the commonest feedback cluster said within this many metres of s (0: the
+    /// cluster of the nearest feedback, as the paper).
+    #[arg(long, default_value_t = 0.0)]
+    feedback_radius: f64,
     /// Weight of the state reconstruction.
     #[arg(long, default_value_t = 0.1)]
     beta_s: f64,
@@ -78,12 +82,13 @@ pub struct DiscoveryArgs {
     /// laps of a hundred steps, where 1 saturates them early).
     #[arg(long, default_value_t = 5.0)]
     temp_b: f64,
-    /// Gumbel-softmax temperature of concrete latents.
-    #[arg(long, default_value_t = 1.0)]
+    /// Gumbel-softmax temperature of concrete latents (at 1 they saturate early on laps and
+    /// the skills stop moving).
+    #[arg(long, default_value_t = 3.0)]
     temp_z: f64,
     /// Latent distribution: concrete (K discrete skills) or gaussian (skills = k-means
     /// clusters of the segments' latent means).
-    #[arg(long, value_enum, default_value = "gaussian")]
+    #[arg(long, value_enum, default_value = "concrete")]
     latent_dist: LatentDist,
     /// Poisson rate of segment lengths in steps (default: steps per lap over segments).
     #[arg(long)]
@@ -271,6 +276,12 @@ fn settings(a: &DiscoveryArgs, seed: u64) -> Result<Settings> {
     if a.segments < 2 || a.latents < 1 {
         bail!("--segments must be at least 2 and --latents at least 1");
     }
+    if !(a.feedback_radius.is_finite() && a.feedback_radius >= 0.0) {
+        bail!(
+            "--feedback-radius must be a distance in metres, 0 or more (got {})",
+            a.feedback_radius
+        );
+    }
     Ok(Settings {
         segments: a.segments,
         latents: a.latents,
@@ -355,6 +366,7 @@ fn train_one(
                 .map(|u| (Vec2::new(u.x, u.y), u.cluster))
                 .collect(),
         )
+        .map(|m| m.with_radius(a.feedback_radius))
     });
     let dataset =
         Dataset::new(inputs.laps.clone(), a.resample, map.as_ref()).map_err(anyhow::Error::msg)?;

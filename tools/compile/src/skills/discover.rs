@@ -25,6 +25,8 @@ pub struct Settings {
     /// Poisson rate of segment lengths (steps); `None`: steps per lap over segments.
     pub prior_rate: Option<f64>,
     pub temp_b: f64,
+    /// Temperature of concrete latents: at 1 they saturate to one-hot within a few hundred
+    /// iterations on these laps and the skills stop moving; 3 keeps them soft long enough.
     pub temp_z: f64,
     /// Gaussian latents (the skills are then the k-means clusters of the segments' latent
     /// means) instead of concrete ones.
@@ -50,8 +52,8 @@ impl Default for Settings {
             beta_s: 0.1,
             prior_rate: None,
             temp_b: 5.0,
-            temp_z: 1.0,
-            gaussian: true,
+            temp_z: 3.0,
+            gaussian: false,
             language_weight: 1.0,
             max_iterations: 4000,
             patience: 400,
