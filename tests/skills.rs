@@ -3,7 +3,8 @@
 //! coach speaks on `coach/feedback`, the feedback clustered, CompILE trained on the laps with
 //! the language term to the plateau, and the skills file read back. Most segment boundaries
 //! must fall near a change of braking or curvature (far more than random boundaries would).
-//! Then the bad inputs: a skills or feedback file from another track, an empty feedback file.
+//! Then the bad inputs: a skills or feedback file from another track, an empty feedback file, a
+//! recording whose brake is NaN at one tick, a file that is not a recording.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -50,6 +51,66 @@ fn session(out: &Path, participant: &str, extra: &[&str]) -> PathBuf {
     let status = up.wait(Duration::from_secs(300)).unwrap();
     assert!(status.success(), "{participant}: {:?}", up.lines());
     up.recording()
+}
+
+/// A copy of the recording `src` whose `nth` sa/applied message brakes with NaN (what a broken
+/// logger or a hand-edited file could hold); schemas, channels, metadata and attachments kept.
+fn with_nan_brake(src: &Path, dst: &Path, nth: usize) -> u64 {
+    use mcap::records::Record;
+    use zcoach_schemas::{cdr, sa::AppliedCommand, topics};
+    let bytes = std::fs::read(src).unwrap();
+    let mut w =
+        mcap::Writer::new(std::io::BufWriter::new(std::fs::File::create(dst).unwrap())).unwrap();
+    let mut applied_channel = None;
+    let (mut seen, mut tick) = (0, None);
+    for record in mcap::read::ChunkFlattener::new(&bytes).unwrap() {
+        match record.unwrap() {
+            Record::Schema { header, data } => {
+                w.add_schema_with_id(header.id, &header.name, &header.encoding, &data)
+                    .unwrap();
+            }
+            Record::Channel(c) => {
+                if c.topic == topics::SA_APPLIED {
+                    applied_channel = Some(c.id);
+                }
+                w.add_channel_with_id(
+                    c.id,
+                    c.schema_id,
+                    &c.topic,
+                    &c.message_encoding,
+                    &c.metadata,
+                )
+                .unwrap();
+            }
+            Record::Message { header, data } => {
+                let mut data = data.into_owned();
+                if Some(header.channel_id) == applied_channel {
+                    if seen == nth {
+                        let mut a: AppliedCommand = cdr::decode(&data).unwrap();
+                        a.brake = f64::NAN;
+                        tick = Some(a.tick);
+                        data = cdr::encode(&a);
+                    }
+                    seen += 1;
+                }
+                w.write_to_known_channel(&header, &data).unwrap();
+            }
+            Record::Metadata(m) => w.write_metadata(&m).unwrap(),
+            Record::Attachment { header, data, .. } => w
+                .attach(&mcap::Attachment {
+                    log_time: header.log_time,
+                    create_time: header.create_time,
+                    name: header.name,
+                    media_type: header.media_type,
+                    data,
+                })
+                .unwrap(),
+            Record::DataEnd(_) => break,
+            _ => {}
+        }
+    }
+    w.finish().unwrap();
+    tick.expect("the recording has that many sa/applied messages")
 }
 
 fn s(p: &Path) -> &str {
@@ -158,7 +219,11 @@ fn skills_are_learnt_from_expert_laps_with_feedback_and_line_up_with_the_track()
     let empty = dir.join("empty.json");
     std::fs::write(&empty, "").unwrap();
     let out2 = dir.join("skills2.json");
+    let nan = dir.join("nan.mcap");
+    let nan_tick = with_nan_brake(&expert, &nan, 3000);
+    let nan_error = format!("brake is not finite at tick {nan_tick}");
     for (expert_file, feedback_file, expected) in [
+        (&nan, &feedback, nan_error.as_str()),
         (&expert, &fb_elsewhere, "given on Elsewhere"),
         (&expert, &empty, "empty file"),
         (&feedback, &feedback, "not an MCAP file"),

@@ -59,6 +59,7 @@ pub fn read(files: &[PathBuf], track: Option<&Path>) -> Result<(Track, Vec<Lap>)
                         s.tick
                     );
                 };
+                lap.ticks.push(s.tick);
                 lap.s.push(s.s);
                 lap.x.push(s.x);
                 lap.y.push(s.y);

@@ -27,6 +27,8 @@ pub struct Lap {
     pub lap_time: f64,
     /// Seconds per tick.
     pub period: f64,
+    /// The recording's tick of each sample (errors name it); empty: counted from 0.
+    pub ticks: Vec<u64>,
     pub s: Vec<f64>,
     pub x: Vec<f64>,
     pub y: Vec<f64>,
@@ -82,8 +84,18 @@ impl Lap {
                 ));
             }
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                return Err(format!("{name}: {col} is {} at tick {i} of the lap", v[i]));
+                let tick = self.ticks.get(i).copied().unwrap_or(i as u64);
+                return Err(format!(
+                    "{name}: {col} is not finite at tick {tick} ({})",
+                    v[i]
+                ));
             }
+        }
+        if !self.ticks.is_empty() && self.ticks.len() != n {
+            return Err(format!(
+                "{name}: {} ticks for {n} samples",
+                self.ticks.len()
+            ));
         }
         Ok(())
     }
@@ -239,6 +251,7 @@ mod tests {
             source: "test.mcap".into(),
             trial: 3,
             lap_time: n as f64 * 0.05,
+            ticks: (1000..1000 + n as u64).collect(),
             period: 0.05,
             s: f(1.0),
             x: f(1.0),
@@ -288,7 +301,7 @@ mod tests {
         l.brake[42] = f64::NAN;
         let e = Dataset::new(vec![lap(100), l], 1.0, None).unwrap_err();
         assert!(
-            e.contains("test.mcap trial 3") && e.contains("brake") && e.contains("tick 42"),
+            e.contains("test.mcap trial 3: brake is not finite at tick 1042"),
             "{e}"
         );
         let mut short = lap(100);
