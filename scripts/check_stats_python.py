@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Checks core's statistics and steering spectrum against scipy and numpy on seeded random
-data: Welch's t-test (scipy.stats.ttest_ind, equal_var=False: t, df, two-sided p), the t-based
+data: Welch's t-test (scipy.stats.ttest_ind, equal_var=False: t, df, two-sided p), the paired
+t-test (scipy.stats.ttest_rel), the t-based
 95 % interval of a mean (scipy.stats.t.interval), and the one-sided amplitude spectrum
 (numpy.fft.rfft, mean removed, 2|X|/N inside, |X|/N at DC and Nyquist). Exits non-zero on any
 difference beyond 1e-9 relative.
@@ -53,6 +54,20 @@ def main():
                 if not close(o, float(r)):
                     bad.append(f"interval case {k} (n {na}): {name} {o} vs scipy {r}")
             welch_cases += 1
+        paired_cases = 0
+        for k in range(20):
+            n = int(rng.integers(2, 30))
+            a = rng.normal(loc=rng.normal(), scale=rng.uniform(0.1, 3.0), size=n)
+            b = a + rng.normal(loc=rng.normal(scale=0.5), scale=rng.uniform(0.05, 1.0), size=n)
+            write(pa, a)
+            write(pb, b)
+            ours = json.loads(subprocess.run([zcoach, "welch", pa, pb, "--paired", "--json"],
+                                             capture_output=True, check=True, text=True).stdout)
+            ref = stats.ttest_rel(a, b)
+            for name, o, r in [("t", ours["t"], ref.statistic), ("df", ours["df"], ref.df), ("p", ours["p"], ref.pvalue)]:
+                if not close(o, float(r)):
+                    bad.append(f"paired case {k} (n {n}): {name} {o} vs scipy {r}")
+            paired_cases += 1
         for k in range(20):
             n = int(rng.integers(8, 600))
             x = np.cumsum(rng.normal(size=n)) * 0.01 + 0.2 * np.sin(np.arange(n) * rng.uniform(0.05, 1.0))
@@ -77,7 +92,7 @@ def main():
         for b in bad[:20]:
             print("  " + b)
         return 1
-    print(f"statistics: {welch_cases} Welch tests and intervals equal to scipy's; "
+    print(f"statistics: {welch_cases} Welch tests and intervals, {paired_cases} paired tests equal to scipy's; "
           f"spectrum: {spectrum_cases} signals equal to numpy.fft's")
     return 0
 

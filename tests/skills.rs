@@ -186,6 +186,41 @@ fn skills_are_learnt_from_expert_laps_with_feedback_and_line_up_with_the_track()
     let z = ok_json(&["zpd", "--skills", s(&skills), s(&student), "--json"]);
     assert!(z.to_string().contains("ranking"), "{z}");
 
+    // The with/without comparison on the same seeds (short runs: the table's shape, the pairing).
+    let c = ok_json(&[
+        "segments",
+        "compare",
+        "--expert",
+        s(&expert),
+        "--feedback",
+        s(&feedback),
+        "--seeds",
+        "1,2",
+        "--max-iterations",
+        "40",
+        "--json",
+    ]);
+    let runs = c["runs"].as_array().unwrap();
+    let of = |seed: u64, language: bool| {
+        runs.iter()
+            .find(|r| r["seed"] == seed && r["language"] == language)
+            .unwrap_or_else(|| panic!("no run for seed {seed}, language {language}: {c}"))
+    };
+    assert_eq!(runs.len(), 4, "{c}");
+    let diff = |name: &str| {
+        [1, 2]
+            .map(|seed| {
+                of(seed, true)[name].as_f64().unwrap() - of(seed, false)[name].as_f64().unwrap()
+            })
+            .iter()
+            .sum::<f64>()
+            / 2.0
+    };
+    for name in ["reconstruction_mse", "compression_ratio"] {
+        let reported = c["paired"][name]["mean_difference"].as_f64().unwrap();
+        assert!((reported - diff(name)).abs() < 1e-12, "{name}: {c}");
+    }
+
     // A skills file from another track is refused by zpd, rerun and up.
     let name = file.track.as_ref().unwrap().name.clone();
     let elsewhere = from_elsewhere(&skills, &name, &dir.join("elsewhere.json"));

@@ -2,7 +2,7 @@
 //! to Evaluation (stage 5), the mean change per condition with its 95 % interval, Welch's
 //! t-test between the two conditions and the Bonferroni-corrected p over the metrics.
 
-use super::stats::{MeanInterval, Welch, bonferroni, mean_interval, welch};
+use super::stats::{MeanInterval, TTest, bonferroni, mean_interval, welch};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -69,7 +69,7 @@ pub fn table(participants: &[ParticipantChange], a: &str, b: &str) -> Vec<TableR
         metric: &'static str,
         a: Vec<f64>,
         b: Vec<f64>,
-        welch: Option<Welch>,
+        welch: Option<TTest>,
     }
     let tests: Vec<Tested> = METRICS
         .iter()

@@ -1,6 +1,7 @@
 //! Group statistics of the paper's Table II: means with t-based 95 % intervals, Welch's t-test
 //! between two conditions (unequal variances, Welch-Satterthwaite degrees of freedom,
-//! two-sided p), and the Bonferroni correction. The t distribution is `statrs`'s; checked
+//! two-sided p), and the Bonferroni correction; Student's paired t-test for the same units
+//! measured twice (the with/without language comparison over seeds). The t distribution is `statrs`'s; checked
 //! against scipy.stats by `scripts/check_stats_python.py` in CI.
 
 use statrs::distribution::{ContinuousCDF, StudentsT};
@@ -16,8 +17,9 @@ fn mean_var(x: &[f64]) -> Option<(f64, f64)> {
     Some((mean, var))
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Welch {
+/// A t statistic with its degrees of freedom and two-sided p.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TTest {
     pub t: f64,
     pub df: f64,
     /// Two-sided.
@@ -26,7 +28,7 @@ pub struct Welch {
 
 /// Welch's t-test of mean(a) = mean(b); `None` with fewer than two values in a group or no
 /// variance at all.
-pub fn welch(a: &[f64], b: &[f64]) -> Option<Welch> {
+pub fn welch(a: &[f64], b: &[f64]) -> Option<TTest> {
     let (ma, va) = mean_var(a)?;
     let (mb, vb) = mean_var(b)?;
     let (sa, sb) = (va / a.len() as f64, vb / b.len() as f64);
@@ -38,7 +40,26 @@ pub fn welch(a: &[f64], b: &[f64]) -> Option<Welch> {
     let df = se2 * se2 / (sa * sa / (a.len() - 1) as f64 + sb * sb / (b.len() - 1) as f64);
     let dist = StudentsT::new(0.0, 1.0, df).ok()?;
     let p = 2.0 * (1.0 - dist.cdf(t.abs()));
-    Some(Welch { t, df, p })
+    Some(TTest { t, df, p })
+}
+
+/// Student's paired t-test of mean(a - b) = 0, pairs by index (the same seeds, the same
+/// participants): df = n - 1. `None` with unequal lengths, fewer than two pairs, or differences
+/// that do not vary.
+pub fn paired_t(a: &[f64], b: &[f64]) -> Option<TTest> {
+    if a.len() != b.len() {
+        return None;
+    }
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    let (mean, var) = mean_var(&d)?;
+    if var <= 0.0 {
+        return None;
+    }
+    let df = (d.len() - 1) as f64;
+    let t = mean / (var / d.len() as f64).sqrt();
+    let dist = StudentsT::new(0.0, 1.0, df).ok()?;
+    let p = 2.0 * (1.0 - dist.cdf(t.abs()));
+    Some(TTest { t, df, p })
 }
 
 /// Mean with its two-sided t confidence interval at `level` (0.95 for 95 %).
@@ -69,6 +90,22 @@ pub fn bonferroni(p: f64, tests: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_paired_test_is_a_one_sample_test_of_the_differences() {
+        // Differences 1, 2, 3: mean 2, sd 1, t = 2 / (1 / sqrt 3) = 2 sqrt 3, df 2.
+        let t = paired_t(&[2.0, 4.0, 6.0], &[1.0, 2.0, 3.0]).unwrap();
+        assert!((t.t - 2.0 * 3f64.sqrt()).abs() < 1e-12, "{t:?}");
+        assert_eq!(t.df, 2.0);
+        // With df 2, P(|T| > t) = 1 - t / sqrt(t^2 + 2) in closed form.
+        let p = 1.0 - t.t / (t.t * t.t + 2.0).sqrt();
+        assert!((t.p - p).abs() < 1e-12, "{} vs {p}", t.p);
+        assert!(paired_t(&[1.0, 2.0], &[1.0]).is_none());
+        assert!(
+            paired_t(&[3.0, 4.0], &[1.0, 2.0]).is_none(),
+            "constant differences"
+        );
+    }
 
     #[test]
     fn welch_on_a_textbook_case() {

@@ -1,4 +1,4 @@
-//! `zcoach welch A.csv B.csv` and `zcoach spectrum X.csv --dt S`: core's statistics and
+//! `zcoach welch A.csv B.csv [--paired]` and `zcoach spectrum X.csv --dt S`: core's statistics and
 //! steering spectrum on plain numbers, for scripts and for the CI checks against scipy and
 //! numpy (`scripts/check_stats_python.py`).
 
@@ -7,13 +7,16 @@ use anyhow::{Result, bail};
 use clap::Args;
 use std::path::PathBuf;
 use zcoach_core::analysis::spectrum::amplitude_spectrum;
-use zcoach_core::analysis::stats::{mean_interval, welch};
+use zcoach_core::analysis::stats::{mean_interval, paired_t, welch};
 
 #[derive(Args)]
 pub struct WelchArgs {
     /// One value per line (first column).
     a: PathBuf,
     b: PathBuf,
+    /// Student's paired t-test instead (line k of A paired with line k of B; equal lengths).
+    #[arg(long)]
+    paired: bool,
     /// Level of the confidence intervals of the two means.
     #[arg(long, default_value_t = 0.95)]
     level: f64,
@@ -27,12 +30,26 @@ pub fn welch_run(args: WelchArgs) -> Result<()> {
     }
     let a = read_column(&args.a)?;
     let b = read_column(&args.b)?;
+    if args.paired && a.len() != b.len() {
+        bail!(
+            "--paired needs as many values in {} ({}) as in {} ({})",
+            args.a.display(),
+            a.len(),
+            args.b.display(),
+            b.len()
+        );
+    }
+    let (test, name) = if args.paired {
+        (paired_t(&a, &b), "Paired t")
+    } else {
+        (welch(&a, &b), "Welch's t")
+    };
     let (Some(w), Some(ia), Some(ib)) = (
-        welch(&a, &b),
+        test,
         mean_interval(&a, args.level),
         mean_interval(&b, args.level),
     ) else {
-        bail!("Welch's test needs at least two values per group and some variance");
+        bail!("{name}-test needs at least two values per group and some variance");
     };
     if args.json {
         println!(
@@ -45,7 +62,7 @@ pub fn welch_run(args: WelchArgs) -> Result<()> {
         );
     } else {
         println!(
-            "Welch's t = {:.4}, df = {:.2}, two-sided p = {:.4}",
+            "{name} = {:.4}, df = {:.2}, two-sided p = {:.4}",
             w.t, w.df, w.p
         );
         for (name, n, i) in [("A", a.len(), ia), ("B", b.len(), ib)] {

@@ -48,7 +48,8 @@ enum Command {
     Drive(drive::DriveArgs),
     /// DTW distance between two trajectories (CSV), symmetric2, optional Sakoe-Chiba band.
     Dtw(dtw_cmd::DtwArgs),
-    /// Welch's t-test and t intervals of two groups of values (CSV, one per line).
+    /// Welch's t-test (or, with --paired, Student's paired t-test) and t intervals of two
+    /// groups of values (CSV, one per line).
     Welch(calc_cmd::WelchArgs),
     /// One-sided amplitude spectrum of a uniformly sampled signal (CSV, one per line).
     Spectrum(calc_cmd::SpectrumArgs),

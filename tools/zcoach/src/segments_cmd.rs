@@ -6,6 +6,7 @@
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
 use zcoach_compile::skills::dataset::{Dataset, Lap};
@@ -20,6 +21,7 @@ use zcoach_compile::skills::readout::{
 /// boundary alignment report.
 const CORNER_CURVATURE: f64 = 0.005;
 use zcoach_compile::toy::{ToyRun, train_toy};
+use zcoach_core::analysis::stats::{TTest, paired_t};
 use zcoach_core::feedback::file::FeedbackFile;
 use zcoach_core::feedback::labels::FeedbackMap;
 use zcoach_core::geom::Vec2;
@@ -581,8 +583,22 @@ fn compare(a: CompareArgs) -> Result<()> {
             });
         }
     }
+    let metric = |f: fn(&CompareRow) -> f64| {
+        let of = |language: bool| -> Vec<f64> {
+            rows.iter()
+                .filter(|r| r.language == language)
+                .map(f)
+                .collect()
+        };
+        Paired::of(&of(true), &of(false))
+    };
+    let paired = [
+        ("reconstruction_mse", metric(|r| r.reconstruction_mse)),
+        ("compression_ratio", metric(|r| r.compression_ratio)),
+    ];
     if a.json {
-        println!("{}", serde_json::to_string(&rows)?);
+        let paired: BTreeMap<&str, &Paired> = paired.iter().map(|(n, p)| (*n, p)).collect();
+        println!("{}", serde_json::json!({"runs": rows, "paired": paired}));
         return Ok(());
     }
     println!("seed  language  MSE     compression  near changes  iterations  seconds");
@@ -617,7 +633,36 @@ fn compare(a: CompareArgs) -> Result<()> {
             sel.len()
         );
     }
+    for (name, p) in paired {
+        match p.test {
+            Some(t) => println!(
+                "paired over the seeds, with - without: {name} {:+.4}, t = {:.3}, df = {}, p = {:.4}",
+                p.mean_difference, t.t, t.df, t.p
+            ),
+            None => println!(
+                "paired over the seeds, with - without: {name} {:+.4} (no t-test: fewer than two seeds or no spread)",
+                p.mean_difference
+            ),
+        }
+    }
     Ok(())
+}
+
+/// With minus without on the same seeds: the mean difference and Student's paired t-test.
+#[derive(Serialize)]
+struct Paired {
+    mean_difference: f64,
+    test: Option<TTest>,
+}
+
+impl Paired {
+    fn of(with: &[f64], without: &[f64]) -> Paired {
+        let n = with.len().max(1) as f64;
+        Paired {
+            mean_difference: with.iter().zip(without).map(|(a, b)| a - b).sum::<f64>() / n,
+            test: paired_t(with, without),
+        }
+    }
 }
 
 fn show(a: ShowArgs) -> Result<()> {
