@@ -3,7 +3,7 @@
 # five expert laps recorded by the process set (`--input expert`), eight simulated participants
 # through the paper's protocol (their virtual coach's feedback on coach/feedback), the feedback
 # clustered into 8 clusters, CompILE trained on the laps with the language term, and the
-# with/without comparison over seeds 1, 2, 3.
+# with/without comparison over seeds 1-5 (with the paired t-test).
 #
 # usage: scripts/skills_study.sh [DIR]   (release binaries in target/release; DIR keeps the
 #        recordings between runs, default /tmp/zcoach-skills-study)
@@ -24,4 +24,4 @@ rm -f "$dir/feedback.json" "$dir/skills.json" "$dir/skills.json.model.json"
 time "$z" segments train --expert "$dir/EXPERT-laps.mcap" --feedback "$dir/feedback.json" \
   --out "$dir/skills.json"
 "$z" segments compare --expert "$dir/EXPERT-laps.mcap" --feedback "$dir/feedback.json" \
-  --seeds 1,2,3
+  --seeds 1,2,3,4,5

@@ -9,6 +9,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
+use zcoach_compile::model::LengthPrior;
 use zcoach_compile::skills::dataset::{Dataset, Lap};
 use zcoach_compile::skills::discover::{Discovery, Settings, discover};
 use zcoach_compile::skills::model_file::ModelFile;
@@ -92,6 +93,10 @@ pub struct DiscoveryArgs {
     /// clusters of the segments' latent means).
     #[arg(long, value_enum, default_value = "concrete")]
     latent_dist: LatentDist,
+    /// Which boundaries the Poisson length prior holds: the first (the reference), or every
+    /// one (long laps, where the later boundaries otherwise bunch up).
+    #[arg(long, value_enum, default_value = "first")]
+    length_prior: LengthPriorArg,
     /// Poisson rate of segment lengths in steps (default: steps per lap over segments).
     #[arg(long)]
     prior_rate: Option<f64>,
@@ -116,6 +121,14 @@ pub struct DiscoveryArgs {
 pub enum LatentDist {
     Concrete,
     Gaussian,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum LengthPriorArg {
+    /// The first boundary only, scaled by M (the reference).
+    First,
+    /// Boundary i at a Poisson((i + 1) rate) position, every boundary.
+    Every,
 }
 
 #[derive(Args)]
@@ -295,6 +308,10 @@ fn settings(a: &DiscoveryArgs, seed: u64) -> Result<Settings> {
         temp_b: a.temp_b,
         temp_z: a.temp_z,
         gaussian: matches!(a.latent_dist, LatentDist::Gaussian),
+        length_prior: match a.length_prior {
+            LengthPriorArg::First => LengthPrior::First,
+            LengthPriorArg::Every => LengthPrior::Every,
+        },
         prior_rate: a.prior_rate,
         language_weight: a.language_weight,
         max_iterations: a.max_iterations,

@@ -74,6 +74,19 @@ pub enum Latent {
     Concrete { temp: f64 },
 }
 
+/// The Poisson prior on segment lengths. The reference puts it on the first boundary only
+/// (scaled by M), which leaves the later boundaries free: on long laps they bunch up and one
+/// segment takes the rest of the lap. `Every` holds boundary i (0-based) to where i + 1
+/// Poisson(rate) lengths end, a Poisson((i + 1) rate) over positions, for every boundary that is
+/// sampled (all segments but the last), scaled by M / (M - 1) so that the term weighs as much
+/// as the reference's when every boundary fits its prior alike.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum LengthPrior {
+    #[default]
+    First,
+    Every,
+}
+
 /// Everything that fixes the model's shape and loss.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Config {
@@ -92,6 +105,9 @@ pub struct Config {
     pub beta_z: f64,
     /// Poisson rate of the segment-length prior.
     pub prior_rate: f64,
+    /// Which boundaries the length prior holds (older model files: the first, as the reference).
+    #[serde(default)]
+    pub length_prior: LengthPrior,
     /// Keep boundaries out of the padding after a sequence's end. The authors' code leaves
     /// this as a TODO (boundaries may land in padding); the toy settings follow them.
     pub mask_padding: bool,
@@ -116,7 +132,29 @@ impl Config {
             beta_b: 0.1,
             beta_z: 0.1,
             prior_rate: 3.0,
+            length_prior: LengthPrior::First,
             mask_padding: false,
+        }
+    }
+
+    /// The boundaries the length prior holds: (segment, Poisson rate of its position, weight
+    /// of its KL in the loss before beta_b).
+    pub fn boundary_priors(&self) -> Vec<(usize, f64, f64)> {
+        let m = self.segments;
+        if m < 2 {
+            return Vec::new();
+        }
+        match self.length_prior {
+            LengthPrior::First => vec![(0, self.prior_rate, m as f64)],
+            LengthPrior::Every => (0..m - 1)
+                .map(|i| {
+                    (
+                        i,
+                        (i + 1) as f64 * self.prior_rate,
+                        m as f64 / (m - 1) as f64,
+                    )
+                })
+                .collect(),
         }
     }
 

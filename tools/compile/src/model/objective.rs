@@ -8,7 +8,8 @@
 //! segment's prediction (plus the language cluster's cross-entropy times its weight); the sum
 //! over steps is averaged over sequences and summed over segments. Added: `beta_z` times the
 //! latents' KL against N(0, I), and `beta_b` times M times the first boundary's KL against the
-//! normalised Poisson(rate) prior over its position (first position left out).
+//! normalised Poisson(rate) prior over its position (first position left out), or, with
+//! [`super::LengthPrior::Every`], every sampled boundary's KL against its own prior.
 
 use super::forward::{Pass, split_latent, step_major_features, to_step_major};
 use super::{Batch, CompIle, Embed, Inputs, Latent, Reconstruction, Targets};
@@ -144,13 +145,13 @@ impl<T: Real> CompIle<T> {
         (rec, lang)
     }
 
-    /// The first boundary's KL against the Poisson prior, summed over sequences, and its
-    /// gradient in that segment's boundary logits.
-    fn boundary_kl(&self, pass: &Pass<T>) -> (f64, Vec<T>) {
+    /// A boundary's KL against a Poisson(rate) prior over its position, summed over
+    /// sequences, and its gradient in that segment's boundary logits.
+    fn boundary_kl(&self, pass: &Pass<T>, seg: usize, rate: f64) -> (f64, Vec<T>) {
         let s = pass.steps;
-        let logits = &pass.segments[0].logits_b;
+        let logits = &pass.segments[seg].logits_b;
         let p = softmax(logits, s);
-        let prior: Vec<T> = poisson_log_prior(s, self.config.prior_rate)
+        let prior: Vec<T> = poisson_log_prior(s, rate)
             .into_iter()
             .map(T::from_f64)
             .collect();
@@ -184,11 +185,11 @@ impl<T: Real> CompIle<T> {
             }
             kl_z += self.latent_kl(sp).0.iter().map(|v| v.to_f64()).sum::<f64>();
         }
-        let kl_b = if cfg.segments > 1 {
-            cfg.segments as f64 * self.boundary_kl(pass).0
-        } else {
-            0.0
-        };
+        let kl_b = cfg
+            .boundary_priors()
+            .into_iter()
+            .map(|(seg, rate, weight)| weight * self.boundary_kl(pass, seg, rate).0)
+            .sum();
         self.assemble(rows, rec, lang, kl_z, kl_b)
     }
 
@@ -242,6 +243,7 @@ impl<T: Real> CompIle<T> {
         let m = cfg.segments;
         let width = cfg.output_width();
         let inv_rows = T::from_f64(1.0 / rows as f64);
+        let priors = cfg.boundary_priors();
         let mut g = self.zeros_like();
         let mut dz_sum = vec![T::ZERO; pass.projected.len()];
         // The gradient of each mask (after segment k), filled by the later segments.
@@ -364,10 +366,10 @@ impl<T: Real> CompIle<T> {
                 }
                 let mut d_logits =
                     gumbel_softmax_backward(&sp.b, &d_b, steps, T::from_f64(cfg.temp_b));
-                if seg == 0 {
-                    let scale = T::from_f64(cfg.beta_b * m as f64) * inv_rows;
-                    let (kl, grad) = self.boundary_kl(pass);
-                    kl_b = m as f64 * kl;
+                for &(_, rate, weight) in priors.iter().filter(|p| p.0 == seg) {
+                    let scale = T::from_f64(cfg.beta_b * weight) * inv_rows;
+                    let (kl, grad) = self.boundary_kl(pass, seg, rate);
+                    kl_b += weight * kl;
                     for (d, k) in d_logits.iter_mut().zip(grad) {
                         *d += scale * k;
                     }

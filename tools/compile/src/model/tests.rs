@@ -1,5 +1,6 @@
 //! The whole model's gradient against central finite differences (every parameter of a tiny
-//! model, both modes, language term on), with the training noise held fixed.
+//! model, both modes, language term on, the length prior on the first boundary in one and on
+//! every boundary in the other), with the training noise held fixed.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -23,6 +24,7 @@ fn tiny_tokens() -> (Config, Batch<f64>) {
         beta_b: 0.3,
         beta_z: 0.2,
         prior_rate: 2.0,
+        length_prior: LengthPrior::First,
         mask_padding: false,
     };
     let symbols = vec![
@@ -65,6 +67,7 @@ fn tiny_trajectories() -> (Config, Batch<f64>) {
         beta_b: 0.1,
         beta_z: 0.1,
         prior_rate: 3.0,
+        length_prior: LengthPrior::Every,
         mask_padding: true,
     };
     let (rows, steps) = (2, 7);

@@ -7,7 +7,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::dataset::{ACTIONS, Dataset, INPUT_WIDTH, STATE};
-use crate::model::{CompIle, Config, Encoding, Language, Latent, Losses, Reconstruction};
+use crate::model::{
+    CompIle, Config, Encoding, Language, Latent, LengthPrior, Losses, Reconstruction,
+};
 use crate::train::Trainer;
 
 /// The latent dimension with Gaussian latents (the skills are then clusters of latents).
@@ -31,6 +33,9 @@ pub struct Settings {
     /// Gaussian latents (the skills are then the k-means clusters of the segments' latent
     /// means) instead of concrete ones.
     pub gaussian: bool,
+    /// Which boundaries the Poisson length prior holds.
+    #[serde(default)]
+    pub length_prior: LengthPrior,
     /// Weight of the language term (used when the dataset has labels).
     pub language_weight: f64,
     pub max_iterations: usize,
@@ -54,6 +59,7 @@ impl Default for Settings {
             temp_b: 5.0,
             temp_z: 3.0,
             gaussian: false,
+            length_prior: LengthPrior::First,
             language_weight: 1.0,
             max_iterations: 4000,
             patience: 400,
@@ -98,6 +104,7 @@ impl Settings {
             prior_rate: self
                 .prior_rate
                 .unwrap_or((mean_steps / self.segments as f64).max(1.0)),
+            length_prior: self.length_prior,
             mask_padding: true,
         }
     }
