@@ -29,6 +29,18 @@ const MAX_NODES: usize = 32;
 
 type Ipc = ipc::Service;
 
+/// The iceoryx2 file prefix of a session: `zc` + the FNV-1a hash of its name + `_` (names
+/// may hold characters a file name may not). iceoryx2 scans for dead nodes, on every node's
+/// creation and service open, only among the files of its own prefix; with one shared domain,
+/// any process starting in a parallel session removed a killed logger's ports before its
+/// successor had subscribed, and the publishers ran on past the history it recovers from.
+pub fn domain_prefix(session: &str) -> String {
+    let hash = session.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    format!("zc{hash:016x}_")
+}
+
 /// One process's handle on a session's topics.
 pub struct Bus {
     node: Node<Ipc>,
@@ -36,8 +48,9 @@ pub struct Bus {
 }
 
 impl Bus {
-    /// Joins session `session` (service names are `zcoach/<session>/<topic>`, so sessions and
-    /// parallel tests never see each other) as node `process`.
+    /// Joins session `session` as node `process`. Each session is its own iceoryx2 domain
+    /// (see [`domain_prefix`]) with services named `zcoach/<session>/<topic>`, so sessions and
+    /// parallel tests never see each other's services, nor each other's dead processes.
     pub fn new(session: &str, process: &str) -> Result<Self> {
         Self::with_cleanup(session, process, true)
     }
@@ -52,6 +65,8 @@ impl Bus {
         let name = NodeName::new(&format!("zcoach-{process}"))
             .map_err(|e| anyhow::anyhow!("node name for {process}: {e:?}"))?;
         let mut config = Config::global_config().clone();
+        config.global.prefix = FileName::new(domain_prefix(session).as_bytes())
+            .map_err(|e| anyhow::anyhow!("iceoryx2 file prefix for session {session}: {e:?}"))?;
         config.global.node.cleanup_dead_nodes_on_creation &= clean_dead;
         config.global.service.cleanup_dead_nodes_on_open &= clean_dead;
         let node = NodeBuilder::new()
@@ -233,5 +248,23 @@ impl<M: Message> Subscriber<M> {
 
     pub fn listener(&self) -> &Listener<Ipc> {
         &self.listener
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_session_gets_its_own_valid_prefix() {
+        // FNV-1a's published values for "" and "a".
+        assert_eq!(domain_prefix(""), "zccbf29ce484222325_");
+        assert_eq!(domain_prefix("a"), "zcaf63dc4c8601ec8c_");
+        assert_ne!(
+            domain_prefix("kill-logger-1"),
+            domain_prefix("kill-logger-2")
+        );
+        let odd = "P 01/ü:*";
+        assert!(FileName::new(domain_prefix(odd).as_bytes()).is_ok());
     }
 }

@@ -380,7 +380,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
     std::fs::create_dir_all(&log_dir)
         .with_context(|| format!("cannot create {}", log_dir.display()))?;
 
-    let bus = Bus::new(&cli.common.session, "supervisor")?;
+    // Joined without iceoryx2's clean-up on creation, so that the clean-up of what a killed
+    // set of this session left is the one here, and reported.
+    let bus = Bus::with_cleanup(&cli.common.session, "supervisor", false)?;
     let (cleaned, failed) = bus.clean_dead_nodes();
     if cleaned + failed > 0 {
         eprintln!(
