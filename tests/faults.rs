@@ -1,6 +1,6 @@
 //! Faults and bad input against the real process set: a killed SA process, a killed logger,
-//! SIGTERM to the supervisor, and arguments that must be refused before anything starts.
-
+//! SIGTERM to the supervisor, sessions that must not touch each other's dead processes, and
+//! arguments that must be refused before anything starts.
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
 use std::process::Command;
@@ -446,4 +446,46 @@ fn an_sa_that_keeps_dying_fails_the_session_after_its_restarts() {
         lines.contains("sa failed (signal 9, 1 restarts)"),
         "{lines}"
     );
+}
+
+/// A process killed in one session stays for that session's clean-up: a process starting in
+/// another session (which cleans dead nodes on creation) must not remove it, or a killed
+/// logger's successor could find its publishers already unblocked and ticks gone.
+#[test]
+fn a_process_killed_in_one_session_is_left_for_that_session_to_clean() {
+    use zcoach_runtime::bus::Bus;
+    let dir = scratch("domains");
+    let (a, b) = (unique_session("domain-a"), unique_session("domain-b"));
+    let probe = Bus::with_cleanup(&a, "probe", false).unwrap();
+    let mut logger = Command::new(bin("zcoach-logger"))
+        .args(["--session", &a, "--output"])
+        .arg(dir.join("a.mcap"))
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + Duration::from_secs(20);
+    while probe.node_counts().0 < 2 {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the logger's node never appeared"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    kill(Pid::from_raw(logger.id() as i32), Signal::SIGKILL).unwrap();
+    logger.wait().unwrap();
+    assert_eq!(
+        probe.node_counts(),
+        (1, 1),
+        "the killed logger is a dead node"
+    );
+
+    let _neighbour = Bus::new(&b, "neighbour").unwrap();
+    assert_eq!(
+        probe.node_counts(),
+        (1, 1),
+        "a process starting in another session removed this session's dead logger"
+    );
+    let (cleaned, failed) = probe.clean_dead_nodes();
+    assert_eq!((cleaned, failed), (1, 0));
+    assert_eq!(probe.node_counts(), (1, 0));
 }

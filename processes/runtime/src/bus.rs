@@ -84,6 +84,21 @@ impl Bus {
         &self.node
     }
 
+    /// The session's nodes now: (alive, dead), this one included. Listing failures count as
+    /// no nodes (the numbers are for reports and tests).
+    pub fn node_counts(&self) -> (usize, usize) {
+        let (mut alive, mut dead) = (0, 0);
+        let _ = Node::<Ipc>::list(self.node.config(), |state| {
+            match state {
+                NodeState::Alive(_) => alive += 1,
+                NodeState::Dead(_) => dead += 1,
+                _ => {}
+            }
+            CallbackProgression::Continue
+        });
+        (alive, dead)
+    }
+
     /// Removes what dead processes left in shared memory (their ports, nodes, locks).
     pub fn clean_dead_nodes(&self) -> (u64, u64) {
         let state = self.node.try_cleanup_dead_nodes();
