@@ -1,6 +1,7 @@
 //! Faults and bad input against the real process set: a killed SA process, a killed logger,
 //! SIGTERM to the supervisor, sessions that must not touch each other's dead processes, and
 //! arguments that must be refused before anything starts.
+
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
 use std::process::Command;
