@@ -461,17 +461,19 @@ fn a_process_killed_in_one_session_is_left_for_that_session_to_clean() {
     let mut logger = Command::new(bin("zcoach-logger"))
         .args(["--session", &a, "--output"])
         .arg(dir.join("a.mcap"))
+        .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    let deadline = std::time::Instant::now() + Duration::from_secs(20);
-    while probe.node_counts().0 < 2 {
-        assert!(
-            std::time::Instant::now() < deadline,
-            "the logger's node never appeared"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    // Killed once it has opened every service (a half-opened service may not be cleanable).
+    let mut ready = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(logger.stdout.take().unwrap()),
+        &mut ready,
+    )
+    .unwrap();
+    assert_eq!(ready.trim(), "READY logger");
+    assert_eq!(probe.node_counts(), (2, 0), "the probe and the logger");
     kill(Pid::from_raw(logger.id() as i32), Signal::SIGKILL).unwrap();
     logger.wait().unwrap();
     assert_eq!(
