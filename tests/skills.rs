@@ -57,6 +57,7 @@ fn session(out: &Path, participant: &str, extra: &[&str]) -> PathBuf {
 /// logger or a hand-edited file could hold); schemas, channels, metadata and attachments kept.
 fn with_nan_brake(src: &Path, dst: &Path, nth: usize) -> u64 {
     use mcap::records::Record;
+    use zcoach_recording::copy::copy_record;
     use zcoach_schemas::{cdr, sa::AppliedCommand, topics};
     let bytes = std::fs::read(src).unwrap();
     let mut w =
@@ -65,48 +66,25 @@ fn with_nan_brake(src: &Path, dst: &Path, nth: usize) -> u64 {
     let (mut seen, mut tick) = (0, None);
     for record in mcap::read::ChunkFlattener::new(&bytes).unwrap() {
         match record.unwrap() {
-            Record::Schema { header, data } => {
-                w.add_schema_with_id(header.id, &header.name, &header.encoding, &data)
-                    .unwrap();
+            Record::Channel(c) if c.topic == topics::SA_APPLIED => {
+                applied_channel = Some(c.id);
+                copy_record(&mut w, Record::Channel(c)).unwrap();
             }
-            Record::Channel(c) => {
-                if c.topic == topics::SA_APPLIED {
-                    applied_channel = Some(c.id);
-                }
-                w.add_channel_with_id(
-                    c.id,
-                    c.schema_id,
-                    &c.topic,
-                    &c.message_encoding,
-                    &c.metadata,
-                )
-                .unwrap();
-            }
-            Record::Message { header, data } => {
+            Record::Message { header, data } if Some(header.channel_id) == applied_channel => {
                 let mut data = data.into_owned();
-                if Some(header.channel_id) == applied_channel {
-                    if seen == nth {
-                        let mut a: AppliedCommand = cdr::decode(&data).unwrap();
-                        a.brake = f64::NAN;
-                        tick = Some(a.tick);
-                        data = cdr::encode(&a);
-                    }
-                    seen += 1;
+                if seen == nth {
+                    let mut a: AppliedCommand = cdr::decode(&data).unwrap();
+                    a.brake = f64::NAN;
+                    tick = Some(a.tick);
+                    data = cdr::encode(&a);
                 }
+                seen += 1;
                 w.write_to_known_channel(&header, &data).unwrap();
             }
-            Record::Metadata(m) => w.write_metadata(&m).unwrap(),
-            Record::Attachment { header, data, .. } => w
-                .attach(&mcap::Attachment {
-                    log_time: header.log_time,
-                    create_time: header.create_time,
-                    name: header.name,
-                    media_type: header.media_type,
-                    data,
-                })
-                .unwrap(),
             Record::DataEnd(_) => break,
-            _ => {}
+            other => {
+                copy_record(&mut w, other).unwrap();
+            }
         }
     }
     w.finish().unwrap();

@@ -1,8 +1,8 @@
 //! Group statistics of the paper's Table II: means with t-based 95 % intervals, Welch's t-test
 //! between two conditions (unequal variances, Welch-Satterthwaite degrees of freedom,
 //! two-sided p), and the Bonferroni correction; Student's paired t-test for the same units
-//! measured twice (the with/without language comparison over seeds). The t distribution is `statrs`'s; checked
-//! against scipy.stats by `scripts/check_stats_python.py` in CI.
+//! measured twice (the with/without language comparison over seeds). The t distribution is
+//! `statrs`'s; checked against scipy.stats by `scripts/check_stats_python.py` in CI.
 
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
@@ -15,6 +15,21 @@ fn mean_var(x: &[f64]) -> Option<(f64, f64)> {
     let mean = x.iter().sum::<f64>() / n as f64;
     let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
     Some((mean, var))
+}
+
+/// Mean and sample standard deviation (n - 1); `None` with fewer than two values.
+pub fn mean_sd(x: &[f64]) -> Option<(f64, f64)> {
+    mean_var(x).map(|(m, v)| (m, v.sqrt()))
+}
+
+/// The two-sided test of a t statistic with `df` degrees of freedom.
+fn two_sided(t: f64, df: f64) -> Option<TTest> {
+    let dist = StudentsT::new(0.0, 1.0, df).ok()?;
+    Some(TTest {
+        t,
+        df,
+        p: 2.0 * (1.0 - dist.cdf(t.abs())),
+    })
 }
 
 /// A t statistic with its degrees of freedom and two-sided p.
@@ -38,9 +53,7 @@ pub fn welch(a: &[f64], b: &[f64]) -> Option<TTest> {
     }
     let t = (ma - mb) / se2.sqrt();
     let df = se2 * se2 / (sa * sa / (a.len() - 1) as f64 + sb * sb / (b.len() - 1) as f64);
-    let dist = StudentsT::new(0.0, 1.0, df).ok()?;
-    let p = 2.0 * (1.0 - dist.cdf(t.abs()));
-    Some(TTest { t, df, p })
+    two_sided(t, df)
 }
 
 /// Student's paired t-test of mean(a - b) = 0, pairs by index (the same seeds, the same
@@ -55,11 +68,7 @@ pub fn paired_t(a: &[f64], b: &[f64]) -> Option<TTest> {
     if var <= 0.0 {
         return None;
     }
-    let df = (d.len() - 1) as f64;
-    let t = mean / (var / d.len() as f64).sqrt();
-    let dist = StudentsT::new(0.0, 1.0, df).ok()?;
-    let p = 2.0 * (1.0 - dist.cdf(t.abs()));
-    Some(TTest { t, df, p })
+    two_sided(mean / (var / d.len() as f64).sqrt(), (d.len() - 1) as f64)
 }
 
 /// Mean with its two-sided t confidence interval at `level` (0.95 for 95 %).
@@ -101,6 +110,8 @@ mod tests {
         let p = 1.0 - t.t / (t.t * t.t + 2.0).sqrt();
         assert!((t.p - p).abs() < 1e-12, "{} vs {p}", t.p);
         assert!(paired_t(&[1.0, 2.0], &[1.0]).is_none());
+        assert_eq!(mean_sd(&[1.0, 2.0, 3.0]), Some((2.0, 1.0)));
+        assert_eq!(mean_sd(&[1.0]), None);
         assert!(
             paired_t(&[3.0, 4.0], &[1.0, 2.0]).is_none(),
             "constant differences"

@@ -33,14 +33,27 @@ impl FeedbackMap {
 
     /// The label of a state at `p`.
     pub fn label(&self, p: Vec2) -> u32 {
-        let mut nearest = (f64::INFINITY, 0);
-        let mut counts: Vec<usize> = Vec::new();
+        let within = (self.radius > 0.0).then(|| self.commonest_within(p));
+        within.flatten().unwrap_or_else(|| self.nearest(p))
+    }
+
+    /// The cluster of the feedback nearest to `p` (the first of equals).
+    fn nearest(&self, p: Vec2) -> u32 {
+        let mut best = (f64::INFINITY, 0);
         for (q, c) in &self.points {
             let d = (*q - p).norm();
-            if d < nearest.0 {
-                nearest = (d, *c);
+            if d < best.0 {
+                best = (d, *c);
             }
-            if d <= self.radius {
+        }
+        best.1
+    }
+
+    /// The commonest cluster said within the radius of `p` (ties to the smaller id).
+    fn commonest_within(&self, p: Vec2) -> Option<u32> {
+        let mut counts: Vec<usize> = Vec::new();
+        for (q, c) in &self.points {
+            if (*q - p).norm() <= self.radius {
                 let c = *c as usize;
                 if counts.len() <= c {
                     counts.resize(c + 1, 0);
@@ -48,15 +61,12 @@ impl FeedbackMap {
                 counts[c] += 1;
             }
         }
-        let commonest = counts
+        counts
             .iter()
             .enumerate()
             .filter(|(_, n)| **n > 0)
-            .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(&a.0)));
-        match commonest {
-            Some((c, _)) => c as u32,
-            None => nearest.1,
-        }
+            .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(&a.0)))
+            .map(|(c, _)| c as u32)
     }
 }
 

@@ -6,6 +6,8 @@
 //! The whole file is read at once (session files are tens of MB); for columns, streaming and
 //! Parquet, `zcoach-tables` reads the same files into Arrow tables.
 
+pub mod copy;
+
 use anyhow::{Context, Result, bail};
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -22,7 +22,7 @@ use zcoach_compile::skills::readout::{
 /// boundary alignment report.
 const CORNER_CURVATURE: f64 = 0.005;
 use zcoach_compile::toy::{ToyRun, train_toy};
-use zcoach_core::analysis::stats::{TTest, paired_t};
+use zcoach_core::analysis::stats::{TTest, mean_sd, paired_t};
 use zcoach_core::feedback::file::FeedbackFile;
 use zcoach_core::feedback::labels::FeedbackMap;
 use zcoach_core::geom::Vec2;
@@ -600,18 +600,24 @@ fn compare(a: CompareArgs) -> Result<()> {
             });
         }
     }
-    let metric = |f: fn(&CompareRow) -> f64| {
-        let of = |language: bool| -> Vec<f64> {
-            rows.iter()
-                .filter(|r| r.language == language)
-                .map(f)
-                .collect()
-        };
-        Paired::of(&of(true), &of(false))
+    // Per seed in `--seeds` order, so that the two conditions pair by index.
+    let values = |language: bool, f: fn(&CompareRow) -> f64| -> Vec<f64> {
+        rows.iter()
+            .filter(|r| r.language == language)
+            .map(f)
+            .collect()
     };
+    let mse = |r: &CompareRow| r.reconstruction_mse;
+    let compression = |r: &CompareRow| r.compression_ratio;
     let paired = [
-        ("reconstruction_mse", metric(|r| r.reconstruction_mse)),
-        ("compression_ratio", metric(|r| r.compression_ratio)),
+        (
+            "reconstruction_mse",
+            Paired::of(&values(true, mse), &values(false, mse)),
+        ),
+        (
+            "compression_ratio",
+            Paired::of(&values(true, compression), &values(false, compression)),
+        ),
     ];
     if a.json {
         let paired: BTreeMap<&str, &Paired> = paired.iter().map(|(n, p)| (*n, p)).collect();
@@ -632,22 +638,12 @@ fn compare(a: CompareArgs) -> Result<()> {
         );
     }
     for language in [false, true] {
-        let sel: Vec<&CompareRow> = rows.iter().filter(|r| r.language == language).collect();
-        let mean =
-            |f: fn(&CompareRow) -> f64| sel.iter().map(|r| f(r)).sum::<f64>() / sel.len() as f64;
-        let sd = |f: fn(&CompareRow) -> f64| {
-            let m = mean(f);
-            (sel.iter().map(|r| (f(r) - m).powi(2)).sum::<f64>() / (sel.len().max(2) - 1) as f64)
-                .sqrt()
-        };
         println!(
-            "mean {:<8}  MSE {:.4} +- {:.4}, compression {:.3} +- {:.3} ({} seeds)",
+            "mean {:<8}  MSE {}, compression {} ({} seeds)",
             if language { "with" } else { "without" },
-            mean(|r| r.reconstruction_mse),
-            sd(|r| r.reconstruction_mse),
-            mean(|r| r.compression_ratio),
-            sd(|r| r.compression_ratio),
-            sel.len()
+            mean_pm(&values(language, mse), 4),
+            mean_pm(&values(language, compression), 3),
+            a.seeds.len()
         );
     }
     for (name, p) in paired {
@@ -663,6 +659,16 @@ fn compare(a: CompareArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// `mean +- sd` over the seeds (the mean alone for one seed).
+fn mean_pm(x: &[f64], decimals: usize) -> String {
+    match mean_sd(x) {
+        Some((m, sd)) => format!("{m:.decimals$} +- {sd:.decimals$}"),
+        None => x
+            .first()
+            .map_or_else(String::new, |m| format!("{m:.decimals$}")),
+    }
 }
 
 /// With minus without on the same seeds: the mean difference and Student's paired t-test.

@@ -87,6 +87,15 @@ pub enum LengthPrior {
     Every,
 }
 
+/// One boundary held by the length prior: the segment whose boundary it is, the Poisson rate
+/// of its position and the weight of its KL in the loss (before beta_b).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoundaryPrior {
+    pub segment: usize,
+    pub rate: f64,
+    pub weight: f64,
+}
+
 /// Everything that fixes the model's shape and loss.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Config {
@@ -137,22 +146,23 @@ impl Config {
         }
     }
 
-    /// The boundaries the length prior holds: (segment, Poisson rate of its position, weight
-    /// of its KL in the loss before beta_b).
-    pub fn boundary_priors(&self) -> Vec<(usize, f64, f64)> {
+    /// The boundaries the length prior holds, each with its prior and weight.
+    pub fn boundary_priors(&self) -> Vec<BoundaryPrior> {
         let m = self.segments;
         if m < 2 {
             return Vec::new();
         }
         match self.length_prior {
-            LengthPrior::First => vec![(0, self.prior_rate, m as f64)],
+            LengthPrior::First => vec![BoundaryPrior {
+                segment: 0,
+                rate: self.prior_rate,
+                weight: m as f64,
+            }],
             LengthPrior::Every => (0..m - 1)
-                .map(|i| {
-                    (
-                        i,
-                        (i + 1) as f64 * self.prior_rate,
-                        m as f64 / (m - 1) as f64,
-                    )
+                .map(|i| BoundaryPrior {
+                    segment: i,
+                    rate: (i + 1) as f64 * self.prior_rate,
+                    weight: m as f64 / (m - 1) as f64,
                 })
                 .collect(),
         }

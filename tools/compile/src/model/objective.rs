@@ -188,7 +188,7 @@ impl<T: Real> CompIle<T> {
         let kl_b = cfg
             .boundary_priors()
             .into_iter()
-            .map(|(seg, rate, weight)| weight * self.boundary_kl(pass, seg, rate).0)
+            .map(|p| p.weight * self.boundary_kl(pass, p.segment, p.rate).0)
             .sum();
         self.assemble(rows, rec, lang, kl_z, kl_b)
     }
@@ -366,10 +366,10 @@ impl<T: Real> CompIle<T> {
                 }
                 let mut d_logits =
                     gumbel_softmax_backward(&sp.b, &d_b, steps, T::from_f64(cfg.temp_b));
-                for &(_, rate, weight) in priors.iter().filter(|p| p.0 == seg) {
-                    let scale = T::from_f64(cfg.beta_b * weight) * inv_rows;
-                    let (kl, grad) = self.boundary_kl(pass, seg, rate);
-                    kl_b += weight * kl;
+                if let Some(p) = priors.iter().find(|p| p.segment == seg) {
+                    let scale = T::from_f64(cfg.beta_b * p.weight) * inv_rows;
+                    let (kl, grad) = self.boundary_kl(pass, seg, p.rate);
+                    kl_b += p.weight * kl;
                     for (d, k) in d_logits.iter_mut().zip(grad) {
                         *d += scale * k;
                     }

@@ -76,6 +76,12 @@ impl Lap {
         if !(self.period > 0.0 && self.period.is_finite()) {
             return Err(format!("{name}: tick period {}", self.period));
         }
+        if !self.ticks.is_empty() && self.ticks.len() != n {
+            return Err(format!(
+                "{name}: {} ticks for {n} samples",
+                self.ticks.len()
+            ));
+        }
         for (col, v) in self.columns() {
             if v.len() != n {
                 return Err(format!(
@@ -90,12 +96,6 @@ impl Lap {
                     v[i]
                 ));
             }
-        }
-        if !self.ticks.is_empty() && self.ticks.len() != n {
-            return Err(format!(
-                "{name}: {} ticks for {n} samples",
-                self.ticks.len()
-            ));
         }
         Ok(())
     }

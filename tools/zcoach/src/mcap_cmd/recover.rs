@@ -5,11 +5,11 @@
 use anyhow::{Context, Result, bail};
 use mcap::read::{ChunkFlattener, Options};
 use mcap::records::Record;
-use mcap::{Attachment, Compression, WriteOptions};
-use std::borrow::Cow;
+use mcap::{Compression, WriteOptions};
 use std::collections::BTreeMap;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use zcoach_recording::copy::copy_record;
 
 fn default_output(file: &Path) -> PathBuf {
     let name = file.to_string_lossy();
@@ -75,36 +75,18 @@ pub fn run(file: &Path, output: Option<PathBuf>) -> Result<()> {
             );
         }
         let w = writer.as_mut().expect("writer");
-        match record {
-            Record::Schema { header, data } => {
-                w.add_schema_with_id(header.id, &header.name, &header.encoding, &data)?;
-            }
+        match &record {
             Record::Channel(c) => {
-                w.add_channel_with_id(
-                    c.id,
-                    c.schema_id,
-                    &c.topic,
-                    &c.message_encoding,
-                    &c.metadata,
-                )?;
-                topics.insert(c.id, c.topic);
+                topics.insert(c.id, c.topic.clone());
             }
-            Record::Message { header, data } => {
-                w.write_to_known_channel(&header, &data)?;
+            Record::Message { header, .. } => {
                 if let Some(t) = topics.get(&header.channel_id) {
                     *per_topic.entry(t.clone()).or_default() += 1;
                 }
             }
-            Record::Metadata(m) => w.write_metadata(&m)?,
-            Record::Attachment { header, data, .. } => w.attach(&Attachment {
-                log_time: header.log_time,
-                create_time: header.create_time,
-                name: header.name,
-                media_type: header.media_type,
-                data: Cow::Borrowed(&data),
-            })?,
             _ => {}
         }
+        copy_record(w, record)?;
     }
     let Some(mut w) = writer else {
         bail!("{}: nothing readable after the header", file.display());
