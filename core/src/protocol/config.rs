@@ -113,23 +113,43 @@ pub struct ConfigError {
     pub problem: String,
 }
 
+/// Most trials of one stage: a session is one participant's afternoon, not a benchmark.
+pub const MAX_TRIALS_PER_STAGE: u32 = 100;
+/// Longest trial time limit (s): an hour (the paper: 180 s).
+pub const MAX_TIME_LIMIT: f64 = 3600.0;
+/// Longest practice (s): four hours (the paper: 300 s).
+pub const MAX_PRACTICE: f64 = 4.0 * 3600.0;
+/// Farthest off-track reset distance (m).
+pub const MAX_RESET_OFF_TRACK: f64 = 1000.0;
+
 impl StudyConfig {
-    /// Checks the values serde cannot: positive durations, non-empty choices, some trials.
+    /// Checks the values serde cannot: positive durations within bounds, non-empty choices,
+    /// some trials but not absurdly many.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let positive = |field: &'static str, v: f64| {
-            if v.is_finite() && v > 0.0 {
+        let within = |field: &'static str, v: f64, max: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 && v <= max {
                 Ok(())
             } else {
                 Err(ConfigError {
                     field,
-                    problem: format!("must be a positive number of seconds or metres, got {v}"),
+                    problem: format!("must be a positive number of {unit} up to {max}, got {v}"),
                 })
             }
         };
-        positive("time_limit", self.time_limit)?;
-        positive("practice_duration", self.practice_duration)?;
-        positive("stuck_time", self.stuck_time)?;
-        positive("reset_off_track", self.reset_off_track)?;
+        within("time_limit", self.time_limit, MAX_TIME_LIMIT, "seconds")?;
+        within(
+            "practice_duration",
+            self.practice_duration,
+            MAX_PRACTICE,
+            "seconds",
+        )?;
+        within("stuck_time", self.stuck_time, MAX_TIME_LIMIT, "seconds")?;
+        within(
+            "reset_off_track",
+            self.reset_off_track,
+            MAX_RESET_OFF_TRACK,
+            "metres",
+        )?;
         if self.stage2.is_empty() {
             return Err(ConfigError {
                 field: "stage2",
@@ -143,6 +163,20 @@ impl StudyConfig {
             });
         }
         let t = &self.trials;
+        for (field, n) in [
+            ("trials.baseline", t.baseline),
+            ("trials.assisted", t.assisted),
+            ("trials.unassisted", t.unassisted),
+            ("trials.practice", t.practice),
+            ("trials.evaluation", t.evaluation),
+        ] {
+            if n > MAX_TRIALS_PER_STAGE {
+                return Err(ConfigError {
+                    field,
+                    problem: format!("at most {MAX_TRIALS_PER_STAGE} trials per stage, got {n}"),
+                });
+            }
+        }
         if t.baseline + t.assisted + t.unassisted + t.practice + t.evaluation == 0 {
             return Err(ConfigError {
                 field: "trials",
@@ -181,5 +215,31 @@ mod tests {
             ..StudyConfig::default()
         };
         assert_eq!(c.validate().unwrap_err().field, "trials");
+    }
+
+    #[test]
+    fn absurd_and_overflowing_values_are_refused_by_field() {
+        // 2^32 - 1 in two stages used to wrap the sum to "the protocol has no trials".
+        let mut c = StudyConfig::default();
+        c.trials.baseline = u32::MAX;
+        c.trials.assisted = 1;
+        let e = c.validate().unwrap_err();
+        assert_eq!(e.field, "trials.baseline", "{e}");
+        assert!(e.problem.contains("at most 100"), "{e}");
+        let mut c = StudyConfig::default();
+        c.trials.evaluation = 1_000_000;
+        assert_eq!(c.validate().unwrap_err().field, "trials.evaluation");
+        let c = StudyConfig {
+            time_limit: 1e300,
+            ..StudyConfig::default()
+        };
+        let e = c.validate().unwrap_err();
+        assert_eq!(e.field, "time_limit");
+        assert!(e.problem.contains("up to 3600"), "{e}");
+        let c = StudyConfig {
+            reset_off_track: f64::INFINITY,
+            ..StudyConfig::default()
+        };
+        assert_eq!(c.validate().unwrap_err().field, "reset_off_track");
     }
 }

@@ -28,6 +28,8 @@ pub const DEFAULT_TRACK_NAME: &str = "zpark.xodr (embedded)";
 const SAMPLE_STEP: f64 = 0.5;
 /// Largest gap tolerated where one geometry or road ends and the next begins (m).
 const JOIN_TOLERANCE: f64 = 0.5;
+/// The shortest loop that makes a circuit (m): some samples of lane centre to drive along.
+const MIN_LOOP_LENGTH: f64 = 10.0;
 /// Lane types that are paved and drivable at full grip beside the driving lane.
 const PAVED_VERGE: [&str; 3] = ["shoulder", "border", "curb"];
 
@@ -140,6 +142,19 @@ impl Track {
     pub fn from_xodr(source: &str, text: &str) -> Result<Self, TrackError> {
         let doc = opendrive::parse::parse(source, text)?;
         let steps = closed_loop(source, &doc)?;
+        let total: f64 = steps.iter().map(|s| doc.roads[s.road].length).sum();
+        if !(MIN_LOOP_LENGTH..=opendrive::parse::MAX_LENGTH).contains(&total) {
+            return Err(TrackError::new(
+                source,
+                doc.roads[0].location.clone(),
+                format!(
+                    "the loop of {} roads is {total} m long; a circuit is between \
+                     {MIN_LOOP_LENGTH} and {} m",
+                    steps.len(),
+                    opendrive::parse::MAX_LENGTH
+                ),
+            ));
+        }
         Self::build(source, &doc, &steps)
     }
 

@@ -12,6 +12,7 @@ use core::time::Duration;
 use sources::Source;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use zcoach_runtime::resume::states_to_skip;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::{CoachCommand, SimState, StudentInput};
 
@@ -36,6 +37,10 @@ pub enum SourceKind {
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
+    /// Successor of a process that died (the supervisor's restart): answer only the newest
+    /// state of the history it receives.
+    #[arg(long)]
+    resume: bool,
     #[arg(long, value_enum, default_value = "simulated")]
     source: SourceKind,
     /// The recording whose student channel `--source replay` plays back.
@@ -132,9 +137,7 @@ fn run(cli: Cli) -> Result<()> {
             batch.clear();
             states.drain(|s| batch.push(s))?;
             // A restarted input answers only the newest state of the replayed history.
-            if first && batch.len() > 1 {
-                batch.drain(..batch.len() - 1);
-            }
+            batch.drain(..states_to_skip(batch.len(), first, cli.resume));
             first = batch.is_empty() && first;
             for s in batch.iter().copied() {
                 if current != Some((s.trial, s.run)) {

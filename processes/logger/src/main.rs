@@ -20,6 +20,10 @@
 //! - Per-tick topics are checked for contiguous ticks; a gap is reported on stderr and written
 //!   as a `system/event` (`tick-gap`).
 //! - Log time is the sim tick times the control period, so times in the file are sim time.
+//! - A recording that cannot be written (a full disk, the final name taken) ends the logger
+//!   with exit status [`ready::EXIT_STORAGE`] and its error on stdout for the supervisor,
+//!   which then stops the session in order instead of restarting the logger into the same
+//!   failure; what reached the disk stays in the `.partial` file.
 
 mod recorder;
 
@@ -68,7 +72,8 @@ fn run(cli: Cli) -> Result<()> {
         Some(p) => std::fs::read_to_string(p)?,
         None => toml::to_string(&config)?,
     };
-    let mut rec = recorder::Recorder::create(&cli.output, cli.common.control_period()?)?;
+    let mut rec =
+        recorder::Recorder::create(&cli.output, cli.common.control_period()?, !cli.resume)?;
     rec.write_start(&cli.common, &cli.input, &cli.clock, &study_text)?;
     let bus = Bus::with_cleanup(&cli.common.session, "logger", !cli.resume)?;
     let buffer = if cli.resume {
@@ -145,8 +150,14 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("zcoach-logger: error: {e:#}");
-            ExitCode::FAILURE
+            let text = format!("{e:#}");
+            eprintln!("zcoach-logger: error: {text}");
+            ready::report_fatal("logger", &text);
+            if e.downcast_ref::<recorder::StorageError>().is_some() {
+                ExitCode::from(ready::EXIT_STORAGE)
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
 }

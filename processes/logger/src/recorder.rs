@@ -28,8 +28,24 @@ struct Channel {
     per_tick_index: Option<usize>,
 }
 
+/// The recording could not be written (a full disk, an I/O error, the final name taken): the
+/// logger stops for good, because a successor would fail the same way. What reached the file
+/// before stays in the `.partial` file for `zcoach mcap recover`.
+#[derive(Debug)]
+pub struct StorageError(pub String);
+
+impl std::fmt::Display for StorageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for StorageError {}
+
 pub struct Recorder {
-    writer: Writer<BufWriter<File>>,
+    /// `None` once a write failed: the mcap writer is then in no state to be used again (its
+    /// own clean-up on drop would panic), so it is forgotten and the file left as it is.
+    writer: Option<Writer<BufWriter<File>>>,
     partial: PathBuf,
     output: PathBuf,
     channels: BTreeMap<&'static str, Channel>,
@@ -42,6 +58,17 @@ pub struct Recorder {
     last_tick: u64,
     /// Seconds per tick (the session's control period).
     period: f64,
+    /// Per-tick topics are expected from tick 0.
+    from_start: bool,
+}
+
+/// An mcap error's text with the I/O error under it ("No space left on device"), which the
+/// mcap error's own message leaves out.
+fn io_text(e: &mcap::McapError) -> String {
+    match e {
+        mcap::McapError::Io(io) => io.to_string(),
+        other => other.to_string(),
+    }
 }
 
 /// Nanoseconds of sim time at a tick.
@@ -50,7 +77,10 @@ fn sim_time_ns(tick: u64, period: f64) -> u64 {
 }
 
 impl Recorder {
-    pub fn create(output: &Path, period: f64) -> Result<Self> {
+    /// A new recording at `output` (written as `output.partial`). `from_start`: the session
+    /// starts with this file, so every per-tick topic must begin at tick 0 and a later first
+    /// tick is a gap; a successor's file (a restarted logger) begins wherever history does.
+    pub fn create(output: &Path, period: f64, from_start: bool) -> Result<Self> {
         if output.exists() {
             bail!(
                 "{} exists already: refusing to overwrite a recording",
@@ -64,16 +94,37 @@ impl Recorder {
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("cannot create {}", dir.display()))?;
         }
-        let file = File::create(&partial)
-            .with_context(|| format!("cannot create {}", partial.display()))?;
+        // Never over an earlier partial file: that is a recording cut short, to be recovered.
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&partial)
+            .map_err(|e| {
+                StorageError(format!(
+                    "cannot create {}: {e}{}",
+                    partial.display(),
+                    if e.kind() == std::io::ErrorKind::AlreadyExists {
+                        " (a recording cut short: recover it with `zcoach mcap recover`)"
+                    } else {
+                        ""
+                    }
+                ))
+            })?;
         let writer = WriteOptions::new()
             .compression(Some(Compression::Zstd))
             .chunk_size(Some(CHUNK_SIZE))
             .profile("ros2")
             .library(concat!("zcoach-logger ", env!("CARGO_PKG_VERSION")))
-            .create(BufWriter::new(file))?;
+            .create(BufWriter::new(file))
+            .map_err(|e| {
+                StorageError(format!(
+                    "cannot write {}: {}",
+                    partial.display(),
+                    io_text(&e)
+                ))
+            })?;
         let mut rec = Self {
-            writer,
+            writer: Some(writer),
             partial,
             output: output.to_path_buf(),
             channels: BTreeMap::new(),
@@ -85,6 +136,7 @@ impl Recorder {
             session: String::new(),
             last_tick: 0,
             period,
+            from_start,
         };
         rec.add::<SimState>()?;
         rec.add::<SimEvent>()?;
@@ -98,13 +150,33 @@ impl Recorder {
         Ok(rec)
     }
 
+    /// Runs one writer call; its failure is a [`StorageError`] naming the file, and the writer
+    /// is not used again.
+    fn w<T>(
+        &mut self,
+        f: impl FnOnce(&mut Writer<BufWriter<File>>) -> mcap::McapResult<T>,
+    ) -> Result<T> {
+        let Some(writer) = self.writer.as_mut() else {
+            return Err(StorageError(format!(
+                "{} is not writable any more (an earlier write failed)",
+                self.partial.display()
+            ))
+            .into());
+        };
+        f(writer).map_err(|e| {
+            std::mem::forget(self.writer.take());
+            StorageError(format!(
+                "cannot write {}: {}",
+                self.partial.display(),
+                io_text(&e)
+            ))
+            .into()
+        })
+    }
+
     fn add<M: Message>(&mut self) -> Result<()> {
-        let schema = self
-            .writer
-            .add_schema(M::SCHEMA_NAME, "ros2msg", M::SCHEMA.as_bytes())?;
-        let id = self
-            .writer
-            .add_channel(schema, M::TOPIC, "cdr", &BTreeMap::new())?;
+        let schema = self.w(|w| w.add_schema(M::SCHEMA_NAME, "ros2msg", M::SCHEMA.as_bytes()))?;
+        let id = self.w(|w| w.add_channel(schema, M::TOPIC, "cdr", &BTreeMap::new()))?;
         let per_tick_index = topics::PER_TICK.iter().position(|t| *t == M::TOPIC);
         self.channels.insert(
             M::TOPIC,
@@ -112,7 +184,7 @@ impl Recorder {
                 id,
                 sequence: 0,
                 messages: 0,
-                next_tick: None,
+                next_tick: (self.from_start && per_tick_index.is_some()).then_some(0),
                 per_tick_index,
             },
         );
@@ -135,9 +207,11 @@ impl Recorder {
             ("mcap".to_string(), "0.25".to_string()),
             ("schema_package".to_string(), "zcoach_msgs".to_string()),
         ]);
-        self.writer.write_metadata(&Metadata {
-            name: "versions".into(),
-            metadata: versions,
+        self.w(|w| {
+            w.write_metadata(&Metadata {
+                name: "versions".into(),
+                metadata: versions,
+            })
         })?;
         let run = BTreeMap::from([
             ("session".to_string(), args.session.clone()),
@@ -152,20 +226,22 @@ impl Recorder {
                     .unwrap_or_else(|| "embedded Z-Park".into()),
             ),
         ]);
-        self.writer.write_metadata(&Metadata {
-            name: "run".into(),
-            metadata: run,
-        })?;
-        self.writer.write_metadata(&Metadata {
-            name: "config".into(),
-            metadata: BTreeMap::from([("study.toml".to_string(), study.to_string())]),
-        })?;
-        self.writer.attach(&Attachment {
-            log_time: 0,
-            create_time: 0,
-            name: "study.toml".into(),
-            media_type: "application/toml".into(),
-            data: Cow::Borrowed(study.as_bytes()),
+        self.w(|w| {
+            w.write_metadata(&Metadata {
+                name: "run".into(),
+                metadata: run,
+            })?;
+            w.write_metadata(&Metadata {
+                name: "config".into(),
+                metadata: BTreeMap::from([("study.toml".to_string(), study.to_string())]),
+            })?;
+            w.attach(&Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: "study.toml".into(),
+                media_type: "application/toml".into(),
+                data: Cow::Borrowed(study.as_bytes()),
+            })
         })?;
         Ok(())
     }
@@ -190,8 +266,10 @@ impl Recorder {
         };
         ch.sequence = ch.sequence.wrapping_add(1);
         ch.messages += 1;
-        self.writer.write_to_known_channel(&header, &self.buf)?;
-        Ok(())
+        let buf = std::mem::take(&mut self.buf);
+        let written = self.w(|w| w.write_to_known_channel(&header, &buf));
+        self.buf = buf;
+        written
     }
 
     pub fn write<M: Message>(&mut self, msg: &M) -> Result<()> {
@@ -243,14 +321,15 @@ impl Recorder {
             let condition = ConditionCode::from_code(c.condition)
                 .map(|c| c.name().to_string())
                 .unwrap_or_else(|| format!("unknown ({})", c.condition));
-            self.writer.write_metadata(&Metadata {
+            let metadata = Metadata {
                 name: "session".into(),
                 metadata: BTreeMap::from([
                     ("participant".to_string(), text::unpack(&c.participant)),
                     ("condition".to_string(), condition),
                     ("session".to_string(), self.session.clone()),
                 ]),
-            })?;
+            };
+            self.w(|w| w.write_metadata(&metadata))?;
             self.session_metadata_written = true;
         }
         self.write(c)
@@ -263,14 +342,13 @@ impl Recorder {
 
     /// Closes the current chunk and pushes it to the file.
     pub fn flush(&mut self) -> Result<()> {
-        self.writer.flush()?;
-        Ok(())
+        self.w(|w| w.flush())
     }
 
     /// Writes summary and index, then gives the file its final name.
     pub fn finish(mut self) -> Result<String> {
         if !self.session_metadata_written {
-            self.writer.write_metadata(&Metadata {
+            let metadata = Metadata {
                 name: "session".into(),
                 metadata: BTreeMap::from([
                     ("participant".to_string(), self.participant.clone()),
@@ -280,22 +358,28 @@ impl Recorder {
                     ),
                     ("session".to_string(), self.session.clone()),
                 ]),
-            })?;
+            };
+            self.w(|w| w.write_metadata(&metadata))?;
         }
-        self.writer.finish()?;
-        let file = self
-            .writer
+        self.w(|w| w.finish())?;
+        let partial = self.partial.display().to_string();
+        let storage =
+            |what: &str, e: std::io::Error| StorageError(format!("cannot {what} {partial}: {e}"));
+        let writer = self.writer.take().expect("checked by w()");
+        let file = writer
             .into_inner()
             .into_inner()
-            .map_err(|e| e.into_error())?;
-        file.sync_all()?;
+            .map_err(|e| storage("write", e.into_error()))?;
+        file.sync_all().map_err(|e| storage("write", e))?;
         drop(file);
-        std::fs::rename(&self.partial, &self.output).with_context(|| {
-            format!(
-                "cannot rename {} to {}",
+        // Never over a file that took the final name meanwhile.
+        zcoach_runtime::publish::publish(&self.partial, &self.output).map_err(|e| {
+            StorageError(format!(
+                "cannot give {} its final name {}: {e} (the complete recording stays as {})",
                 self.partial.display(),
-                self.output.display()
-            )
+                self.output.display(),
+                self.partial.display()
+            ))
         })?;
         let counts: Vec<String> = self
             .channels
@@ -329,7 +413,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("zcoach-recorder-{}", std::process::id()));
         let out = dir.join("gap.mcap");
         let _ = std::fs::remove_file(&out);
-        let mut rec = Recorder::create(&out, 0.05).unwrap();
+        let mut rec = Recorder::create(&out, 0.05, true).unwrap();
         for t in [0, 1, 2, 5, 6, 6] {
             rec.write(&state(t)).unwrap();
         }
@@ -353,13 +437,79 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
     }
 
+    fn gaps_in(out: &Path) -> Vec<SystemEvent> {
+        let bytes = std::fs::read(out).unwrap();
+        mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .map(|m| m.unwrap())
+            .filter(|m| m.channel.topic == topics::SYSTEM_EVENT)
+            .map(|m| cdr::decode(&m.data).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn a_session_whose_first_tick_is_missing_says_so() {
+        let dir = std::env::temp_dir().join(format!("zcoach-recorder-0-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let out = dir.join("first.mcap");
+        let mut rec = Recorder::create(&out, 0.05, true).unwrap();
+        for t in [1, 2, 3] {
+            rec.write(&state(t)).unwrap();
+        }
+        assert_eq!(rec.gaps, 1, "tick 0 never came");
+        rec.finish().unwrap();
+        let gaps = gaps_in(&out);
+        assert_eq!((gaps.len(), gaps[0].tick, gaps[0].value), (1, 0, 1));
+        // A successor's file begins wherever the history does: no gap.
+        let next = dir.join("next.mcap");
+        let mut rec = Recorder::create(&next, 0.05, false).unwrap();
+        rec.write(&state(500)).unwrap();
+        assert_eq!(rec.gaps, 0);
+        rec.finish().unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_leftover_partial_file_is_never_written_over() {
+        let dir = std::env::temp_dir().join(format!("zcoach-recorder-p-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("cut.mcap");
+        let partial = dir.join("cut.mcap.partial");
+        std::fs::write(&partial, b"570 ticks of a killed session").unwrap();
+        let err = Recorder::create(&out, 0.05, true).err().expect("refused");
+        assert!(
+            format!("{err:#}").contains("zcoach mcap recover"),
+            "{err:#}"
+        );
+        assert_eq!(
+            std::fs::read(&partial).unwrap(),
+            b"570 ticks of a killed session"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_final_name_taken_by_a_directory_is_a_storage_error_and_the_partial_stays() {
+        let dir = std::env::temp_dir().join(format!("zcoach-recorder-d-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let out = dir.join("taken.mcap");
+        let mut rec = Recorder::create(&out, 0.05, true).unwrap();
+        rec.write(&state(0)).unwrap();
+        std::fs::create_dir_all(&out).unwrap();
+        let err = rec.finish().expect_err("the final name is a directory");
+        assert!(err.downcast_ref::<StorageError>().is_some(), "{err:#}");
+        assert!(format!("{err:#}").contains("stays as"), "{err:#}");
+        assert!(dir.join("taken.mcap.partial").is_file());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
     #[test]
     fn an_existing_recording_is_never_overwritten() {
         let dir = std::env::temp_dir().join(format!("zcoach-recorder-x-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let out = dir.join("exists.mcap");
         std::fs::write(&out, b"keep me").unwrap();
-        let err = Recorder::create(&out, 0.05).err().expect("refused");
+        let err = Recorder::create(&out, 0.05, true).err().expect("refused");
         assert!(err.to_string().contains("refusing to overwrite"), "{err}");
         assert_eq!(std::fs::read(&out).unwrap(), b"keep me");
         let _ = std::fs::remove_dir_all(&dir);

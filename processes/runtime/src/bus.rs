@@ -60,6 +60,7 @@ impl Bus {
     /// logger joins that way, so the publishers stay blocked on its dead predecessor's full
     /// buffer until it is subscribed and the supervisor cleans up.
     pub fn with_cleanup(session: &str, process: &str, clean_dead: bool) -> Result<Self> {
+        crate::session::check_name(session)?;
         // iceoryx2 warns that no config file was loaded on every start; only errors matter here.
         set_log_level_from_env_or(LogLevel::Error);
         let name = NodeName::new(&format!("zcoach-{process}"))

@@ -12,3 +12,22 @@ pub fn announce(process: &str) {
     let _ = writeln!(out, "{READY_PREFIX} {process}");
     let _ = out.flush();
 }
+
+/// The prefix of a process's last words on stdout: the supervisor keeps them, so the cause of
+/// a death reaches the user even when the log (on a full disk, say) could not be written.
+pub const FATAL_PREFIX: &str = "FATAL";
+
+/// Exit status of a process that cannot write what it must (the logger's recording): a
+/// restart would fail the same way, so the supervisor stops the session instead.
+pub const EXIT_STORAGE: u8 = 3;
+
+/// Prints `FATAL <process>: <error>` on stdout (one line).
+pub fn report_fatal(process: &str, error: &str) {
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(
+        out,
+        "{FATAL_PREFIX} {process}: {}",
+        error.replace('\n', " / ")
+    );
+    let _ = out.flush();
+}

@@ -14,6 +14,7 @@ use zcoach_core::expert::RacePlan;
 use zcoach_core::session::{agent, expert_demonstrations};
 
 use zcoach_runtime::convert::{blend_of, student_controls, vehicle_state};
+use zcoach_runtime::resume::states_to_skip;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::codes::{ModeCode, NO_CHANNEL};
 use zcoach_schemas::{AgentCommand, AppliedCommand, CoachCommand, SimState, StudentInput};
@@ -23,6 +24,10 @@ use zcoach_schemas::{AgentCommand, AppliedCommand, CoachCommand, SimState, Stude
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
+    /// Successor of a process that died (the supervisor's restart): answer only the newest
+    /// state of the history it receives.
+    #[arg(long)]
+    resume: bool,
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -63,8 +68,8 @@ fn run(cli: Cli) -> Result<()> {
             students.drain(|s| pending_students.push_back(s))?;
             // A restarted SA answers only the newest state of the replayed history.
             if first && pending_states.len() > before {
-                let keep = pending_states.len() - 1;
-                pending_states.drain(..keep);
+                let skip = states_to_skip(pending_states.len(), first, cli.resume);
+                pending_states.drain(..skip);
                 first = false;
             }
             while let Some(state) = pending_states.front().copied() {

@@ -29,6 +29,8 @@ pub struct Proc {
     /// Exited with status 0.
     pub done: bool,
     pub log: PathBuf,
+    /// The last `FATAL` line it printed on stdout (its cause of death, when it knew one).
+    pub fatal: Option<String>,
     /// Run in a process group of its own (all but a keyboard input process, which must stay in
     /// the terminal's foreground group to read it).
     pub own_group: bool,
@@ -61,6 +63,7 @@ impl Proc {
             ready: false,
             done: false,
             log: log_dir.join(format!("{}.log", code.name())),
+            fatal: None,
             own_group: true,
         }
     }
@@ -142,11 +145,24 @@ impl Proc {
         }
     }
 
-    /// The last lines of the log, for error messages.
+    /// The last lines of the log, for error messages, and the process's last words on stdout
+    /// when the log does not hold them (it may be on a disk that is full).
     pub fn log_tail(&self, lines: usize) -> String {
         let text = std::fs::read_to_string(&self.log).unwrap_or_default();
         let all: Vec<&str> = text.lines().collect();
-        all[all.len().saturating_sub(lines)..].join("\n")
+        let mut tail = all[all.len().saturating_sub(lines)..].join("\n");
+        if let Some(fatal) = &self.fatal
+            && !text.contains(fatal.as_str())
+        {
+            if !tail.is_empty() {
+                tail.push('\n');
+            }
+            tail.push_str(&format!("(on stdout) {fatal}"));
+        }
+        if tail.is_empty() {
+            tail = format!("({} is empty or unreadable)", self.log.display());
+        }
+        tail
     }
 }
 
@@ -165,6 +181,14 @@ pub fn describe(s: &ExitStatus) -> String {
         (None, Some(sig)) => format!("signal {sig}"),
         _ => "unknown status".into(),
     }
+}
+
+/// The error of a `FATAL <process>: <error>` line.
+pub fn fatal_text(line: &str) -> Option<&str> {
+    let rest = line
+        .strip_prefix(zcoach_runtime::ready::FATAL_PREFIX)?
+        .trim_start();
+    Some(rest.split_once(": ").map_or(rest, |(_, e)| e))
 }
 
 /// Is `line` the readiness line?

@@ -67,6 +67,40 @@ pub fn numbered(output: &Path, n: u32) -> PathBuf {
     output.with_file_name(format!("{stem}-{n}.mcap"))
 }
 
+/// `out/name.mcap` -> `out/name.mcap.partial`, the name the logger writes under.
+pub fn partial_of(output: &Path) -> PathBuf {
+    let mut p = output.as_os_str().to_owned();
+    p.push(".partial");
+    PathBuf::from(p)
+}
+
+/// Refuses to start over what an earlier run of the same session left: a `.partial` file is
+/// a recording cut short (a killed set), and the logger's successors' files go with it.
+pub fn refuse_leftovers(output: &Path) -> Result<()> {
+    let mut files = vec![partial_of(output)];
+    for n in 1..=64 {
+        let f = numbered(output, n);
+        files.push(partial_of(&f));
+        files.push(f);
+    }
+    if let Some(left) = files.iter().find(|f| f.exists()) {
+        let what = if left.to_string_lossy().ends_with(".partial") {
+            format!(
+                "is a recording cut short by an earlier run of this session: repair it with \
+                 `zcoach mcap recover {}`, or move it away",
+                left.display()
+            )
+        } else {
+            "is a recording of an earlier run of this session: move it away".to_string()
+        };
+        bail!(
+            "{} {what}; then start again (or choose another --session or --out)",
+            left.display()
+        );
+    }
+    Ok(())
+}
+
 pub fn set_output(args: &mut [String], output: &Path) {
     if let Some(i) = args.iter().position(|a| a == "--output") {
         args[i + 1] = output.display().to_string();

@@ -11,7 +11,7 @@ mod children;
 mod launch;
 
 use anyhow::{Context, Result, bail};
-use children::{Line, Proc, describe, is_ready, restartable, status_value};
+use children::{Line, Proc, describe, fatal_text, is_ready, restartable, status_value};
 use clap::Parser;
 use core::time::Duration;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -23,7 +23,7 @@ use std::sync::mpsc::{Receiver, channel};
 use std::time::Instant;
 use zcoach_runtime::{Bus, CommonArgs, Publisher, Subscriber};
 use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEventKind};
-use zcoach_schemas::{CoachEvent, SimEvent, SystemEvent};
+use zcoach_schemas::{CoachEvent, SimEvent, SimState, SystemEvent};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -78,9 +78,12 @@ struct Supervisor {
     system: Publisher<SystemEvent>,
     sim_events: Subscriber<SimEvent>,
     coach_events: Subscriber<CoachEvent>,
+    states: Subscriber<SimState>,
     last_tick: u64,
     status: String,
     output: PathBuf,
+    /// Every recording file of the session: the first, then one per logger restart.
+    outputs: Vec<PathBuf>,
     max_restarts: u32,
 }
 
@@ -126,15 +129,22 @@ impl Supervisor {
         Ok(())
     }
 
+    /// Takes the children's stdout lines: readiness, and last words.
+    fn take_lines(&mut self) {
+        while let Ok(line) = self.lines.try_recv() {
+            if is_ready(&line.text) {
+                self.proc_mut(line.process).ready = true;
+            } else if let Some(e) = fatal_text(&line.text) {
+                self.proc_mut(line.process).fatal = Some(e.to_string());
+            }
+        }
+    }
+
     /// Waits until every process in `codes` printed its readiness line.
     fn wait_ready(&mut self, codes: &[ProcessCode], timeout: Duration) -> Result<()> {
         let deadline = Instant::now() + timeout;
         loop {
-            while let Ok(line) = self.lines.try_recv() {
-                if is_ready(&line.text) {
-                    self.proc_mut(line.process).ready = true;
-                }
-            }
+            self.take_lines();
             if codes
                 .iter()
                 .all(|c| self.procs.iter().any(|p| p.code == *c && p.ready))
@@ -143,6 +153,15 @@ impl Supervisor {
             }
             for p in self.procs.iter_mut().filter(|p| codes.contains(&p.code)) {
                 if let Some(s) = p.poll()? {
+                    // Its last words may still be in the pipe.
+                    std::thread::sleep(Duration::from_millis(50));
+                    while let Ok(line) = self.lines.try_recv() {
+                        if let Some(e) = fatal_text(&line.text)
+                            && line.process == p.code
+                        {
+                            p.fatal = Some(e.to_string());
+                        }
+                    }
                     bail!(
                         "{} ended before it was ready ({}):\n{}",
                         p.name(),
@@ -164,6 +183,12 @@ impl Supervisor {
     }
 
     fn update_status(&mut self) {
+        // The newest tick, so that system events carry the tick they happened at.
+        let mut newest = None;
+        let _ = self.states.drain(|s| newest = Some(s.tick));
+        if let Some(t) = newest {
+            self.last_tick = self.last_tick.max(t);
+        }
         let mut events = Vec::new();
         let _ = self.sim_events.drain(|e| events.push(e));
         for e in events {
@@ -197,7 +222,7 @@ impl Supervisor {
             {
                 return Ok(Outcome::Interrupted("SIGINT or SIGTERM"));
             }
-            while self.lines.try_recv().is_ok() {}
+            self.take_lines();
             let _ = self.system.update_connections();
             self.update_status();
             let restarts: u32 = self.procs.iter().map(|p| p.restarts).sum();
@@ -213,6 +238,8 @@ impl Supervisor {
                 if status.success() {
                     continue;
                 }
+                std::thread::sleep(Duration::from_millis(50));
+                self.take_lines();
                 let name = self.procs[i].name();
                 say(
                     bar,
@@ -232,10 +259,23 @@ impl Supervisor {
                 } else {
                     self.bus.clean_dead_nodes()
                 };
-                if !restartable(code) || self.procs[i].restarts >= self.max_restarts {
+                // A logger that cannot write its file would fail the same way again, and one
+                // that dies after the coach ended the session has nothing left to receive
+                // (a successor would wait for an end that has passed).
+                let storage = status.code() == Some(i32::from(zcoach_runtime::ready::EXIT_STORAGE));
+                let session_over = self.proc_mut(ProcessCode::Coach).done;
+                let hopeless = code == ProcessCode::Logger && (storage || session_over);
+                if hopeless || !restartable(code) || self.procs[i].restarts >= self.max_restarts {
                     self.system_event(SystemEventKind::ProcessFailed, i, status_value(&status));
+                    let why = if storage {
+                        " (it cannot write the recording)"
+                    } else if hopeless {
+                        " (while finishing the recording)"
+                    } else {
+                        ""
+                    };
                     return Ok(Outcome::Failed(format!(
-                        "{name} failed ({}, {} restarts); last lines of {}:\n{}",
+                        "{name} failed{why} ({}, {} restarts); last lines of {}:\n{}",
                         describe(&status),
                         self.procs[i].restarts,
                         self.procs[i].log.display(),
@@ -243,13 +283,15 @@ impl Supervisor {
                     )));
                 }
                 self.procs[i].restarts += 1;
+                // A successor takes the topics' history: it knows it is one.
+                if !self.procs[i].args.iter().any(|a| a == "--resume") {
+                    self.procs[i].args.push("--resume".into());
+                }
                 if code == ProcessCode::Logger {
                     let n = self.procs[i].restarts;
                     let next = numbered(&self.output, n);
                     set_output(&mut self.procs[i].args, &next);
-                    if !self.procs[i].args.iter().any(|a| a == "--resume") {
-                        self.procs[i].args.push("--resume".into());
-                    }
+                    self.outputs.push(next.clone());
                     say(
                         bar,
                         format!(
@@ -314,6 +356,27 @@ impl Supervisor {
         }
         self.bus.clean_dead_nodes();
     }
+
+    /// Every file of the session's recording as it is now: finalised, or left `.partial`.
+    fn files(&self) -> String {
+        let mut out = Vec::new();
+        for f in &self.outputs {
+            let partial = launch::partial_of(f);
+            if f.exists() {
+                out.push(format!("{} (complete)", f.display()));
+            } else if partial.exists() {
+                out.push(format!(
+                    "{} (cut short: `zcoach mcap recover {}`)",
+                    partial.display(),
+                    partial.display()
+                ));
+            }
+        }
+        if out.is_empty() {
+            return "no recording was written".to_string();
+        }
+        out.join(", ")
+    }
 }
 
 /// A line above the status line (or plain, when stderr is not a terminal).
@@ -327,6 +390,7 @@ fn say(bar: &ProgressBar, line: String) {
 
 fn run(cli: Cli) -> Result<ExitCode> {
     // Everything that can be checked is checked before anything starts.
+    zcoach_runtime::session::check_name(&cli.common.session)?;
     cli.common.study()?;
     let track = cli.common.track()?;
     cli.common.participant_field()?;
@@ -376,6 +440,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
             output.display()
         );
     }
+    // One session of a name at a time on this machine (the name keys its iceoryx2 domain);
+    // held until this process exits.
+    let _lock = zcoach_runtime::session::SessionLock::acquire(&cli.common.session)?;
+    launch::refuse_leftovers(&output)?;
     let log_dir = cli.out.join("logs").join(&cli.common.session);
     std::fs::create_dir_all(&log_dir)
         .with_context(|| format!("cannot create {}", log_dir.display()))?;
@@ -383,6 +451,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
     // Joined without iceoryx2's clean-up on creation, so that the clean-up of what a killed
     // set of this session left is the one here, and reported.
     let bus = Bus::with_cleanup(&cli.common.session, "supervisor", false)?;
+    let (alive, _) = bus.node_counts();
+    if alive > 1 {
+        bail!(
+            "session {:?} has {} processes still running (from a supervisor that was killed?): \
+             stop them or choose another --session",
+            cli.common.session,
+            alive - 1
+        );
+    }
     let (cleaned, failed) = bus.clean_dead_nodes();
     if cleaned + failed > 0 {
         eprintln!(
@@ -429,10 +506,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
         system: bus.publisher()?,
         sim_events: bus.subscriber()?,
         coach_events: bus.subscriber()?,
+        states: bus.subscriber()?,
         bus,
         last_tick: 0,
         status: "starting".into(),
         output: output.clone(),
+        outputs: vec![output.clone()],
         max_restarts: cli.max_restarts,
     };
     if keyboard {
@@ -468,27 +547,30 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 cli.common.session,
                 output.display()
             );
-            sup.watch(&bar)?
+            // Whatever goes wrong while watching still ends in the ordered stop below.
+            sup.watch(&bar)
+                .unwrap_or_else(|e| Outcome::Failed(format!("{e:#}")))
         }
         Err(e) => Outcome::Failed(format!("{e:#}")),
     };
     bar.finish_and_clear();
     match outcome {
         Outcome::Complete => {
-            eprintln!("zcoach-supervisor: session complete: {}", output.display());
+            eprintln!("zcoach-supervisor: session complete: {}", sup.files());
             Ok(ExitCode::SUCCESS)
         }
         Outcome::Interrupted(why) => {
             sup.shutdown();
             eprintln!(
-                "zcoach-supervisor: stopped on {why}; recording finalised: {}",
-                output.display()
+                "zcoach-supervisor: stopped on {why}; recording: {}",
+                sup.files()
             );
             Ok(ExitCode::from(130))
         }
         Outcome::Failed(why) => {
             sup.shutdown();
             eprintln!("zcoach-supervisor: error: {why}");
+            eprintln!("zcoach-supervisor: recording: {}", sup.files());
             Ok(ExitCode::FAILURE)
         }
     }

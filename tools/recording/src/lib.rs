@@ -7,8 +7,11 @@
 //! Parquet, `zcoach-tables` reads the same files into Arrow tables.
 
 pub mod copy;
+pub mod scan;
 
 use anyhow::{Context, Result, bail};
+use mcap::records::Record;
+use scan::{ChannelInfo, Channels, Scanner};
 use std::collections::BTreeMap;
 use std::path::Path;
 use zcoach_schemas::*;
@@ -56,7 +59,8 @@ impl Recording {
         Self::from_bytes(&bytes).with_context(|| path.display().to_string())
     }
 
-    fn from_bytes(bytes: &[u8]) -> Result<Self> {
+    /// Reads a recording held in memory (what [`Recording::read`] does after reading the file).
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
         let magic = mcap::MAGIC;
         if bytes.len() < magic.len() || &bytes[..magic.len()] != magic {
             bail!("not an MCAP file (no MCAP magic at the start)");
@@ -67,61 +71,75 @@ impl Recording {
                  with `zcoach mcap recover`)"
             );
         }
-        let summary = mcap::Summary::read(bytes)
-            .map_err(|e| anyhow::anyhow!("not a readable MCAP file ({e})"))?
-            .context("no summary (not finalised): repair it with `zcoach mcap recover`")?;
         let mut r = Recording::default();
-        for idx in &summary.metadata_indexes {
-            let md = mcap::read::metadata(bytes, idx)?;
-            r.metadata.insert(md.name, md.metadata);
-        }
-        for idx in &summary.attachment_indexes {
-            let a = mcap::read::attachment(bytes, idx)?;
-            r.attachments.insert(a.name, a.data.into_owned());
-        }
-        for m in mcap::MessageStream::new(bytes)? {
-            let m = m.context("corrupt MCAP: a chunk cannot be read")?;
-            let topic = m.channel.topic.as_str();
-            let (schema, encoding) = m
-                .channel
-                .schema
-                .as_ref()
-                .map(|s| (s.name.clone(), s.encoding.clone()))
-                .unwrap_or_default();
-            if !r.channels.contains_key(topic)
-                && (encoding != "ros2msg" || m.channel.message_encoding != "cdr")
-            {
-                bail!(
-                    "{topic}: schema {schema} is {encoding:?} with {:?} messages, expected \
-                     ros2msg with cdr",
-                    m.channel.message_encoding
-                );
-            }
-            r.channels.entry(topic.to_string()).or_insert((
-                schema.clone(),
-                encoding,
-                m.channel.message_encoding.clone(),
-            ));
-            r.log_times.push((topic.to_string(), m.log_time));
-            let d = &m.data;
-            match topic {
-                topics::SIM_STATE => push(&mut r.states, &schema, d)?,
-                topics::SIM_EVENT => push(&mut r.sim_events, &schema, d)?,
-                topics::INPUT_STUDENT => push(&mut r.students, &schema, d)?,
-                topics::SA_AGENT => push(&mut r.agents, &schema, d)?,
-                topics::SA_APPLIED => push(&mut r.applied, &schema, d)?,
-                topics::COACH_COMMAND => push(&mut r.commands, &schema, d)?,
-                topics::COACH_EVENT => push(&mut r.coach_events, &schema, d)?,
-                topics::SYSTEM_EVENT => push(&mut r.system_events, &schema, d)?,
-                topics::COACH_FEEDBACK => push(&mut r.feedback, &schema, d)?,
-                // Another tool's topic: listed in `channels`, not decoded.
+        let mut channels = Channels::default();
+        let mut scanner = Scanner::new(bytes)?;
+        for item in &mut scanner {
+            let item = item.map_err(|e| anyhow::anyhow!("corrupt MCAP: {e}"))?;
+            channels.observe(&item.record);
+            match item.record {
+                Record::Metadata(md) => {
+                    r.metadata.insert(md.name, md.metadata);
+                }
+                Record::Attachment { header, data, .. } => {
+                    r.attachments.insert(header.name, data.into_owned());
+                }
+                Record::Message { header, data } => {
+                    let Some(c) = channels.get(header.channel_id) else {
+                        bail!(
+                            "corrupt MCAP: a message of channel {} comes before that channel's \
+                             record",
+                            header.channel_id
+                        );
+                    };
+                    r.message(c, header.log_time, &data)?;
+                }
                 _ => {}
             }
+        }
+        if !scanner.finalised() {
+            bail!("no footer (not finalised): repair it with `zcoach mcap recover`");
         }
         if r.states.is_empty() {
             bail!("no sim/state messages: not a Z-COACH session recording");
         }
         Ok(r)
+    }
+
+    /// Decodes one message of `topic` into its typed list.
+    fn message(&mut self, c: &ChannelInfo, log_time: u64, d: &[u8]) -> Result<()> {
+        let r = self;
+        let topic = c.topic.as_str();
+        let schema = c.schema_name.as_str();
+        if !r.channels.contains_key(topic)
+            && (c.schema_encoding != "ros2msg" || c.message_encoding != "cdr")
+        {
+            bail!(
+                "{topic}: schema {schema} is {:?} with {:?} messages, expected ros2msg with cdr",
+                c.schema_encoding,
+                c.message_encoding
+            );
+        }
+        r.channels.entry(topic.to_string()).or_insert((
+            schema.to_string(),
+            c.schema_encoding.clone(),
+            c.message_encoding.clone(),
+        ));
+        r.log_times.push((topic.to_string(), log_time));
+        match topic {
+            topics::SIM_STATE => push(&mut r.states, schema, d)?,
+            topics::SIM_EVENT => push(&mut r.sim_events, schema, d)?,
+            topics::INPUT_STUDENT => push(&mut r.students, schema, d)?,
+            topics::SA_AGENT => push(&mut r.agents, schema, d)?,
+            topics::SA_APPLIED => push(&mut r.applied, schema, d)?,
+            topics::COACH_COMMAND => push(&mut r.commands, schema, d)?,
+            topics::COACH_EVENT => push(&mut r.coach_events, schema, d)?,
+            topics::SYSTEM_EVENT => push(&mut r.system_events, schema, d)?,
+            topics::COACH_FEEDBACK => push(&mut r.feedback, schema, d)?,
+            // Another tool's topic: listed in `channels`, not decoded.
+            _ => {}
+        }
+        Ok(())
     }
 
     /// A metadata value.

@@ -52,6 +52,7 @@ pub fn export(recording: &Path, out: &Path) -> Result<Exported> {
         out: out.to_path_buf(),
         stem,
         partial: Vec::new(),
+        created_dirs: Vec::new(),
         rows: 0,
         pending: BTreeMap::new(),
         per_tick: BTreeMap::new(),
@@ -76,6 +77,11 @@ pub fn export(recording: &Path, out: &Path) -> Result<Exported> {
             for p in &job.partial {
                 let _ = std::fs::remove_file(p);
             }
+            // The partition folders this export made, deepest first; `remove_dir` removes
+            // only empty ones, so nothing that was there before goes.
+            for d in job.created_dirs.iter().rev() {
+                let _ = std::fs::remove_dir(d);
+            }
             Err(e)
         }
     }
@@ -86,6 +92,8 @@ struct Job {
     stem: String,
     /// Files written so far, still under their `.partial` names.
     partial: Vec<PathBuf>,
+    /// Directories this export created, in the order it created them.
+    created_dirs: Vec<PathBuf>,
     rows: usize,
     /// Per topic: the trial being gathered and its batches.
     pending: BTreeMap<String, (Option<u32>, Vec<RecordBatch>)>,
@@ -98,10 +106,10 @@ impl Job {
         let mut reader = TableReader::open(recording)?;
         while let Some(b) = reader.next() {
             let b = b?;
-            let participant = participant(reader.metadata());
+            let participant = participant(reader.metadata())?;
             self.take(b, &participant)?;
         }
-        let participant = participant(reader.metadata());
+        let participant = participant(reader.metadata())?;
         let topics: Vec<String> = self.pending.keys().cloned().collect();
         for t in topics {
             self.finish_topic(&t, &participant)?;
@@ -182,8 +190,14 @@ impl Job {
                 table.remove_column(i);
             }
         }
+        let missing: Vec<PathBuf> = dir
+            .ancestors()
+            .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
+            .map(Path::to_path_buf)
+            .collect();
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("cannot create {}", dir.display()))?;
+        self.created_dirs.extend(missing.into_iter().rev());
         let path = dir.join(format!("{}.parquet.partial", self.stem));
         if path.with_extension("").exists() {
             anyhow::bail!(
@@ -191,8 +205,11 @@ impl Job {
                 path.with_extension("").display()
             );
         }
-        let file =
-            File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
+        let file = File::options()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+            .with_context(|| format!("cannot create {}", path.display()))?;
         self.partial.push(path.clone());
         let props = WriterProperties::builder()
             .set_compression(Compression::ZSTD(ZstdLevel::default()))
@@ -207,10 +224,15 @@ impl Job {
     }
 }
 
-fn participant(metadata: &BTreeMap<String, BTreeMap<String, String>>) -> String {
-    metadata
+/// The participant id of the recording's metadata: it names a folder, so it must be an id
+/// (letters, digits, '-', '_'), never a path.
+fn participant(metadata: &BTreeMap<String, BTreeMap<String, String>>) -> Result<String> {
+    let id = metadata
         .get("session")
         .and_then(|m| m.get("participant"))
         .cloned()
-        .unwrap_or_else(|| "unknown".into())
+        .unwrap_or_else(|| "unknown".into());
+    zcoach_schemas::text::pack::<{ zcoach_schemas::text::PARTICIPANT_LEN }>(&id)
+        .map_err(|e| anyhow::anyhow!("the recording's participant id: {e}"))?;
+    Ok(id)
 }

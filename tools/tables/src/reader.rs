@@ -1,6 +1,7 @@
 //! A recording streamed into Arrow record batches, one table per topic.
 //!
-//! The file is read front to back through mcap's sans-io linear reader in small reads, and
+//! The file is read front to back through zcoach-recording's checked scanner, a record at a
+//! time (a chunk at a time, decompressed), and
 //! each topic's rows go to builders that are cut into a batch every `batch_rows` rows and at
 //! every change of trial, so memory stays flat whatever the file's size and a batch never
 //! spans two trials. Chunk CRCs are checked, so a corrupt chunk is an error, not wrong rows.
@@ -13,12 +14,12 @@ use arrow::array::{
 };
 use arrow::record_batch::RecordBatch;
 use mcap::records::Record;
-use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use std::collections::{BTreeMap, HashMap, VecDeque};
 use std::fs::File;
-use std::io::Read;
+use std::io::{BufReader, Read};
 use std::path::Path;
 use std::sync::Arc;
+use zcoach_recording::scan::{ScanError, Scanner};
 use zcoach_schemas::topics;
 
 /// Rows per batch unless told otherwise: a three-minute trial at 20 Hz is 3,600 ticks.
@@ -35,9 +36,9 @@ pub struct TopicBatch {
 /// Streams a recording's topics as record batches. Iterate it; the metadata and attachments
 /// are filled in as their records go by (the logger writes them before the messages).
 pub struct TableReader<R> {
-    source: R,
     name: String,
-    reader: LinearReader,
+    /// The records, or why there are none (not an MCAP file).
+    scanner: Result<Scanner<BufReader<R>>, Option<ScanError>>,
     state: State,
     done: bool,
 }
@@ -46,19 +47,21 @@ impl TableReader<File> {
     /// Opens a recording.
     pub fn open(path: &Path) -> Result<Self> {
         let file = File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
-        Ok(Self::new(file, &path.display().to_string()))
+        let len = file
+            .metadata()
+            .with_context(|| format!("cannot read {}", path.display()))?
+            .len();
+        Ok(Self::new(file, len, &path.display().to_string()))
     }
 }
 
 impl<R: Read> TableReader<R> {
-    /// A reader over any byte source; `name` is what errors call it.
-    pub fn new(source: R, name: &str) -> Self {
+    /// A reader over any byte source of `len` bytes; `name` is what errors call it.
+    pub fn new(source: R, len: u64, name: &str) -> Self {
         TableReader {
-            source,
             name: name.to_string(),
-            reader: LinearReader::new_with_options(
-                LinearReaderOptions::default().with_validate_chunk_crcs(true),
-            ),
+            scanner: Scanner::from_reader(BufReader::with_capacity(1 << 16, source), len)
+                .map_err(Some),
             state: State {
                 batch_rows: BATCH_ROWS,
                 ..State::default()
@@ -83,7 +86,10 @@ impl<R: Read> TableReader<R> {
 
     /// Bytes of the file read so far.
     pub fn bytes_read(&self) -> u64 {
-        self.state.bytes_read
+        self.scanner
+            .as_ref()
+            .map(Scanner::offset)
+            .unwrap_or(0)
     }
 
     /// The topics seen so far with their Arrow schemas.
@@ -95,33 +101,33 @@ impl<R: Read> TableReader<R> {
     }
 
     fn advance(&mut self) -> Result<()> {
-        match self.reader.next_event() {
+        let scanner = match &mut self.scanner {
+            Ok(s) => s,
+            Err(e) => {
+                self.done = true;
+                let e = e.take().expect("reported once");
+                return Err(anyhow!("{e}"));
+            }
+        };
+        match scanner.next() {
             None => {
                 self.done = true;
+                if !scanner.finalised() {
+                    bail!(
+                        "truncated MCAP: no footer after byte {} (the recording was cut short; \
+                         repair it with `zcoach mcap recover`)",
+                        Scanner::offset(scanner)
+                    );
+                }
                 self.state.finish()
             }
             Some(Err(e)) => {
                 self.done = true;
                 Err(anyhow!(
-                    "corrupt or truncated MCAP after byte {} ({e}); a recording cut short can be \
-                     repaired with `zcoach mcap recover`",
-                    self.state.bytes_read
+                    "corrupt MCAP: {e}; `zcoach mcap recover` copies what is readable"
                 ))
             }
-            Some(Ok(LinearReadEvent::ReadRequest(need))) => {
-                let n = self
-                    .source
-                    .read(self.reader.insert(need.max(1 << 16)))
-                    .context("reading")?;
-                self.reader.notify_read(n);
-                self.state.bytes_read += n as u64;
-                Ok(())
-            }
-            Some(Ok(LinearReadEvent::Record { data, opcode })) => {
-                let record = mcap::parse_record(opcode, data)
-                    .map_err(|e| anyhow!("bad record after byte {}: {e}", self.state.bytes_read))?;
-                self.state.record(record)
-            }
+            Some(Ok(item)) => self.state.record(item.record),
         }
     }
 }
@@ -149,7 +155,6 @@ impl<R: Read> Iterator for TableReader<R> {
 #[derive(Default)]
 struct State {
     batch_rows: usize,
-    bytes_read: u64,
     /// Schemas by id: (name, encoding, text).
     schemas: HashMap<u16, (String, String, String)>,
     /// Table index by channel id.

@@ -15,7 +15,15 @@ pub struct LoopStep {
 
 /// Walks the links from the first road of the file, driven forward, until they come back to it.
 pub fn closed_loop(source: &str, doc: &OpenDrive) -> Result<Vec<LoopStep>, TrackError> {
-    let index_of = |id: &str| doc.roads.iter().position(|r| r.id == id);
+    let by_id: std::collections::HashMap<&str, usize> = doc
+        .roads
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (r.id.as_str(), i))
+        .collect();
+    let index_of = |id: &str| by_id.get(id).copied();
+    let mut visited = vec![false; doc.roads.len()];
+    visited[0] = true;
     let mut steps = vec![LoopStep {
         road: 0,
         reversed: false,
@@ -56,7 +64,7 @@ pub fn closed_loop(source: &str, doc: &OpenDrive) -> Result<Vec<LoopStep>, Track
             }
             return Ok(steps);
         }
-        if steps.iter().any(|s| s.road == target) {
+        if visited[target] {
             return Err(TrackError::new(
                 source,
                 link.location.clone(),
@@ -66,6 +74,7 @@ pub fn closed_loop(source: &str, doc: &OpenDrive) -> Result<Vec<LoopStep>, Track
                 ),
             ));
         }
+        visited[target] = true;
         steps.push(LoopStep {
             road: target,
             reversed,

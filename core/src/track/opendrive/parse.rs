@@ -62,22 +62,50 @@ pub struct OpenDrive {
     pub roads: Vec<Road>,
 }
 
+/// The longest road, and the longest loop, a track file may declare (m): the longest circuits
+/// raced are about 25 km; a length beyond this is a corrupt file, and sampling it every 0.5 m
+/// would take more memory than the machine has.
+pub const MAX_LENGTH: f64 = 100_000.0;
+
+/// Byte offsets of the starts of lines, so that an element's line is a binary search. (The
+/// XML parser's own `text_pos_at` counts from the start of the text on every call, which made
+/// loading quadratic in the file's size.)
+struct LineIndex(Vec<usize>);
+
+impl LineIndex {
+    fn new(text: &str) -> Self {
+        let starts = std::iter::once(0)
+            .chain(
+                text.bytes()
+                    .enumerate()
+                    .filter(|(_, b)| *b == b'\n')
+                    .map(|(i, _)| i + 1),
+            )
+            .collect();
+        LineIndex(starts)
+    }
+
+    /// The 1-based line of a byte offset.
+    fn line(&self, offset: usize) -> usize {
+        self.0.partition_point(|&start| start <= offset)
+    }
+}
+
 struct Ctx<'a> {
-    doc: &'a Document<'a>,
+    lines: LineIndex,
     source: &'a str,
 }
 
 impl Ctx<'_> {
     fn where_(&self, node: Node, road: Option<&str>) -> String {
-        let pos = self.doc.text_pos_at(node.range().start);
+        let row = self.lines.line(node.range().start);
         match road {
             Some(id) => format!(
-                "line {}: <{}> of road \"{}\"",
-                pos.row,
+                "line {row}: <{}> of road \"{}\"",
                 node.tag_name().name(),
                 id
             ),
-            None => format!("line {}: <{}>", pos.row, node.tag_name().name()),
+            None => format!("line {row}: <{}>", node.tag_name().name()),
         }
     }
 
@@ -179,9 +207,31 @@ fn child<'a, 'i>(node: Node<'a, 'i>, tag: &'a str) -> Option<Node<'a, 'i>> {
 
 /// Parses the text of an `.xodr` file. `source` names it in errors.
 pub fn parse(source: &str, text: &str) -> Result<OpenDrive, TrackError> {
-    let doc = Document::parse(text)
-        .map_err(|e| TrackError::new(source, "", format!("not a well-formed XML document: {e}")))?;
-    let ctx = Ctx { doc: &doc, source };
+    let doc = Document::parse(text).map_err(|e| {
+        // The XML parser gives no position for a file that ends too soon: its end is where.
+        let (location, what) = match e {
+            roxmltree::Error::UnexpectedEndOfStream => (
+                format!("line {}", LineIndex::new(text).line(text.len())),
+                "the file ends before its elements are closed (cut short?)".to_string(),
+            ),
+            _ => {
+                let pos = e.pos();
+                (
+                    format!("line {}, column {}", pos.row, pos.col),
+                    e.to_string(),
+                )
+            }
+        };
+        TrackError::new(
+            source,
+            location,
+            format!("not a well-formed XML document: {what}"),
+        )
+    })?;
+    let ctx = Ctx {
+        lines: LineIndex::new(text),
+        source,
+    };
     let root = doc.root_element();
     if root.tag_name().name() != "OpenDRIVE" {
         return Err(ctx.err(root, None, "the root element must be <OpenDRIVE>"));
@@ -190,9 +240,24 @@ pub fn parse(source: &str, text: &str) -> Result<OpenDrive, TrackError> {
         .and_then(|h| h.attribute("name"))
         .unwrap_or("")
         .to_owned();
-    let mut roads = Vec::new();
+    let mut roads: Vec<Road> = Vec::new();
+    let mut ids = std::collections::HashMap::new();
     for node in children(root, "road") {
-        roads.push(parse_road(&ctx, node)?);
+        let road = parse_road(&ctx, node)?;
+        if let Some(&first) = ids.get(road.id.as_str()) {
+            let first: &Road = &roads[first];
+            return Err(ctx.err(
+                node,
+                Some(&road.id),
+                format!(
+                    "road id \"{}\" is used twice (first at {})",
+                    road.id,
+                    first.location.split(':').next().unwrap_or("")
+                ),
+            ));
+        }
+        ids.insert(road.id.clone(), roads.len());
+        roads.push(road);
     }
     if roads.is_empty() {
         return Err(ctx.err(root, None, "the file has no <road>"));
@@ -209,6 +274,13 @@ fn parse_road(ctx: &Ctx, node: Node) -> Result<Road, TrackError> {
     let length = ctx.number(node, rid, "length")?;
     if length <= 0.0 {
         return Err(ctx.err(node, rid, format!("length must be positive, got {length}")));
+    }
+    if length > MAX_LENGTH {
+        return Err(ctx.err(
+            node,
+            rid,
+            format!("length {length} m is longer than any circuit (at most {MAX_LENGTH} m)"),
+        ));
     }
     if let Some(j) = node.attribute("junction")
         && j.trim() != "-1"
@@ -232,7 +304,19 @@ fn parse_road(ctx: &Ctx, node: Node) -> Result<Road, TrackError> {
         child(node, "planView").ok_or_else(|| ctx.err(node, rid, "has no <planView>"))?;
     let mut geometries = Vec::new();
     for g in children(plan_view, "geometry") {
-        geometries.push(parse_geometry(ctx, g, &id)?);
+        let geometry = parse_geometry(ctx, g, &id)?;
+        // Checked before anything is sampled: the plan view must cover the road, no more.
+        if geometry.s0 < -1.0 || geometry.s0 + geometry.length > length + 1.0 {
+            return Err(ctx.err(
+                g,
+                rid,
+                format!(
+                    "geometry from s={} of length {} lies outside the road's length {length}",
+                    geometry.s0, geometry.length
+                ),
+            ));
+        }
+        geometries.push(geometry);
     }
     if geometries.is_empty() {
         return Err(ctx.err(plan_view, rid, "has no <geometry>"));

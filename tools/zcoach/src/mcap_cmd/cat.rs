@@ -3,8 +3,10 @@
 //! cross-check against independent ROS 2 CDR decoders.
 
 use anyhow::{Context, Result, bail};
+use mcap::records::Record;
 use std::io::Write;
 use std::path::Path;
+use zcoach_recording::scan::{Channels, Scanner};
 use zcoach_schemas::*;
 
 fn decode_json<M: Message + serde::Serialize>(data: &[u8]) -> Result<serde_json::Value> {
@@ -32,26 +34,33 @@ pub fn run(file: &Path, topic: Option<&str>, limit: Option<usize>) -> Result<()>
     let out = std::io::stdout();
     let mut out = std::io::BufWriter::new(out.lock());
     let mut n = 0;
-    for m in mcap::MessageStream::new(&bytes).with_context(|| format!("{}", file.display()))? {
-        let m = m.with_context(|| format!("{}: reading messages", file.display()))?;
-        if topic.is_some_and(|t| t != m.channel.topic) {
+    let mut channels = Channels::default();
+    let name = file.display();
+    for item in Scanner::new(&bytes).with_context(|| name.to_string())? {
+        let item = item.with_context(|| format!("{name}: reading messages"))?;
+        channels.observe(&item.record);
+        let Record::Message { header, data } = item.record else {
+            continue;
+        };
+        let Some(c) = channels.get(header.channel_id) else {
+            bail!(
+                "{name}: a message of channel {} before that channel's record (at byte {})",
+                header.channel_id,
+                item.offset
+            );
+        };
+        if topic.is_some_and(|t| t != c.topic) {
             continue;
         }
         if limit.is_some_and(|l| n >= l) {
             break;
         }
-        let message = decode(&m.channel.topic, &m.data).with_context(|| {
-            format!(
-                "{}: message {} on {}",
-                file.display(),
-                m.sequence,
-                m.channel.topic
-            )
-        })?;
+        let message = decode(&c.topic, &data)
+            .with_context(|| format!("{name}: message {} on {}", header.sequence, c.topic))?;
         let line = serde_json::json!({
-            "topic": m.channel.topic,
-            "log_time": m.log_time,
-            "sequence": m.sequence,
+            "topic": c.topic,
+            "log_time": header.log_time,
+            "sequence": header.sequence,
             "message": message,
         });
         writeln!(out, "{line}")?;

@@ -1,11 +1,11 @@
 //! `zcoach mcap info`.
 
 use anyhow::Result;
-use mcap::read::{ChunkFlattener, Options};
 use mcap::records::Record;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
+use zcoach_recording::scan::{Channels, Scanner};
 
 #[derive(Serialize, Default)]
 pub struct ChannelInfo {
@@ -20,7 +20,7 @@ pub struct ChannelInfo {
 pub struct Info {
     pub file: String,
     pub bytes: u64,
-    /// False when the file has no summary (not finalised): counts come from a scan.
+    /// Whether the file ends with a footer and the magic. Counts always come from a scan.
     pub finalised: bool,
     pub profile: String,
     pub library: String,
@@ -31,11 +31,14 @@ pub struct Info {
     pub channels: Vec<ChannelInfo>,
     pub metadata: BTreeMap<String, BTreeMap<String, String>>,
     pub attachments: Vec<(String, String, u64)>,
-    /// Why a scan of a file that is not finalised stopped early.
+    /// Why a scan stopped early (a record whose framing is broken).
     pub stopped: Option<String>,
+    /// Records (chunks, mostly) that could not be read; the scan went on after each.
+    pub bad_records: Vec<String>,
 }
 
-/// Reads everything by a linear scan (works on files cut short too).
+/// Reads everything by a linear scan (works on files cut short or with bad chunks too: a bad
+/// chunk is listed and the scan goes on; a broken record ends it).
 pub fn scan(file: &Path, bytes: &[u8]) -> Info {
     let mut info = Info {
         file: file.display().to_string(),
@@ -43,36 +46,50 @@ pub fn scan(file: &Path, bytes: &[u8]) -> Info {
         start_ns: u64::MAX,
         ..Info::default()
     };
-    let mut schemas: BTreeMap<u16, (String, String)> = BTreeMap::new();
+    let mut known = Channels::default();
     let mut channels: BTreeMap<u16, ChannelInfo> = BTreeMap::new();
-    let reader = match ChunkFlattener::new_with_options(bytes, Options::IgnoreEndMagic.into()) {
-        Ok(r) => r,
+    let mut scanner = match Scanner::new(bytes) {
+        Ok(s) => s,
         Err(e) => {
             info.stopped = Some(e.to_string());
             return info;
         }
     };
-    for record in reader {
-        match record {
-            Ok(Record::Header(h)) => {
+    let mut last_chunk = None;
+    for item in &mut scanner {
+        let item = match item {
+            Ok(item) => item,
+            Err(e) if e.resumable => {
+                info.bad_records.push(e.to_string());
+                continue;
+            }
+            Err(e) => {
+                info.stopped = Some(e.to_string());
+                break;
+            }
+        };
+        if item.chunk.is_some() && item.chunk != last_chunk {
+            info.chunks += 1;
+            last_chunk = item.chunk;
+        }
+        known.observe(&item.record);
+        match item.record {
+            Record::Header(h) => {
                 info.profile = h.profile;
                 info.library = h.library;
             }
-            Ok(Record::Schema { header, .. }) => {
-                schemas.insert(header.id, (header.name, header.encoding));
-            }
-            Ok(Record::Channel(c)) => {
+            Record::Channel(c) => {
                 // The summary section repeats the channels: keep the first (and its count).
-                let (schema, enc) = schemas.get(&c.schema_id).cloned().unwrap_or_default();
+                let k = known.get(c.id).cloned().unwrap_or_default();
                 channels.entry(c.id).or_insert(ChannelInfo {
-                    topic: c.topic,
-                    schema,
-                    schema_encoding: enc,
-                    message_encoding: c.message_encoding,
+                    topic: k.topic,
+                    schema: k.schema_name,
+                    schema_encoding: k.schema_encoding,
+                    message_encoding: k.message_encoding,
                     messages: 0,
                 });
             }
-            Ok(Record::Message { header, .. }) => {
+            Record::Message { header, .. } => {
                 info.messages += 1;
                 info.start_ns = info.start_ns.min(header.log_time);
                 info.end_ns = info.end_ns.max(header.log_time);
@@ -80,27 +97,46 @@ pub fn scan(file: &Path, bytes: &[u8]) -> Info {
                     c.messages += 1;
                 }
             }
-            Ok(Record::Metadata(m)) => {
+            Record::Metadata(m) => {
                 info.metadata.insert(m.name, m.metadata);
             }
-            Ok(Record::Attachment { header, data, .. }) => {
+            Record::Attachment { header, data, .. } => {
                 info.attachments
                     .push((header.name, header.media_type, data.len() as u64));
             }
-            Ok(Record::ChunkIndex(_)) => info.chunks += 1,
-            Ok(Record::Footer(_)) => info.finalised = true,
-            Ok(_) => {}
-            Err(e) => {
-                info.stopped = Some(e.to_string());
-                break;
-            }
+            _ => {}
         }
     }
+    info.finalised = scanner.finalised();
     if info.start_ns == u64::MAX {
         info.start_ns = 0;
     }
     info.channels = channels.into_values().collect();
     info
+}
+
+/// The state line: finalised or not, and what could not be read.
+fn state(info: &Info, file: &Path) -> String {
+    let bad = match info.bad_records.as_slice() {
+        [] => String::new(),
+        [one] => format!(", 1 unreadable record ({one})"),
+        many => format!(", {} unreadable records (first: {})", many.len(), many[0]),
+    };
+    let repair = format!(
+        "; `zcoach mcap recover {}` copies what is readable",
+        file.display()
+    );
+    match (info.finalised, bad.is_empty()) {
+        (true, true) => "finalised (summary and index present)".to_string(),
+        (true, false) => format!("finalised{bad}{repair}"),
+        (false, _) => format!(
+            "NOT finalised{}{bad}{repair}",
+            info.stopped
+                .as_deref()
+                .map(|s| format!(" (stops: {s})"))
+                .unwrap_or_default(),
+        ),
+    }
 }
 
 pub fn run(file: &Path, json: bool) -> Result<()> {
@@ -111,27 +147,9 @@ pub fn run(file: &Path, json: bool) -> Result<()> {
         return Ok(());
     }
     println!("file:      {} ({} bytes)", info.file, info.bytes);
-    println!(
-        "state:     {}",
-        if info.finalised {
-            "finalised (summary and index present)".to_string()
-        } else {
-            format!(
-                "NOT finalised{}; run `zcoach mcap recover {}`",
-                info.stopped
-                    .as_deref()
-                    .map(|s| format!(" (stops: {s})"))
-                    .unwrap_or_default(),
-                file.display()
-            )
-        }
-    );
+    println!("state:     {}", state(&info, file));
     println!("profile:   {}  library: {}", info.profile, info.library);
-    let chunks = if info.finalised {
-        format!(" in {} chunks", info.chunks)
-    } else {
-        String::new()
-    };
+    let chunks = format!(" in {} chunks", info.chunks);
     println!(
         "messages:  {}{chunks}, log time {:.2} s to {:.2} s",
         info.messages,
