@@ -8,6 +8,7 @@
 //! and another tool's MCAP.
 
 use mcap::records::Record;
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::sync::OnceLock;
@@ -35,13 +36,18 @@ fn fresh() -> &'static (PathBuf, Vec<u8>) {
     })
 }
 
-/// Offsets of the file's chunks (in the data section).
+/// Offsets of the file's chunks of at least 2 kB (the logger also cuts small ones when it
+/// is idle), so that an offset 200 bytes in lands in compressed data.
 fn chunks(bytes: &[u8]) -> Vec<u64> {
     let mut v: Vec<u64> = Scanner::new(bytes)
         .unwrap()
         .filter_map(|r| r.ok()?.chunk)
         .collect();
     v.dedup();
+    v.retain(|&at| {
+        let at = at as usize;
+        u64::from_le_bytes(bytes[at + 1..at + 9].try_into().unwrap()) >= 2048
+    });
     v
 }
 
@@ -64,7 +70,8 @@ fn sim_states(bytes: &[u8]) -> usize {
     n
 }
 
-/// Runs `zcoach ARGS`, killed (and the test failed) if it takes longer than a minute.
+/// Runs `zcoach ARGS`, killed (and the test failed) if it takes longer than a minute. Its
+/// output is read as it comes (a full pipe would stall it).
 fn bounded(args: &[&str]) -> Output {
     let mut child = Command::new(bin("zcoach"))
         .args(args)
@@ -72,15 +79,31 @@ fn bounded(args: &[&str]) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .expect("zcoach runs");
+    let read = |mut pipe: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut buf = Vec::new();
+            let _ = pipe.read_to_end(&mut buf);
+            buf
+        })
+    };
+    let stdout = read(Box::new(child.stdout.take().unwrap()));
+    let stderr = read(Box::new(child.stderr.take().unwrap()));
     let deadline = Instant::now() + Duration::from_secs(60);
-    while child.try_wait().unwrap().is_none() {
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
         if Instant::now() > deadline {
             let _ = child.kill();
             panic!("zcoach {} hangs", args.join(" "));
         }
         std::thread::sleep(Duration::from_millis(20));
+    };
+    Output {
+        status,
+        stdout: stdout.join().unwrap(),
+        stderr: stderr.join().unwrap(),
     }
-    child.wait_with_output().unwrap()
 }
 
 /// Every reading command on `file`; outputs go to fresh names under `out`.

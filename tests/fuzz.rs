@@ -10,10 +10,9 @@
 //! kills it, and an input that takes longer than [`PER_INPUT`] fails it too (a watchdog
 //! thread); the failing input is written to the target directory for reproduction.
 //!
-//! 100,000 MCAP inputs, 100,000 XML parses and 20,000 whole track builds by default;
+//! 100,000 MCAP inputs, 100,000 XML parses and 100,000 whole track builds by default;
 //! `ZCOACH_FUZZ_SCALE=10` runs ten times as many.
 
-use mcap::records::MessageHeader;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::io::Cursor;
@@ -147,47 +146,31 @@ fn mutate(rng: &mut ChaCha8Rng, seed: &[u8]) -> Vec<u8> {
     b
 }
 
-/// A small Z-COACH-like recording: the sample's first messages, real schemas, chunks of
-/// about 1 kB (so a mutation often lands in a chunk header), metadata and an attachment.
+/// A small Z-COACH recording: the sample's schemas, channels, metadata and attachment and its
+/// first 400 messages, in chunks of about 1 kB (so that a mutation often lands in a chunk
+/// header).
 fn small_recording() -> Vec<u8> {
     let sample = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../recordings/sample/P-05-sample.mcap"
     );
     let bytes = std::fs::read(sample).unwrap();
-    let rec = zcoach_recording::Recording::from_bytes(&bytes).unwrap();
     let mut w = mcap::WriteOptions::new()
         .compression(Some(mcap::Compression::Zstd))
         .chunk_size(Some(1024))
         .profile("ros2")
         .create(Cursor::new(Vec::new()))
         .unwrap();
-    let mut ids = std::collections::BTreeMap::new();
-    for (topic, (schema, enc, msg_enc)) in &rec.channels {
-        let s = w.add_schema(schema, enc, b"float64 x").unwrap();
-        ids.insert(
-            topic.clone(),
-            w.add_channel(s, topic, msg_enc, &Default::default())
-                .unwrap(),
-        );
-    }
-    for (name, kv) in &rec.metadata {
-        w.write_metadata(&mcap::records::Metadata {
-            name: name.clone(),
-            metadata: kv.clone(),
-        })
-        .unwrap();
-    }
-    let state = ids["sim/state"];
-    for (i, s) in rec.states.iter().take(120).enumerate() {
-        let data = zcoach_schemas::cdr::encode(s);
-        let header = MessageHeader {
-            channel_id: state,
-            sequence: i as u32,
-            log_time: i as u64,
-            publish_time: i as u64,
-        };
-        w.write_to_known_channel(&header, &data).unwrap();
+    let mut messages = 0;
+    for item in zcoach_recording::scan::Scanner::new(&bytes).unwrap() {
+        let record = item.unwrap().record;
+        if let mcap::records::Record::Message { .. } = record {
+            messages += 1;
+            if messages > 400 {
+                continue;
+            }
+        }
+        zcoach_recording::copy::copy_record(&mut w, record).unwrap();
     }
     w.finish().unwrap();
     w.into_inner().into_inner()
@@ -203,6 +186,7 @@ fn the_mcap_reading_path_survives_100000_mutated_recordings() {
         .collect::<std::collections::BTreeSet<_>>();
     assert!(chunks.len() >= 4, "{} chunks", chunks.len());
     let ok = AtomicU64::new(0);
+    let tables = AtomicU64::new(0);
     fuzz(
         "mcap",
         100_000 * scale(),
@@ -215,8 +199,11 @@ fn the_mcap_reading_path_survives_100000_mutated_recordings() {
             let _ = zcoach_recording::scan::salvage(input, |_| {});
             let reader = zcoach_tables::TableReader::new(input, input.len() as u64, "fuzz");
             for batch in reader {
-                if batch.is_err() {
-                    break;
+                match batch {
+                    Ok(_) => {
+                        tables.fetch_add(1, Ordering::Relaxed);
+                    }
+                    Err(_) => break,
                 }
             }
         },
@@ -299,7 +286,7 @@ fn the_opendrive_loader_survives_mutated_tracks() {
     let builds = AtomicU64::new(0);
     fuzz(
         "xodr-build",
-        20_000 * scale(),
+        100_000 * scale(),
         7,
         |rng| mutate_xml(rng, &small),
         |input| {

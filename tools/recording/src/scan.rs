@@ -375,12 +375,12 @@ impl ChunkRecords {
         let compressed = &body[h.compressed.clone()];
         let data = match h.compression.as_str() {
             "" => compressed.to_vec(),
-            "zstd" => {
-                let decoder = zstd::stream::read::Decoder::with_buffer(compressed)
-                    .map_err(|e| format!("zstd: {e}"))?
+            "zstd" => ZSTD.with(|context| {
+                let mut context = context.borrow_mut();
+                let decoder = zstd::stream::read::Decoder::with_context(compressed, &mut context)
                     .single_frame();
-                read_bounded(decoder, h.uncompressed_size, "zstd")?
-            }
+                read_bounded(decoder, h.uncompressed_size, "zstd")
+            })?,
             "lz4" => {
                 let decoder = lz4::Decoder::new(compressed).map_err(|e| format!("lz4: {e}"))?;
                 read_bounded(decoder, h.uncompressed_size, "lz4")?
@@ -405,6 +405,13 @@ impl ChunkRecords {
         }
         Ok(ChunkRecords { data, at: 0 })
     }
+}
+
+thread_local! {
+    /// One zstd context per thread, reused for every chunk: making one costs more than
+    /// decompressing a small chunk. (The decoder resets its session first.)
+    static ZSTD: std::cell::RefCell<zstd::zstd_safe::DCtx<'static>> =
+        std::cell::RefCell::new(zstd::zstd_safe::DCtx::create());
 }
 
 /// At most `size + 1` bytes out of a decoder, grown as they come (so a lying size costs

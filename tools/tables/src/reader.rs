@@ -86,10 +86,7 @@ impl<R: Read> TableReader<R> {
 
     /// Bytes of the file read so far.
     pub fn bytes_read(&self) -> u64 {
-        self.scanner
-            .as_ref()
-            .map(Scanner::offset)
-            .unwrap_or(0)
+        self.scanner.as_ref().map(Scanner::offset).unwrap_or(0)
     }
 
     /// The topics seen so far with their Arrow schemas.
