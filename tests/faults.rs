@@ -136,6 +136,29 @@ fn a_killed_logger_leaves_a_recoverable_file_and_its_successor_records_the_rest(
         ProcessCode::Logger
     ));
     assert!(rest_last > cut_last);
+    // The death is stamped with the tick it happened at (the newest state), not with the
+    // start of the trial it happened in; the cut file was flushed up to before it.
+    let died = rest
+        .system_events
+        .iter()
+        .find(|e| {
+            e.kind == SystemEventKind::ProcessDied.code() && e.process == ProcessCode::Logger.code()
+        })
+        .expect("the logger's death is recorded");
+    assert!(
+        died.tick >= cut_last && died.tick <= rest_first + 1100,
+        "died at tick {} (cut file to {cut_last}, successor from {rest_first})",
+        died.tick
+    );
+    // The last line names every file of the session, the cut one as it was left.
+    let complete = lines
+        .lines()
+        .find(|l| l.contains("session complete:"))
+        .expect("a last line");
+    assert!(
+        complete.contains("-1.mcap (complete)") && complete.contains(".mcap.partial (cut short"),
+        "{complete}"
+    );
     // Together the two files hold every tick of every per-tick topic.
     fn union(a: impl Iterator<Item = u64>, b: impl Iterator<Item = u64>) -> Vec<u64> {
         let set: std::collections::BTreeSet<u64> = a.chain(b).collect();

@@ -120,6 +120,9 @@ codes! {
         ProcessFailed = 3 => "process-failed",
         /// The logger saw a tick missing on a per-tick topic.
         TickGap = 4 => "tick-gap",
+        /// The real-time loop could not run for longer than two periods (a process it waits
+        /// on, such as a stopped logger, held it); value: the stall in milliseconds.
+        LoopStall = 5 => "loop-stall",
     }
 }
 

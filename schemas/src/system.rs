@@ -12,7 +12,8 @@ use iceoryx2::prelude::ZeroCopySend;
 pub struct SystemEvent {
     /// The last `sim/state` tick seen when it happened (or the gap's first missing tick).
     pub tick: u64,
-    /// Ticks missing for `tick-gap`; the exit status (or -signal) for process events.
+    /// Ticks missing for `tick-gap`; the exit status (or -signal) for process events; the
+    /// stall in milliseconds for `loop-stall`.
     pub value: i64,
     /// Process id of the process concerned.
     pub pid: u32,
@@ -32,7 +33,7 @@ message!(
     topics::SYSTEM_EVENT,
     "SystemEvent",
     "# What happened to the process set (Z-COACH system/event)
-# kind: 0 process-started, 1 process-died, 2 process-restarted, 3 process-failed, 4 tick-gap
+# kind: 0 process-started, 1 process-died, 2 process-restarted, 3 process-failed, 4 tick-gap, 5 loop-stall
 # process: 0 sim, 1 input, 2 sa, 3 coach, 4 logger, 5 supervisor
 # topic (tick-gap): 0 sim/state, 1 input/student, 2 sa/agent, 3 sa/applied
 uint64 tick

@@ -262,7 +262,7 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("zcoach-coach: error: {e:#}");
+            zcoach_runtime::elog!("zcoach-coach: error: {e:#}");
             ExitCode::FAILURE
         }
     }

@@ -165,7 +165,7 @@ fn run(cli: Cli) -> Result<()> {
     )?;
     let report = source.report();
     if !report.is_empty() {
-        eprintln!("zcoach-input: {report}");
+        zcoach_runtime::elog!("zcoach-input: {report}");
     }
     Ok(())
 }
@@ -174,7 +174,7 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("zcoach-input: error: {e:#}");
+            zcoach_runtime::elog!("zcoach-input: error: {e:#}");
             ExitCode::FAILURE
         }
     }

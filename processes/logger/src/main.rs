@@ -142,7 +142,7 @@ fn run(cli: Cli) -> Result<()> {
     // Whatever arrived between the last wake-up and the stop.
     drain_all(&mut rec)?;
     let report = rec.finish()?;
-    eprintln!("zcoach-logger: {report} (ended by {end:?})");
+    zcoach_runtime::elog!("zcoach-logger: {report} (ended by {end:?})");
     Ok(())
 }
 
@@ -151,8 +151,9 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             let text = format!("{e:#}");
-            eprintln!("zcoach-logger: error: {text}");
+            // Stdout first: the supervisor reads it from a pipe, the log may be on a full disk.
             ready::report_fatal("logger", &text);
+            zcoach_runtime::elog!("zcoach-logger: error: {text}");
             if e.downcast_ref::<recorder::StorageError>().is_some() {
                 ExitCode::from(ready::EXIT_STORAGE)
             } else {

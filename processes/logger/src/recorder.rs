@@ -293,7 +293,7 @@ impl Recorder {
         self.put(M::TOPIC, tick, |b| cdr::encode_into(msg, b))?;
         if let Some((index, first_missing, missing)) = gap {
             self.gaps += 1;
-            eprintln!(
+            zcoach_runtime::elog!(
                 "zcoach-logger: gap on {}: ticks {first_missing}..{} missing",
                 topics::PER_TICK[index],
                 first_missing + missing - 1

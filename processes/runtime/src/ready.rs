@@ -31,3 +31,13 @@ pub fn report_fatal(process: &str, error: &str) {
     );
     let _ = out.flush();
 }
+
+/// `eprintln!` that cannot panic: a process's stderr is its log file, which may be on a disk
+/// that is full, and a failed log line must not turn an error being reported into a panic.
+#[macro_export]
+macro_rules! elog {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}

@@ -154,7 +154,7 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("zcoach-sa: error: {e:#}");
+            zcoach_runtime::elog!("zcoach-sa: error: {e:#}");
             ExitCode::FAILURE
         }
     }

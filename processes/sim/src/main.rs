@@ -18,8 +18,8 @@ use zcoach_core::vehicle::VehicleParams;
 use zcoach_runtime::convert::{applied_controls, end_reason_code, put_vehicle_state};
 use zcoach_runtime::timing::LatencySummary;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
-use zcoach_schemas::codes::{EndReason as WireReason, SimEventKind};
-use zcoach_schemas::{AppliedCommand, CoachCommand, SimEvent, SimState};
+use zcoach_schemas::codes::{EndReason as WireReason, ProcessCode, SimEventKind, SystemEventKind};
+use zcoach_schemas::{AppliedCommand, CoachCommand, SimEvent, SimState, SystemEvent};
 
 #[derive(Parser, Debug)]
 #[command(name = "zcoach-sim", about = "Z-COACH simulator process")]
@@ -48,6 +48,9 @@ struct Stats {
     clock: &'static str,
     ticks: u64,
     late_commands: u64,
+    /// Real time: times the loop could not run for more than two periods, and the longest.
+    stalls: u64,
+    longest_stall_ms: f64,
     /// From publishing `sim/state` of a tick to receiving `sa/applied` for it: the three hops
     /// state -> input -> SA -> sim, with the student model, agent and blend in between.
     loop_latency: Option<LatencySummary>,
@@ -79,6 +82,8 @@ struct SimProcess<'t> {
     commands: VecDeque<CoachCommand>,
     running: Option<Running<'t>>,
     late: u64,
+    stalls: u64,
+    longest_stall_ms: f64,
     /// The next state is reached with a held command.
     holding: bool,
     /// When the awaited state was published.
@@ -294,6 +299,8 @@ fn run(cli: Cli) -> Result<()> {
         commands: VecDeque::new(),
         running: None,
         late: 0,
+        stalls: 0,
+        longest_stall_ms: 0.0,
         holding: false,
         published_at: Instant::now(),
         latencies_ns: Vec::with_capacity(1 << 16),
@@ -307,13 +314,21 @@ fn run(cli: Cli) -> Result<()> {
         .then(|| Duration::from_secs_f64(1.0 / cli.common.rate));
     let listeners = [applied_sub.listener(), command_sub.listener()];
     let mut pending: Option<AppliedCommand> = None;
+    // Real time: the loop may be held by a process it must not lose messages to (a logger
+    // whose buffer is full blocks the publishers: the recording stays whole). Such a stall is
+    // recorded, so that a trial a person drove through a frozen car can be told apart.
+    let mut system: Publisher<SystemEvent> = bus.publisher()?;
+    let mut last_interval: Option<Instant> = None;
     let end = run_event_loop(&listeners, interval, Duration::from_millis(50), |wake| {
         command_sub.drain(|c| p.commands.push_back(c))?;
         if wake == Wake::Idle {
             p.states.update_connections()?;
             p.events.update_connections()?;
+            system.update_connections()?;
         }
         if p.running.is_none() {
+            // Between trials the clock waits for the coach: no stall to measure.
+            last_interval = None;
             if !p.maybe_start()? {
                 return Ok(Flow::Stop);
             }
@@ -330,6 +345,30 @@ fn run(cli: Cli) -> Result<()> {
         })?;
         if cli.realtime {
             if wake == Wake::Interval {
+                let now = Instant::now();
+                if let (Some(before), Some(period)) = (last_interval, interval) {
+                    let gap = now.duration_since(before);
+                    if gap > 2 * period {
+                        let ms = gap.as_secs_f64() * 1e3;
+                        p.stalls += 1;
+                        p.longest_stall_ms = p.longest_stall_ms.max(ms);
+                        zcoach_runtime::elog!(
+                            "zcoach-sim: the loop stalled {ms:.0} ms before tick {}",
+                            p.tick
+                        );
+                        system.send(&SystemEvent {
+                            tick: p.tick,
+                            value: ms.round() as i64,
+                            pid: std::process::id(),
+                            restarts: 0,
+                            kind: SystemEventKind::LoopStall.code(),
+                            process: ProcessCode::Sim.code(),
+                            topic: 0,
+                            reserved: [0; 5],
+                        })?;
+                    }
+                }
+                last_interval = Some(now);
                 let (a, late) = match pending.take() {
                     Some(a) => (a, false),
                     None => {
@@ -348,15 +387,19 @@ fn run(cli: Cli) -> Result<()> {
         }
         Ok(Flow::Continue)
     })?;
-    eprintln!(
+    zcoach_runtime::elog!(
         "zcoach-sim: {} ticks, {} late commands held, ended by {:?}",
-        p.tick, p.late, end
+        p.tick,
+        p.late,
+        end
     );
     if let Some(path) = &cli.stats {
         let stats = Stats {
             clock: if cli.realtime { "realtime" } else { "lockstep" },
             ticks: p.tick,
             late_commands: p.late,
+            stalls: p.stalls,
+            longest_stall_ms: p.longest_stall_ms,
             loop_latency: LatencySummary::of(&mut p.latencies_ns),
             trials: std::mem::take(&mut p.trials),
         };
@@ -370,7 +413,7 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("zcoach-sim: error: {e:#}");
+            zcoach_runtime::elog!("zcoach-sim: error: {e:#}");
             ExitCode::FAILURE
         }
     }

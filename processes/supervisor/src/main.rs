@@ -108,7 +108,7 @@ impl Supervisor {
             reserved: [0; 5],
         };
         if let Err(e) = self.system.send(&ev) {
-            eprintln!("zcoach-supervisor: cannot publish {}: {e:#}", kind.name());
+            zcoach_runtime::elog!("zcoach-supervisor: cannot publish {}: {e:#}", kind.name());
         }
     }
 
@@ -120,7 +120,7 @@ impl Supervisor {
             .iter()
             .position(|p| p.code == code)
             .expect("known");
-        eprintln!(
+        zcoach_runtime::elog!(
             "zcoach-supervisor: started {} (pid {})",
             code.name(),
             self.procs[i].pid
@@ -348,7 +348,7 @@ impl Supervisor {
                 .iter_mut()
                 .filter(|p| group.contains(&p.code) && p.running())
             {
-                eprintln!("zcoach-supervisor: {} did not stop, killing it", p.name());
+                zcoach_runtime::elog!("zcoach-supervisor: {} did not stop, killing it", p.name());
                 p.signal(Signal::SIGKILL);
                 std::thread::sleep(Duration::from_millis(50));
                 let _ = p.poll();
@@ -382,7 +382,7 @@ impl Supervisor {
 /// A line above the status line (or plain, when stderr is not a terminal).
 fn say(bar: &ProgressBar, line: String) {
     if bar.is_hidden() {
-        eprintln!("{line}");
+        zcoach_runtime::elog!("{line}");
     } else {
         bar.println(line);
     }
@@ -403,9 +403,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
     let keyboard = cli.input == "keyboard";
     let realtime = cli.realtime || human;
     if human && !cli.realtime {
-        eprintln!(
+        zcoach_runtime::elog!(
             "zcoach-supervisor: {} input drives in real time ({} Hz)",
-            cli.input, cli.common.rate
+            cli.input,
+            cli.common.rate
         );
     }
     let bin_dir = match &cli.bin_dir {
@@ -462,7 +463,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
     }
     let (cleaned, failed) = bus.clean_dead_nodes();
     if cleaned + failed > 0 {
-        eprintln!(
+        zcoach_runtime::elog!(
             "zcoach-supervisor: removed stale resources of {cleaned} dead processes ({failed} could not be removed)"
         );
     }
@@ -542,7 +543,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
     })();
     let outcome = match started {
         Ok(()) => {
-            eprintln!(
+            zcoach_runtime::elog!(
                 "zcoach-supervisor: session {} running ({clock}), recording {}",
                 cli.common.session,
                 output.display()
@@ -556,12 +557,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
     bar.finish_and_clear();
     match outcome {
         Outcome::Complete => {
-            eprintln!("zcoach-supervisor: session complete: {}", sup.files());
+            zcoach_runtime::elog!("zcoach-supervisor: session complete: {}", sup.files());
             Ok(ExitCode::SUCCESS)
         }
         Outcome::Interrupted(why) => {
             sup.shutdown();
-            eprintln!(
+            zcoach_runtime::elog!(
                 "zcoach-supervisor: stopped on {why}; recording: {}",
                 sup.files()
             );
@@ -569,8 +570,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Outcome::Failed(why) => {
             sup.shutdown();
-            eprintln!("zcoach-supervisor: error: {why}");
-            eprintln!("zcoach-supervisor: recording: {}", sup.files());
+            zcoach_runtime::elog!("zcoach-supervisor: error: {why}");
+            zcoach_runtime::elog!("zcoach-supervisor: recording: {}", sup.files());
             Ok(ExitCode::FAILURE)
         }
     }
@@ -580,7 +581,7 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("zcoach-supervisor: error: {e:#}");
+            zcoach_runtime::elog!("zcoach-supervisor: error: {e:#}");
             ExitCode::FAILURE
         }
     }

@@ -239,7 +239,7 @@ fn a_truncated_or_corrupt_file_is_an_error_and_leaves_no_dataset() {
         let msg = format!("{e:#}");
         assert!(msg.contains(&file.display().to_string()), "{msg}");
         assert!(
-            msg.contains("corrupt or truncated") || msg.contains("bad record"),
+            msg.contains("corrupt MCAP") || msg.contains("truncated MCAP"),
             "{msg}"
         );
         let left = if out.exists() { walk(&out) } else { Vec::new() };
