@@ -96,8 +96,7 @@ fn a_killed_logger_leaves_a_recoverable_file_and_its_successor_records_the_rest(
     );
     let cut = up.recording();
     assert!(!cut.exists(), "the cut file must not carry the final name");
-    let mut partial = cut.as_os_str().to_owned();
-    partial.push(".partial");
+    let partial = up.partial();
     let out = Command::new(bin("zcoach"))
         .args(["mcap", "recover"])
         .arg(&partial)

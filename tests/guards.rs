@@ -59,9 +59,7 @@ fn a_leftover_partial_is_kept_and_the_next_start_says_how_to_recover_it() {
     }
     kill(Pid::from_raw(up.child.id() as i32), Signal::SIGKILL).unwrap();
     let _ = up.wait(Duration::from_secs(10));
-    let mut partial = up.recording().into_os_string();
-    partial.push(".partial");
-    let partial = std::path::PathBuf::from(partial);
+    let partial = up.partial();
     let kept = std::fs::read(&partial).expect("the cut recording is left");
     assert!(kept.len() > 1000);
     let stderr = refused_up(
@@ -132,8 +130,7 @@ fn a_second_session_of_a_running_name_is_refused_before_it_starts_anything() {
         "b wrote something"
     );
     // Until the first chunks of ticks are on disk.
-    let mut partial = a.recording().into_os_string();
-    partial.push(".partial");
+    let partial = a.partial();
     let deadline = std::time::Instant::now() + Duration::from_secs(60);
     while std::fs::metadata(&partial).map_or(0, |m| m.len()) < 10_000
         && std::time::Instant::now() < deadline
@@ -253,9 +250,7 @@ fn a_logger_that_cannot_finish_its_file_fails_the_session_instead_of_hanging() {
     for pid in up.all_pids() {
         assert!(!alive(pid), "process {pid} left running");
     }
-    let mut partial = up.recording().into_os_string();
-    partial.push(".partial");
-    let rec = Recording::read(Path::new(&partial)).expect("the partial is complete");
+    let rec = Recording::read(&up.partial()).expect("the partial is complete");
     assert!(
         rec.coach_events
             .iter()
@@ -365,5 +360,53 @@ fn a_stopped_logger_may_hold_the_real_time_loop_and_the_stall_is_recorded() {
     assert!(
         stats["longest_stall_ms"].as_f64().unwrap() >= 1000.0,
         "{stats}"
+    );
+}
+
+#[test]
+fn a_death_is_stamped_with_the_tick_it_happened_at() {
+    // Real time with the expert driving: 20 ticks a second and no sim event after the trial
+    // start, so the tick of the last event (what deaths used to carry) stays 0.
+    let dir = scratch("death-tick");
+    let study = short_study(&dir, 60.0, 10.0, "self-practice");
+    let mut up = Up::start(
+        &dir,
+        &unique_session("death-tick"),
+        "P-12",
+        &[
+            "--study",
+            study.to_str().unwrap(),
+            "--realtime",
+            "--input",
+            "expert",
+        ],
+    )
+    .unwrap();
+    up.wait_for_line("running", Duration::from_secs(120))
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(3000));
+    let sa = up.pid_of("sa").expect("sa pid");
+    kill(Pid::from_raw(sa), Signal::SIGKILL).unwrap();
+    up.wait_for_line("started sa", Duration::from_secs(10))
+        .unwrap();
+    let deadline = std::time::Instant::now() + Duration::from_secs(30);
+    while up.pid_of("sa") == Some(sa) && std::time::Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    std::thread::sleep(Duration::from_millis(1000));
+    kill(Pid::from_raw(up.child.id() as i32), Signal::SIGTERM).unwrap();
+    assert_eq!(up.wait(Duration::from_secs(60)).unwrap().code(), Some(130));
+    let rec = Recording::read(&up.recording()).unwrap();
+    let died = rec
+        .system_events
+        .iter()
+        .find(|e| e.kind == SystemEventKind::ProcessDied.code())
+        .expect("the death is recorded");
+    // About 60 ticks had passed (3 s at 20 Hz after the first command).
+    assert!(
+        (30..=200).contains(&died.tick),
+        "died at tick {}, {} ticks recorded",
+        died.tick,
+        rec.states.len()
     );
 }

@@ -104,6 +104,13 @@ impl Up {
             .join(format!("{}-{}.mcap", self.participant, self.session))
     }
 
+    /// The name the logger writes under until the file is complete.
+    pub fn partial(&self) -> PathBuf {
+        let mut p = self.recording().into_os_string();
+        p.push(".partial");
+        PathBuf::from(p)
+    }
+
     pub fn lines(&self) -> Vec<String> {
         self.stderr.lock().expect("lock").clone()
     }
