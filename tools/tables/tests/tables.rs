@@ -244,6 +244,8 @@ fn a_truncated_or_corrupt_file_is_an_error_and_leaves_no_dataset() {
         );
         let left = if out.exists() { walk(&out) } else { Vec::new() };
         assert!(left.is_empty(), "{what}: {left:?} left behind");
+        // Not even the empty partition folders it made.
+        assert!(!out.exists(), "{what}: {} left behind", out.display());
     }
 }
 
