@@ -222,9 +222,17 @@ impl<R: Read> Scanner<R> {
                 ),
             );
         }
-        let mut body = vec![0u8; body_len as usize];
-        if let Err(e) = self.src.read_exact(&mut body) {
-            return self.fail(offset, format!("cannot read: {e}"));
+        // Grown as the bytes arrive, so that a source shorter than it said costs nothing.
+        let mut body = Vec::with_capacity(body_len.min(1 << 20) as usize);
+        match (&mut self.src).take(body_len).read_to_end(&mut body) {
+            Ok(n) if n as u64 == body_len => {}
+            Ok(n) => {
+                return self.fail(
+                    offset,
+                    format!("the file ends inside a record ({n} of its {body_len} bytes)"),
+                );
+            }
+            Err(e) => return self.fail(offset, format!("cannot read: {e}")),
         }
         self.pos += body_len;
         if opcode == op::CHUNK {

@@ -140,6 +140,12 @@ impl Supervisor {
         }
     }
 
+    /// After a death: the dead process's last lines may still be in its pipe.
+    fn take_last_words(&mut self) {
+        std::thread::sleep(Duration::from_millis(50));
+        self.take_lines();
+    }
+
     /// Waits until every process in `codes` printed its readiness line.
     fn wait_ready(&mut self, codes: &[ProcessCode], timeout: Duration) -> Result<()> {
         let deadline = Instant::now() + timeout;
@@ -151,24 +157,22 @@ impl Supervisor {
             {
                 return Ok(());
             }
+            let mut ended = None;
             for p in self.procs.iter_mut().filter(|p| codes.contains(&p.code)) {
                 if let Some(s) = p.poll()? {
-                    // Its last words may still be in the pipe.
-                    std::thread::sleep(Duration::from_millis(50));
-                    while let Ok(line) = self.lines.try_recv() {
-                        if let Some(e) = fatal_text(&line.text)
-                            && line.process == p.code
-                        {
-                            p.fatal = Some(e.to_string());
-                        }
-                    }
-                    bail!(
-                        "{} ended before it was ready ({}):\n{}",
-                        p.name(),
-                        describe(&s),
-                        p.log_tail(10)
-                    );
+                    ended = Some((p.code, s));
+                    break;
                 }
+            }
+            if let Some((code, s)) = ended {
+                self.take_last_words();
+                let p = self.proc_mut(code);
+                bail!(
+                    "{} ended before it was ready ({}):\n{}",
+                    p.name(),
+                    describe(&s),
+                    p.log_tail(10)
+                );
             }
             if Instant::now() > deadline {
                 bail!("processes not ready after {timeout:?}");
@@ -238,8 +242,7 @@ impl Supervisor {
                 if status.success() {
                     continue;
                 }
-                std::thread::sleep(Duration::from_millis(50));
-                self.take_lines();
+                self.take_last_words();
                 let name = self.procs[i].name();
                 say(
                     bar,
