@@ -47,12 +47,14 @@ fn a_leftover_partial_is_kept_and_the_next_start_says_how_to_recover_it() {
         &dir,
         &session,
         "P-04",
-        &["--study", study.to_str().unwrap()],
+        // In real time, so that the kill surely lands mid-session (lockstep may finish first).
+        &["--study", study.to_str().unwrap(), "--realtime"],
     )
     .unwrap();
     up.wait_for_line("running", Duration::from_secs(120))
         .unwrap();
-    std::thread::sleep(Duration::from_millis(1500));
+    // The logger flushes every second: some chunks of ticks are on disk.
+    std::thread::sleep(Duration::from_millis(2500));
     // A hard kill of the whole set, as a power cut would.
     for pid in up.all_pids() {
         let _ = kill(Pid::from_raw(pid), Signal::SIGKILL);
@@ -93,7 +95,7 @@ fn a_leftover_partial_is_kept_and_the_next_start_says_how_to_recover_it() {
     );
     let rec = Recording::read(&up.recording()).unwrap();
     assert!(
-        rec.states.len() > 100,
+        rec.states.len() > 10,
         "{} ticks recovered",
         rec.states.len()
     );
@@ -227,12 +229,13 @@ fn tick_zero_is_answered_when_the_first_wake_up_finds_several_states() {
 #[test]
 fn a_logger_that_cannot_finish_its_file_fails_the_session_instead_of_hanging() {
     let dir = scratch("final-taken");
-    let study = short_study(&dir, 20.0, 10.0, "self-practice");
+    // In real time (12 s in all), so that the session surely still runs when the name is taken.
+    let study = short_study(&dir, 2.0, 2.0, "self-practice");
     let mut up = Up::start(
         &dir,
         &unique_session("final-taken"),
         "P-08",
-        &["--study", study.to_str().unwrap()],
+        &["--study", study.to_str().unwrap(), "--realtime"],
     )
     .unwrap();
     up.wait_for_line("running", Duration::from_secs(120))
