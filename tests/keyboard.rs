@@ -1,18 +1,25 @@
-//! Keyboard input for real: `zcoach up --input keyboard` runs in a terminal (tmux), keys are
+//! Keyboard input for real: `zcoach up --input keyboard` runs in a terminal (a pty), keys are
 //! typed into it, and the recording shows them on the student channel; `q` ends the session
 //! like Ctrl-C, with the recording finalised.
 
-use std::process::Command;
+use nix::libc;
+use std::io::{Read, Write};
+use std::os::unix::process::CommandExt;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 use zcoach_schemas::codes::InputSourceCode;
 use zcoach_system_tests::*;
 
-fn tmux(socket: &str, args: &[&str]) -> std::process::Output {
-    Command::new("tmux")
-        .args(["-L", socket])
-        .args(args)
-        .output()
-        .expect("tmux runs (installed by .ci/run)")
+/// The bytes a terminal sends for a key.
+fn key(name: &str) -> &'static [u8] {
+    match name {
+        "Up" => b"\x1b[A",
+        "Down" => b"\x1b[B",
+        "Right" => b"\x1b[C",
+        "Left" => b"\x1b[D",
+        "q" => b"q",
+        other => panic!("no key {other}"),
+    }
 }
 
 #[test]
@@ -20,25 +27,43 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
     let dir = scratch("keyboard");
     let study = short_study(&dir, 30.0, 30.0, "self-practice");
     let session = unique_session("kbd");
-    let socket = format!("zcoach-{session}");
-    let exit_file = dir.join("exit");
-    let command = format!(
-        "{} up --input keyboard --study {} --session {session} --participant P-01 --out {} 2> {}; echo $? > {}",
-        bin("zcoach").display(),
-        study.display(),
-        dir.display(),
-        dir.join("supervisor.log").display(),
-        exit_file.display()
-    );
-    let out = tmux(
-        &socket,
-        &["new-session", "-d", "-x", "120", "-y", "30", &command],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    // A terminal of its own (a pseudo-terminal, no terminal program needed): `zcoach up` is
+    // the session leader with the terminal as its controlling one, as in a shell.
+    let size = nix::pty::Winsize {
+        ws_row: 30,
+        ws_col: 120,
+        ws_xpixel: 0,
+        ws_ypixel: 0,
+    };
+    let pty = nix::pty::openpty(Some(&size), None).expect("a pseudo-terminal");
+    let log = dir.join("supervisor.log");
+    let mut command = Command::new(bin("zcoach"));
+    command
+        .args(["up", "--input", "keyboard", "--study"])
+        .arg(&study)
+        .args(["--session", &session, "--participant", "P-01", "--out"])
+        .arg(&dir)
+        .stdin(Stdio::from(pty.slave.try_clone().unwrap()))
+        .stdout(Stdio::from(pty.slave.try_clone().unwrap()))
+        .stderr(std::fs::File::create(&log).unwrap());
+    // SAFETY: only async-signal-safe calls between fork and exec.
+    unsafe {
+        command.pre_exec(|| {
+            if libc::setsid() < 0 || libc::ioctl(0, libc::TIOCSCTTY as _, 0) < 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let mut child = command.spawn().expect("zcoach up starts");
+    drop(pty.slave);
+    let mut terminal = std::fs::File::from(pty.master);
+    // What the session prints to its terminal is read and dropped, so that it never blocks.
+    let mut screen = terminal.try_clone().unwrap();
+    std::thread::spawn(move || {
+        let mut buf = [0u8; 4096];
+        while matches!(screen.read(&mut buf), Ok(n) if n > 0) {}
+    });
     let log = dir.join("supervisor.log");
     let deadline = Instant::now() + Duration::from_secs(120);
     while !std::fs::read_to_string(&log)
@@ -49,20 +74,24 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
         std::thread::sleep(Duration::from_millis(50));
     }
     std::thread::sleep(Duration::from_millis(500));
-    for key in ["Up", "Up", "Up", "Left", "Left"] {
-        tmux(&socket, &["send-keys", key]);
+    for name in ["Up", "Up", "Up", "Left", "Left"] {
+        terminal.write_all(key(name)).unwrap();
         std::thread::sleep(Duration::from_millis(100));
     }
     std::thread::sleep(Duration::from_millis(500));
-    tmux(&socket, &["send-keys", "q"]);
-    while !exit_file.exists() {
-        assert!(Instant::now() < deadline, "the session did not end on q");
+    terminal.write_all(key("q")).unwrap();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("the session did not end on q");
+        }
         std::thread::sleep(Duration::from_millis(50));
-    }
-    tmux(&socket, &["kill-server"]);
-    let code = std::fs::read_to_string(&exit_file).unwrap();
+    };
     let log_text = std::fs::read_to_string(&log).unwrap_or_default();
-    assert_eq!(code.trim(), "130", "{log_text}");
+    assert_eq!(status.code(), Some(130), "{log_text}");
     assert!(
         log_text.contains("real time"),
         "keyboard implies the real-time clock: {log_text}"

@@ -1,12 +1,14 @@
-//! A game controller or a steering wheel with pedals, through `gilrs` (evdev on Linux).
+//! A game controller or a steering wheel with pedals, read from its kernel event device
+//! (`evdev.rs`, no system library).
 //!
-//! A mapping file (TOML) names the evdev axis of each channel, the raw values at the ends of
-//! its travel (gilrs normalises every absolute axis to [-1, 1]), a dead zone and a reset
-//! button; `config/input/g29.toml` is the Logitech G29's, `config/input/xbox.toml` a common
-//! game pad's. Mapping is pure (`AxisMap`) and tested; reading the device is gilrs.
+//! A mapping file (TOML) names the evdev axis of each channel, the normalised values at the
+//! ends of its travel (every absolute axis reads [-1, 1] over the range the device reports),
+//! a dead zone and a reset button; `config/input/g29.toml` is the Logitech G29's,
+//! `config/input/xbox.toml` a common game pad's. Mapping is pure (`AxisMap`) and tested;
+//! reading the device is `evdev::Device`.
 
+use crate::evdev::{Device, Event};
 use anyhow::{Context, Result, bail};
-use gilrs::{EventType, Gilrs, GilrsBuilder};
 use serde::Deserialize;
 use std::collections::HashMap;
 use std::path::Path;
@@ -14,9 +16,9 @@ use zcoach_core::control::Controls;
 use zcoach_schemas::SimState;
 use zcoach_schemas::codes::InputSourceCode;
 
-/// evdev event kinds, as gilrs packs them into a code (`kind << 16 | code`).
-const EV_KEY: u32 = 1;
-const EV_ABS: u32 = 3;
+/// evdev event kinds, packed with the code into one number (`kind << 16 | code`).
+const EV_KEY: u32 = crate::evdev::EV_KEY as u32;
+const EV_ABS: u32 = crate::evdev::EV_ABS as u32;
 
 /// The evdev names a mapping file may use.
 fn evdev_code(name: &str) -> Option<u32> {
@@ -205,59 +207,66 @@ impl Mapping {
 
 /// The connected device, read between ticks.
 pub struct Gamepad {
-    gilrs: Gilrs,
+    device: Device,
     mapping: Mapping,
-    device: gilrs::GamepadId,
     axes: HashMap<u32, f64>,
     reset_pressed: bool,
+}
+
+/// The controllers this process can read, or why there are none.
+pub fn connected() -> Result<Vec<Device>> {
+    let devices = Device::all();
+    if devices.is_empty() {
+        bail!(
+            "no game controller or wheel connected (none found under /dev/input; check the \
+             device and its permissions: the `input` group)"
+        );
+    }
+    Ok(devices)
 }
 
 impl Gamepad {
     pub fn open(path: &Path) -> Result<Self> {
         let mapping = Mapping::load(path)?;
-        let gilrs = GilrsBuilder::new()
-            .with_default_filters(false)
-            .build()
-            .map_err(|e| anyhow::anyhow!("cannot open game controllers: {e}"))?;
-        let names: Vec<String> = gilrs
-            .gamepads()
-            .map(|(_, g)| g.name().to_string())
-            .collect();
-        let device = gilrs
-            .gamepads()
-            .find(|(_, g)| mapping.device.as_deref().is_none_or(|d| g.name().contains(d)))
-            .map(|(id, _)| id)
-            .with_context(|| match &mapping.device {
-                Some(d) if !names.is_empty() => {
-                    format!("no connected game controller matches \"{d}\" (connected: {})", names.join(", "))
-                }
-                _ => "no game controller or wheel connected (none found under /dev/input; check the device and its permissions)".to_string(),
+        let devices = connected()?;
+        let names: Vec<String> = devices.iter().map(|d| d.name.clone()).collect();
+        let device = devices
+            .into_iter()
+            .find(|d| {
+                mapping
+                    .device
+                    .as_deref()
+                    .is_none_or(|want| d.name.contains(want))
+            })
+            .with_context(|| {
+                format!(
+                    "no connected game controller matches \"{}\" (connected: {})",
+                    mapping.device.as_deref().unwrap_or(""),
+                    names.join(", ")
+                )
             })?;
         Ok(Self {
-            gilrs,
-            mapping,
             device,
+            mapping,
             axes: HashMap::new(),
             reset_pressed: false,
         })
     }
 
     fn poll(&mut self) {
-        while let Some(ev) = self.gilrs.next_event() {
-            if ev.id != self.device {
-                continue;
+        let (axes, reset, pressed) = (&mut self.axes, self.mapping.reset, &mut self.reset_pressed);
+        let read = self.device.poll(|e| match e {
+            Event::Axis { code, value } => {
+                axes.insert((EV_ABS << 16) | u32::from(code), value);
             }
-            match ev.event {
-                EventType::AxisChanged(_, v, code) => {
-                    self.axes.insert(code.into_u32(), v as f64);
-                }
-                EventType::ButtonPressed(_, code)
-                    if Some(code.into_u32()) == self.mapping.reset =>
-                {
-                    self.reset_pressed = true;
-                }
-                _ => {}
+            Event::Pressed { code } if Some((EV_KEY << 16) | u32::from(code)) == reset => {
+                *pressed = true;
             }
+            Event::Pressed { .. } => {}
+        });
+        if let Err(e) = read {
+            // A device unplugged mid-session: the last values hold, the log says why.
+            zcoach_runtime::elog!("zcoach-input: {e:#}");
         }
     }
 }

@@ -2,6 +2,7 @@
 //! selectable source. The simulated student is core's pilot with the participant's seeded
 //! human errors; it sees exactly the observation an in-process driver would.
 
+mod evdev;
 mod gamepad;
 mod keyboard;
 mod sources;
@@ -56,40 +57,25 @@ struct Cli {
 
 /// `--probe`: every axis and button event, with the evdev code a mapping file names.
 fn probe() -> Result<()> {
-    let mut gilrs = gilrs::GilrsBuilder::new()
-        .with_default_filters(false)
-        .build()
-        .map_err(|e| anyhow::anyhow!("cannot open game controllers: {e}"))?;
-    let names: Vec<String> = gilrs
-        .gamepads()
-        .map(|(id, g)| format!("{id}: {}", g.name()))
+    let mut devices = gamepad::connected()?;
+    let names: Vec<String> = devices
+        .iter()
+        .map(|d| format!("{} ({})", d.name, d.path.display()))
         .collect();
-    if names.is_empty() {
-        bail!("no game controller or wheel connected");
-    }
     println!("connected: {}", names.join(", "));
     loop {
-        if let Some(ev) = gilrs.next_event_blocking(Some(Duration::from_millis(200))) {
-            match ev.event {
-                gilrs::EventType::AxisChanged(_, v, code) => {
-                    println!(
-                        "{}: axis kind {} code {:#x} = {v:+.3}",
-                        ev.id,
-                        code.into_u32() >> 16,
-                        code.into_u32() & 0xffff
-                    )
+        for d in devices.iter_mut() {
+            let name = d.name.clone();
+            d.poll(|e| match e {
+                evdev::Event::Axis { code, value } => {
+                    println!("{name}: axis kind 3 code {code:#x} = {value:+.3}")
                 }
-                gilrs::EventType::ButtonPressed(_, code) => {
-                    println!(
-                        "{}: button kind {} code {:#x} pressed",
-                        ev.id,
-                        code.into_u32() >> 16,
-                        code.into_u32() & 0xffff
-                    )
+                evdev::Event::Pressed { code } => {
+                    println!("{name}: button kind 1 code {code:#x} pressed")
                 }
-                _ => {}
-            }
+            })?;
         }
+        std::thread::sleep(Duration::from_millis(20));
     }
 }
 
