@@ -20,7 +20,8 @@ use zcoach_system_tests::*;
 /// practice reset within these short trials, so the off-track rule and resets are exercised.
 const PARTICIPANT: &str = "P-17";
 
-fn run_short_session() -> (Recording, std::path::PathBuf) {
+/// The recording, the study file, and what `zcoach up` printed.
+fn run_short_session() -> (Recording, std::path::PathBuf, Vec<String>) {
     let dir = scratch("session");
     let study = short_study(&dir, 30.0, 30.0, "skill-sa");
     let session = unique_session("e2e");
@@ -45,12 +46,72 @@ fn run_short_session() -> (Recording, std::path::PathBuf) {
         !std::path::Path::new(&partial).exists(),
         "a .partial file was left"
     );
-    (Recording::read(&file).expect("readable recording"), study)
+    (
+        Recording::read(&file).expect("readable recording"),
+        study,
+        up.lines(),
+    )
 }
 
 #[test]
 fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
-    let (rec, study_path) = run_short_session();
+    let (rec, study_path, lines) = run_short_session();
+
+    // The last lines tell what happened: a row per trial with the stage, the mode and the
+    // outcome as the coach recorded it, the skill chosen and why, and the file.
+    let text = lines.join("\n");
+    let summary = text
+        .split("session summary")
+        .nth(1)
+        .expect("a session summary");
+    for e in rec
+        .coach_events
+        .iter()
+        .filter(|e| e.kind == CoachEventKind::TrialEnd.code())
+    {
+        let mode = rec
+            .commands
+            .iter()
+            .find(|c| c.trial == e.trial && c.finished == 0)
+            .map(|c| {
+                zcoach_schemas::codes::ModeCode::from_code(c.mode)
+                    .unwrap()
+                    .name()
+            })
+            .unwrap();
+        let row = summary
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(&(e.trial + 1).to_string()))
+            .unwrap_or_else(|| panic!("no row for trial {}: {summary}", e.trial + 1));
+        assert!(
+            row.contains(mode) && row.contains(&format!(" {} ", e.stage)),
+            "{row}"
+        );
+        let outcome = if e.completed == 1 {
+            format!("lap {:.2} s", e.lap_time)
+        } else {
+            format!("{:.1} % of the lap", e.progress * 100.0)
+        };
+        assert!(row.contains(&outcome), "{row} lacks {outcome}");
+        assert!(
+            row.contains(&format!("{} lane invasion", e.lane_invasions)),
+            "{row}"
+        );
+    }
+    let chosen = rec
+        .coach_events
+        .iter()
+        .find(|e| e.kind == CoachEventKind::SkillChosen.code())
+        .expect("skill-sa practice: a skill was chosen");
+    let skill = ChannelCode::from_code(chosen.skill).unwrap().name();
+    assert!(
+        summary.contains(&format!("skill for SkillSA: {skill} (the fallback")),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("zcoach rerun") && summary.contains(".mcap --spawn"),
+        "{summary}"
+    );
 
     // Every channel, with the ROS 2 encodings.
     for t in topics::ALL {

@@ -9,6 +9,7 @@
 
 mod children;
 mod launch;
+mod summary;
 
 use anyhow::{Context, Result, bail};
 use children::{Line, Proc, describe, fatal_text, is_ready, restartable, status_value};
@@ -23,7 +24,7 @@ use std::sync::mpsc::{Receiver, channel};
 use std::time::Instant;
 use zcoach_runtime::{Bus, CommonArgs, Publisher, Subscriber};
 use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEventKind};
-use zcoach_schemas::{CoachEvent, SimEvent, SimState, SystemEvent};
+use zcoach_schemas::{CoachCommand, CoachEvent, SimEvent, SimState, SystemEvent};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -79,6 +80,9 @@ struct Supervisor {
     sim_events: Subscriber<SimEvent>,
     coach_events: Subscriber<CoachEvent>,
     states: Subscriber<SimState>,
+    commands: Subscriber<CoachCommand>,
+    /// What the session did, for the last lines.
+    summary: summary::Summary,
     last_tick: u64,
     status: String,
     output: PathBuf,
@@ -201,8 +205,13 @@ impl Supervisor {
                 self.status = format!("{} · lap {:.1} s", self.status, e.value);
             }
         }
+        let summary = &mut self.summary;
+        let _ = self.commands.drain(|c| summary.command(&c));
         let mut events = Vec::new();
         let _ = self.coach_events.drain(|e| events.push(e));
+        for e in &events {
+            self.summary.event(e);
+        }
         for e in events {
             self.last_tick = self.last_tick.max(e.tick);
             match CoachEventKind::from_code(e.kind) {
@@ -360,6 +369,16 @@ impl Supervisor {
         self.bus.clean_dead_nodes();
     }
 
+    /// The file to open first: the first recording file, finalised or not.
+    fn first_file(&self) -> PathBuf {
+        let first = &self.outputs[0];
+        if first.exists() {
+            first.clone()
+        } else {
+            launch::partial_of(first)
+        }
+    }
+
     /// Every file of the session's recording as it is now: finalised, or left `.partial`.
     fn files(&self) -> String {
         let mut out = Vec::new();
@@ -511,6 +530,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
         sim_events: bus.subscriber()?,
         coach_events: bus.subscriber()?,
         states: bus.subscriber()?,
+        commands: bus.subscriber()?,
+        summary: summary::Summary::default(),
         bus,
         last_tick: 0,
         status: "starting".into(),
@@ -558,26 +579,29 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Err(e) => Outcome::Failed(format!("{e:#}")),
     };
     bar.finish_and_clear();
-    match outcome {
-        Outcome::Complete => {
-            zcoach_runtime::elog!("zcoach-supervisor: session complete: {}", sup.files());
-            Ok(ExitCode::SUCCESS)
-        }
+    let code = match outcome {
+        Outcome::Complete => ExitCode::SUCCESS,
         Outcome::Interrupted(why) => {
             sup.shutdown();
-            zcoach_runtime::elog!(
-                "zcoach-supervisor: stopped on {why}; recording: {}",
-                sup.files()
-            );
-            Ok(ExitCode::from(130))
+            zcoach_runtime::elog!("zcoach-supervisor: stopped on {why}");
+            ExitCode::from(130)
         }
         Outcome::Failed(why) => {
             sup.shutdown();
             zcoach_runtime::elog!("zcoach-supervisor: error: {why}");
-            zcoach_runtime::elog!("zcoach-supervisor: recording: {}", sup.files());
-            Ok(ExitCode::FAILURE)
+            ExitCode::FAILURE
         }
+    };
+    // The coach's last events (the last trial's end) may have come after the last look.
+    sup.update_status();
+    let first = sup.first_file().display().to_string();
+    zcoach_runtime::elog!("{}", sup.summary.render(&sup.files(), &first));
+    if code == ExitCode::SUCCESS {
+        zcoach_runtime::elog!("zcoach-supervisor: session complete: {}", sup.files());
+    } else {
+        zcoach_runtime::elog!("zcoach-supervisor: recording: {}", sup.files());
     }
+    Ok(code)
 }
 
 fn main() -> ExitCode {
