@@ -36,7 +36,8 @@ pub struct CoachCommand {
     /// 1 when the session is over: every process ends.
     pub finished: u8,
     pub reserved: [u8; 2],
-    /// NUL-padded participant id.
+    /// NUL-padded participant id (shown as text).
+    #[serde(serialize_with = "crate::text::serialize_padded")]
     pub participant: [u8; PARTICIPANT_LEN],
 }
 

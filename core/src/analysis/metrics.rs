@@ -122,8 +122,9 @@ pub fn trial_metrics(s: &TrialSamples, expert: &[Vec<Vec2>], period: f64) -> Tri
     }
 }
 
-/// Mean pairwise normalised DTW between the (resampled) trials of a stage.
-pub fn consistency(trials: &[Vec<Vec2>]) -> f64 {
+/// Mean pairwise normalised DTW between the (resampled) trials of a stage; `None` without a
+/// pair to compare (a stage of one trial has no consistency, not a perfect one).
+pub fn consistency(trials: &[Vec<Vec2>]) -> Option<f64> {
     let mut sum = 0.0;
     let mut pairs = 0;
     for i in 0..trials.len() {
@@ -134,7 +135,7 @@ pub fn consistency(trials: &[Vec<Vec2>]) -> f64 {
             }
         }
     }
-    if pairs == 0 { 0.0 } else { sum / pairs as f64 }
+    (pairs > 0).then(|| sum / pairs as f64)
 }
 
 #[cfg(test)]
@@ -178,8 +179,13 @@ mod tests {
         // Mean of 0 (on the line) and 2 m * (1 + 2*4)/(5 + 5): the diagonal under symmetric2.
         assert!((m.expert_distance.unwrap() - (0.0 + 2.0 * 9.0 / 10.0) / 2.0).abs() < 1e-9);
         assert_eq!(m.lane_invasions, 2);
-        assert_eq!(consistency(&[on_line.clone(), on_line]), 0.0);
-        assert_eq!(consistency(&[]), 0.0);
+        assert_eq!(consistency(&[on_line.clone(), on_line.clone()]), Some(0.0));
+        assert_eq!(
+            consistency(&[on_line]),
+            None,
+            "one trial: nothing to compare"
+        );
+        assert_eq!(consistency(&[]), None);
     }
 }
 

@@ -121,6 +121,9 @@ impl Layout {
             };
             offset = offset.next_multiple_of(primitive.size());
             let column = match len {
+                None if name == "reserved" => Column::Skip {
+                    len: primitive.size(),
+                },
                 None => Column::Number {
                     primitive,
                     labels: None,

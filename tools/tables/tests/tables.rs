@@ -87,6 +87,13 @@ fn tables_hold_every_message_with_the_typed_readers_values() {
         "P-05"
     );
     assert!(command.column_by_name("reserved").is_none());
+    // Padding is left out whatever its type (sa/agent's is a uint32).
+    for (topic, table) in &t.tables {
+        assert!(
+            table.column_by_name("reserved").is_none(),
+            "{topic} has reserved"
+        );
+    }
     // Log time is the session time of the tick.
     let lt = u64s(state, "log_time_ns");
     assert!(lt.windows(2).all(|w| w[1] > w[0]));

@@ -48,7 +48,7 @@ pub struct FileReport {
     /// The participant's condition (`session` metadata), e.g. `strong-sa/skill-sa`.
     pub condition: String,
     pub trials: Vec<TrialRow>,
-    /// Stage number -> mean pairwise DTW (m).
+    /// Stage number -> mean pairwise DTW (m), for the stages of two or more trials.
     pub consistency: BTreeMap<u8, f64>,
 }
 
@@ -120,7 +120,7 @@ pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result
     }
     let consistency = stage_paths
         .iter()
-        .map(|(stage, paths)| (*stage, consistency(paths)))
+        .filter_map(|(stage, paths)| Some((*stage, consistency(paths)?)))
         .collect();
     Ok(FileReport {
         file: file.display().to_string(),
@@ -205,10 +205,14 @@ pub fn run(args: MetricsArgs) -> Result<()> {
                     m.lane_invasions
                 );
             }
-            let c: Vec<String> = r
-                .consistency
+            let mut stages: Vec<u8> = r.trials.iter().map(|t| t.stage).collect();
+            stages.dedup();
+            let c: Vec<String> = stages
                 .iter()
-                .map(|(s, v)| format!("stage {s}: {v:.2} m"))
+                .map(|s| match r.consistency.get(s) {
+                    Some(v) => format!("stage {s}: {v:.2} m"),
+                    None => format!("stage {s}: n/a (one trial)"),
+                })
                 .collect();
             println!("  consistency (mean pairwise DTW): {}", c.join(", "));
         }

@@ -144,6 +144,18 @@ fn mcap_info_describes_the_sample_recording() {
     assert_eq!(count("sim/state"), count("sa/applied"));
     assert!(count("sim/state") > 1000);
     assert_eq!(v["metadata"]["session"]["participant"], "P-05");
+    // Fixed-size text fields print as text, not as a list of byte values.
+    let o = zcoach(&[
+        "mcap",
+        "cat",
+        "--topic",
+        "coach/command",
+        "--limit",
+        "1",
+        SAMPLE,
+    ]);
+    let line: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(line["message"]["participant"], "P-05", "{line}");
     let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml");
     let o = zcoach(&["mcap", "info", manifest]);
     assert!(!o.status.success());
@@ -206,6 +218,15 @@ fn metrics_of_the_sample_and_a_bad_file_beside_it() {
         .map(|t| t["stage"].as_u64().unwrap())
         .collect();
     assert_eq!(stages, [1, 2, 3, 5]);
+    // One trial a stage: no consistency (a pairwise measure), not a perfect 0.
+    assert!(
+        reports[0]["consistency"].as_object().unwrap().is_empty(),
+        "{}",
+        reports[0]["consistency"]
+    );
+    let o = zcoach(&["metrics", SAMPLE]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("stage 1: n/a (one trial)"), "{text}");
     for t in trials {
         assert!(t["expert_distance"].as_f64().unwrap() > 0.0);
         assert!(t["jerk"].as_f64().unwrap() > 0.0);
