@@ -40,12 +40,7 @@ fn run_short_session() -> (Recording, std::path::PathBuf, Vec<String>) {
     );
     let file = up.recording();
     assert!(file.exists(), "no recording at {}", file.display());
-    let mut partial = file.as_os_str().to_owned();
-    partial.push(".partial");
-    assert!(
-        !std::path::Path::new(&partial).exists(),
-        "a .partial file was left"
-    );
+    assert!(!up.partial().exists(), "a .partial file was left");
     (
         Recording::read(&file).expect("readable recording"),
         study,

@@ -83,7 +83,6 @@ fn line_numbers_of_errors_are_right_deep_in_a_large_file() {
     let padding = "<!-- padding -->\n".repeat(5000);
     let text = GOOD
         .replacen("<OpenDRIVE>\n", &format!("<OpenDRIVE>\n{padding}"), 1)
-        .replacen("<cubic/>", "", 0)
         .replacen("<line/>", "<cubic/>", 1);
     let line = 1 + text[..text.find("<cubic/>").unwrap()].matches('\n').count();
     refused(&text, &format!("line {line}: <cubic> of road \"0\""));

@@ -104,15 +104,7 @@ impl<'a> Scanner<&'a [u8]> {
     /// break, e.g. at a chunk found by [`find_chunk`].
     pub fn resume_at(bytes: &'a [u8], offset: u64) -> Self {
         let start = (offset as usize).min(bytes.len());
-        Scanner {
-            src: &bytes[start..],
-            pos: start as u64,
-            len: bytes.len() as u64,
-            chunk: None,
-            footer_seen: false,
-            end_magic_seen: false,
-            failed: false,
-        }
+        Scanner::at(&bytes[start..], start as u64, bytes.len() as u64)
     }
 }
 
@@ -127,15 +119,20 @@ impl<R: Read> Scanner<R> {
                 resumable: false,
             });
         }
-        Ok(Scanner {
+        Ok(Scanner::at(src, 8, len))
+    }
+
+    /// A scan of `src`, which starts at byte `pos` of a file of `len` bytes.
+    fn at(src: R, pos: u64, len: u64) -> Self {
+        Scanner {
             src,
-            pos: 8,
+            pos,
             len,
             chunk: None,
             footer_seen: false,
             end_magic_seen: false,
             failed: false,
-        })
+        }
     }
 
     /// Bytes of the source consumed so far.

@@ -401,6 +401,15 @@ impl Recorder {
 mod tests {
     use super::*;
 
+    /// An empty directory of its own for one test.
+    fn scratch(tag: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("zcoach-recorder-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
     fn state(tick: u64) -> SimState {
         SimState {
             tick,
@@ -410,9 +419,8 @@ mod tests {
 
     #[test]
     fn a_missing_tick_is_counted_and_written_as_a_system_event() {
-        let dir = std::env::temp_dir().join(format!("zcoach-recorder-{}", std::process::id()));
+        let dir = scratch("gap");
         let out = dir.join("gap.mcap");
-        let _ = std::fs::remove_file(&out);
         let mut rec = Recorder::create(&out, 0.05, true).unwrap();
         for t in [0, 1, 2, 5, 6, 6] {
             rec.write(&state(t)).unwrap();
@@ -449,8 +457,7 @@ mod tests {
 
     #[test]
     fn a_session_whose_first_tick_is_missing_says_so() {
-        let dir = std::env::temp_dir().join(format!("zcoach-recorder-0-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let dir = scratch("0");
         let out = dir.join("first.mcap");
         let mut rec = Recorder::create(&out, 0.05, true).unwrap();
         for t in [1, 2, 3] {
@@ -471,8 +478,7 @@ mod tests {
 
     #[test]
     fn a_leftover_partial_file_is_never_written_over() {
-        let dir = std::env::temp_dir().join(format!("zcoach-recorder-p-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("p");
         let out = dir.join("cut.mcap");
         let partial = dir.join("cut.mcap.partial");
         std::fs::write(&partial, b"570 ticks of a killed session").unwrap();
@@ -490,8 +496,7 @@ mod tests {
 
     #[test]
     fn a_final_name_taken_by_a_directory_is_a_storage_error_and_the_partial_stays() {
-        let dir = std::env::temp_dir().join(format!("zcoach-recorder-d-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let dir = scratch("d");
         let out = dir.join("taken.mcap");
         let mut rec = Recorder::create(&out, 0.05, true).unwrap();
         rec.write(&state(0)).unwrap();
@@ -505,8 +510,7 @@ mod tests {
 
     #[test]
     fn an_existing_recording_is_never_overwritten() {
-        let dir = std::env::temp_dir().join(format!("zcoach-recorder-x-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("x");
         let out = dir.join("exists.mcap");
         std::fs::write(&out, b"keep me").unwrap();
         let err = Recorder::create(&out, 0.05, true).err().expect("refused");

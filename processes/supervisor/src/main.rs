@@ -231,7 +231,9 @@ impl Supervisor {
         loop {
             if self
                 .bus
-                .termination_requested_after(Duration::from_millis(50))
+                // Often enough to take every state long before its 1024-sample buffer
+                // fills (publishers wait on a full buffer): 100,000 ticks/s of lockstep.
+                .termination_requested_after(Duration::from_millis(10))
             {
                 return Ok(Outcome::Interrupted("SIGINT or SIGTERM"));
             }

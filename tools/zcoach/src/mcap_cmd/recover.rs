@@ -106,6 +106,8 @@ fn copy_readable(bytes: &[u8], out: std::fs::File) -> Result<Report> {
         }
     }
     let mut report = Report::default();
+    // Counted by channel id, named by topic at the end (no string per message).
+    let mut per_channel: BTreeMap<u16, u64> = BTreeMap::new();
     let mut failed = None;
     let errors = salvage(bytes, |s| {
         if failed.is_some() {
@@ -113,13 +115,13 @@ fn copy_readable(bytes: &[u8], out: std::fs::File) -> Result<Report> {
         }
         match &s.record {
             Record::Header(_) | Record::Schema { .. } | Record::Channel(_) => return,
-            Record::Message { header, .. } => match topics.get(&header.channel_id) {
-                Some(t) => *report.per_topic.entry(t.clone()).or_default() += 1,
-                None => {
+            Record::Message { header, .. } => {
+                if !topics.contains_key(&header.channel_id) {
                     *report.orphans.entry(header.channel_id).or_default() += 1;
                     return;
                 }
-            },
+                *per_channel.entry(header.channel_id).or_default() += 1;
+            }
             _ => {}
         }
         if let Err(e) = copy_record(&mut w, s.record) {
@@ -130,6 +132,9 @@ fn copy_readable(bytes: &[u8], out: std::fs::File) -> Result<Report> {
         return Err(e).context("writing the recovered file");
     }
     report.errors = errors;
+    for (id, n) in per_channel {
+        *report.per_topic.entry(topics[&id].clone()).or_default() += n;
+    }
     w.finish().context("writing the recovered file")?;
     let buf = w.into_inner();
     let file = buf
