@@ -52,6 +52,16 @@ fn chunks(bytes: &[u8]) -> Vec<u64> {
 }
 
 fn sim_states(bytes: &[u8]) -> usize {
+    sim_states_where(bytes, |_| true)
+}
+
+/// The `sim/state` messages inside the chunk that starts at byte `at`.
+fn sim_states_in_chunk(bytes: &[u8], at: u64) -> usize {
+    sim_states_where(bytes, |chunk| chunk == Some(at))
+}
+
+/// The `sim/state` messages whose chunk offset passes `keep`.
+fn sim_states_where(bytes: &[u8], keep: impl Fn(Option<u64>) -> bool) -> usize {
     let mut channel = None;
     let mut n = 0;
     for s in Scanner::new(bytes).unwrap().flatten() {
@@ -62,8 +72,9 @@ fn sim_states(bytes: &[u8]) -> usize {
             } if c.topic == "sim/state" => channel = Some(c.id),
             Scanned {
                 record: Record::Message { header, .. },
+                chunk,
                 ..
-            } if Some(header.channel_id) == channel => n += 1,
+            } if Some(header.channel_id) == channel && keep(chunk) => n += 1,
             _ => {}
         }
     }
@@ -314,11 +325,11 @@ fn recover_never_writes_over_its_input_and_keeps_every_whole_chunk() {
             let recovered = std::fs::read(&output).unwrap();
             let kept = sim_states(&recovered);
             let in_cut = sim_states(cut);
-            // One chunk's ticks lost (a chunk holds at most 256), every other kept.
-            assert!(
-                kept + 260 >= in_cut && kept < in_cut,
-                "kept {kept} of {in_cut} ({all})"
-            );
+            // Exactly the damaged chunk's ticks lost, every other kept. (A chunk is cut by
+            // size, so how many states it holds depends on the interleaving: count them.)
+            let lost = sim_states_in_chunk(good, chunk_list[1]);
+            assert!(lost > 0, "the damaged chunk holds no sim/state");
+            assert_eq!(kept, in_cut - lost, "kept {kept} of {in_cut} ({all})");
             Recording::from_bytes(&recovered).expect("a finalised, readable recording");
         }
         if !o.status.success() {
