@@ -23,12 +23,13 @@ def main():
     zcoach, recording = sys.argv[1], sys.argv[2]
     counts = collections.Counter()
     trials = set()
-    participant = None
+    participant = session = None
     with open(recording, "rb") as f:
         reader = make_reader(f)
         for md in reader.iter_metadata():
             if md.name == "session":
                 participant = md.metadata["participant"]
+                session = md.metadata["session"]
         for _schema, channel, message in reader.iter_messages():
             counts[channel.topic] += 1
             if channel.topic == "sim/state":
@@ -55,23 +56,29 @@ def main():
         elif n is not None and rows[entity] != n:
             bad.append(f"{entity}: {rows[entity]} rows, expected {n}")
 
-    p = participant
-    expect("/track/edges", "LineStrips2D")
-    expect("/track/expert_line", "LineStrips2D")
+    k = f"{participant}/{session}"
+    expect("/map/track/edges", "LineStrips2D")
+    expect("/map/track/expert_line", "LineStrips2D")
     expect("/spectra/expert", "LineStrips2D")
+    expect("/spectra/axes", "LineStrips2D")
+    expect("/map", "Transform3D")
     for t in sorted(trials):
-        expect(f"/sessions/{p}/trial_{t:02}/path", "LineStrips2D")
-        expect(f"/sessions/{p}/trial_{t:02}/lane_invasions", "Points2D")
-        expect(f"/spectra/{p}/trial_{t:02}", "LineStrips2D")
+        for what, arch in [("path", "LineStrips2D"), ("label", "Points2D"), ("lane_invasions", "Points2D"),
+                           ("off_track", "Points2D"), ("feedback", "Points2D")]:
+            expect(f"/map/sessions/{k}/trial_{t + 1:02}/{what}", arch)
+        expect(f"/spectra/{k}/trial_{t + 1:02}", "LineStrips2D")
+    # Time series: one row per message, and one for the series' static style.
     for who, topic in [("student", "input/student"), ("agent", "sa/agent"), ("applied", "sa/applied")]:
-        for ch in ["steer", "throttle", "brake"]:
-            expect(f"/controls/{p}/{ch}/{who}", "Scalars", counts[topic])
+        expect(f"/series/steer/{k}/steer/{who}", "Scalars", counts[topic] + 1)
+        for ch in ["throttle", "brake"]:
+            expect(f"/series/pedals/{k}/{ch}/{who}", "Scalars", counts[topic] + 1)
     for ch in ["steer", "throttle", "brake"]:
-        expect(f"/controls/{p}/alpha/{ch}", "Scalars", counts["sa/applied"])
-    expect(f"/controls/{p}/speed", "Scalars", counts["sim/state"])
-    expect(f"/sessions/{p}/car", "Points2D", counts["sim/state"])
-    expect(f"/zpd/{p}", "BarChart")
-    expect(f"/events/{p}", "TextLog")
+        expect(f"/series/alpha/{k}/{ch}", "Scalars", counts["sa/applied"] + 1)
+        expect(f"/zpd/{k}/{ch}", "BarChart")
+    expect(f"/series/speed/{k}", "Scalars", counts["sim/state"] + 1)
+    expect(f"/map/sessions/{k}/car", "Arrows2D", counts["sim/state"])
+    expect(f"/events/{k}", "TextLog")
+    p = k
     if blueprint is None:
         bad.append("no blueprint in the .rrd")
     else:

@@ -8,6 +8,7 @@
 
 pub mod copy;
 pub mod scan;
+pub mod trials;
 
 use anyhow::{Context, Result, bail};
 use mcap::records::Record;

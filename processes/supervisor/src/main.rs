@@ -200,6 +200,7 @@ impl Supervisor {
         let mut events = Vec::new();
         let _ = self.sim_events.drain(|e| events.push(e));
         for e in events {
+            self.summary.sim_event(&e);
             self.last_tick = self.last_tick.max(e.tick);
             if SimEventKind::from_code(e.kind) == Some(SimEventKind::Lap) {
                 self.status = format!("{} · lap {:.1} s", self.status, e.value);

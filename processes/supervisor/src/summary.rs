@@ -3,75 +3,26 @@
 //! and the zpd scores it chose by; where the recording is and how to look at it. Built from
 //! the coach's commands and events as they go by, so it is what the recording holds.
 
-use std::collections::BTreeMap;
 use std::fmt::Write;
-use zcoach_schemas::codes::{ChannelCode, CoachEventKind, ModeCode};
-use zcoach_schemas::{CoachCommand, CoachEvent};
-
-/// One trial as the coach ran it.
-#[derive(Debug, Clone, Default, PartialEq)]
-struct Trial {
-    stage: u8,
-    mode: String,
-    practice: bool,
-    /// Lap time (s) when completed, and the progress and invasions at the end.
-    lap_time: Option<f64>,
-    progress: Option<f64>,
-    invasions: u32,
-}
+use zcoach_recording::trials::{TrialLog, ZpdScores, channel_name};
+use zcoach_schemas::{CoachCommand, CoachEvent, SimEvent};
 
 #[derive(Debug, Default)]
 pub struct Summary {
-    trials: BTreeMap<u32, Trial>,
-    /// zpd per channel (steer, throttle, brake), and whether eq. 3 made them (a skills file).
-    zpd: Option<([f64; 3], bool)>,
-    skill: Option<u8>,
-}
-
-fn mode_name(code: u8) -> String {
-    ModeCode::from_code(code)
-        .map(|m| m.name().to_string())
-        .unwrap_or_else(|| format!("mode {code}"))
-}
-
-fn channel_name(code: u8) -> String {
-    ChannelCode::from_code(code)
-        .map(|c| c.name().to_string())
-        .unwrap_or_else(|| "none".to_string())
+    log: TrialLog,
 }
 
 impl Summary {
     pub fn command(&mut self, c: &CoachCommand) {
-        if c.finished == 1 {
-            return;
-        }
-        let t = self.trials.entry(c.trial).or_default();
-        t.stage = c.stage;
-        t.mode = mode_name(c.mode);
-        if c.mode == ModeCode::SkillSa.code() {
-            t.mode = format!("{} ({})", t.mode, channel_name(c.skill));
-        }
-        t.practice = c.practice == 1;
+        self.log.command(c);
     }
 
     pub fn event(&mut self, e: &CoachEvent) {
-        match CoachEventKind::from_code(e.kind) {
-            Some(CoachEventKind::TrialEnd) => {
-                let t = self.trials.entry(e.trial).or_default();
-                t.stage = e.stage;
-                t.lap_time = (e.completed == 1).then_some(e.lap_time);
-                t.progress = Some(e.progress);
-                t.invasions = e.lane_invasions;
-            }
-            Some(CoachEventKind::ZpdScores) => {
-                self.zpd = Some((
-                    [e.zpd_steer, e.zpd_throttle, e.zpd_brake],
-                    e.from_skills == 1,
-                ));
-            }
-            Some(CoachEventKind::SkillChosen) => self.skill = Some(e.skill),
-            _ => {}
-        }
+        self.log.event(e);
+    }
+
+    pub fn sim_event(&mut self, e: &SimEvent) {
+        self.log.sim_event(e);
     }
 
     /// The summary as lines for the terminal; `files` names the recording's files, `first`
@@ -80,15 +31,8 @@ impl Summary {
         let mut out = String::new();
         let _ = writeln!(out, "session summary");
         let _ = writeln!(out, "  {:<6} {:<6} {:<22} result", "trial", "stage", "mode");
-        for (n, t) in &self.trials {
-            let result = match (t.lap_time, t.progress) {
-                (Some(lap), _) => format!("lap {lap:.2} s"),
-                (None, Some(p)) if t.practice => {
-                    format!("practice, best {:.1} % of the lap", p * 100.0)
-                }
-                (None, Some(p)) => format!("not finished: {:.1} % of the lap", p * 100.0),
-                (None, None) => "did not end".to_string(),
-            };
+        for (n, t) in &self.log.trials {
+            let result = t.result();
             let invasions = match t.invasions {
                 1 => "1 lane invasion".to_string(),
                 n => format!("{n} lane invasions"),
@@ -100,8 +44,14 @@ impl Summary {
             };
             let _ = writeln!(out, "  {:<6} {:<6} {:<22} {result}", n + 1, t.stage, t.mode);
         }
-        match (self.skill, self.zpd) {
-            (Some(skill), Some((z, from_skills))) => {
+        match (self.log.skill, self.log.zpd) {
+            (
+                Some(skill),
+                Some(ZpdScores {
+                    scores: z,
+                    from_skills,
+                }),
+            ) => {
                 let how = if from_skills {
                     "zpd of eq. 3 from the skills file"
                 } else {
@@ -135,6 +85,7 @@ impl Summary {
 mod tests {
     use super::*;
     use bytemuck::Zeroable;
+    use zcoach_schemas::codes::{ChannelCode, CoachEventKind, ModeCode};
 
     #[test]
     fn trials_skill_and_files_are_told() {

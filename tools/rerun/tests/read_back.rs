@@ -1,6 +1,6 @@
 //! The committed sample session logged to an .rrd and read back with rerun's own decoder:
 //! every entity the crate documents is there, with one time-series row per recorded message,
-//! and the blueprint store comes with it.
+//! two sessions of one participant apart, and the blueprint store comes with it.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -8,7 +8,8 @@ use zcoach_core::analysis::spectrum::amplitude_spectrum;
 use zcoach_core::geom::Vec2;
 use zcoach_core::track::Track;
 use zcoach_recording::Recording;
-use zcoach_rerun::{Scenery, SessionExtras, log_session, send_blueprint};
+use zcoach_recording::trials::TrialLog;
+use zcoach_rerun::{Scenery, SessionExtras, SpectrumPlot, log_session, send_blueprint};
 
 #[test]
 fn the_sample_session_reads_back_with_every_entity() {
@@ -27,13 +28,10 @@ fn the_sample_session_reads_back_with_every_entity() {
             .iter()
             .map(|s| Vec2::new(s.x, s.y))
             .collect();
-        Scenery::new(
-            &track,
-            &line,
-            Some(amplitude_spectrum(&[0.0, 1.0, 0.0, -1.0], 0.05)),
-        )
-        .log(&rec)
-        .unwrap();
+        let scenery = Scenery::new(&track, &line);
+        scenery.log(&rec).unwrap();
+        let plot = SpectrumPlot::for_spectra([&amplitude_spectrum(&[0.0, 1.0, 0.0, -1.0], 0.05)]);
+        plot.log_axes(&rec).unwrap();
         let steer: Vec<f64> = recording.applied.iter().map(|a| a.steer).collect();
         // Two segments over the first 200 m, steering then braking; the rest has none.
         let skills = zcoach_core::protocol::SkillsFile::parse(
@@ -49,8 +47,17 @@ fn the_sample_session_reads_back_with_every_entity() {
             period: 0.05,
             spectra: vec![(0, amplitude_spectrum(&steer, 0.05))],
             skills: Some(&skills),
+            bounds: scenery.bounds(),
         };
-        log_session(&rec, &recording, &extras).unwrap();
+        log_session(&rec, &recording, &extras, Some(plot)).unwrap();
+        // The same participant's second session stays apart from the first.
+        let mut second = Recording::read(&sample).unwrap();
+        second
+            .metadata
+            .get_mut("session")
+            .unwrap()
+            .insert("session".into(), "again".into());
+        log_session(&rec, &second, &extras, Some(plot)).unwrap();
         rec.flush_blocking().unwrap();
     }
     let file = std::io::BufReader::new(std::fs::File::open(&rrd).unwrap());
@@ -70,46 +77,82 @@ fn the_sample_session_reads_back_with_every_entity() {
     );
     let n = |e: &str| rows.get(e).copied().unwrap_or(0);
     for e in [
-        "/track/edges",
-        "/track/expert_line",
-        "/track/expert_skills",
-        "/spectra/expert",
-        "/zpd/P-05",
-        "/spectra/P-05/trial_00",
+        "/map",
+        "/map/track/edges",
+        "/map/track/expert_line",
+        "/map/track/expert_skills",
+        "/spectra",
+        "/spectra/axes",
+        "/spectra/P-05/sample/trial_01",
     ] {
         assert_eq!(n(e), 1, "{e}");
     }
-    let mut trials: Vec<u32> = recording.states.iter().map(|s| s.trial).collect();
-    trials.dedup();
-    for t in trials {
-        assert_eq!(n(&format!("/sessions/P-05/trial_{t:02}/path")), 1);
-        assert_eq!(n(&format!("/sessions/P-05/trial_{t:02}/lane_invasions")), 1);
-        assert_eq!(n(&format!("/sessions/P-05/trial_{t:02}/skill_segments")), 1);
+    let trials = TrialLog::of(
+        &recording.commands,
+        &recording.coach_events,
+        &recording.sim_events,
+    );
+    for key in ["P-05/sample", "P-05/again"] {
+        let mut ts: Vec<u32> = recording.states.iter().map(|s| s.trial + 1).collect();
+        ts.dedup();
+        for t in ts {
+            for what in [
+                "path",
+                "label",
+                "lane_invasions",
+                "off_track",
+                "feedback",
+                "skill_segments",
+            ] {
+                assert_eq!(
+                    n(&format!("/map/sessions/{key}/trial_{t:02}/{what}")),
+                    1,
+                    "{key} {t} {what}"
+                );
+            }
+        }
+        // A time series holds one row per message, plus its static style (SeriesLines).
+        for (c, ch) in ["steer", "throttle", "brake"].iter().enumerate() {
+            let group = if c == 0 { "steer" } else { "pedals" };
+            let base = format!("/series/{group}/{key}/{ch}");
+            assert_eq!(n(&format!("{base}/student")), recording.students.len() + 1);
+            assert_eq!(n(&format!("{base}/agent")), recording.agents.len() + 1);
+            assert_eq!(n(&format!("{base}/applied")), recording.applied.len() + 1);
+            assert_eq!(
+                n(&format!("/series/alpha/{key}/{ch}")),
+                recording.applied.len() + 1
+            );
+            assert_eq!(
+                n(&format!("/zpd/{key}/{ch}")),
+                usize::from(trials.zpd.is_some())
+            );
+        }
+        assert_eq!(
+            n(&format!("/series/speed/{key}")),
+            recording.states.len() + 1
+        );
+        assert_eq!(
+            n(&format!("/map/sessions/{key}/car")),
+            recording.states.len()
+        );
+        assert_eq!(
+            n(&format!("/events/{key}")),
+            zcoach_rerun::events::lines(&recording, &trials).len()
+        );
     }
-    for ch in ["steer", "throttle", "brake"] {
-        assert_eq!(
-            n(&format!("/controls/P-05/{ch}/student")),
-            recording.students.len()
-        );
-        assert_eq!(
-            n(&format!("/controls/P-05/{ch}/agent")),
-            recording.agents.len()
-        );
-        assert_eq!(
-            n(&format!("/controls/P-05/{ch}/applied")),
-            recording.applied.len()
-        );
-        assert_eq!(
-            n(&format!("/controls/P-05/alpha/{ch}")),
-            recording.applied.len()
-        );
-    }
-    assert_eq!(n("/controls/P-05/speed"), recording.states.len());
-    let invasions = recording
-        .states
-        .iter()
-        .filter(|s| s.lane_invasion == 1)
-        .count();
-    assert_eq!(n("/events/P-05"), recording.coach_events.len() + invasions);
+    assert!(
+        trials.zpd.is_some(),
+        "the sample's coach computed zpd scores"
+    );
+    // Every coach utterance is in the event log.
+    let lines = zcoach_rerun::events::lines(&recording, &trials);
+    assert_eq!(
+        lines
+            .iter()
+            .filter(|l| l.text.starts_with("coach says"))
+            .count(),
+        recording.feedback.len()
+    );
+    assert!(!recording.feedback.is_empty());
     assert!(n("/viewport") >= 1, "blueprint viewport: {rows:?}");
 }

@@ -2,16 +2,17 @@
 //! and their analyses in the rerun viewer (entities and blueprint: `zcoach_rerun`). The track
 //! and the expert line come from the first readable recording's world. A file that cannot be
 //! read is reported and the others are still logged; the exit status is then non-zero. With
-//! `--save` the .rrd is written under a `.partial` name and renamed when complete.
+//! `--save` the .rrd is written under a `.partial` name and linked to its name when
+//! complete; an existing file is never overwritten.
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use std::path::PathBuf;
 use zcoach_core::analysis::spectrum::amplitude_spectrum;
 use zcoach_core::protocol::SkillsFile;
 use zcoach_core::vehicle::CONTROL_PERIOD;
 use zcoach_recording::Recording;
-use zcoach_rerun::{Scenery, SessionExtras};
+use zcoach_rerun::{Scenery, SessionExtras, SpectrumPlot, style};
 
 #[derive(Args)]
 #[command(group(clap::ArgGroup::new("sink").required(true).args(["save", "connect", "spawn"])))]
@@ -58,11 +59,17 @@ pub fn run(args: RerunArgs) -> Result<()> {
         .collect();
     let builder = rerun::RecordingStreamBuilder::new("zcoach")
         .recording_id(format!("zcoach:{}", stems.join("+")));
-    let partial = args.save.as_ref().map(|p| {
-        let mut s = p.clone().into_os_string();
-        s.push(".partial");
-        PathBuf::from(s)
-    });
+    let partial = args.save.as_deref().map(crate::output::partial_name);
+    if let (Some(done), Some(p)) = (&args.save, &partial) {
+        for f in [done, p] {
+            if f.exists() {
+                bail!(
+                    "{} exists already: refusing to overwrite it (remove it, or --save to another name)",
+                    f.display()
+                );
+            }
+        }
+    }
     let rec = match (&partial, &args.connect) {
         (Some(p), _) => builder
             .save(p)
@@ -74,6 +81,9 @@ pub fn run(args: RerunArgs) -> Result<()> {
     };
     zcoach_rerun::send_blueprint(&rec)?;
     let mut scenery_logged = false;
+    let mut plot = None;
+    let mut expert_spectrum = None;
+    let mut bounds = [0.0; 4];
     let processed = crate::each_file::each_file(&args.files, "logging", |file| {
         let recording = Recording::read(file)?;
         let world = crate::recording::world(&recording, file, args.track.as_deref())?;
@@ -83,11 +93,13 @@ pub fn run(args: RerunArgs) -> Result<()> {
                 .first()
                 .map(|d| d.points.clone())
                 .unwrap_or_default();
-            let spectrum = world
+            let scenery = Scenery::new(&world.track, &expert);
+            scenery.log(&rec)?;
+            bounds = scenery.bounds();
+            expert_spectrum = world
                 .expert_steer
                 .first()
                 .map(|s| amplitude_spectrum(s, CONTROL_PERIOD));
-            Scenery::new(&world.track, &expert, spectrum).log(&rec)?;
             if let (Some(s), Some(p)) = (&skills, &args.skills) {
                 s.check_track(&p.display().to_string(), &world.track.id())?;
                 zcoach_rerun::log_expert_skills(&rec, s)?;
@@ -107,8 +119,21 @@ pub fn run(args: RerunArgs) -> Result<()> {
             period: world.period,
             spectra,
             skills: skills.as_ref(),
+            bounds,
         };
-        zcoach_rerun::log_session(&rec, &recording, &extras)
+        if plot.is_none() {
+            let all = expert_spectrum
+                .iter()
+                .chain(extras.spectra.iter().map(|(_, s)| s));
+            let p = SpectrumPlot::for_spectra(all);
+            p.log_axes(&rec)?;
+            if let Some(s) = &expert_spectrum {
+                p.log(&rec, "spectra/expert", s, style::EXPERT, "expert")?;
+                p.log_legend_entry(&rec, "spectra/expert/legend", 0, style::EXPERT, "expert")?;
+            }
+            plot = Some(p);
+        }
+        zcoach_rerun::log_session(&rec, &recording, &extras, plot)
     });
     rec.flush_blocking().context("flushing the rerun stream")?;
     drop(rec);
@@ -116,8 +141,10 @@ pub fn run(args: RerunArgs) -> Result<()> {
         if processed.none_done() {
             let _ = std::fs::remove_file(p);
         } else {
-            std::fs::rename(p, done)
-                .with_context(|| format!("cannot rename {} to {}", p.display(), done.display()))?;
+            // A link, not a rename: it fails rather than replace a file made meanwhile.
+            std::fs::hard_link(p, done)
+                .with_context(|| format!("cannot link {} to {}", p.display(), done.display()))?;
+            std::fs::remove_file(p).with_context(|| format!("cannot remove {}", p.display()))?;
             println!("wrote {}", done.display());
         }
     }

@@ -392,3 +392,34 @@ fn analyses_write_csv_with_the_json_values() {
     let both = zcoach(&["metrics", "--csv", "--json", SAMPLE]);
     assert!(!both.status.success() && stderr(&both).contains("cannot be used with"));
 }
+
+#[test]
+fn rerun_save_never_overwrites_a_file() {
+    let dir = std::env::temp_dir().join(format!("zcoach-cli-rrd-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let taken = dir.join("taken.rrd");
+    std::fs::write(&taken, b"mine").unwrap();
+    let o = zcoach(&["rerun", SAMPLE, "--save", taken.to_str().unwrap()]);
+    assert!(!o.status.success(), "an existing .rrd was written over");
+    assert!(
+        stderr(&o).contains("refusing to overwrite"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(&taken).unwrap(), b"mine");
+    // A leftover .partial of an interrupted run is not written over either.
+    let fresh = dir.join("fresh.rrd");
+    std::fs::write(dir.join("fresh.rrd.partial"), b"left").unwrap();
+    let o = zcoach(&["rerun", SAMPLE, "--save", fresh.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert_eq!(
+        std::fs::read(dir.join("fresh.rrd.partial")).unwrap(),
+        b"left"
+    );
+    std::fs::remove_file(dir.join("fresh.rrd.partial")).unwrap();
+    let o = zcoach(&["rerun", SAMPLE, "--save", fresh.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(fresh.exists() && !dir.join("fresh.rrd.partial").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

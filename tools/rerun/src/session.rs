@@ -1,0 +1,320 @@
+//! One session recording logged under its key `PARTICIPANT/SESSION` (two sessions of one
+//! participant stay apart): on the map each trial's path coloured by speed (and by skill
+//! segment with a skills file), labelled where it ended with its stage, mode and result;
+//! lane invasions, off-track spells and what the coach said where it was said; the car with
+//! its heading; a speed scale. Beside it the control time series per channel and role, the
+//! alphas, the speed, the zpd bars and the event log, all on the `sim_time` timeline.
+
+use crate::SIM_TIME;
+use crate::events::{self, state_at};
+use crate::spectra::SpectrumPlot;
+use crate::style;
+use anyhow::Result;
+use rerun::RecordingStream;
+use zcoach_core::analysis::spectrum::Spectrum;
+use zcoach_core::protocol::SkillsFile;
+use zcoach_recording::Recording;
+use zcoach_recording::trials::TrialLog;
+use zcoach_schemas::SimState;
+use zcoach_schemas::codes::SimEventKind;
+use zcoach_schemas::text::unpack;
+
+/// One session's extra inputs: its steering spectra per trial, and the skills file.
+pub struct SessionExtras<'a> {
+    /// Seconds per tick.
+    pub period: f64,
+    pub spectra: Vec<(u32, Spectrum)>,
+    pub skills: Option<&'a SkillsFile>,
+    /// The map's extent, `[x_min, y_min, x_max, y_max]` (m): the speed scale goes under it.
+    pub bounds: [f64; 4],
+}
+
+/// A recording's key: `PARTICIPANT/SESSION` from its metadata (`unknown` where missing).
+pub fn session_key(recording: &Recording) -> String {
+    let part = |k: &str| {
+        recording
+            .meta("session", k)
+            .unwrap_or("unknown")
+            .to_string()
+    };
+    format!("{}/{}", part("participant"), part("session"))
+}
+
+/// The top of the speed scale: the session's top speed rounded up to 5 m/s.
+fn speed_top(recording: &Recording) -> f64 {
+    let top = recording.states.iter().map(|s| s.speed).fold(0.0, f64::max);
+    ((top / 5.0).ceil() * 5.0).max(5.0)
+}
+
+fn xy(s: &SimState) -> [f32; 2] {
+    [s.x as f32, s.y as f32]
+}
+
+/// The session's map entities.
+fn log_map(
+    rec: &RecordingStream,
+    recording: &Recording,
+    trials: &TrialLog,
+    extras: &SessionExtras,
+    key: &str,
+) -> Result<()> {
+    let top = speed_top(recording);
+    // A trial's states are contiguous; a reset starts a new run (no segment across it).
+    for states in recording.states.chunk_by(|a, b| a.trial == b.trial) {
+        let trial = states[0].trial;
+        let base = format!("map/sessions/{key}/trial_{:02}", trial + 1);
+        let pairs: Vec<&[SimState]> = states.windows(2).filter(|w| w[1].run == w[0].run).collect();
+        let segments: Vec<[[f32; 2]; 2]> = pairs.iter().map(|w| [xy(&w[0]), xy(&w[1])]).collect();
+        let colours: Vec<rerun::Color> = pairs
+            .iter()
+            .map(|w| style::speed_colour(w[1].speed / top))
+            .collect();
+        rec.log_static(
+            format!("{base}/path"),
+            &rerun::LineStrips2D::new(segments.clone())
+                .with_colors(colours)
+                .with_radii([style::ui_width(1.5)])
+                .with_draw_order(30.0),
+        )?;
+        let last = states[states.len() - 1];
+        rec.log_static(
+            format!("{base}/label"),
+            &rerun::Points2D::new([xy(&last)])
+                .with_labels([short_label(trials, trial)])
+                .with_colors([style::palette(trial as usize)])
+                .with_radii([style::ui_width(4.0)])
+                .with_show_labels(true)
+                .with_draw_order(50.0),
+        )?;
+        if let Some(skills) = extras.skills {
+            let colour_of = |s: f64| {
+                skills
+                    .segments
+                    .iter()
+                    .find(|g| s >= g.start_s && s < g.end_s)
+                    .map(|g| {
+                        let p = [g.p_steer, g.p_throttle, g.p_brake];
+                        let k = (0..3).max_by(|a, b| p[*a].total_cmp(&p[*b])).unwrap_or(0);
+                        style::channel_colour(k)
+                    })
+                    .unwrap_or(rerun::Color::from_rgb(128, 128, 128))
+            };
+            let colours: Vec<rerun::Color> = pairs.iter().map(|w| colour_of(w[1].s)).collect();
+            rec.log_static(
+                format!("{base}/skill_segments"),
+                &rerun::LineStrips2D::new(segments)
+                    .with_colors(colours)
+                    .with_radii([style::ui_width(1.5)])
+                    .with_draw_order(31.0),
+            )?;
+        }
+        let invasions: Vec<[f32; 2]> = states
+            .iter()
+            .filter(|s| s.lane_invasion == 1)
+            .map(xy)
+            .collect();
+        rec.log_static(
+            format!("{base}/lane_invasions"),
+            &rerun::Points2D::new(invasions)
+                .with_colors([style::INVASION])
+                .with_radii([style::ui_width(3.0)])
+                .with_draw_order(40.0),
+        )?;
+        let off_track: Vec<[f32; 2]> = recording
+            .sim_events
+            .iter()
+            .filter(|e| {
+                e.trial == trial
+                    && SimEventKind::from_code(e.kind) == Some(SimEventKind::OffTrackStart)
+            })
+            .filter_map(|e| state_at(recording, e.tick).map(xy))
+            .collect();
+        rec.log_static(
+            format!("{base}/off_track"),
+            &rerun::Points2D::new(off_track)
+                .with_colors([style::OFF_TRACK])
+                .with_radii([style::ui_width(4.0)])
+                .with_draw_order(41.0),
+        )?;
+        let said: Vec<_> = recording
+            .feedback
+            .iter()
+            .filter(|f| f.trial == trial)
+            .collect();
+        rec.log_static(
+            format!("{base}/feedback"),
+            &rerun::Points2D::new(said.iter().map(|f| [f.x as f32, f.y as f32]))
+                .with_labels(said.iter().map(|f| unpack(&f.text)))
+                .with_colors([style::FEEDBACK])
+                .with_radii([style::ui_width(2.5)])
+                // The words show on hover (and in the event log): many at once would hide
+                // the paths.
+                .with_show_labels(false)
+                .with_draw_order(42.0),
+        )?;
+    }
+    log_speed_scale(rec, extras.bounds, key, top)
+}
+
+/// A trial's label on the map, short so that trials ending near each other stay legible:
+/// `trial 3 (strong-sa)`.
+fn short_label(trials: &TrialLog, trial: u32) -> String {
+    match trials.trials.get(&trial) {
+        Some(t) if !t.mode.is_empty() => format!("trial {} ({})", trial + 1, t.mode),
+        _ => format!("trial {}", trial + 1),
+    }
+}
+
+/// A colour bar under the track, from 0 to the top speed, labelled in m/s.
+fn log_speed_scale(rec: &RecordingStream, bounds: [f64; 4], key: &str, top: f64) -> Result<()> {
+    let [x0, y0, x1, y1] = bounds;
+    let width = (x1 - x0).max(50.0) * 0.3;
+    let y = (y0 - 0.06 * (y1 - y0).max(50.0)) as f32;
+    let n = 20;
+    let at = |i: usize| (x0 + width * i as f64 / n as f64) as f32;
+    let segments: Vec<[[f32; 2]; 2]> = (0..n).map(|i| [[at(i), y], [at(i + 1), y]]).collect();
+    let colours: Vec<rerun::Color> = (0..n)
+        .map(|i| style::speed_colour((i as f64 + 0.5) / n as f64))
+        .collect();
+    rec.log_static(
+        format!("map/sessions/{key}/speed_scale"),
+        &rerun::LineStrips2D::new(segments)
+            .with_colors(colours)
+            .with_radii([style::ui_width(4.0)]),
+    )?;
+    rec.log_static(
+        format!("map/sessions/{key}/speed_scale/labels"),
+        &rerun::Points2D::new([[at(0), y], [at(n / 2), y], [at(n), y]])
+            .with_labels([
+                "0 m/s".to_string(),
+                format!("{:.0} m/s", top / 2.0),
+                format!("{top:.0} m/s (speed)"),
+            ])
+            .with_radii([style::ui_width(0.1)])
+            .with_show_labels(true),
+    )?;
+    Ok(())
+}
+
+/// The car (an arrow along its heading, 6 m long), the time series and the series' styles.
+fn log_series(rec: &RecordingStream, recording: &Recording, period: f64, key: &str) -> Result<()> {
+    for (c, channel) in style::CHANNEL_NAMES.iter().enumerate() {
+        let group = if c == 0 { "steer" } else { "pedals" };
+        for (r, role) in style::ROLES.iter().enumerate() {
+            rec.log_static(
+                format!("series/{group}/{key}/{channel}/{role}"),
+                &rerun::SeriesLines::new()
+                    .with_colors([style::role_colour(c, r)])
+                    .with_names([format!("{channel} {role}")])
+                    .with_widths([if r == 2 { 2.0 } else { 1.0 }]),
+            )?;
+        }
+        rec.log_static(
+            format!("series/alpha/{key}/{channel}"),
+            &rerun::SeriesLines::new()
+                .with_colors([style::channel_colour(c)])
+                .with_names([format!("alpha {channel}")]),
+        )?;
+    }
+    rec.log_static(
+        format!("series/speed/{key}"),
+        &rerun::SeriesLines::new()
+            .with_colors([style::CAR])
+            .with_names(["speed (m/s)"]),
+    )?;
+    let at = |tick: u64| tick as f64 * period;
+    for s in &recording.states {
+        rec.set_duration_secs(SIM_TIME, at(s.tick));
+        rec.log(
+            format!("series/speed/{key}"),
+            &rerun::Scalars::single(s.speed),
+        )?;
+        let (dx, dy) = (6.0 * s.yaw.cos(), 6.0 * s.yaw.sin());
+        rec.log(
+            format!("map/sessions/{key}/car"),
+            &rerun::Arrows2D::from_vectors([[dx as f32, dy as f32]])
+                .with_origins([xy(s)])
+                .with_colors([style::CAR])
+                .with_radii([style::ui_width(2.0)])
+                .with_draw_order(60.0),
+        )?;
+    }
+    let channel = |rec: &RecordingStream, role: &str, tick: u64, v: [f64; 3]| -> Result<()> {
+        rec.set_duration_secs(SIM_TIME, at(tick));
+        for (c, (name, x)) in style::CHANNEL_NAMES.iter().zip(v).enumerate() {
+            let group = if c == 0 { "steer" } else { "pedals" };
+            rec.log(
+                format!("series/{group}/{key}/{name}/{role}"),
+                &rerun::Scalars::single(x),
+            )?;
+        }
+        Ok(())
+    };
+    for s in &recording.students {
+        channel(rec, "student", s.tick, [s.steer, s.throttle, s.brake])?;
+    }
+    for a in &recording.agents {
+        channel(rec, "agent", a.tick, [a.steer, a.throttle, a.brake])?;
+    }
+    for a in &recording.applied {
+        channel(rec, "applied", a.tick, [a.steer, a.throttle, a.brake])?;
+        for (name, x) in
+            style::CHANNEL_NAMES
+                .iter()
+                .zip([a.alpha_steer, a.alpha_throttle, a.alpha_brake])
+        {
+            rec.log(
+                format!("series/alpha/{key}/{name}"),
+                &rerun::Scalars::single(x),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// Logs one session recording under its key.
+pub fn log_session(
+    rec: &RecordingStream,
+    recording: &Recording,
+    extras: &SessionExtras,
+    plot: Option<SpectrumPlot>,
+) -> Result<()> {
+    let key = session_key(recording);
+    let trials = TrialLog::of(
+        &recording.commands,
+        &recording.coach_events,
+        &recording.sim_events,
+    );
+    log_map(rec, recording, &trials, extras, &key)?;
+    log_series(rec, recording, extras.period, &key)?;
+
+    for line in events::lines(recording, &trials) {
+        rec.set_duration_secs(SIM_TIME, line.tick as f64 * extras.period);
+        rec.log(
+            format!("events/{key}"),
+            &rerun::TextLog::new(line.text).with_level(line.level.name()),
+        )?;
+    }
+    if let Some(z) = trials.zpd {
+        for (c, name) in style::CHANNEL_NAMES.iter().enumerate() {
+            rec.log_static(
+                format!("zpd/{key}/{name}"),
+                &rerun::BarChart::new(vec![z.scores[c]])
+                    .with_abscissa(vec![c as f64])
+                    .with_color(style::channel_colour(c)),
+            )?;
+        }
+    }
+    if let Some(plot) = plot {
+        for (row, (trial, s)) in extras.spectra.iter().enumerate() {
+            let entity = format!("spectra/{key}/trial_{:02}", trial + 1);
+            let (colour, label) = (
+                style::palette(*trial as usize),
+                short_label(&trials, *trial),
+            );
+            plot.log(rec, &entity, s, colour, &label)?;
+            plot.log_legend_entry(rec, &format!("{entity}/legend"), row + 1, colour, &label)?;
+        }
+    }
+    Ok(())
+}
