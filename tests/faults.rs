@@ -333,6 +333,9 @@ fn real_time_at_60_hz_holds_a_late_command_and_counts_it() {
         .max()
         .unwrap();
     assert_eq!(last_time, ((last as f64 / 60.0) * 1e9).round() as u64);
+    // In real time too the file is in log-time order (issue 13, item 5).
+    let backwards = rec.log_times.windows(2).filter(|w| w[1].1 < w[0].1).count();
+    assert_eq!(backwards, 0, "log time went backwards {backwards} times");
     assert_eq!(rec.metadata["run"]["rate_hz"], "60");
     let stats: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.join("logs").join(&session).join("sim-stats.json")).unwrap(),

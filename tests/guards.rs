@@ -352,7 +352,9 @@ fn a_stopped_logger_may_hold_the_real_time_loop_and_the_stall_is_recorded() {
     let stall = rec
         .system_events
         .iter()
-        .find(|e| e.kind == SystemEventKind::LoopStall.code())
+        .filter(|e| e.kind == SystemEventKind::LoopStall.code())
+        // A loaded machine may stall the loop briefly elsewhere: the held one is the longest.
+        .max_by_key(|e| e.value)
         .expect("the stall is in the recording");
     assert!(stall.value >= 1000, "a stall of {} ms", stall.value);
     let stats: serde_json::Value = serde_json::from_str(

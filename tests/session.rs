@@ -579,3 +579,41 @@ fn segments_in(path: &std::path::Path) -> usize {
         .segments
         .len()
 }
+
+/// Same study, participant, session name and seed, run twice in lockstep: the same bytes
+/// (issue 13, item 5). Arrival timing, process ids and wall-clock times leave no trace.
+#[test]
+fn two_lockstep_runs_of_the_same_study_make_the_same_bytes() {
+    let session = unique_session("twice");
+    let mut files = Vec::new();
+    for run in ["first", "second"] {
+        let dir = scratch(run);
+        let study = dir.join("study.toml");
+        // The same study text in both runs (short_study writes the same file in each dir).
+        short_study(&dir, 20.0, 10.0, "skill-sa");
+        let mut up = Up::start(
+            &dir,
+            &session,
+            "P-08",
+            &["--study", study.to_str().unwrap()],
+        )
+        .expect("start");
+        assert!(
+            up.wait(Duration::from_secs(300)).unwrap().success(),
+            "{}",
+            up.lines().join("\n")
+        );
+        files.push(std::fs::read(up.recording()).unwrap());
+    }
+    let rec = Recording::from_bytes(&files[0]).unwrap();
+    let backwards = rec.log_times.windows(2).filter(|w| w[1].1 < w[0].1).count();
+    assert_eq!(backwards, 0, "log time went backwards {backwards} times");
+    assert!(rec.states.len() > 1000, "{} states", rec.states.len());
+    assert!(
+        files[0] == files[1],
+        "two lockstep runs differ: {} and {} bytes, first difference at byte {:?}",
+        files[0].len(),
+        files[1].len(),
+        files[0].iter().zip(&files[1]).position(|(a, b)| a != b)
+    );
+}

@@ -15,8 +15,6 @@ pub struct SystemEvent {
     /// Ticks missing for `tick-gap`; the exit status (or -signal) for process events; the
     /// stall in milliseconds for `loop-stall`.
     pub value: i64,
-    /// Process id of the process concerned.
-    pub pid: u32,
     /// Restarts of that process so far.
     pub restarts: u32,
     /// A [`crate::codes::SystemEventKind`].
@@ -25,7 +23,9 @@ pub struct SystemEvent {
     pub process: u8,
     /// For `tick-gap`: index of the topic in `topics::PER_TICK`.
     pub topic: u8,
-    pub reserved: [u8; 5],
+    /// Process ids are in the processes' logs, not here: they differ from run to run, and
+    /// the same study must make the same bytes.
+    pub reserved: [u8; 9],
 }
 
 message!(
@@ -38,11 +38,10 @@ message!(
 # topic (tick-gap): 0 sim/state, 1 input/student, 2 sa/agent, 3 sa/applied
 uint64 tick
 int64 value
-uint32 pid
 uint32 restarts
 uint8 kind
 uint8 process
 uint8 topic
-uint8[5] reserved
+uint8[9] reserved
 "
 );

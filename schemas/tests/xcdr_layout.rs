@@ -432,17 +432,15 @@ fn system_event() {
     let m = SystemEvent {
         tick: 500,
         value: -9,
-        pid: 4242,
         restarts: 1,
         kind: 1,
         process: 2,
         topic: 0,
-        reserved: [0; 5],
+        reserved: [0; 9],
     };
     Cdr::new(SystemEvent::SCHEMA)
         .one("tick", V::U64(m.tick))
         .one("value", V::I64(m.value))
-        .one("pid", V::U32(m.pid))
         .one("restarts", V::U32(m.restarts))
         .one("kind", V::U8(m.kind))
         .one("process", V::U8(m.process))

@@ -16,6 +16,9 @@ use zcoach_schemas::{
     SimState, StudentInput, SystemEvent, cdr, text, topics,
 };
 
+/// The writing library named in the file's header.
+const LIBRARY: &str = concat!("zcoach-logger ", env!("CARGO_PKG_VERSION"));
+
 /// Chunks are closed at this size at the latest (the flush interval usually comes first).
 const CHUNK_SIZE: u64 = 1 << 20;
 
@@ -114,7 +117,7 @@ impl Recorder {
             .compression(Some(Compression::Zstd))
             .chunk_size(Some(CHUNK_SIZE))
             .profile("ros2")
-            .library(concat!("zcoach-logger ", env!("CARGO_PKG_VERSION")))
+            .library(LIBRARY)
             .create(BufWriter::new(file))
             .map_err(|e| {
                 StorageError(format!(
@@ -301,12 +304,11 @@ impl Recorder {
             let ev = SystemEvent {
                 tick: first_missing,
                 value: missing as i64,
-                pid: std::process::id(),
                 restarts: 0,
                 kind: SystemEventKind::TickGap.code(),
                 process: ProcessCode::Logger.code(),
                 topic: index as u8,
-                reserved: [0; 5],
+                reserved: [0; 9],
             };
             self.put(topics::SYSTEM_EVENT, first_missing, |b| {
                 cdr::encode_into(&ev, b)
@@ -372,15 +374,18 @@ impl Recorder {
             .map_err(|e| storage("write", e.into_error()))?;
         file.sync_all().map_err(|e| storage("write", e))?;
         drop(file);
+        let ordered = self.write_ordered()?;
         // Never over a file that took the final name meanwhile.
-        zcoach_runtime::publish::publish(&self.partial, &self.output).map_err(|e| {
+        zcoach_runtime::publish::publish(&ordered, &self.output).map_err(|e| {
+            let _ = std::fs::remove_file(&ordered);
             StorageError(format!(
                 "cannot give {} its final name {}: {e} (the complete recording stays as {})",
-                self.partial.display(),
+                ordered.display(),
                 self.output.display(),
                 self.partial.display()
             ))
         })?;
+        std::fs::remove_file(&self.partial).map_err(|e| storage("remove", e))?;
         let counts: Vec<String> = self
             .channels
             .iter()
@@ -394,6 +399,56 @@ impl Recorder {
             self.duplicates,
             self.last_tick
         ))
+    }
+}
+
+impl Recorder {
+    /// The finished partial file written again in the canonical order
+    /// (`zcoach_recording::order`): the same messages make the same bytes, whatever the
+    /// arrival timing. Written as `NAME.ordering` next to the partial file, which stays until
+    /// the ordered file has its final name.
+    fn write_ordered(&self) -> Result<PathBuf> {
+        let mut ordered = self.output.as_os_str().to_owned();
+        ordered.push(".ordering");
+        let ordered = PathBuf::from(ordered);
+        let fail = |what: String| {
+            let _ = std::fs::remove_file(&ordered);
+            StorageError(format!(
+                "{what} (the complete recording stays as {})",
+                self.partial.display()
+            ))
+        };
+        let bytes = std::fs::read(&self.partial)
+            .map_err(|e| StorageError(format!("cannot read {}: {e}", self.partial.display())))?;
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&ordered)
+            .map_err(|e| {
+                StorageError(format!(
+                    "cannot create {}: {e} (the complete recording stays as {})",
+                    ordered.display(),
+                    self.partial.display()
+                ))
+            })?;
+        let opts = zcoach_recording::order::OrderOptions {
+            profile: "ros2",
+            library: LIBRARY,
+            chunk_size: CHUNK_SIZE,
+            cut_ns: sim_time_ns(crate::FLUSH_TICKS, self.period),
+        };
+        let (out, _) = zcoach_recording::order::ordered(&bytes, &opts).map_err(|e| {
+            fail(format!(
+                "cannot put {} in order: {e:#}",
+                self.partial.display()
+            ))
+        })?;
+        let mut file = file;
+        std::io::Write::write_all(&mut file, &out)
+            .map_err(|e| fail(format!("cannot write {}: {e}", ordered.display())))?;
+        file.sync_all()
+            .map_err(|e| fail(format!("cannot write {}: {e}", ordered.display())))?;
+        Ok(ordered)
     }
 }
 

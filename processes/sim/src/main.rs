@@ -359,12 +359,11 @@ fn run(cli: Cli) -> Result<()> {
                         system.send(&SystemEvent {
                             tick: p.tick,
                             value: ms.round() as i64,
-                            pid: std::process::id(),
                             restarts: 0,
                             kind: SystemEventKind::LoopStall.code(),
                             process: ProcessCode::Sim.code(),
                             topic: 0,
-                            reserved: [0; 5],
+                            reserved: [0; 9],
                         })?;
                     }
                 }

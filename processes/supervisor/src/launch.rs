@@ -74,17 +74,29 @@ pub fn partial_of(output: &Path) -> PathBuf {
     PathBuf::from(p)
 }
 
+/// The logger's file while it rewrites a finished recording in order: `NAME.ordering`.
+pub fn ordering_of(output: &Path) -> PathBuf {
+    let mut p = output.as_os_str().to_owned();
+    p.push(".ordering");
+    PathBuf::from(p)
+}
+
 /// Refuses to start over what an earlier run of the same session left: a `.partial` file is
 /// a recording cut short (a killed set), and the logger's successors' files go with it.
 pub fn refuse_leftovers(output: &Path) -> Result<()> {
-    let mut files = vec![partial_of(output)];
+    let mut files = vec![partial_of(output), ordering_of(output)];
     for n in 1..=64 {
         let f = numbered(output, n);
         files.push(partial_of(&f));
+        files.push(ordering_of(&f));
         files.push(f);
     }
     if let Some(left) = files.iter().find(|f| f.exists()) {
-        let what = if left.to_string_lossy().ends_with(".partial") {
+        let what = if left.to_string_lossy().ends_with(".ordering") {
+            "is the logger's unfinished rewrite of a recording in order (the `.partial` file \
+             beside it holds the recording): remove it"
+                .to_string()
+        } else if left.to_string_lossy().ends_with(".partial") {
             format!(
                 "is a recording cut short by an earlier run of this session: repair it with \
                  `zcoach mcap recover {}`, or move it away",
@@ -123,4 +135,22 @@ pub fn common_args(c: &CommonArgs) -> Vec<String> {
         v.extend(["--track".to_string(), t.display().to_string()]);
     }
     v
+}
+
+#[cfg(test)]
+mod leftover_tests {
+    use super::*;
+
+    #[test]
+    fn an_unfinished_rewrite_in_order_is_refused_and_named() {
+        let dir = std::env::temp_dir().join(format!("zcoach-leftover-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("P-01-s.mcap");
+        refuse_leftovers(&out).expect("nothing left over");
+        std::fs::write(ordering_of(&out), b"half").unwrap();
+        let e = refuse_leftovers(&out).unwrap_err().to_string();
+        assert!(e.contains(".ordering") && e.contains("remove it"), "{e}");
+        assert_eq!(std::fs::read(ordering_of(&out)).unwrap(), b"half");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

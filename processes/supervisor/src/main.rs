@@ -104,12 +104,11 @@ impl Supervisor {
         let ev = SystemEvent {
             tick: self.last_tick,
             value,
-            pid: proc.pid,
             restarts: proc.restarts,
             kind: kind.code(),
             process: proc.code.code(),
             topic: 0,
-            reserved: [0; 5],
+            reserved: [0; 9],
         };
         if let Err(e) = self.system.send(&ev) {
             zcoach_runtime::elog!("zcoach-supervisor: cannot publish {}: {e:#}", kind.name());

@@ -197,6 +197,7 @@ mod tests {
         r.commands.push(c);
         let mut start = CoachEvent::zeroed();
         start.kind = CoachEventKind::TrialStart.code();
+        start.stage = 2;
         let mut end = start;
         end.kind = CoachEventKind::TrialEnd.code();
         end.tick = 40;

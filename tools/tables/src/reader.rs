@@ -338,9 +338,13 @@ impl TableBuilder {
                 Column::Skip { .. } => (None, None),
             })
             .collect();
+        // coach/command is not split by trial: its last row is the end-of-session command,
+        // numbered as the trial that never came, and a partition of its own would look like
+        // one more trial. Its trial column stays.
         let trial_offset = layout
             .fields
             .iter()
+            .filter(|_| topic != topics::COACH_COMMAND)
             .find(|f| {
                 f.name == "trial"
                     && matches!(

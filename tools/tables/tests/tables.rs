@@ -181,7 +181,10 @@ fn parquet_datasets_are_partitioned_and_read_back() {
                 .unwrap();
                 r.map(|b| {
                     let b = b.unwrap();
-                    assert!(b.column_by_name("trial").is_none() || dataset == "system_event");
+                    assert!(
+                        b.column_by_name("trial").is_none()
+                            || ["system_event", "coach_command"].contains(&dataset)
+                    );
                     b.num_rows()
                 })
                 .sum::<usize>()
@@ -204,6 +207,21 @@ fn parquet_datasets_are_partitioned_and_read_back() {
     );
     assert_eq!(read(TICKS).0, rec.states.len());
     assert_eq!(read("coach_event").0, rec.coach_events.len());
+    // The commands are one file with their trial column: the end-of-session command (numbered
+    // as the trial that never came) makes no partition that looks like one more trial.
+    let (rows, files) = read("coach_command");
+    assert_eq!(rows, rec.commands.len());
+    assert_eq!(files.len(), 1, "{files:?}");
+    assert!(!files[0].to_string_lossy().contains("trial="), "{files:?}");
+    let (_, files) = read("coach_event");
+    let trials: std::collections::BTreeSet<u32> = rec.states.iter().map(|s| s.trial).collect();
+    assert!(
+        files.iter().all(|f| {
+            let path = f.to_string_lossy();
+            trials.iter().any(|t| path.contains(&format!("trial={t}/")))
+        }),
+        "{files:?}"
+    );
     // Exporting again over the same files is refused, and leaves the first export intact.
     let again = export(&sample(), &out).unwrap_err();
     assert!(format!("{again:#}").contains("exists already"), "{again:#}");
