@@ -144,6 +144,12 @@ impl Recording {
         Ok(())
     }
 
+    /// The `sim/state` of a tick (states are in tick order).
+    pub fn state_at(&self, tick: u64) -> Option<&SimState> {
+        let i = self.states.partition_point(|s| s.tick < tick);
+        self.states.get(i).filter(|s| s.tick == tick)
+    }
+
     /// A metadata value.
     pub fn meta(&self, record: &str, key: &str) -> Option<&str> {
         self.metadata

@@ -437,7 +437,8 @@ impl Recorder {
             chunk_size: CHUNK_SIZE,
             cut_ns: sim_time_ns(crate::FLUSH_TICKS, self.period),
         };
-        let (out, _) = zcoach_recording::order::ordered(&bytes, &opts).map_err(|e| {
+        let started = std::time::Instant::now();
+        let (out, messages) = zcoach_recording::order::ordered(&bytes, &opts).map_err(|e| {
             fail(format!(
                 "cannot put {} in order: {e:#}",
                 self.partial.display()
@@ -448,6 +449,11 @@ impl Recorder {
             .map_err(|e| fail(format!("cannot write {}: {e}", ordered.display())))?;
         file.sync_all()
             .map_err(|e| fail(format!("cannot write {}: {e}", ordered.display())))?;
+        zcoach_runtime::elog!(
+            "zcoach-logger: {messages} messages put in order in {:.0} ms ({} bytes)",
+            started.elapsed().as_secs_f64() * 1e3,
+            out.len()
+        );
         Ok(ordered)
     }
 }

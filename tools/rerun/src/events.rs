@@ -6,7 +6,6 @@
 
 use zcoach_recording::Recording;
 use zcoach_recording::trials::{TrialLog, channel_name};
-use zcoach_schemas::SimState;
 use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEventKind};
 use zcoach_schemas::text::unpack;
 
@@ -42,12 +41,6 @@ fn process_name(code: u8) -> String {
     ProcessCode::from_code(code)
         .map(|p| p.name().to_string())
         .unwrap_or_else(|| format!("process {code}"))
-}
-
-/// The state of a tick (states are in tick order).
-pub fn state_at(recording: &Recording, tick: u64) -> Option<&SimState> {
-    let i = recording.states.partition_point(|s| s.tick < tick);
-    recording.states.get(i).filter(|s| s.tick == tick)
 }
 
 /// Every line of a recording, in tick order (stable: coach, sim, feedback, system within a
@@ -117,7 +110,8 @@ pub fn lines(recording: &Recording, trials: &TrialLog) -> Vec<Line> {
         let trial = e.trial + 1;
         let (level, text) = match SimEventKind::from_code(e.kind) {
             Some(SimEventKind::LaneInvasion) => {
-                let at = state_at(recording, e.tick)
+                let at = recording
+                    .state_at(e.tick)
                     .map(|s| format!(", s = {:.0} m", s.s))
                     .unwrap_or_default();
                 (Level::Warn, format!("lane invasion (trial {trial}{at})"))
@@ -185,7 +179,7 @@ mod tests {
     use bytemuck::Zeroable;
     use zcoach_schemas::codes::{EndReason, ModeCode};
     use zcoach_schemas::text::pack_lossy;
-    use zcoach_schemas::{CoachCommand, CoachEvent, CoachFeedback, SimEvent};
+    use zcoach_schemas::{CoachCommand, CoachEvent, CoachFeedback, SimEvent, SimState};
 
     #[test]
     fn every_line_has_its_own_level_and_says_what_happened() {

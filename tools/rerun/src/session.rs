@@ -6,7 +6,7 @@
 //! alphas, the speed, the zpd bars and the event log, all on the `sim_time` timeline.
 
 use crate::SIM_TIME;
-use crate::events::{self, state_at};
+use crate::events;
 use crate::spectra::SpectrumPlot;
 use crate::style;
 use anyhow::Result;
@@ -127,7 +127,7 @@ fn log_map(
                 e.trial == trial
                     && SimEventKind::from_code(e.kind) == Some(SimEventKind::OffTrackStart)
             })
-            .filter_map(|e| state_at(recording, e.tick).map(xy))
+            .filter_map(|e| recording.state_at(e.tick).map(xy))
             .collect();
         rec.log_static(
             format!("{base}/off_track"),
