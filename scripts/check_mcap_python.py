@@ -8,6 +8,7 @@ usage: check_mcap_python.py ZCOACH_BINARY FILE.mcap [FILE.mcap ...]
 """
 
 import json
+import struct
 import subprocess
 import sys
 
@@ -27,6 +28,45 @@ def fields_of(decoded):
     return out
 
 
+def check_viz(viz, cat_lines):
+    """viz/controls and viz/car hold, per tick, the values of the Z-COACH topics they repeat;
+    viz/position the car's position; viz/path one path per trial."""
+    by_tick = {}
+    for line in cat_lines.splitlines():
+        m = json.loads(line)
+        if m["topic"] in ("input/student", "sa/agent", "sa/applied", "sim/state"):
+            by_tick.setdefault(m["message"]["tick"], {})[m["topic"]] = (m["log_time"], m["message"])
+    problems = []
+    controls = viz.get("viz/controls", [])
+    if len(controls) != sum(1 for t in by_tick.values() if "sa/applied" in t):
+        problems.append(f"viz/controls: {len(controls)} messages")
+    ticks = {t[1]["sim/state"][0]: t[1] for t in by_tick.items() if "sim/state" in t[1]}
+    for log_time, d in controls:
+        t = ticks.get(log_time)
+        if t is None or "sa/applied" not in t:
+            problems.append(f"viz/controls at {log_time}: no tick")
+            continue
+        s, a, g = t["input/student"][1], t["sa/agent"][1], t["sa/applied"][1]
+        want = [s["steer"], a["steer"], g["steer"], s["throttle"], a["throttle"], g["throttle"],
+                s["brake"], a["brake"], g["brake"], g["alpha_steer"], g["alpha_throttle"], g["alpha_brake"]]
+        if list(d.position) != want or len(d.name) != 12:
+            problems.append(f"viz/controls at {log_time}: {list(d.position)} vs {want}")
+    positions = viz.get("viz/position", [])
+    if len(positions) != len(ticks):
+        problems.append(f"viz/position: {len(positions)} messages for {len(ticks)} ticks")
+    for log_time, d in positions[:50]:
+        st = ticks[log_time]["sim/state"][1]
+        x, y, z = struct.unpack("<fff", bytes(d.data))
+        if (x, y) != (struct.unpack("<f", struct.pack("<f", st["x"]))[0], struct.unpack("<f", struct.pack("<f", st["y"]))[0]):
+            problems.append(f"viz/position at {log_time}: {(x, y)} vs {(st['x'], st['y'])}")
+    trials = {t["sim/state"][1]["trial"] for t in ticks.values()}
+    if len(viz.get("viz/path", [])) != len(trials):
+        problems.append(f"viz/path: {len(viz.get('viz/path', []))} paths for {len(trials)} trials")
+    if not controls:
+        problems.append("no viz/ channels")
+    return problems
+
+
 def check(zcoach, path):
     cat = subprocess.run([zcoach, "mcap", "cat", path], capture_output=True, check=True, text=True)
     rust = {}
@@ -35,10 +75,16 @@ def check(zcoach, path):
         rust[(m["topic"], m["sequence"])] = m
     problems = []
     seen = 0
+    viz = {}
     with open(path, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         for schema, channel, message, decoded in reader.iter_decoded_messages():
             key = (channel.topic, message.sequence)
+            if channel.topic.startswith("viz/"):
+                # The derived channels for viewers: decoded here, compared below with what
+                # they repeat (zcoach mcap cat leaves them out).
+                viz.setdefault(channel.topic, []).append((message.log_time, decoded))
+                continue
             r = rust.pop(key, None)
             if r is None:
                 problems.append(f"{key}: decoded by Python, not by Rust")
@@ -58,6 +104,7 @@ def check(zcoach, path):
             seen += 1
         for key in rust:
             problems.append(f"{key}: decoded by Rust, not by Python")
+        problems += check_viz(viz, cat.stdout)
         metadata = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
         for name in ("session", "versions", "config"):
             if name not in metadata:

@@ -29,6 +29,8 @@ def main():
             reader = make_reader(f)
             participant = next(m.metadata["participant"] for m in reader.iter_metadata() if m.name == "session")
             for _s, channel, message in reader.iter_messages():
+                if channel.topic.startswith("viz/"):
+                    continue  # derived channels for viewers: not exported (their data is here)
                 counts[channel.topic] += 1
                 body = message.data[4:]
                 if channel.topic == "sim/state":

@@ -8,8 +8,11 @@ same blueprint: the session's, and the same file with every data entity filtered
 (`rerun rrd filter --drop-entity`), so an empty recording with identical views. Each view is
 photographed by its id (`rerun.experimental.ViewerClient.save_screenshot`) once the viewer
 has settled (two screenshots in a row alike); a view draws data when at least MIN_SHARE of
-its pixels differ from the same view of the empty recording. Exits non-zero naming each
-view that does not, and when the viewer cannot be started.
+its pixels differ from the same view of the empty recording. The MCAP itself is then opened
+directly (rerun's importer and its own layout): its viewport must draw (at least
+MIN_VIEWPORT_SHARE of it standing out from the background; the derived viz/ channels make
+it draw). Exits non-zero naming each view that does not, and when the viewer cannot be
+started.
 
 usage: check_views.py ZCOACH_BINARY RECORDING.mcap [--keep DIR] [--rrd FILE.rrd]
   --keep DIR  also write the screenshots (viewer.png and one PNG per view) to DIR
@@ -186,6 +189,30 @@ def photograph(rrd, views, workdir, tag):
         v.close()
 
 
+# The viewport of a 1920 x 1080 viewer with its default panels (rows, columns).
+VIEWPORT = (slice(45, 820), slice(205, 1615))
+# Share of the viewport's pixels that must stand out from its background.
+MIN_VIEWPORT_SHARE = 0.02
+
+
+def direct_view(recording, workdir, keep):
+    """The MCAP opened directly (rerun's own importer, its own layout): its viewport must draw
+    data (the viz/ channels); an empty viewport is one uniform colour."""
+    v = Viewer(recording, workdir)
+    try:
+        img = v.settle(os.path.join(workdir, "direct.png"))
+    finally:
+        v.close()
+    port = img[VIEWPORT].astype(int)
+    background = np.median(port.reshape(-1, 3), axis=0)
+    share = (np.abs(port - background).max(axis=2) > MIN_DIFF).mean()
+    print(f"  the MCAP opened directly: {100 * share:.2f} % of the viewport stands out from its background")
+    if keep:
+        os.makedirs(keep, exist_ok=True)
+        Image.fromarray(img).save(os.path.join(keep, "mcap-direct.png"))
+    return share >= MIN_VIEWPORT_SHARE
+
+
 def slug(name):
     return "".join(c if c.isalnum() else "-" for c in name.lower()).strip("-")
 
@@ -248,6 +275,8 @@ def main():
             Image.fromarray(with_data["viewer"]).save(os.path.join(args.keep, "viewer.png"))
             for name, _ in views:
                 Image.fromarray(with_data[name]).save(os.path.join(args.keep, f"{slug(name)}.png"))
+        if not args.rrd and not direct_view(args.recording, d, args.keep):
+            bad.append("the MCAP opened directly in rerun: an empty viewport")
         if bad:
             print(f"{len(bad)} views draw nothing (rerun {rr.__version__}, headless, vulkan):")
             for b in bad:

@@ -10,6 +10,7 @@ pub mod copy;
 pub mod order;
 pub mod scan;
 pub mod trials;
+pub mod viz;
 
 use anyhow::{Context, Result, bail};
 use mcap::records::Record;
@@ -54,7 +55,8 @@ fn push<M: Message>(v: &mut Vec<M>, schema: &str, data: &[u8]) -> Result<()> {
 impl Recording {
     /// Reads a finalised recording (its summary holds the metadata and attachment indexes).
     /// Errors name the file: unreadable, not MCAP, cut short, corrupt, a Z-COACH topic with
-    /// another schema, no `sim/state`. Other tools' topics are listed in `channels`, not decoded.
+    /// another schema, no `sim/state`. Other tools' topics are listed in `channels`, not decoded;
+    /// the derived `viz/` channels (`viz`) are skipped.
     pub fn read(path: &Path) -> Result<Self> {
         let bytes =
             std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
@@ -112,6 +114,10 @@ impl Recording {
     fn message(&mut self, c: &ChannelInfo, log_time: u64, d: &[u8]) -> Result<()> {
         let r = self;
         let topic = c.topic.as_str();
+        // The derived channels for viewers repeat these topics in standard types.
+        if topic.starts_with(viz::PREFIX) {
+            return Ok(());
+        }
         let schema = c.schema_name.as_str();
         if !r.channels.contains_key(topic)
             && (c.schema_encoding != "ros2msg" || c.message_encoding != "cdr")

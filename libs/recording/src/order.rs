@@ -10,9 +10,11 @@
 
 use crate::copy::copy_record;
 use crate::scan::Scanner;
+use crate::viz;
 use anyhow::{Context, Result};
 use mcap::records::{MessageHeader, Record};
 use mcap::{Compression, WriteOptions};
+use std::collections::BTreeMap;
 use std::io::Cursor;
 
 /// How the ordered file is written.
@@ -23,6 +25,8 @@ pub struct OrderOptions<'a> {
     pub chunk_size: u64,
     /// A chunk ends where log time reaches the next multiple of this (ns).
     pub cut_ns: u64,
+    /// Add the `viz/` channels (`crate::viz`), whose log time of tick k is k x this (s).
+    pub viz_period: Option<f64>,
 }
 
 /// The MCAP `bytes` in the canonical order, with how many messages it holds. Bad input is
@@ -42,17 +46,63 @@ pub fn ordered(bytes: &[u8], opts: &OrderOptions) -> Result<(Vec<u8>, usize)> {
             _ => {}
         }
     }
-    // A stable sort: equal keys keep the order they were written in.
-    messages.sort_by_key(|(h, _)| (h.log_time, h.channel_id, h.sequence));
     let mut w = WriteOptions::new()
         .compression(Some(Compression::Zstd))
         .chunk_size(Some(opts.chunk_size))
         .profile(opts.profile)
         .library(opts.library)
         .create(Cursor::new(Vec::new()))?;
+    let mut top_schema = 0;
+    let mut top_channel = 0;
+    for r in &definitions {
+        match r {
+            Record::Schema { header, .. } => top_schema = top_schema.max(header.id),
+            Record::Channel(c) => top_channel = top_channel.max(c.id),
+            _ => {}
+        }
+    }
     for r in definitions.into_iter().chain(extras) {
         copy_record(&mut w, r)?;
     }
+    if let Some(period) = opts.viz_period {
+        let recording = crate::Recording::from_bytes(bytes)?;
+        let time_of = |tick: u64| (tick as f64 * period * 1e9).round() as u64;
+        let mut ids: BTreeMap<&str, (u16, u32)> = BTreeMap::new();
+        let mut schemas: BTreeMap<&str, u16> = BTreeMap::new();
+        for m in viz::messages(&recording, time_of) {
+            let schema = match schemas.get(m.schema) {
+                Some(id) => *id,
+                None => {
+                    top_schema += 1;
+                    let text = viz::schema_text(m.schema);
+                    w.add_schema_with_id(top_schema, m.schema, "ros2msg", text.as_bytes())?;
+                    schemas.insert(m.schema, top_schema);
+                    top_schema
+                }
+            };
+            let (channel, sequence) = match ids.get_mut(m.topic) {
+                Some(entry) => {
+                    entry.1 += 1;
+                    *entry
+                }
+                None => {
+                    top_channel += 1;
+                    w.add_channel_with_id(top_channel, schema, m.topic, "cdr", &BTreeMap::new())?;
+                    ids.insert(m.topic, (top_channel, 0));
+                    (top_channel, 0)
+                }
+            };
+            let header = MessageHeader {
+                channel_id: channel,
+                sequence,
+                log_time: m.log_time,
+                publish_time: m.log_time,
+            };
+            messages.push((header, m.data));
+        }
+    }
+    // A stable sort: equal keys keep the order they were written in.
+    messages.sort_by_key(|(h, _)| (h.log_time, h.channel_id, h.sequence));
     let cut = opts.cut_ns.max(1);
     let mut window = None;
     for (header, data) in &messages {
@@ -169,6 +219,7 @@ mod tests {
             library: "test",
             chunk_size: 1 << 20,
             cut_ns: 2 * 50_000_000,
+            viz_period: None,
         };
         ordered(bytes, &opts).unwrap().0
     }

@@ -436,6 +436,7 @@ impl Recorder {
             library: LIBRARY,
             chunk_size: CHUNK_SIZE,
             cut_ns: sim_time_ns(crate::FLUSH_TICKS, self.period),
+            viz_period: Some(self.period),
         };
         let started = std::time::Instant::now();
         let (out, messages) = zcoach_recording::order::ordered(&bytes, &opts).map_err(|e| {

@@ -25,6 +25,9 @@ use zcoach_schemas::topics;
 /// Rows per batch unless told otherwise: a three-minute trial at 20 Hz is 3,600 ticks.
 pub const BATCH_ROWS: usize = 8192;
 
+/// The table index of a channel that is read past (the derived `viz/` channels).
+const SKIPPED: usize = usize::MAX;
+
 /// A batch of one topic's rows (all of one trial when the topic has a trial column).
 #[derive(Debug, Clone)]
 pub struct TopicBatch {
@@ -179,6 +182,15 @@ impl State {
                 {
                     return Ok(());
                 }
+                if c.topic.starts_with(zcoach_recording::viz::PREFIX) {
+                    // Derived channels for viewers: their data is in the Z-COACH topics.
+                    let slot = c.id as usize;
+                    if self.channels.len() <= slot {
+                        self.channels.resize(slot + 1, None);
+                    }
+                    self.channels[slot] = Some(SKIPPED);
+                    return Ok(());
+                }
                 let Some((name, encoding, text)) = self.schemas.get(&c.schema_id) else {
                     bail!("channel {} has no schema (id {})", c.topic, c.schema_id);
                 };
@@ -214,6 +226,9 @@ impl State {
                 let Some(&Some(index)) = self.channels.get(header.channel_id as usize) else {
                     bail!("message on unknown channel id {}", header.channel_id);
                 };
+                if index == SKIPPED {
+                    return Ok(());
+                }
                 let table = &mut self.tables[index];
                 if let Some(batch) = table.push(&data, header.log_time, self.batch_rows)? {
                     self.ready.push_back(batch);

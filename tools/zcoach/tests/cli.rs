@@ -134,7 +134,8 @@ fn mcap_info_describes_the_sample_recording() {
     let v = json(&zcoach(&["mcap", "info", "--json", SAMPLE]));
     assert_eq!(v["finalised"], true);
     let channels = v["channels"].as_array().unwrap();
-    assert_eq!(channels.len(), 9);
+    // The nine Z-COACH topics and the four derived viz/ channels for viewers.
+    assert_eq!(channels.len(), 13);
     let count = |t: &str| {
         channels.iter().find(|c| c["topic"] == t).unwrap()["messages"]
             .as_u64()
@@ -142,6 +143,8 @@ fn mcap_info_describes_the_sample_recording() {
     };
     assert!(count("coach/feedback") > 0, "the virtual coach spoke");
     assert_eq!(count("sim/state"), count("sa/applied"));
+    assert_eq!(count("viz/controls"), count("sa/applied"));
+    assert_eq!(count("viz/position"), count("sim/state"));
     assert!(count("sim/state") > 1000);
     assert_eq!(v["metadata"]["session"]["participant"], "P-05");
     // Fixed-size text fields print as text, not as a list of byte values.

@@ -49,7 +49,9 @@ pub fn run(file: &Path, topic: Option<&str>, limit: Option<usize>) -> Result<()>
                 item.offset
             );
         };
-        if topic.is_some_and(|t| t != c.topic) {
+        // The derived channels for viewers (`zcoach_recording::viz`) repeat these topics.
+        if topic.is_some_and(|t| t != c.topic) || c.topic.starts_with(zcoach_recording::viz::PREFIX)
+        {
             continue;
         }
         if limit.is_some_and(|l| n >= l) {
