@@ -46,6 +46,19 @@ pub fn ordered(bytes: &[u8], opts: &OrderOptions) -> Result<(Vec<u8>, usize)> {
             _ => {}
         }
     }
+    // A file without a single sim/state (a session that never ran) has nothing to show.
+    let has_states = {
+        let state_channels: Vec<u16> = definitions
+            .iter()
+            .filter_map(|r| match r {
+                Record::Channel(c) if c.topic == zcoach_schemas::topics::SIM_STATE => Some(c.id),
+                _ => None,
+            })
+            .collect();
+        messages
+            .iter()
+            .any(|(h, _)| state_channels.contains(&h.channel_id))
+    };
     let mut w = WriteOptions::new()
         .compression(Some(Compression::Zstd))
         .chunk_size(Some(opts.chunk_size))
@@ -64,7 +77,7 @@ pub fn ordered(bytes: &[u8], opts: &OrderOptions) -> Result<(Vec<u8>, usize)> {
     for r in definitions.into_iter().chain(extras) {
         copy_record(&mut w, r)?;
     }
-    if let Some(period) = opts.viz_period {
+    if let Some(period) = opts.viz_period.filter(|_| has_states) {
         let recording = crate::Recording::from_bytes(bytes)?;
         let time_of = |tick: u64| (tick as f64 * period * 1e9).round() as u64;
         let mut ids: BTreeMap<&str, (u16, u32)> = BTreeMap::new();

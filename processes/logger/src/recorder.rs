@@ -539,6 +539,17 @@ mod tests {
     }
 
     #[test]
+    fn a_session_that_never_ran_still_ends_in_a_whole_file() {
+        let dir = scratch("empty");
+        let out = dir.join("empty.mcap");
+        let rec = Recorder::create(&out, 0.05, true).unwrap();
+        rec.finish()
+            .expect("nothing to put in order, nothing derived");
+        assert!(out.is_file() && !dir.join("empty.mcap.partial").exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn a_leftover_partial_file_is_never_written_over() {
         let dir = scratch("p");
         let out = dir.join("cut.mcap");
