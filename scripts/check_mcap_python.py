@@ -54,11 +54,14 @@ def check_viz(viz, cat_lines):
     positions = viz.get("viz/position", [])
     if len(positions) != len(ticks):
         problems.append(f"viz/position: {len(positions)} messages for {len(ticks)} ticks")
-    for log_time, d in positions[:50]:
+    def f32(v):
+        return struct.unpack("<f", struct.pack("<f", v))[0]
+
+    for log_time, d in positions:
         st = ticks[log_time]["sim/state"][1]
         x, y, z = struct.unpack("<fff", bytes(d.data))
-        if (x, y) != (struct.unpack("<f", struct.pack("<f", st["x"]))[0], struct.unpack("<f", struct.pack("<f", st["y"]))[0]):
-            problems.append(f"viz/position at {log_time}: {(x, y)} vs {(st['x'], st['y'])}")
+        if (x, y, z) != (f32(st["x"]), f32(st["y"]), 0.0):
+            problems.append(f"viz/position at {log_time}: {(x, y, z)} vs {(st['x'], st['y'])}")
     trials = {t["sim/state"][1]["trial"] for t in ticks.values()}
     if len(viz.get("viz/path", [])) != len(trials):
         problems.append(f"viz/path: {len(viz.get('viz/path', []))} paths for {len(trials)} trials")

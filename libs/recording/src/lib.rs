@@ -115,7 +115,7 @@ impl Recording {
         let r = self;
         let topic = c.topic.as_str();
         // The derived channels for viewers repeat these topics in standard types.
-        if topic.starts_with(viz::PREFIX) {
+        if viz::is_derived(topic) {
             return Ok(());
         }
         let schema = c.schema_name.as_str();

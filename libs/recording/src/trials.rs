@@ -71,6 +71,15 @@ pub struct TrialLog {
     pub skill: Option<u8>,
 }
 
+/// How the coach made its zpd scores, in words.
+pub fn zpd_source(from_skills: bool) -> &'static str {
+    if from_skills {
+        "zpd of eq. 3 from the skills file"
+    } else {
+        "the fallback without a skills file (where the student's commands depart most from the agent's)"
+    }
+}
+
 /// A mode code's name (`mode 9` when unknown).
 pub fn mode_name(code: u8) -> String {
     ModeCode::from_code(code)
@@ -136,6 +145,15 @@ impl TrialLog {
         }
     }
 
+    /// A trial's short label, legible where several trials end near each other:
+    /// `trial 3 (strong-sa)`.
+    pub fn short_label(&self, trial: u32) -> String {
+        match self.trials.get(&trial) {
+            Some(t) if !t.mode.is_empty() => format!("trial {} ({})", trial + 1, t.mode),
+            _ => format!("trial {}", trial + 1),
+        }
+    }
+
     /// A trial's label: `trial 3 · stage 2 · strong-sa`.
     pub fn label(&self, trial: u32) -> String {
         match self.trials.get(&trial) {
@@ -175,6 +193,7 @@ mod tests {
         assert_eq!(t.result(), "not finished: 14.7 % of the lap (time-limit)");
         assert_eq!(log.label(2), "trial 3 · stage 4 · skill-sa (brake)");
         assert_eq!(log.label(7), "trial 8");
+        assert_eq!(log.short_label(2), "trial 3 (skill-sa (brake))");
         c.mode = ModeCode::Baseline.code();
         let log = TrialLog::of(&[c], &[], &[]);
         assert!(!log.trials[&2].assisted());

@@ -19,6 +19,11 @@ use std::collections::BTreeMap;
 /// The prefix of the derived channels.
 pub const PREFIX: &str = "viz/";
 
+/// Whether a topic is one of the derived channels, which every Z-COACH reader skips.
+pub fn is_derived(topic: &str) -> bool {
+    topic.starts_with(PREFIX)
+}
+
 const HEADER_AND_TIME: &str =
     "================================================================================
 MSG: std_msgs/Header

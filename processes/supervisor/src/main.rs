@@ -11,6 +11,8 @@ mod children;
 mod launch;
 mod summary;
 
+use zcoach_recording::trials::TrialLog;
+
 use anyhow::{Context, Result, bail};
 use children::{Line, Proc, describe, fatal_text, is_ready, restartable, status_value};
 use clap::Parser;
@@ -82,7 +84,8 @@ struct Supervisor {
     states: Subscriber<SimState>,
     commands: Subscriber<CoachCommand>,
     /// What the session did, for the last lines.
-    summary: summary::Summary,
+    /// Each trial as the coach ran it, for the summary at the end.
+    trials: TrialLog,
     last_tick: u64,
     status: String,
     output: PathBuf,
@@ -199,18 +202,18 @@ impl Supervisor {
         let mut events = Vec::new();
         let _ = self.sim_events.drain(|e| events.push(e));
         for e in events {
-            self.summary.sim_event(&e);
+            self.trials.sim_event(&e);
             self.last_tick = self.last_tick.max(e.tick);
             if SimEventKind::from_code(e.kind) == Some(SimEventKind::Lap) {
                 self.status = format!("{} · lap {:.1} s", self.status, e.value);
             }
         }
-        let summary = &mut self.summary;
-        let _ = self.commands.drain(|c| summary.command(&c));
+        let trials = &mut self.trials;
+        let _ = self.commands.drain(|c| trials.command(&c));
         let mut events = Vec::new();
         let _ = self.coach_events.drain(|e| events.push(e));
         for e in &events {
-            self.summary.event(e);
+            self.trials.event(e);
         }
         for e in events {
             self.last_tick = self.last_tick.max(e.tick);
@@ -533,7 +536,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         coach_events: bus.subscriber()?,
         states: bus.subscriber()?,
         commands: bus.subscriber()?,
-        summary: summary::Summary::default(),
+        trials: TrialLog::default(),
         bus,
         last_tick: 0,
         status: "starting".into(),
@@ -597,7 +600,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
     // The coach's last events (the last trial's end) may have come after the last look.
     sup.update_status();
     let first = sup.first_file().display().to_string();
-    zcoach_runtime::elog!("{}", sup.summary.render(&sup.files(), &first));
+    zcoach_runtime::elog!("{}", summary::render(&sup.trials, &sup.files(), &first));
     if code == ExitCode::SUCCESS {
         zcoach_runtime::elog!("zcoach-supervisor: session complete: {}", sup.files());
     } else {

@@ -5,80 +5,56 @@
 
 use std::fmt::Write;
 use zcoach_recording::trials::{TrialLog, ZpdScores, channel_name};
-use zcoach_schemas::{CoachCommand, CoachEvent, SimEvent};
 
-#[derive(Debug, Default)]
-pub struct Summary {
-    log: TrialLog,
-}
-
-impl Summary {
-    pub fn command(&mut self, c: &CoachCommand) {
-        self.log.command(c);
+/// The summary as lines for the terminal; `files` names the recording's files, `first` is
+/// the one to open.
+pub fn render(log: &TrialLog, files: &str, first: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "session summary");
+    let _ = writeln!(out, "  {:<6} {:<6} {:<22} result", "trial", "stage", "mode");
+    for (n, t) in &log.trials {
+        let result = t.result();
+        let invasions = match t.invasions {
+            1 => "1 lane invasion".to_string(),
+            n => format!("{n} lane invasions"),
+        };
+        let result = if t.progress.is_some() {
+            format!("{result}, {invasions}")
+        } else {
+            result
+        };
+        let _ = writeln!(out, "  {:<6} {:<6} {:<22} {result}", n + 1, t.stage, t.mode);
     }
-
-    pub fn event(&mut self, e: &CoachEvent) {
-        self.log.event(e);
-    }
-
-    pub fn sim_event(&mut self, e: &SimEvent) {
-        self.log.sim_event(e);
-    }
-
-    /// The summary as lines for the terminal; `files` names the recording's files, `first`
-    /// is the one to open.
-    pub fn render(&self, files: &str, first: &str) -> String {
-        let mut out = String::new();
-        let _ = writeln!(out, "session summary");
-        let _ = writeln!(out, "  {:<6} {:<6} {:<22} result", "trial", "stage", "mode");
-        for (n, t) in &self.log.trials {
-            let result = t.result();
-            let invasions = match t.invasions {
-                1 => "1 lane invasion".to_string(),
-                n => format!("{n} lane invasions"),
-            };
-            let result = if t.progress.is_some() {
-                format!("{result}, {invasions}")
-            } else {
-                result
-            };
-            let _ = writeln!(out, "  {:<6} {:<6} {:<22} {result}", n + 1, t.stage, t.mode);
+    match (log.skill, log.zpd) {
+        (
+            Some(skill),
+            Some(ZpdScores {
+                scores: z,
+                from_skills,
+            }),
+        ) => {
+            let how = zcoach_recording::trials::zpd_source(from_skills);
+            let _ = writeln!(
+                out,
+                "  skill for SkillSA: {} ({how}: steer {:.4}, throttle {:.4}, brake {:.4}; the highest is chosen)",
+                channel_name(skill),
+                z[0],
+                z[1],
+                z[2]
+            );
         }
-        match (self.log.skill, self.log.zpd) {
-            (
-                Some(skill),
-                Some(ZpdScores {
-                    scores: z,
-                    from_skills,
-                }),
-            ) => {
-                let how = if from_skills {
-                    "zpd of eq. 3 from the skills file"
-                } else {
-                    "the fallback without a skills file (where the student's commands depart most from the agent's)"
-                };
-                let _ = writeln!(
-                    out,
-                    "  skill for SkillSA: {} ({how}: steer {:.4}, throttle {:.4}, brake {:.4}; the highest is chosen)",
-                    channel_name(skill),
-                    z[0],
-                    z[1],
-                    z[2]
-                );
-            }
-            (Some(skill), None) => {
-                let _ = writeln!(out, "  skill for SkillSA: {}", channel_name(skill));
-            }
-            _ => {}
+        (Some(skill), None) => {
+            let _ = writeln!(out, "  skill for SkillSA: {}", channel_name(skill));
         }
-        let _ = writeln!(out, "  recording: {files}");
-        let _ = writeln!(out, "  look at it:   zcoach rerun {first} --spawn");
-        let _ = write!(
-            out,
-            "  analyse it:   zcoach metrics {first}; zcoach fft {first}; zcoach mcap info {first}"
-        );
-        out
+        _ => {}
     }
+    let _ = writeln!(out, "  recording: {files}");
+    let _ = writeln!(out, "  look at it:   zcoach rerun {first} --spawn");
+    let _ = write!(
+        out,
+        "  analyse it:   zcoach metrics {first}; zcoach fft {first}; zcoach mcap info {first}"
+    );
+    out
 }
 
 #[cfg(test)]
@@ -86,10 +62,11 @@ mod tests {
     use super::*;
     use bytemuck::Zeroable;
     use zcoach_schemas::codes::{ChannelCode, CoachEventKind, ModeCode};
+    use zcoach_schemas::{CoachCommand, CoachEvent};
 
     #[test]
     fn trials_skill_and_files_are_told() {
-        let mut s = Summary::default();
+        let mut s = TrialLog::default();
         let mut c = CoachCommand::zeroed();
         c.stage = 1;
         c.mode = ModeCode::Baseline.code();
@@ -121,7 +98,7 @@ mod tests {
         e.progress = 0.147;
         e.lane_invasions = 1;
         s.event(&e);
-        let text = s.render("out/P-01-x.mcap (complete)", "out/P-01-x.mcap");
+        let text = render(&s, "out/P-01-x.mcap (complete)", "out/P-01-x.mcap");
         assert!(
             text.contains("1      1      baseline               lap 104.20 s, 5 lane invasions"),
             "{text}"

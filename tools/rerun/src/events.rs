@@ -5,7 +5,7 @@
 //! copies these lines.
 
 use zcoach_recording::Recording;
-use zcoach_recording::trials::{TrialLog, channel_name};
+use zcoach_recording::trials::{TrialLog, channel_name, zpd_source};
 use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEventKind};
 use zcoach_schemas::text::unpack;
 
@@ -81,11 +81,7 @@ pub fn lines(recording: &Recording, trials: &TrialLog) -> Vec<Line> {
                 )
             }
             Some(CoachEventKind::ZpdScores) => {
-                let how = if e.from_skills == 1 {
-                    "eq. 3 from the skills file"
-                } else {
-                    "fallback, no skills file"
-                };
+                let how = zpd_source(e.from_skills == 1);
                 (
                     Level::Info,
                     format!(

@@ -80,7 +80,7 @@ fn log_map(
         rec.log_static(
             format!("{base}/label"),
             &rerun::Points2D::new([xy(&last)])
-                .with_labels([short_label(trials, trial)])
+                .with_labels([trials.short_label(trial)])
                 .with_colors([style::palette(trial as usize)])
                 .with_radii([style::ui_width(4.0)])
                 .with_show_labels(true)
@@ -154,15 +154,6 @@ fn log_map(
         )?;
     }
     log_speed_scale(rec, extras.bounds, key, top)
-}
-
-/// A trial's label on the map, short so that trials ending near each other stay legible:
-/// `trial 3 (strong-sa)`.
-fn short_label(trials: &TrialLog, trial: u32) -> String {
-    match trials.trials.get(&trial) {
-        Some(t) if !t.mode.is_empty() => format!("trial {} ({})", trial + 1, t.mode),
-        _ => format!("trial {}", trial + 1),
-    }
 }
 
 /// A colour bar under the track, from 0 to the top speed, labelled in m/s.
@@ -308,10 +299,7 @@ pub fn log_session(
     if let Some(plot) = plot {
         for (row, (trial, s)) in extras.spectra.iter().enumerate() {
             let entity = format!("spectra/{key}/trial_{:02}", trial + 1);
-            let (colour, label) = (
-                style::palette(*trial as usize),
-                short_label(&trials, *trial),
-            );
+            let (colour, label) = (style::palette(*trial as usize), trials.short_label(*trial));
             plot.log(rec, &entity, s, colour, &label)?;
             plot.log_legend_entry(rec, &format!("{entity}/legend"), row + 1, colour, &label)?;
         }

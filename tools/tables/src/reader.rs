@@ -182,7 +182,7 @@ impl State {
                 {
                     return Ok(());
                 }
-                if c.topic.starts_with(zcoach_recording::viz::PREFIX) {
+                if zcoach_recording::viz::is_derived(&c.topic) {
                     // Derived channels for viewers: their data is in the Z-COACH topics.
                     let slot = c.id as usize;
                     if self.channels.len() <= slot {

@@ -50,8 +50,7 @@ pub fn run(file: &Path, topic: Option<&str>, limit: Option<usize>) -> Result<()>
             );
         };
         // The derived channels for viewers (`zcoach_recording::viz`) repeat these topics.
-        if topic.is_some_and(|t| t != c.topic) || c.topic.starts_with(zcoach_recording::viz::PREFIX)
-        {
+        if topic.is_some_and(|t| t != c.topic) || zcoach_recording::viz::is_derived(&c.topic) {
             continue;
         }
         if limit.is_some_and(|l| n >= l) {
