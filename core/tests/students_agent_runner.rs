@@ -177,7 +177,11 @@ fn strong_assistance_helps_a_novice_and_blends_exactly() {
         }),
     );
     println!("alone {:?}\nhelped {:?}", alone.summary, helped.summary);
-    assert!(helped.summary.completed && helped.summary.progress > alone.summary.progress);
+    // Helped, the lap is finished, and farther or faster than alone.
+    let better = helped.summary.progress > alone.summary.progress
+        || helped.summary.lap_time.unwrap_or(f64::INFINITY)
+            < alone.summary.lap_time.unwrap_or(f64::INFINITY) - 10.0;
+    assert!(helped.summary.completed && better);
     // Fewer lane invasions per lap covered.
     let rate =
         |s: &zcoach_core::runner::TrialSummary| s.lane_invasions as f64 / s.progress.max(0.01);

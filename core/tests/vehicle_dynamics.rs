@@ -259,3 +259,112 @@ fn same_inputs_give_bit_identical_states() {
     };
     assert_eq!(run(), run());
 }
+
+/// Speed lost in each control period of a coast from `start`, until the car stops.
+fn speed_drops(start: VehicleState, ground: Ground) -> Vec<(f64, f64)> {
+    let mut v = Vehicle::new(VehicleParams::default(), start);
+    let mut drops = Vec::new();
+    for _ in 0..(30.0 / CONTROL_PERIOD) as usize {
+        let before = v.state().speed();
+        v.step(Controls::IDLE, ground);
+        drops.push((before, before - v.state().speed()));
+        if v.state().speed() < 1e-6 {
+            break;
+        }
+    }
+    drops
+}
+
+/// The most the tyres, drag and rolling resistance can take from the car in one period
+/// (m/s): all of the friction of both axles, plus the resistances at that speed.
+fn most_a_tick_can_take(speed: f64, ground: Ground) -> f64 {
+    let p = VehicleParams::default();
+    let resist = p.drag(speed) / p.mass + ground.rolling_resistance * G;
+    (ground.mu * G + resist) * CONTROL_PERIOD
+}
+
+#[test]
+fn a_spinning_car_with_no_input_slows_down_no_faster_than_its_tyres_allow() {
+    // Sideways at 30 m/s with a yaw rate: the car spins through backwards and forwards.
+    for (vx, vy, yaw_rate) in [(0.0, 30.0, 2.0), (8.0, -29.0, -1.5), (-5.0, 29.0, 3.0)] {
+        let start = VehicleState {
+            vx,
+            vy,
+            yaw_rate,
+            gear: 2,
+            ..VehicleState::at_rest(Vec2::zeros(), 0.0)
+        };
+        let drops = speed_drops(start, asphalt());
+        let ticks = drops.len();
+        assert!(ticks > 20, "start ({vx}, {vy}) stopped in {ticks} ticks");
+        for (tick, &(before, drop)) in drops.iter().enumerate() {
+            let limit = most_a_tick_can_take(before, asphalt());
+            // Under 1 m/s the car may come to rest (no reverse gear, kinematic steering).
+            assert!(
+                before < 1.0 || drop <= limit * 1.05 + 1e-9,
+                "start ({vx}, {vy}): tick {tick} at {before:.2} m/s lost {drop:.3} m/s, \
+                 more than {limit:.3}"
+            );
+        }
+        // Not stopped in a blink: the first second keeps more than a third of the speed,
+        // whatever way the car ends up rolling.
+        let after_a_second = drops[(1.0 / CONTROL_PERIOD) as usize].0;
+        println!("start ({vx}, {vy}): {after_a_second:.1} m/s after 1 s, {ticks} ticks");
+        assert!(
+            after_a_second > 10.0,
+            "start ({vx}, {vy}): {after_a_second:.2} m/s after 1 s"
+        );
+    }
+}
+
+#[test]
+fn a_car_sliding_sideways_on_grass_at_low_forward_speed_does_not_stop_dead() {
+    // The recorded case: vx 4.5 m/s, vy -32.3 m/s on the grass. The old blend by forward
+    // speed took it to 3.2 m/s in one tick.
+    let grass = Ground::grass(&VehicleParams::default());
+    for yaw_rate in [-0.8, 0.0, 0.8] {
+        let start = VehicleState {
+            vx: 4.5,
+            vy: -32.3,
+            yaw_rate,
+            gear: 2,
+            ..VehicleState::at_rest(Vec2::zeros(), 0.0)
+        };
+        for (tick, &(before, drop)) in speed_drops(start, grass).iter().enumerate() {
+            let limit = most_a_tick_can_take(before, grass);
+            // Under 1 m/s the car may come to rest (no reverse gear, kinematic steering).
+            assert!(
+                before < 1.0 || drop <= limit * 1.05 + 1e-9,
+                "yaw rate {yaw_rate}: tick {tick} at {before:.2} m/s lost {drop:.3} m/s, \
+                 more than {limit:.3}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_car_braked_to_a_stop_stays_stopped_and_does_not_roll_back() {
+    let mut v = car();
+    while v.state().vx < 10.0 {
+        v.step(FULL_THROTTLE, asphalt());
+    }
+    let brake = Controls {
+        steer: 0.0,
+        throttle: 0.0,
+        brake: 1.0,
+    };
+    for _ in 0..100 {
+        v.step(brake, asphalt());
+        assert!(v.state().vx >= 0.0, "rolled backwards: {}", v.state().vx);
+    }
+    assert_eq!(v.state().vx, 0.0);
+    // Uphill with no input it stays where it stopped (no reverse gear, no roll-back).
+    let uphill = Ground {
+        grade: 0.1,
+        ..asphalt()
+    };
+    for _ in 0..100 {
+        v.step(Controls::IDLE, uphill);
+    }
+    assert_eq!(v.state().vx, 0.0);
+}

@@ -1,6 +1,7 @@
 //! Drivers: anything that turns what it sees into a command each control period. The expert and
 //! the simulated students are the same path-tracking pilot with different human errors.
 
+pub mod calibration;
 pub mod pilot;
 pub mod student;
 

@@ -18,14 +18,21 @@ use std::sync::Arc;
 /// Largest road-wheel angle (rad) the yaw-rate feedback adds to the geometric steering angle.
 const MAX_COUNTER_STEER: f64 = 0.1;
 
+/// Largest angle (rad) at which the pilot heads back toward the line when far from it.
+const MAX_INTERCEPT_ANGLE: f64 = 0.6;
+
 /// Longest reaction delay the pilot can model (ticks of 0.05 s).
 pub const MAX_DELAY_TICKS: usize = 15;
 
-/// Every way a human departs from the expert. Zero errors and unit gains give the expert.
+/// Every way a human departs from the expert, grouped by the channel that makes the error.
+/// Zero errors and unit gains give the expert.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct HumanErrors {
-    /// Ticks between seeing and acting (applies to all channels).
-    pub reaction_delay_ticks: usize,
+    /// Ticks between seeing and acting, per channel: the steering wheel, the throttle pedal
+    /// and the brake pedal each lag by their own.
+    pub steer_delay_ticks: usize,
+    pub throttle_delay_ticks: usize,
+    pub brake_delay_ticks: usize,
     /// How far ahead the driver reads the line's curvature, in seconds of travel.
     pub preview_time: f64,
     /// Multiplies the lateral and heading correction (over 1: over-correcting).
@@ -37,12 +44,19 @@ pub struct HumanErrors {
     pub line_wander: f64,
     /// Standard deviation of white noise on the steering command.
     pub steer_noise: f64,
-    /// Fraction of the expert's speed the driver aims for (above 1: over-confident).
+    /// Throttle: fraction of the expert's speed the driver accelerates toward (under 1:
+    /// timid on the straights).
     pub speed_confidence: f64,
+    /// Throttle: metres early the driver accelerates toward the speed ahead (positive: on the
+    /// throttle before the apex, which runs a front-wheel-drive car wide).
+    pub throttle_anticipation: f64,
     /// Multiplies the throttle, and caps it.
     pub throttle_gain: f64,
     pub throttle_max: f64,
     pub throttle_noise: f64,
+    /// Brake: fraction of the expert's corner speed the driver brakes down to (over 1: into
+    /// the corner too fast).
+    pub corner_confidence: f64,
     /// Metres the driver brakes after the expert would (negative: early).
     pub brake_point_error: f64,
     /// Multiplies the brake pressure.
@@ -53,7 +67,9 @@ pub struct HumanErrors {
 impl HumanErrors {
     /// The expert: no errors.
     pub const NONE: HumanErrors = HumanErrors {
-        reaction_delay_ticks: 0,
+        steer_delay_ticks: 0,
+        throttle_delay_ticks: 0,
+        brake_delay_ticks: 0,
         preview_time: 0.3,
         steer_gain: 1.0,
         swing_amplitude: 0.0,
@@ -61,9 +77,11 @@ impl HumanErrors {
         line_wander: 0.0,
         steer_noise: 0.0,
         speed_confidence: 1.0,
+        throttle_anticipation: 0.0,
         throttle_gain: 1.0,
         throttle_max: 1.0,
         throttle_noise: 0.0,
+        corner_confidence: 1.0,
         brake_point_error: 0.0,
         brake_gain: 1.0,
         brake_noise: 0.0,
@@ -186,9 +204,13 @@ impl Pilot {
             self.gains.correction_bandwidth,
             self.gains.correction_damping,
         );
+        // The lateral error asks for a heading toward the line; far from it (off the track
+        // after a spin) a driver heads back at a bounded angle instead of circling at full
+        // lock. Near the line this is the linear law 2 zeta omega psi + omega^2 e / v.
+        let intercept = (omega * lateral_error / (2.0 * zeta * v_ctl))
+            .clamp(-MAX_INTERCEPT_ANGLE, MAX_INTERCEPT_ANGLE);
         let yaw_rate = v_ctl * ahead.curvature
-            - e.steer_gain
-                * (2.0 * zeta * omega * heading_error + omega * omega * lateral_error / v_ctl);
+            - e.steer_gain * 2.0 * zeta * omega * wrap_angle(heading_error + intercept);
         // Feel for the car's rotation: steer against a yaw rate that runs away from the
         // intended one (a slide the velocity direction does not show yet).
         // Counter-steer is bounded: beyond a few degrees past the geometric angle the front
@@ -203,20 +225,29 @@ impl Pilot {
             .clamp(geometric - MAX_COUNTER_STEER, geometric + MAX_COUNTER_STEER);
         let steer = self.car.steer_for_angle(wheel, v);
 
-        // Speed: the profile ahead, as an acceleration, turned into pedal force.
+        // Speed: the profile ahead, as an acceleration, turned into pedal force. The throttle
+        // foot and the brake foot each read the profile their own way (the throttle's target
+        // and anticipation, the brake's corner speed and braking point); the brake wins.
         let preview = (v * self.gains.speed_preview).max(2.0);
-        let at = |s: f64| e.speed_confidence * plan.speed_at(s - e.brake_point_error);
-        let v_now = at(proj.s);
-        let v_ahead = at(proj.s + preview);
-        let accel =
-            (v_ahead * v_ahead - v * v) / (2.0 * preview) + self.gains.speed_gain * (v_now - v);
-        let force = self.car.mass * accel
-            + self.car.drag(v)
-            + self.car.rolling_resistance * self.car.mass * G;
-        let (throttle, brake) = if force >= 0.0 {
-            (force / self.car.full_drive_force(v, st.gear).max(1.0), 0.0)
+        let force_for = |confidence: f64, shift: f64| {
+            let at = |s: f64| confidence * plan.speed_at(s + shift);
+            let v_now = at(proj.s);
+            let v_ahead = at(proj.s + preview);
+            let accel =
+                (v_ahead * v_ahead - v * v) / (2.0 * preview) + self.gains.speed_gain * (v_now - v);
+            self.car.mass * accel
+                + self.car.drag(v)
+                + self.car.rolling_resistance * self.car.mass * G
+        };
+        let braking = force_for(e.corner_confidence, -e.brake_point_error);
+        let (throttle, brake) = if braking < 0.0 {
+            (0.0, -braking / self.car.full_brake_force())
         } else {
-            (0.0, -force / self.car.full_brake_force())
+            let pulling = force_for(e.speed_confidence, e.throttle_anticipation).max(0.0);
+            (
+                pulling / self.car.full_drive_force(v, st.gear).max(1.0),
+                0.0,
+            )
         };
         Controls {
             steer,
@@ -243,11 +274,17 @@ impl Driver for Pilot {
             u.brake += e.brake_noise * self.gaussian();
         }
         let u = u.clamped();
-        // Reaction delay: act on what was decided `delay` ticks ago.
+        // Reaction delay: each channel acts on what was decided its delay ago.
         let slots = MAX_DELAY_TICKS + 1;
         self.delay[self.delay_head] = u;
-        let delay = e.reaction_delay_ticks.min(MAX_DELAY_TICKS);
-        let out = self.delay[(self.delay_head + slots - delay) % slots];
+        let past = |ticks: usize| {
+            self.delay[(self.delay_head + slots - ticks.min(MAX_DELAY_TICKS)) % slots]
+        };
+        let out = Controls {
+            steer: past(e.steer_delay_ticks).steer,
+            throttle: past(e.throttle_delay_ticks).throttle,
+            brake: past(e.brake_delay_ticks).brake,
+        };
         self.delay_head = (self.delay_head + 1) % slots;
         out
     }

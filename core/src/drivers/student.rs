@@ -56,20 +56,26 @@ impl StudentProfile {
         let agg = self.aggression.clamp(-1.0, 1.0);
         let base = HumanErrors::NONE;
         HumanErrors {
-            reaction_delay_ticks: (6.0 * gs.max(gb)).round() as usize,
+            steer_delay_ticks: (3.0 * gs).round() as usize,
             preview_time: base.preview_time * (1.0 - gs),
-            steer_gain: 1.0 + 0.8 * gs,
-            swing_amplitude: 2.2 * gs,
+            steer_gain: 1.0 + 0.4 * gs,
+            swing_amplitude: 1.2 * gs,
             swing_period: base.swing_period + 2.0 * gs,
-            line_wander: 1.2 * gs,
-            steer_noise: 0.03 * gs,
-            // Timid students aim well below the expert's speed; aggressive ones above it.
-            speed_confidence: 1.0 - gt * (0.35 - 0.25 * agg),
-            throttle_gain: 1.0 + 0.5 * gt * agg,
+            line_wander: 0.8 * gs,
+            steer_noise: 0.02 * gs,
+            throttle_delay_ticks: (5.0 * gt).round() as usize,
+            // Timid students accelerate toward well below the expert's speed; aggressive ones
+            // get on the throttle early and hard.
+            speed_confidence: 1.0 - gt * (0.5 - 0.3 * agg),
+            throttle_anticipation: gt * (15.0 + 40.0 * agg.max(0.0)),
+            throttle_gain: 1.0 + 0.8 * gt * agg.max(0.0),
             throttle_max: 1.0 - 0.6 * gt * (1.0 - agg) / 2.0,
             throttle_noise: 0.12 * gt,
-            brake_point_error: 30.0 * gb * (0.3 + agg),
-            brake_gain: 1.0 - 0.5 * gb,
+            brake_delay_ticks: (5.0 * gb).round() as usize,
+            // Aggressive students brake late and arrive too fast; timid ones early and slow.
+            corner_confidence: 1.0 + gb * (0.15 + 0.3 * agg),
+            brake_point_error: 50.0 * gb * (0.3 + agg),
+            brake_gain: 1.0 - 0.5 * gb * agg.max(0.0) + 0.4 * gb * (-agg).max(0.0),
             brake_noise: 0.08 * gb,
         }
     }
@@ -88,10 +94,12 @@ impl Population {
         }
     }
 
-    /// The next novice: each channel's proficiency from Beta(2, 4) (mostly 0.1-0.6, some
-    /// stronger), temperament uniform in [-1, 1].
+    /// The next novice: each channel's proficiency from Beta(1.2, 4) (mean 0.23, mostly
+    /// 0.05-0.5, some stronger), temperament uniform in [-1, 1]. Calibrated with `zcoach
+    /// population calibrate` against the paper's participants (README, "The simulated
+    /// population"): about 60 % finish a baseline lap, in about 1.6 times the expert's time.
     pub fn next_novice(&mut self) -> StudentProfile {
-        let beta = Beta::new(2.0, 4.0).expect("valid beta parameters");
+        let beta = Beta::new(1.2, 4.0).expect("valid beta parameters");
         let unit = Uniform::new_inclusive(-1.0, 1.0).expect("valid range");
         let seed_range = Uniform::new_inclusive(0u64, u64::MAX).expect("valid range");
         StudentProfile {
@@ -140,7 +148,7 @@ mod tests {
             ..base
         }
         .errors();
-        assert!(steer_only.swing_amplitude > 1.0 && steer_only.steer_noise > 0.0);
+        assert!(steer_only.swing_amplitude > 0.5 && steer_only.steer_noise > 0.0);
         assert_eq!(steer_only.speed_confidence, 1.0);
         assert_eq!(steer_only.brake_gain, 1.0);
         let brake_only = StudentProfile {
@@ -152,8 +160,14 @@ mod tests {
         }
         .errors();
         assert_eq!(brake_only.swing_amplitude, 0.0);
-        assert!(brake_only.brake_gain < 1.0 && brake_only.brake_point_error != 0.0);
+        assert!(brake_only.corner_confidence > 1.0 && brake_only.brake_point_error != 0.0);
+        assert!(brake_only.brake_delay_ticks > 0);
+        assert_eq!(
+            (brake_only.steer_delay_ticks, brake_only.throttle_delay_ticks),
+            (0, 0)
+        );
         assert_eq!(brake_only.throttle_max, 1.0);
+        assert_eq!(brake_only.throttle_anticipation, 0.0);
     }
 
     #[test]

@@ -6,14 +6,17 @@
 //! file has the 4584.8 m its roads declare); the lateral offset `d` is measured from the
 //! centre of the driving lane, positive to the left of the direction of travel.
 
+mod lane;
 pub mod opendrive;
 pub mod path;
+mod sampling;
 
 use crate::geom::Vec2;
+use lane::lane_cut;
 pub use opendrive::TrackError;
 use opendrive::chain::{LoopStep, closed_loop};
 use opendrive::geometry::RefSample;
-use opendrive::parse::{LaneSection, OpenDrive, Road};
+use opendrive::parse::{OpenDrive, Road};
 pub use path::{Path, PathPose, Projection};
 use serde::Serialize;
 
@@ -24,14 +27,10 @@ pub const DEFAULT_TRACK_XODR: &str = include_str!("../../tracks/zpark.xodr");
 /// The name the embedded default circuit reports as its source.
 pub const DEFAULT_TRACK_NAME: &str = "zpark.xodr (embedded)";
 
-/// Largest distance between two consecutive samples of the lane centre (m).
-const SAMPLE_STEP: f64 = 0.5;
 /// Largest gap tolerated where one geometry or road ends and the next begins (m).
 const JOIN_TOLERANCE: f64 = 0.5;
 /// The shortest loop that makes a circuit (m): some samples of lane centre to drive along.
 const MIN_LOOP_LENGTH: f64 = 10.0;
-/// Lane types that are paved and drivable at full grip beside the driving lane.
-const PAVED_VERGE: [&str; 3] = ["shoulder", "border", "curb"];
 
 /// One road of the loop, as the summary reports it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -123,14 +122,6 @@ struct Columns {
     grade: Vec<f64>,
 }
 
-/// The driving lane's edges and paved verges at one road station, in road coordinates (t).
-struct LaneCut {
-    t_lo: f64,
-    t_hi: f64,
-    verge_lo: f64,
-    verge_hi: f64,
-}
-
 impl Track {
     /// The embedded default circuit.
     pub fn default_circuit() -> Self {
@@ -165,7 +156,7 @@ impl Track {
         let mut previous: Option<&Road> = None;
         for step in steps {
             let road = &doc.roads[step.road];
-            let mut samples = reference_samples(source, road)?;
+            let mut samples = sampling::lane_samples(source, road)?;
             if step.reversed {
                 samples.reverse();
             }
@@ -365,116 +356,6 @@ impl Columns {
         self.grade.pop();
         self.points.pop()
     }
-}
-
-/// The road's reference line from its plan view, checked for continuity and coverage.
-fn reference_samples(source: &str, road: &Road) -> Result<Vec<RefSample>, TrackError> {
-    let mut out: Vec<RefSample> = Vec::with_capacity((road.length / SAMPLE_STEP) as usize + 8);
-    let mut covered = 0.0;
-    for g in &road.geometries {
-        let start = out.len();
-        g.sample_into(SAMPLE_STEP, &mut out);
-        if start > 0 {
-            let gap = ((out[start].x - out[start - 1].x).hypot(out[start].y - out[start - 1].y))
-                .max((out[start].s - out[start - 1].s).abs());
-            if gap > JOIN_TOLERANCE {
-                return Err(TrackError::new(
-                    source,
-                    road.location.clone(),
-                    format!(
-                        "geometry at s={} starts {gap:.2} m away from where the previous one ends",
-                        g.s0
-                    ),
-                ));
-            }
-            out.remove(start);
-        }
-        covered = g.s0 + g.length;
-    }
-    if let Some(bad) = out.iter().find(|r| {
-        !(r.x.is_finite() && r.y.is_finite() && r.hdg.is_finite() && r.curvature.is_finite())
-    }) {
-        return Err(TrackError::new(
-            source,
-            road.location.clone(),
-            format!(
-                "plan view is degenerate near s={:.2} (no defined direction)",
-                bad.s
-            ),
-        ));
-    }
-    if (covered - road.length).abs() > JOIN_TOLERANCE {
-        return Err(TrackError::new(
-            source,
-            road.location.clone(),
-            format!(
-                "plan view covers {covered:.2} m but the road's length is {:.2} m",
-                road.length
-            ),
-        ));
-    }
-    Ok(out)
-}
-
-fn section_at(road: &Road, s: f64) -> &LaneSection {
-    let after = road.lane_sections.partition_point(|ls| ls.s0 <= s);
-    &road.lane_sections[after.saturating_sub(1)]
-}
-
-/// Lane edges across the road at station `s`, from the lane offset and the stacked widths.
-fn lane_cut(source: &str, road: &Road, s: f64) -> Result<LaneCut, TrackError> {
-    let section = section_at(road, s);
-    let ds = s - section.s0;
-    let offset = road.lane_offset.value(s);
-    // (t_low, t_high, kind) of every lane, ordered by t.
-    let mut lanes: Vec<(f64, f64, &str)> =
-        Vec::with_capacity(section.left.len() + section.right.len());
-    let mut t = offset;
-    for lane in &section.right {
-        let w = lane.width.value(ds);
-        lanes.push((t - w, t, lane.kind.as_str()));
-        t -= w;
-    }
-    lanes.reverse();
-    let mut t = offset;
-    for lane in &section.left {
-        let w = lane.width.value(ds);
-        lanes.push((t, t + w, lane.kind.as_str()));
-        t += w;
-    }
-    let driving: Vec<usize> = (0..lanes.len())
-        .filter(|&i| lanes[i].2 == "driving")
-        .collect();
-    let &[k] = driving.as_slice() else {
-        return Err(TrackError::new(
-            source,
-            section.location.clone(),
-            format!(
-                "has {} driving lanes; a circuit needs exactly one per lane section",
-                driving.len()
-            ),
-        ));
-    };
-    let (t_lo, t_hi, _) = lanes[k];
-    if t_hi - t_lo <= 0.5 {
-        return Err(TrackError::new(
-            source,
-            section.location.clone(),
-            format!("the driving lane is {:.2} m wide at s={s:.2}", t_hi - t_lo),
-        ));
-    }
-    let paved = |range: &mut dyn Iterator<Item = usize>| -> f64 {
-        range
-            .take_while(|&i| PAVED_VERGE.contains(&lanes[i].2))
-            .map(|i| lanes[i].1 - lanes[i].0)
-            .sum()
-    };
-    Ok(LaneCut {
-        t_lo,
-        t_hi,
-        verge_lo: paved(&mut (0..k).rev()),
-        verge_hi: paved(&mut (k + 1..lanes.len())),
-    })
 }
 
 fn push_sample(

@@ -15,9 +15,13 @@ use serde::Serialize;
 pub const G: f64 = 9.81;
 /// The control period of the study (s): CARLA's fixed step, 20 Hz.
 pub const CONTROL_PERIOD: f64 = 0.05;
-/// Below this forward speed the tyre model blends into kinematic steering, where slip angles
-/// are ill-defined (m/s).
+/// Below this total speed the tyre model blends into kinematic steering, where slip angles
+/// are ill-defined (m/s). Total, not forward: a car sliding sideways at speed is not at
+/// walking pace, and its tyres, not the blend, must take its lateral velocity away.
 const KINEMATIC_BELOW: f64 = 3.0;
+/// Below this total speed a car rolling backwards stops (m/s): there is no reverse gear, so
+/// backward motion only comes from a spin or a slide, and ends when it has nearly died out.
+const BACKWARD_STOP_BELOW: f64 = 0.3;
 
 /// What the car stands on this period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -187,11 +191,15 @@ impl Vehicle {
         let crank = u.throttle * p.full_torque(rpm)
             - (1.0 - u.throttle) * (p.engine_brake.0 + p.engine_brake.1 * rpm);
         let moving = s.vx > 0.0;
+        // Backwards at speed (a spin): the brakes and resistances act forwards.
+        let sliding_back = s.vx < 0.0 && speed >= BACKWARD_STOP_BELOW;
         let crank = if moving { crank } else { crank.max(0.0) };
         let ratio = p.gear_ratios[s.gear] * p.final_ratio;
         let mut drive = crank * ratio * p.driveline_efficiency / p.wheel_radius;
         let mut brake = u.brake * p.full_brake_force();
-        if !moving {
+        if sliding_back {
+            brake = -brake;
+        } else if !moving {
             // At a standstill the brakes hold the car against the engine; they cannot push it
             // backwards.
             drive = (drive - brake).max(0.0);
@@ -209,9 +217,15 @@ impl Vehicle {
         let demand_rear = drive_rear - brake * (1.0 - bias_front);
 
         // Slip angles, pure lateral forces, and their combination with the longitudinal ones.
-        let vx = s.vx.max(0.5);
-        let alpha_f = (s.vy + a * s.yaw_rate).atan2(vx) - delta;
-        let alpha_r = (s.vy - b * s.yaw_rate).atan2(vx);
+        // Each is the angle of the contact patch's velocity in its wheel's frame, against the
+        // wheel's rolling speed whichever way it rolls, so a tyre sliding backwards or sideways
+        // still pushes against its lateral velocity.
+        let (sin_d, cos_d) = delta.sin_cos();
+        let vy_front = s.vy + a * s.yaw_rate;
+        let along_front = s.vx * cos_d + vy_front * sin_d;
+        let across_front = vy_front * cos_d - s.vx * sin_d;
+        let alpha_f = across_front.atan2(along_front.abs().max(0.5));
+        let alpha_r = (s.vy - b * s.yaw_rate).atan2(s.vx.abs().max(0.5));
         let (mu_f, mu_r) = (ground.mu * fz_front, ground.mu * fz_rear);
         let shape = |fz: f64, factor: f64| {
             let (b, c, e) = p.pacejka;
@@ -229,8 +243,8 @@ impl Vehicle {
         );
 
         // Resistances act against the motion only while moving.
-        let resist = if moving {
-            p.drag(s.vx) + ground.rolling_resistance * weight
+        let resist = if moving || sliding_back {
+            (p.drag(s.vx) + ground.rolling_resistance * weight) * s.vx.signum()
         } else {
             0.0
         };
@@ -238,10 +252,14 @@ impl Vehicle {
 
         // At walking pace slip angles are meaningless and the kinematic blend below sets the
         // lateral motion; the tyres' lateral forces must not brake the car there.
-        let lateral_weight = (s.vx / KINEMATIC_BELOW).clamp(0.0, 1.0).powi(2);
+        let lateral_weight = (speed / KINEMATIC_BELOW).clamp(0.0, 1.0).powi(2);
         let (fy_f, fy_r) = (fy_f * lateral_weight, fy_r * lateral_weight);
-        let (sin_d, cos_d) = delta.sin_cos();
-        let fx = fx_f * cos_d - fy_f * sin_d + fx_r - resist - grade_force;
+        // At walking pace the tyres hold the car on its kinematic circle, so the front axle's
+        // drive pushes it along that circle, not only by its component along the body (at
+        // full lock from rest that component alone cannot beat the grass's resistance).
+        let front_along =
+            lateral_weight * (fx_f * cos_d - fy_f * sin_d) + (1.0 - lateral_weight) * fx_f;
+        let fx = front_along + fx_r - resist - grade_force;
         let fy = fx_f * sin_d + fy_f * cos_d + fy_r;
         let mz = a * (fx_f * sin_d + fy_f * cos_d) - b * fy_r;
 
@@ -250,14 +268,16 @@ impl Vehicle {
         s.vx += dt * (fx / m + s.vy * s.yaw_rate);
         s.vy += dt * (fy / m - s.vx * s.yaw_rate);
         s.yaw_rate += dt * mz / p.yaw_inertia;
-        if s.vx <= 0.0 {
-            // No reverse gear: a car braked or rolled back to a stop stays stopped.
+        let speed = s.vx.hypot(s.vy);
+        if s.vx <= 0.0 && speed < BACKWARD_STOP_BELOW {
+            // No reverse gear: a car braked or rolled back to a stop stays stopped; one that
+            // spun keeps rolling backwards until it has nearly stopped.
             s.vx = 0.0;
             s.ax = s.ax.max(0.0);
         }
         // Kinematic steering at walking pace, blended in smoothly.
-        if s.vx < KINEMATIC_BELOW {
-            let w = (s.vx / KINEMATIC_BELOW).powi(2);
+        if speed < KINEMATIC_BELOW {
+            let w = (speed / KINEMATIC_BELOW).powi(2);
             let r_kin = s.vx * delta.tan() / l;
             let vy_kin = r_kin * b;
             s.yaw_rate = w * s.yaw_rate + (1.0 - w) * r_kin;

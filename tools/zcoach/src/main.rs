@@ -14,6 +14,7 @@ mod fft_cmd;
 mod mcap_cmd;
 mod metrics_cmd;
 mod output;
+mod population_cmd;
 mod progress;
 mod recording;
 mod rerun_cmd;
@@ -71,6 +72,11 @@ enum Command {
     Fft(fft_cmd::FftArgs),
     /// zpd(z) per participant from a skills file, the ranking, and the ablation.
     Zpd(zpd_cmd::ZpdArgs),
+    /// The simulated participants before practice: the calibration table.
+    Population {
+        #[command(subcommand)]
+        command: population_cmd::PopulationCommand,
+    },
     /// Study-level results (Table II) from many recordings.
     Study {
         #[command(subcommand)]
@@ -123,6 +129,7 @@ fn main() -> ExitCode {
         Command::Metrics(args) => metrics_cmd::run(args),
         Command::Fft(args) => fft_cmd::run(args),
         Command::Zpd(args) => zpd_cmd::run(args),
+        Command::Population { command } => population_cmd::run(command),
         Command::Study { command } => study_cmd::run(command),
         Command::Export { command } => export_cmd::run(command),
         Command::Rerun(args) => rerun_cmd::run(args),

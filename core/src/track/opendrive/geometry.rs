@@ -52,6 +52,9 @@ pub struct RefSample {
     pub y: f64,
     pub hdg: f64,
     pub curvature: f64,
+    /// The record's own parameter here: the distance from its start for lines, arcs and
+    /// spirals, `p` for paramPoly3. [`GeometrySampler::at`] starts from it.
+    pub param: f64,
 }
 
 fn cubic(c: &[f64; 4], p: f64) -> (f64, f64, f64) {
@@ -61,59 +64,197 @@ fn cubic(c: &[f64; 4], p: f64) -> (f64, f64, f64) {
     (value, d1, d2)
 }
 
+/// Integral of `(cos h, sin h)` over `[from, to]` for a heading `h` quadratic in s, by
+/// Gauss-Legendre: exact to rounding over a step of a metre or less.
+fn clothoid_chord(heading: impl Fn(f64) -> f64, from: f64, to: f64) -> (f64, f64) {
+    let step = to - from;
+    let (mut cx, mut cy) = (0.0, 0.0);
+    for (node, weight) in GAUSS5 {
+        let h = heading(from + node * step);
+        cx += weight * h.cos();
+        cy += weight * h.sin();
+    }
+    (cx * step, cy * step)
+}
+
 impl PlanGeometry {
+    /// A sampler of this record: uniform samples, and exact samples anywhere between them.
+    pub fn sampler(&self) -> GeometrySampler<'_> {
+        let arc_scale = match self.shape {
+            Shape::ParamPoly3 { u, v, normalized } => {
+                let p_end = if normalized { 1.0 } else { self.length };
+                let n = ((self.length / 0.5).ceil() as usize).max(1);
+                let dp = p_end / n as f64;
+                let total: f64 = (0..n)
+                    .map(|i| poly_arc(&u, &v, i as f64 * dp, (i + 1) as f64 * dp))
+                    .sum();
+                if total > 0.0 {
+                    self.length / total
+                } else {
+                    0.0
+                }
+            }
+            _ => 1.0,
+        };
+        GeometrySampler { g: self, arc_scale }
+    }
+
     /// Appends samples from the start to the end of the record (both included), no further apart
     /// than `max_step` metres.
     pub fn sample_into(&self, max_step: f64, out: &mut Vec<RefSample>) {
-        let n = ((self.length / max_step).ceil() as usize).max(1);
+        self.sampler().uniform_into(max_step, out);
+    }
+
+    /// Curvature at the start and end for the shapes whose curvature is linear in s.
+    fn linear_curvature(&self) -> Option<(f64, f64)> {
         match self.shape {
-            Shape::Line => self.sample_clothoid(0.0, 0.0, n, out),
-            Shape::Arc { curvature } => self.sample_clothoid(curvature, curvature, n, out),
+            Shape::Line => Some((0.0, 0.0)),
+            Shape::Arc { curvature } => Some((curvature, curvature)),
             Shape::Spiral {
                 curv_start,
                 curv_end,
-            } => self.sample_clothoid(curv_start, curv_end, n, out),
+            } => Some((curv_start, curv_end)),
+            Shape::ParamPoly3 { .. } => None,
+        }
+    }
+}
+
+/// Arc length of a paramPoly3 between two parameters (one Gauss-Legendre piece).
+fn poly_arc(u: &[f64; 4], v: &[f64; 4], from: f64, to: f64) -> f64 {
+    let dp = to - from;
+    dp * GAUSS5
+        .iter()
+        .map(|(t, w)| {
+            let (_, du, _) = cubic(u, from + t * dp);
+            let (_, dv, _) = cubic(v, from + t * dp);
+            w * du.hypot(dv)
+        })
+        .sum::<f64>()
+}
+
+/// Evaluates one plan-view record: uniformly, and at any station from a sample before it, so
+/// that the track can add samples where its lane is curved (see `track::reference_samples`).
+#[derive(Debug, Clone, Copy)]
+pub struct GeometrySampler<'g> {
+    g: &'g PlanGeometry,
+    /// paramPoly3: metres of declared length per metre of true arc length (the parameter is
+    /// only close to arc length, and s must stay continuous with the next record).
+    arc_scale: f64,
+}
+
+impl GeometrySampler<'_> {
+    /// Appends samples from the start to the end of the record (both included), no further
+    /// apart than `max_step` metres.
+    pub fn uniform_into(&self, max_step: f64, out: &mut Vec<RefSample>) {
+        let g = self.g;
+        let n = ((g.length / max_step).ceil() as usize).max(1);
+        match g.shape {
             Shape::ParamPoly3 { u, v, normalized } => {
-                self.sample_param_poly3(&u, &v, normalized, n, out)
+                self.uniform_param_poly3(&u, &v, normalized, n, out)
+            }
+            _ => self.uniform_clothoid(n, out),
+        }
+    }
+
+    /// The exact sample at road station `s`, from a sample `from` of this record at or before
+    /// it (at most a metre or so before: one quadrature piece).
+    pub fn at(&self, from: &RefSample, s: f64) -> RefSample {
+        let g = self.g;
+        match g.shape {
+            Shape::ParamPoly3 { u, v, .. } => {
+                // Newton on the parameter whose scaled arc length from `from` is s - from.s.
+                let target = s - from.s;
+                let speed = |p: f64| {
+                    let (_, du, _) = cubic(&u, p);
+                    let (_, dv, _) = cubic(&v, p);
+                    du.hypot(dv) * self.arc_scale
+                };
+                let mut p = from.param + target / speed(from.param).max(1e-9);
+                for _ in 0..8 {
+                    let f = poly_arc(&u, &v, from.param, p) * self.arc_scale - target;
+                    let step = f / speed(p).max(1e-9);
+                    p -= step;
+                    if step.abs() < 1e-13 {
+                        break;
+                    }
+                }
+                self.poly_sample(&u, &v, p, s)
+            }
+            _ => {
+                let ds = s - g.s0;
+                let heading = self.clothoid_heading();
+                let (cx, cy) = clothoid_chord(&heading, from.param, ds);
+                let (k0, dk) = self.clothoid_curvature();
+                RefSample {
+                    s,
+                    x: from.x + cx,
+                    y: from.y + cy,
+                    hdg: heading(ds),
+                    curvature: k0 + dk * ds,
+                    param: ds,
+                }
             }
         }
+    }
+
+    /// Curvature at the start and its rate of change along s (lines, arcs and spirals).
+    fn clothoid_curvature(&self) -> (f64, f64) {
+        let g = self.g;
+        let (k0, k1) = g.linear_curvature().unwrap_or((0.0, 0.0));
+        let dk = if g.length > 0.0 {
+            (k1 - k0) / g.length
+        } else {
+            0.0
+        };
+        (k0, dk)
+    }
+
+    fn clothoid_heading(&self) -> impl Fn(f64) -> f64 + use<> {
+        let (k0, dk) = self.clothoid_curvature();
+        let hdg = self.g.hdg;
+        move |ds: f64| hdg + ds * (k0 + 0.5 * dk * ds)
     }
 
     /// Line, arc and spiral are all "curvature linear in s": heading is quadratic in s and the
     /// position is its integral, done with Gauss-Legendre between consecutive samples.
-    fn sample_clothoid(&self, k0: f64, k1: f64, n: usize, out: &mut Vec<RefSample>) {
-        let len = self.length;
-        let dk = if len > 0.0 { (k1 - k0) / len } else { 0.0 };
-        let heading = |ds: f64| self.hdg + ds * (k0 + 0.5 * dk * ds);
-        let (mut x, mut y) = (self.x, self.y);
-        let step = len / n as f64;
-        for i in 0..=n {
-            let ds = i as f64 * step;
-            if i > 0 {
-                let from = ds - step;
-                let (mut cx, mut cy) = (0.0, 0.0);
-                for (node, weight) in GAUSS5 {
-                    let h = heading(from + node * step);
-                    cx += weight * h.cos();
-                    cy += weight * h.sin();
-                }
-                x += cx * step;
-                y += cy * step;
-            }
-            out.push(RefSample {
-                s: self.s0 + ds,
-                x,
-                y,
-                hdg: heading(ds),
-                curvature: k0 + dk * ds,
-            });
+    fn uniform_clothoid(&self, n: usize, out: &mut Vec<RefSample>) {
+        let g = self.g;
+        let first = RefSample {
+            s: g.s0,
+            x: g.x,
+            y: g.y,
+            hdg: g.hdg,
+            curvature: self.clothoid_curvature().0,
+            param: 0.0,
+        };
+        out.push(first);
+        let step = g.length / n as f64;
+        let mut last = first;
+        for i in 1..=n {
+            last = self.at(&last, g.s0 + i as f64 * step);
+            out.push(last);
+        }
+    }
+
+    fn poly_sample(&self, u: &[f64; 4], v: &[f64; 4], p: f64, s: f64) -> RefSample {
+        let g = self.g;
+        let (sin_h, cos_h) = g.hdg.sin_cos();
+        let (pu, du, ddu) = cubic(u, p);
+        let (pv, dv, ddv) = cubic(v, p);
+        let norm = du.hypot(dv);
+        RefSample {
+            s,
+            x: g.x + pu * cos_h - pv * sin_h,
+            y: g.y + pu * sin_h + pv * cos_h,
+            hdg: g.hdg + dv.atan2(du),
+            curvature: (du * ddv - dv * ddu) / (norm * norm * norm),
+            param: p,
         }
     }
 
     /// paramPoly3 is sampled uniformly in its parameter; each sample's s is its true arc length
-    /// rescaled so the record ends exactly at its declared length (the parameter is only close to
-    /// arc length, and s must stay continuous with the next record).
-    fn sample_param_poly3(
+    /// rescaled so the record ends exactly at its declared length.
+    fn uniform_param_poly3(
         &self,
         u: &[f64; 4],
         v: &[f64; 4],
@@ -121,43 +262,16 @@ impl PlanGeometry {
         n: usize,
         out: &mut Vec<RefSample>,
     ) {
-        let p_end = if normalized { 1.0 } else { self.length };
+        let g = self.g;
+        let p_end = if normalized { 1.0 } else { g.length };
         let dp = p_end / n as f64;
-        let speed = |p: f64| {
-            let (_, du, _) = cubic(u, p);
-            let (_, dv, _) = cubic(v, p);
-            du.hypot(dv)
-        };
-        let mut arc = Vec::with_capacity(n + 1);
-        let mut total = 0.0;
-        arc.push(0.0);
-        for i in 0..n {
-            let from = i as f64 * dp;
-            total += dp
-                * GAUSS5
-                    .iter()
-                    .map(|(t, w)| w * speed(from + t * dp))
-                    .sum::<f64>();
-            arc.push(total);
-        }
-        let scale = if total > 0.0 {
-            self.length / total
-        } else {
-            0.0
-        };
-        let (sin_h, cos_h) = self.hdg.sin_cos();
-        for (i, arc_len) in arc.iter().enumerate() {
+        let mut arc = 0.0;
+        for i in 0..=n {
             let p = i as f64 * dp;
-            let (pu, du, ddu) = cubic(u, p);
-            let (pv, dv, ddv) = cubic(v, p);
-            let norm = du.hypot(dv);
-            out.push(RefSample {
-                s: self.s0 + arc_len * scale,
-                x: self.x + pu * cos_h - pv * sin_h,
-                y: self.y + pu * sin_h + pv * cos_h,
-                hdg: self.hdg + dv.atan2(du),
-                curvature: (du * ddv - dv * ddu) / (norm * norm * norm),
-            });
+            if i > 0 {
+                arc += poly_arc(u, v, p - dp, p);
+            }
+            out.push(self.poly_sample(u, v, p, g.s0 + arc * self.arc_scale));
         }
     }
 }
