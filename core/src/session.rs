@@ -10,6 +10,7 @@ use crate::agent::{Agent, AgentParams, Demonstration};
 use crate::blend::{Alphas, Blend};
 use crate::control::Controls;
 use crate::drivers::Driver;
+use crate::drivers::learning::LearningStudent;
 use crate::drivers::pilot::Pilot;
 use crate::drivers::student::{Population, StudentProfile};
 use crate::expert::{RacePlan, demonstrations};
@@ -30,15 +31,20 @@ pub const START_S: f64 = 0.0;
 
 /// The simulated participant `participant` of a study: a novice drawn from the population
 /// seeded by the study seed and the participant id.
+pub fn participant_profile(config: &StudyConfig, participant: &str) -> StudentProfile {
+    Population::new(participant_seed(config.seed, participant)).next_novice()
+}
+
+/// The simulated participant as a driver who learns by the study's learning model.
 pub fn simulated_student(
     config: &StudyConfig,
     participant: &str,
     plan: Arc<RacePlan>,
     car: &VehicleParams,
-) -> (Pilot, StudentProfile) {
-    let profile = Population::new(participant_seed(config.seed, participant)).next_novice();
+) -> LearningStudent {
+    let profile = participant_profile(config, participant);
     let pilot = Pilot::new(plan, car.clone(), profile.errors(), profile.seed);
-    (pilot, profile)
+    LearningStudent::new(pilot, profile, config.learning, car.control_period)
 }
 
 /// The agent's expert demonstrations for a study (seeded by the study seed), always recorded
@@ -125,6 +131,8 @@ pub struct TrialOutcome {
     pub last_tick: u64,
     pub resets: u32,
     pub lap_time: Option<f64>,
+    /// The student's hidden profile when the trial started (the truth of a simulated study).
+    pub profile_at_start: StudentProfile,
 }
 
 /// The whole session.
@@ -165,7 +173,8 @@ pub fn run_session(
 ) -> SessionRecord {
     let plan = Arc::new(RacePlan::compute(track, car));
     let protocol = Protocol::new(config, participant);
-    let (mut student, profile) = simulated_student(config, participant, plan.clone(), car);
+    let mut student = simulated_student(config, participant, plan.clone(), car);
+    let profile = *student.profile();
     let mut agent = agent(
         expert_demonstrations(track, car, plan, config.seed),
         car.control_period,
@@ -199,6 +208,7 @@ pub fn run_session(
         )
         .with_period(car.control_period);
         let first_tick = tick;
+        let profile_at_start = *student.profile();
         let mut run = 0u32;
         let mut lap_time = None;
         let mut sim = Sim::new(track, car.clone(), START_S);
@@ -230,6 +240,7 @@ pub fn run_session(
             }
             trace.push(s, Vec2::new(sim.state().x, sim.state().y));
             let events = sim.events();
+            student.observe(blended.alphas, events.off_track);
             if let Some(t) = events.lap_completed {
                 lap_time = Some(t);
             }
@@ -242,11 +253,15 @@ pub fn run_session(
                 }
                 TickOutcome::Reset(_) => {
                     sim = Sim::new(track, car.clone(), START_S);
+                    student.end_run();
                     student.reset();
                     agent.reset();
                     run += 1;
                 }
-                TickOutcome::Over(reason) => break reason,
+                TickOutcome::Over(reason) => {
+                    student.end_run();
+                    break reason;
+                }
             }
         };
         match protocol.stage(trial) {
@@ -261,6 +276,7 @@ pub fn run_session(
             last_tick: tick - 1,
             resets: run,
             lap_time,
+            profile_at_start,
         });
     }
     record.skill = skill;

@@ -99,6 +99,7 @@ fn expert_proficiency_reproduces_the_expert_exactly() {
         proficiency: Proficiency::EXPERT,
         aggression: 0.7,
         seed: 99,
+        aptitude: [0.0; 3],
     };
     assert_eq!(
         drive(&w, &as_student, None).trajectory.to_bytes(),
@@ -166,6 +167,7 @@ fn strong_assistance_helps_a_novice_and_blends_exactly() {
         proficiency: Proficiency::uniform(0.15),
         aggression: 0.5,
         seed: 4,
+        aptitude: [0.0; 3],
     };
     let alone = drive(&w, &novice, None);
     let helped = drive(
@@ -260,6 +262,7 @@ fn off_track_rule_fires_far_from_the_expert_path() {
         },
         aggression: 1.0,
         seed: 21,
+        aptitude: [0.0; 3],
     };
     let mut blend = Blend::new(Mode::WeakSa);
     blend.off_track_distance = 6.0;

@@ -146,6 +146,7 @@ mod tests {
             },
             aggression: 0.0,
             seed: 1,
+            aptitude: [0.0; 3],
         };
         assert_eq!(weakest(&profile(0.2, 0.3, 0.4)), Channel::Steer);
         assert_eq!(weakest(&profile(0.5, 0.3, 0.4)), Channel::Throttle);

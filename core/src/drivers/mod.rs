@@ -2,6 +2,7 @@
 //! the simulated students are the same path-tracking pilot with different human errors.
 
 pub mod calibration;
+pub mod learning;
 pub mod pilot;
 pub mod student;
 

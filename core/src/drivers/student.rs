@@ -6,7 +6,7 @@
 use crate::drivers::pilot::HumanErrors;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Beta, Distribution, Uniform};
+use rand_distr::{Beta, Distribution, StandardNormal, Uniform};
 use serde::{Deserialize, Serialize};
 
 /// Skill per channel, 0 (first time in a car on a track) to 1 (the expert).
@@ -42,6 +42,10 @@ pub struct StudentProfile {
     pub aggression: f64,
     /// Seed of the student's own noise.
     pub seed: u64,
+    /// How quickly this student learns each channel (steer, throttle, brake) relative to the
+    /// population: standard-normal draws that the learning model scales (see
+    /// `drivers::learning`). Zero is the typical learner.
+    pub aptitude: [f64; 3],
 }
 
 impl StudentProfile {
@@ -102,14 +106,19 @@ impl Population {
         let beta = Beta::new(1.2, 4.0).expect("valid beta parameters");
         let unit = Uniform::new_inclusive(-1.0, 1.0).expect("valid range");
         let seed_range = Uniform::new_inclusive(0u64, u64::MAX).expect("valid range");
+        let proficiency = Proficiency {
+            steer: beta.sample(&mut self.rng),
+            throttle: beta.sample(&mut self.rng),
+            brake: beta.sample(&mut self.rng),
+        };
+        let aggression = unit.sample(&mut self.rng);
+        let seed = seed_range.sample(&mut self.rng);
+        let aptitude = [(); 3].map(|_| StandardNormal.sample(&mut self.rng));
         StudentProfile {
-            proficiency: Proficiency {
-                steer: beta.sample(&mut self.rng),
-                throttle: beta.sample(&mut self.rng),
-                brake: beta.sample(&mut self.rng),
-            },
-            aggression: unit.sample(&mut self.rng),
-            seed: seed_range.sample(&mut self.rng),
+            proficiency,
+            aggression,
+            seed,
+            aptitude,
         }
     }
 
@@ -129,6 +138,7 @@ mod tests {
             proficiency: Proficiency::EXPERT,
             aggression: 0.3,
             seed: 1,
+            aptitude: [0.0; 3],
         };
         assert_eq!(expert.errors(), HumanErrors::NONE);
     }
@@ -139,6 +149,7 @@ mod tests {
             proficiency: Proficiency::EXPERT,
             aggression: 0.0,
             seed: 1,
+            aptitude: [0.0; 3],
         };
         let steer_only = StudentProfile {
             proficiency: Proficiency {
@@ -163,7 +174,10 @@ mod tests {
         assert!(brake_only.corner_confidence > 1.0 && brake_only.brake_point_error != 0.0);
         assert!(brake_only.brake_delay_ticks > 0);
         assert_eq!(
-            (brake_only.steer_delay_ticks, brake_only.throttle_delay_ticks),
+            (
+                brake_only.steer_delay_ticks,
+                brake_only.throttle_delay_ticks
+            ),
             (0, 0)
         );
         assert_eq!(brake_only.throttle_max, 1.0);

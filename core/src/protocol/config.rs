@@ -1,6 +1,7 @@
 //! The study configuration (a TOML file for the coach; parsed by the process, checked here).
 
 use crate::blend::Mode;
+use crate::drivers::learning::LearningModel;
 use serde::{Deserialize, Serialize};
 
 /// Stage-2 assistance a participant can be assigned.
@@ -88,6 +89,10 @@ pub struct StudyConfig {
     pub stuck_time: f64,
     /// Practice: a run is reset when the car is this far beyond the lane edge (m).
     pub reset_off_track: f64,
+    /// How the simulated students learn (`[learning]`, `model = "none" | "practice" |
+    /// "proximal"` with its parameters; see `drivers::learning`). Human participants learn
+    /// as they do.
+    pub learning: LearningModel,
 }
 
 impl Default for StudyConfig {
@@ -101,6 +106,7 @@ impl Default for StudyConfig {
             stage4: vec![Stage4Mode::SelfPractice, Stage4Mode::SkillSa],
             stuck_time: 10.0,
             reset_off_track: 15.0,
+            learning: LearningModel::default(),
         }
     }
 }
@@ -177,6 +183,9 @@ impl StudyConfig {
                 });
             }
         }
+        self.learning
+            .validate()
+            .map_err(|(field, problem)| ConfigError { field, problem })?;
         if t.baseline + t.assisted + t.unassisted + t.practice + t.evaluation == 0 {
             return Err(ConfigError {
                 field: "trials",

@@ -5,17 +5,19 @@
 mod evdev;
 mod gamepad;
 mod keyboard;
+mod lessons;
 mod sources;
 
 use anyhow::{Result, bail};
 use clap::{Parser, ValueEnum};
 use core::time::Duration;
+use lessons::Lessons;
 use sources::Source;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use zcoach_runtime::resume::states_to_skip;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
-use zcoach_schemas::{CoachCommand, SimState, StudentInput};
+use zcoach_schemas::{AppliedCommand, CoachCommand, SimState, StudentInput};
 
 /// Where the commands come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -106,6 +108,9 @@ fn run(cli: Cli) -> Result<()> {
     let bus = Bus::new(&cli.common.session, "input")?;
     let states: Subscriber<SimState> = bus.subscriber()?;
     let commands: Subscriber<CoachCommand> = bus.subscriber()?;
+    // The alphas applied to each tick: what the simulated student learns from.
+    let applied: Subscriber<AppliedCommand> = bus.subscriber()?;
+    let mut lessons = Lessons::default();
     let mut out: Publisher<StudentInput> = bus.publisher()?;
     ready::announce("input");
     let mut current: Option<(u32, u32)> = None;
@@ -125,7 +130,11 @@ fn run(cli: Cli) -> Result<()> {
             // A restarted input answers only the newest state of the replayed history.
             batch.drain(..states_to_skip(batch.len(), first, cli.resume));
             first = batch.is_empty() && first;
+            // Every tick applied before these states was published before them: learn from
+            // it before a new run starts.
+            applied.drain(|a| lessons.applied(&a, source.as_mut()))?;
             for s in batch.iter().copied() {
+                lessons.state(&s);
                 if current != Some((s.trial, s.run)) {
                     source.new_run();
                     current = Some((s.trial, s.run));

@@ -5,7 +5,9 @@ use anyhow::{Context, Result, bail};
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
+use zcoach_core::blend::Alphas;
 use zcoach_core::control::Controls;
+use zcoach_core::drivers::learning::LearningStudent;
 use zcoach_core::drivers::pilot::Pilot;
 use zcoach_core::drivers::{Driver, Observation};
 use zcoach_core::expert::{RacePlan, demonstrations};
@@ -21,6 +23,9 @@ pub trait Source {
     fn code(&self) -> InputSourceCode;
     fn new_run(&mut self);
     fn command(&mut self, state: &SimState) -> Controls;
+    /// What a tick gave to learn from: the alphas applied to it and how far beyond the lane's
+    /// edge its state was. Only the simulated student learns from it.
+    fn observe(&mut self, _alphas: Alphas, _off_track: f64) {}
     /// Whether the student asked, since the last call, to be put back at the start.
     fn reset_request(&mut self) -> bool {
         false
@@ -31,9 +36,10 @@ pub trait Source {
     }
 }
 
-/// Core's simulated novice for the participant: sees exactly what an in-process driver sees.
+/// Core's simulated novice for the participant: sees exactly what an in-process driver sees,
+/// and learns between runs by the study's learning model, as the in-process session does.
 pub struct Simulated {
-    pilot: Pilot,
+    student: LearningStudent,
     period: f64,
 }
 
@@ -45,9 +51,8 @@ impl Simulated {
         car: &VehicleParams,
     ) -> Self {
         let plan = Arc::new(RacePlan::compute(track, car));
-        let (pilot, _profile) = simulated_student(config, participant, plan, car);
         Self {
-            pilot,
+            student: simulated_student(config, participant, plan, car),
             period: car.control_period,
         }
     }
@@ -59,7 +64,8 @@ impl Source for Simulated {
     }
 
     fn new_run(&mut self) {
-        self.pilot.reset();
+        self.student.end_run();
+        self.student.reset();
     }
 
     fn command(&mut self, s: &SimState) -> Controls {
@@ -71,7 +77,11 @@ impl Source for Simulated {
             track_s: s.s,
             track_d: s.d,
         };
-        self.pilot.act(&obs)
+        self.student.act(&obs)
+    }
+
+    fn observe(&mut self, alphas: Alphas, off_track: f64) {
+        self.student.observe(alphas, off_track);
     }
 }
 

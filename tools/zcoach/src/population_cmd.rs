@@ -14,7 +14,7 @@ use zcoach_core::drivers::pilot::Pilot;
 use zcoach_core::expert::RacePlan;
 use zcoach_core::protocol::StudyConfig;
 use zcoach_core::runner::{TrialConfig, run_trial};
-use zcoach_core::session::{expert_demonstrations, simulated_student};
+use zcoach_core::session::{expert_demonstrations, participant_profile};
 use zcoach_core::vehicle::VehicleParams;
 
 #[derive(Subcommand)]
@@ -97,7 +97,7 @@ fn calibrate(args: CalibrateArgs) -> Result<()> {
                     loop {
                         let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         let Some(id) = ids.get(k) else { break };
-                        let (_, profile) = simulated_student(&config, id, plan.clone(), &car);
+                        let profile = participant_profile(&config, id);
                         let row = calibrate_one(&track, &car, &plan, &demos, &profile, &trial);
                         bar.inc(1);
                         mine.push((id.clone(), row));
