@@ -333,6 +333,46 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
         ChannelCode::from_code(chosen.skill).map(|c| c.name()),
         Some(skill.name())
     );
+
+    // The truth: one hidden profile per run, and at every trial's start the profile the
+    // headless session's student had, bit for bit, with the model's rates and best skill.
+    let runs: u32 = headless.trials.iter().map(|t| t.resets + 1).sum();
+    assert_eq!(rec.truths.len(), runs as usize, "one input/truth per run");
+    for (k, t) in headless.trials.iter().enumerate() {
+        let truth = rec
+            .truths
+            .iter()
+            .find(|m| m.trial == k as u32 && m.run == 0)
+            .unwrap_or_else(|| panic!("no truth for trial {k}"));
+        let p = t.profile_at_start;
+        assert_eq!(
+            (truth.steer, truth.throttle, truth.brake),
+            (
+                p.proficiency.steer,
+                p.proficiency.throttle,
+                p.proficiency.brake
+            ),
+            "trial {k}: the recorded proficiencies are the model's"
+        );
+        let rates = config.learning.rates(&p);
+        assert_eq!(
+            [truth.rate_steer, truth.rate_throttle, truth.rate_brake],
+            rates
+        );
+        assert_eq!(truth.aggression, p.aggression);
+        let best = config.learning.best_skill(&p, config.practice_duration);
+        assert_eq!(
+            ChannelCode::from_code(truth.best_skill).map(|c| c.name()),
+            best.map(|c| c.name())
+        );
+        assert_eq!(truth.tick, t.first_tick);
+    }
+    // The default model learns: every channel ends the session better than it started.
+    let (first, last) = (&rec.truths[0], rec.truths.last().unwrap());
+    assert!(
+        last.steer > first.steer && last.throttle > first.throttle && last.brake > first.brake,
+        "{first:?} -> {last:?}"
+    );
 }
 
 #[test]

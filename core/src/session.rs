@@ -324,4 +324,37 @@ mod tests {
         let again = run_session(&track, &car, &config, "P-01", None, |_| {});
         assert_eq!(again, r);
     }
+
+    #[test]
+    fn under_the_null_model_nobody_learns_and_under_the_default_everybody_does() {
+        use crate::drivers::learning::LearningModel;
+        let track = Track::default_circuit();
+        let car = VehicleParams::default();
+        let short = StudyConfig {
+            time_limit: 20.0,
+            practice_duration: 20.0,
+            trials: StageTrials {
+                baseline: 1,
+                assisted: 1,
+                unassisted: 1,
+                practice: 1,
+                evaluation: 1,
+            },
+            ..StudyConfig::default()
+        };
+        let none = StudyConfig {
+            learning: LearningModel::None {},
+            ..short.clone()
+        };
+        let r = run_session(&track, &car, &none, "P-02", None, |_| {});
+        let first = r.trials[0].profile_at_start;
+        assert!(r.trials.iter().all(|t| t.profile_at_start == first));
+        assert_eq!(first, r.profile);
+        let r = run_session(&track, &car, &short, "P-02", None, |_| {});
+        let (a, b) = (
+            r.trials[0].profile_at_start.proficiency,
+            r.trials[4].profile_at_start.proficiency,
+        );
+        assert!(b.steer > a.steer && b.throttle > a.throttle && b.brake > a.brake);
+    }
 }

@@ -55,6 +55,15 @@ codes! {
     }
 }
 
+codes! {
+    /// How a simulated student learns (the study's `[learning] model`).
+    LearningModelCode {
+        None = 0 => "none",
+        Practice = 1 => "practice",
+        Proximal = 2 => "proximal",
+    }
+}
+
 /// "No channel" in a channel field.
 pub const NO_CHANNEL: u8 = 255;
 

@@ -26,7 +26,7 @@ pub mod text;
 pub mod topics;
 
 pub use coach::{CoachCommand, CoachEvent, CoachFeedback};
-pub use input::StudentInput;
+pub use input::{StudentInput, StudentTruth};
 pub use sa::{AgentCommand, AppliedCommand};
 pub use sim::{SimEvent, SimState};
 pub use system::SystemEvent;
@@ -66,6 +66,7 @@ pub fn schema_name_of(topic: &str) -> Option<&'static str> {
         (SimState::TOPIC, SimState::SCHEMA_NAME),
         (SimEvent::TOPIC, SimEvent::SCHEMA_NAME),
         (StudentInput::TOPIC, StudentInput::SCHEMA_NAME),
+        (StudentTruth::TOPIC, StudentTruth::SCHEMA_NAME),
         (AgentCommand::TOPIC, AgentCommand::SCHEMA_NAME),
         (AppliedCommand::TOPIC, AppliedCommand::SCHEMA_NAME),
         (CoachCommand::TOPIC, CoachCommand::SCHEMA_NAME),

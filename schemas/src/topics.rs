@@ -3,6 +3,7 @@
 pub const SIM_STATE: &str = "sim/state";
 pub const SIM_EVENT: &str = "sim/event";
 pub const INPUT_STUDENT: &str = "input/student";
+pub const INPUT_TRUTH: &str = "input/truth";
 pub const SA_AGENT: &str = "sa/agent";
 pub const SA_APPLIED: &str = "sa/applied";
 pub const COACH_COMMAND: &str = "coach/command";
@@ -11,10 +12,11 @@ pub const COACH_FEEDBACK: &str = "coach/feedback";
 pub const SYSTEM_EVENT: &str = "system/event";
 
 /// Every topic, for the logger and for checks that none is forgotten.
-pub const ALL: [&str; 9] = [
+pub const ALL: [&str; 10] = [
     SIM_STATE,
     SIM_EVENT,
     INPUT_STUDENT,
+    INPUT_TRUTH,
     SA_AGENT,
     SA_APPLIED,
     COACH_COMMAND,

@@ -450,11 +450,48 @@ fn system_event() {
 }
 
 #[test]
+fn student_truth() {
+    let m = StudentTruth {
+        tick: 40,
+        steer: f(1),
+        throttle: f(2),
+        brake: f(3),
+        rate_steer: f(4),
+        rate_throttle: f(5),
+        rate_brake: f(6),
+        aggression: -f(7),
+        trial: 3,
+        run: 2,
+        model: 2,
+        best_skill: 1,
+        weakest: 0,
+        reserved: [0; 5],
+    };
+    Cdr::new(StudentTruth::SCHEMA)
+        .one("tick", V::U64(m.tick))
+        .one("steer", V::F64(m.steer))
+        .one("throttle", V::F64(m.throttle))
+        .one("brake", V::F64(m.brake))
+        .one("rate_steer", V::F64(m.rate_steer))
+        .one("rate_throttle", V::F64(m.rate_throttle))
+        .one("rate_brake", V::F64(m.rate_brake))
+        .one("aggression", V::F64(m.aggression))
+        .one("trial", V::U32(m.trial))
+        .one("run", V::U32(m.run))
+        .one("model", V::U8(m.model))
+        .one("best_skill", V::U8(m.best_skill))
+        .one("weakest", V::U8(m.weakest))
+        .bytes("reserved", &m.reserved)
+        .finish(&m);
+}
+
+#[test]
 fn schema_names_are_ros2_style_and_unique() {
     let names = [
         SimState::SCHEMA_NAME,
         SimEvent::SCHEMA_NAME,
         StudentInput::SCHEMA_NAME,
+        StudentTruth::SCHEMA_NAME,
         AgentCommand::SCHEMA_NAME,
         AppliedCommand::SCHEMA_NAME,
         CoachCommand::SCHEMA_NAME,

@@ -25,6 +25,8 @@ pub struct Recording {
     pub states: Vec<SimState>,
     pub sim_events: Vec<SimEvent>,
     pub students: Vec<StudentInput>,
+    /// A simulated student's hidden profile at the start of every run (none for a person).
+    pub truths: Vec<StudentTruth>,
     pub agents: Vec<AgentCommand>,
     pub applied: Vec<AppliedCommand>,
     pub commands: Vec<CoachCommand>,
@@ -138,6 +140,7 @@ impl Recording {
             topics::SIM_STATE => push(&mut r.states, schema, d)?,
             topics::SIM_EVENT => push(&mut r.sim_events, schema, d)?,
             topics::INPUT_STUDENT => push(&mut r.students, schema, d)?,
+            topics::INPUT_TRUTH => push(&mut r.truths, schema, d)?,
             topics::SA_AGENT => push(&mut r.agents, schema, d)?,
             topics::SA_APPLIED => push(&mut r.applied, schema, d)?,
             topics::COACH_COMMAND => push(&mut r.commands, schema, d)?,

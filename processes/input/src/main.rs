@@ -15,9 +15,10 @@ use lessons::Lessons;
 use sources::Source;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use zcoach_runtime::convert::student_truth;
 use zcoach_runtime::resume::states_to_skip;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
-use zcoach_schemas::{AppliedCommand, CoachCommand, SimState, StudentInput};
+use zcoach_schemas::{AppliedCommand, CoachCommand, SimState, StudentInput, StudentTruth};
 
 /// Where the commands come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -112,6 +113,7 @@ fn run(cli: Cli) -> Result<()> {
     let applied: Subscriber<AppliedCommand> = bus.subscriber()?;
     let mut lessons = Lessons::default();
     let mut out: Publisher<StudentInput> = bus.publisher()?;
+    let mut truth: Publisher<StudentTruth> = bus.publisher()?;
     ready::announce("input");
     let mut current: Option<(u32, u32)> = None;
     let mut first = true;
@@ -138,6 +140,9 @@ fn run(cli: Cli) -> Result<()> {
                 if current != Some((s.trial, s.run)) {
                     source.new_run();
                     current = Some((s.trial, s.run));
+                    if let Some(student) = source.learner() {
+                        truth.send(&student_truth(&s, student, config.practice_duration))?;
+                    }
                 }
                 let u = source.command(&s);
                 let reset_request = source.reset_request() as u8;
@@ -154,6 +159,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             if wake == Wake::Idle {
                 out.update_connections()?;
+                truth.update_connections()?;
             }
             Ok(if finished { Flow::Stop } else { Flow::Continue })
         },

@@ -26,6 +26,11 @@ pub trait Source {
     /// What a tick gave to learn from: the alphas applied to it and how far beyond the lane's
     /// edge its state was. Only the simulated student learns from it.
     fn observe(&mut self, _alphas: Alphas, _off_track: f64) {}
+    /// The simulated student behind the commands, whose hidden profile is the study's truth
+    /// (`input/truth`); none for a person, a replay or the expert.
+    fn learner(&self) -> Option<&LearningStudent> {
+        None
+    }
     /// Whether the student asked, since the last call, to be put back at the start.
     fn reset_request(&mut self) -> bool {
         false
@@ -82,6 +87,10 @@ impl Source for Simulated {
 
     fn observe(&mut self, alphas: Alphas, off_track: f64) {
         self.student.observe(alphas, off_track);
+    }
+
+    fn learner(&self) -> Option<&LearningStudent> {
+        Some(&self.student)
     }
 }
 

@@ -41,7 +41,7 @@ use std::time::Instant;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::{
     AgentCommand, AppliedCommand, CoachCommand, CoachEvent, CoachFeedback, Message, SimEvent,
-    SimState, StudentInput, SystemEvent,
+    SimState, StudentInput, StudentTruth, SystemEvent,
 };
 
 #[derive(Parser, Debug)]
@@ -84,6 +84,7 @@ fn run(cli: Cli) -> Result<()> {
     let state: Subscriber<SimState> = bus.subscriber_with_buffer(buffer)?;
     let sim_event: Subscriber<SimEvent> = bus.subscriber_with_buffer(buffer)?;
     let student: Subscriber<StudentInput> = bus.subscriber_with_buffer(buffer)?;
+    let truth: Subscriber<StudentTruth> = bus.subscriber_with_buffer(buffer)?;
     let agent: Subscriber<AgentCommand> = bus.subscriber_with_buffer(buffer)?;
     let applied: Subscriber<AppliedCommand> = bus.subscriber_with_buffer(buffer)?;
     let command: Subscriber<CoachCommand> = bus.subscriber_with_buffer(buffer)?;
@@ -98,6 +99,7 @@ fn run(cli: Cli) -> Result<()> {
         state.listener(),
         sim_event.listener(),
         student.listener(),
+        truth.listener(),
         agent.listener(),
         applied.listener(),
         command.listener(),
@@ -115,6 +117,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         take(rec, &state)?;
         take(rec, &student)?;
+        take(rec, &truth)?;
         take(rec, &agent)?;
         take(rec, &applied)?;
         take(rec, &sim_event)?;

@@ -13,7 +13,7 @@ use zcoach_runtime::CommonArgs;
 use zcoach_schemas::codes::{ConditionCode, ProcessCode, SystemEventKind};
 use zcoach_schemas::{
     AgentCommand, AppliedCommand, CoachCommand, CoachEvent, CoachFeedback, Message, SimEvent,
-    SimState, StudentInput, SystemEvent, cdr, text, topics,
+    SimState, StudentInput, StudentTruth, SystemEvent, cdr, text, topics,
 };
 
 /// The writing library named in the file's header.
@@ -144,6 +144,7 @@ impl Recorder {
         rec.add::<SimState>()?;
         rec.add::<SimEvent>()?;
         rec.add::<StudentInput>()?;
+        rec.add::<StudentTruth>()?;
         rec.add::<AgentCommand>()?;
         rec.add::<AppliedCommand>()?;
         rec.add::<CoachCommand>()?;

@@ -3,12 +3,17 @@
 
 use zcoach_core::blend::{Alphas, Blend, Mode};
 use zcoach_core::control::{Channel, Controls};
+use zcoach_core::drivers::calibration::weakest;
+use zcoach_core::drivers::learning::{LearningModel, LearningStudent};
 use zcoach_core::protocol::{Condition, EndReason, Stage2Mode, Stage4Mode};
 use zcoach_core::vehicle::VehicleState;
+use zcoach_schemas::codes::LearningModelCode;
 use zcoach_schemas::codes::{
     ChannelCode, ConditionCode, EndReason as WireReason, ModeCode, NO_CHANNEL,
 };
-use zcoach_schemas::{AgentCommand, AppliedCommand, CoachCommand, SimState, StudentInput};
+use zcoach_schemas::{
+    AgentCommand, AppliedCommand, CoachCommand, SimState, StudentInput, StudentTruth,
+};
 
 /// The vehicle state a `sim/state` carries.
 pub fn vehicle_state(m: &SimState) -> VehicleState {
@@ -64,6 +69,42 @@ pub fn applied_controls(m: &AppliedCommand) -> Controls {
         steer: m.steer,
         throttle: m.throttle,
         brake: m.brake,
+    }
+}
+
+/// A learning model's wire code.
+pub fn learning_model_code(m: &LearningModel) -> LearningModelCode {
+    match m {
+        LearningModel::None {} => LearningModelCode::None,
+        LearningModel::Practice { .. } => LearningModelCode::Practice,
+        LearningModel::Proximal { .. } => LearningModelCode::Proximal,
+    }
+}
+
+/// The hidden profile of a simulated student at the start of a run (the state `s`), with the
+/// skill its model says a SkillSA practice of `practice_time` seconds would teach most.
+pub fn student_truth(s: &SimState, student: &LearningStudent, practice_time: f64) -> StudentTruth {
+    let profile = student.profile();
+    let p = profile.proficiency;
+    let rates = student.model().rates(profile);
+    StudentTruth {
+        tick: s.tick,
+        steer: p.steer,
+        throttle: p.throttle,
+        brake: p.brake,
+        rate_steer: rates[0],
+        rate_throttle: rates[1],
+        rate_brake: rates[2],
+        aggression: profile.aggression,
+        trial: s.trial,
+        run: s.run,
+        model: learning_model_code(student.model()).code(),
+        best_skill: student
+            .model()
+            .best_skill(profile, practice_time)
+            .map_or(NO_CHANNEL, channel_code),
+        weakest: channel_code(weakest(profile)),
+        reserved: [0; 5],
     }
 }
 

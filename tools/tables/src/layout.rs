@@ -220,6 +220,7 @@ mod tests {
         assert_eq!(state.fields[2].offset, 16); // x after tick and run_tick
         check::<SimEvent>();
         check::<StudentInput>();
+        check::<StudentTruth>();
         check::<AgentCommand>();
         check::<CoachEvent>();
         check::<CoachFeedback>();

@@ -19,6 +19,7 @@ mod progress;
 mod recording;
 mod rerun_cmd;
 mod segments_cmd;
+mod student_cmd;
 mod study_cmd;
 mod track_cmd;
 mod up;
@@ -77,6 +78,11 @@ enum Command {
         #[command(subcommand)]
         command: population_cmd::PopulationCommand,
     },
+    /// A simulated participant's hidden profile (the truth of a study), from recordings or a study.
+    Student {
+        #[command(subcommand)]
+        command: student_cmd::StudentCommand,
+    },
     /// Study-level results (Table II) from many recordings.
     Study {
         #[command(subcommand)]
@@ -130,6 +136,7 @@ fn main() -> ExitCode {
         Command::Fft(args) => fft_cmd::run(args),
         Command::Zpd(args) => zpd_cmd::run(args),
         Command::Population { command } => population_cmd::run(command),
+        Command::Student { command } => student_cmd::run(command),
         Command::Study { command } => study_cmd::run(command),
         Command::Export { command } => export_cmd::run(command),
         Command::Rerun(args) => rerun_cmd::run(args),

@@ -134,14 +134,16 @@ fn mcap_info_describes_the_sample_recording() {
     let v = json(&zcoach(&["mcap", "info", "--json", SAMPLE]));
     assert_eq!(v["finalised"], true);
     let channels = v["channels"].as_array().unwrap();
-    // The nine Z-COACH topics and the four derived viz/ channels for viewers.
-    assert_eq!(channels.len(), 13);
+    // The ten Z-COACH topics and the four derived viz/ channels for viewers.
+    assert_eq!(channels.len(), 14);
     let count = |t: &str| {
         channels.iter().find(|c| c["topic"] == t).unwrap()["messages"]
             .as_u64()
             .unwrap()
     };
     assert!(count("coach/feedback") > 0, "the virtual coach spoke");
+    // The simulated student's truth: one profile per run (five trials, practice resets).
+    assert!(count("input/truth") >= 5);
     assert_eq!(count("sim/state"), count("sa/applied"));
     assert_eq!(count("viz/controls"), count("sa/applied"));
     assert_eq!(count("viz/position"), count("sim/state"));

@@ -24,6 +24,7 @@ pub fn decode(topic: &str, data: &[u8]) -> Result<serde_json::Value> {
         topics::COACH_COMMAND => decode_json::<CoachCommand>(data),
         topics::COACH_EVENT => decode_json::<CoachEvent>(data),
         topics::COACH_FEEDBACK => decode_json::<CoachFeedback>(data),
+        topics::INPUT_TRUTH => decode_json::<StudentTruth>(data),
         topics::SYSTEM_EVENT => decode_json::<SystemEvent>(data),
         other => bail!("topic {other} is not a Z-COACH topic"),
     }
