@@ -112,6 +112,27 @@ fn skills_are_learnt_from_expert_laps_with_feedback_and_line_up_with_the_track()
     let student_study = short_study(&dir, 120.0, 60.0, "skill-sa");
     let student = session(&dir, "P-01", &["--study", s(&student_study)]);
 
+    // The expert's laps carry no hidden profile, and `zcoach student show` says so; the
+    // simulated student's session carries one per trial.
+    let shown = std::process::Command::new(bin("zcoach"))
+        .args(["student", "show", s(&expert), s(&student)])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&shown.stdout);
+    assert!(
+        shown.status.success(),
+        "{}",
+        String::from_utf8_lossy(&shown.stderr)
+    );
+    assert!(
+        text.contains("no hidden profile recorded: the input was expert"),
+        "{text}"
+    );
+    assert!(
+        text.contains("P-01") && text.contains("learning model proximal"),
+        "{text}"
+    );
+
     let feedback = dir.join("feedback.json");
     let f = ok_json(&[
         "feedback",
