@@ -21,6 +21,7 @@ mod rerun_cmd;
 mod segments_cmd;
 mod student_cmd;
 mod study_cmd;
+mod study_run;
 mod track_cmd;
 mod up;
 mod zpd_cmd;

@@ -12,6 +12,8 @@ use zcoach_core::analysis::report::{ParticipantChange, Side, table};
 
 #[derive(Subcommand)]
 pub enum StudyCommand {
+    /// Run the whole study with simulated participants (resumable, several at a time).
+    Run(crate::study_run::RunArgs),
     /// Table II from a directory of session recordings (or the files given).
     Report(ReportArgs),
 }
@@ -99,7 +101,10 @@ fn cell(s: &Side) -> String {
 }
 
 pub fn run(cmd: StudyCommand) -> Result<()> {
-    let StudyCommand::Report(args) = cmd;
+    let args = match cmd {
+        StudyCommand::Run(args) => return crate::study_run::run(args),
+        StudyCommand::Report(args) => args,
+    };
     let list = files(&args.paths)?;
     let processed = crate::each_file::each_file(&list, "measuring", |f| {
         report(f, args.resample, None).map(|r| change(&r))

@@ -1,0 +1,189 @@
+//! `zcoach study run` and `zcoach study report` through the real processes: a small study of
+//! simulated participants, the report recomputed from the recordings, resuming after a
+//! corrupt recording and an interrupted session, and bad learning models refused before
+//! anything starts.
+
+use std::path::Path;
+use std::process::{Command, Output};
+use zcoach_system_tests::*;
+
+fn zcoach(args: &[&str]) -> Output {
+    Command::new(bin("zcoach"))
+        .args(args)
+        .output()
+        .expect("zcoach runs")
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// Four participants through every stage, short trials; the default (proximal) learning.
+fn small_study(dir: &Path, extra: &str) -> std::path::PathBuf {
+    let p = dir.join("small.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "seed = 3\ntime_limit = 40.0\npractice_duration = 30.0\n\n[trials]\nbaseline = 1\n\
+             assisted = 1\nunassisted = 1\npractice = 1\nevaluation = 1\n{extra}"
+        ),
+    )
+    .unwrap();
+    p
+}
+
+fn report(dir: &Path) -> serde_json::Value {
+    let o = zcoach(&["study", "report", "--json", s(dir)]);
+    assert!(o.status.success(), "{}", text(&o));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn a_small_study_runs_resumes_and_its_report_follows_the_recordings() {
+    let scratch = scratch("study");
+    let study = small_study(&scratch, "");
+    let dir = scratch.join("run");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "study",
+            "run",
+            s(&dir),
+            "--participants",
+            "4",
+            "--jobs",
+            "2",
+            "--study",
+            s(&study),
+        ];
+        args.extend_from_slice(extra);
+        zcoach(&args)
+    };
+    let o = run(&[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("4 run, 0 kept"), "{}", text(&o));
+    let files: Vec<_> = (1..=4)
+        .map(|i| {
+            let f = std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .find(|p| {
+                    let n = p.file_name().unwrap().to_string_lossy().into_owned();
+                    n.starts_with(&format!("P-0{i}-")) && n.ends_with(".mcap")
+                })
+                .unwrap_or_else(|| panic!("no recording of P-0{i}"));
+            let rec = Recording::read(&f).unwrap();
+            assert!(rec.truths.len() >= 5, "P-0{i}: a hidden profile per run");
+            f
+        })
+        .collect();
+    let before = report(&dir);
+
+    // Run again: everything is kept. A corrupt recording and an interrupted session are
+    // named, moved aside (not deleted) and run again.
+    let o = run(&[]);
+    assert!(text(&o).contains("0 run, 4 kept"), "{}", text(&o));
+    let whole = std::fs::read(&files[1]).unwrap();
+    std::fs::write(&files[1], &whole[..whole.len() / 2]).unwrap();
+    let partial = format!("{}.partial", files[2].display());
+    std::fs::rename(&files[2], &partial).unwrap();
+    let o = run(&[]);
+    let out = text(&o);
+    assert!(o.status.success(), "{out}");
+    assert!(out.contains("2 run, 2 kept"), "{out}");
+    assert!(
+        out.contains(&format!("{} was not usable", files[1].display())),
+        "{out}"
+    );
+    assert!(out.contains("was left by an interrupted session"), "{out}");
+    let rejected = dir.join("rejected");
+    assert_eq!(
+        std::fs::read(rejected.join(files[1].file_name().unwrap()))
+            .unwrap()
+            .len(),
+        whole.len() / 2,
+        "the corrupt file is kept as it was"
+    );
+    assert!(
+        rejected
+            .join(Path::new(&partial).file_name().unwrap())
+            .exists()
+    );
+    // The same seeds: the rerun participants recorded the same bytes, the report is the same.
+    assert_eq!(std::fs::read(&files[1]).unwrap(), whole);
+    assert_eq!(report(&dir), before);
+
+    // The report is computed from the recordings: another participant's session in place of
+    // one changes it.
+    let other = scratch.join("other");
+    let o = zcoach(&[
+        "study",
+        "run",
+        s(&other),
+        "--participants",
+        "1",
+        "--study",
+        s(&study),
+        "--seed",
+        "11",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let replacement = std::fs::read_dir(&other)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|x| x == "mcap"))
+        .unwrap();
+    std::fs::copy(&replacement, &files[0]).unwrap();
+    assert_ne!(report(&dir), before, "the report follows the recordings");
+
+    // A resumed run cannot change the study under its recordings.
+    let o = run(&["--seed", "4"]);
+    assert!(!o.status.success());
+    assert!(
+        text(&o).contains("holds a study with other settings"),
+        "{}",
+        text(&o)
+    );
+}
+
+#[test]
+fn an_unknown_learning_model_or_a_bad_parameter_is_refused_before_anything_starts() {
+    let scratch = scratch("study-bad");
+    for (extra, expect) in [
+        ("\n[learning]\nmodel = \"osmosis\"\n", "osmosis"),
+        (
+            "\n[learning]\nmodel = \"proximal\"\nrate = -1.0\n",
+            "learning.rate",
+        ),
+        ("\n[learning]\nmodel = \"none\"\nrate = 0.1\n", "rate"),
+    ] {
+        let study = small_study(&scratch, extra);
+        let dir = scratch.join("never");
+        let o = zcoach(&["study", "run", s(&dir), "--study", s(&study)]);
+        assert!(!o.status.success(), "{extra}: accepted");
+        assert!(text(&o).contains(expect), "{extra}: {}", text(&o));
+        assert!(!dir.exists(), "{extra}: something was started");
+        // The process set refuses it too.
+        let o = zcoach(&[
+            "up",
+            "--participant",
+            "P-01",
+            "--study",
+            s(&study),
+            "--out",
+            s(&dir),
+        ]);
+        assert!(
+            !o.status.success() && text(&o).contains(expect),
+            "{}",
+            text(&o)
+        );
+    }
+}

@@ -1,0 +1,351 @@
+//! `zcoach study run DIR`: the whole study with simulated participants, one `zcoach up`
+//! session per participant, several at a time, into one directory that a later `zcoach study
+//! report DIR` reads.
+//!
+//! The paper's assignment (the default): participants 1 to 20 draw StrongSA or WeakSA for
+//! stage 2 (they are the student-modelling group of Fig. 4); the others have StrongSA. Every
+//! participant draws self-practice or SkillSA for stage 4 from the study's `stage4` list (the
+//! paper does not say what the first 20 practised; we let them draw too). The draws are the
+//! protocol's own, seeded by the study seed and the participant id, so they are the same on
+//! every run.
+//!
+//! Resumable: a complete, readable recording of a participant is kept and not run again; a
+//! corrupt or unfinished one (and any `.partial` or `.ordering` left by a killed session) is
+//! named, moved into `DIR/rejected/` (nothing is deleted) and the participant runs again.
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+use zcoach_core::protocol::{Stage2Mode, StudyConfig};
+use zcoach_recording::Recording;
+use zcoach_schemas::codes::CoachEventKind;
+
+/// How participants are assigned to conditions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Assignment {
+    /// Participants 1-20 draw StrongSA or WeakSA in stage 2, the rest have StrongSA.
+    Paper,
+    /// Every participant draws from the study file's own `stage2` and `stage4` lists.
+    Study,
+}
+
+#[derive(Args)]
+pub struct RunArgs {
+    /// Directory for the recordings (created; an existing one is resumed).
+    dir: PathBuf,
+    /// Participants P-01 ... P-N.
+    #[arg(long, default_value_t = 50)]
+    participants: usize,
+    /// Sessions run at once (each is its own process set).
+    #[arg(long, default_value_t = 2)]
+    jobs: usize,
+    /// The study file (default: the paper's protocol, seed 1, the proximal learning model).
+    #[arg(long)]
+    study: Option<PathBuf>,
+    /// The study seed, instead of the study file's.
+    #[arg(long)]
+    seed: Option<u64>,
+    #[arg(long, value_enum, default_value = "paper")]
+    assignment: Assignment,
+    /// OpenDRIVE file of the circuit (default: the embedded Z-Park circuit).
+    #[arg(long)]
+    track: Option<PathBuf>,
+    /// CompILE skills file for the coach's zpd ranking (eq. 3).
+    #[arg(long)]
+    skills: Option<PathBuf>,
+}
+
+/// The most participants a study may have.
+const MAX_PARTICIPANTS: usize = 999;
+/// Participants of the paper's student-modelling group (StrongSA or WeakSA in stage 2).
+const MODELLING_GROUP: usize = 20;
+
+/// What happened to one participant.
+enum Done {
+    Kept,
+    Ran,
+    Failed(String),
+}
+
+pub fn run(args: RunArgs) -> Result<()> {
+    if !(1..=MAX_PARTICIPANTS).contains(&args.participants) {
+        bail!(
+            "--participants must be 1 to {MAX_PARTICIPANTS}, got {}",
+            args.participants
+        );
+    }
+    if !(1..=16).contains(&args.jobs) {
+        bail!("--jobs must be 1 to 16, got {}", args.jobs);
+    }
+    let mut base = match &args.study {
+        Some(p) => zcoach_runtime::args::load_study(p)?,
+        None => StudyConfig::default(),
+    };
+    if let Some(seed) = args.seed {
+        base.seed = seed;
+    }
+    base.validate()?;
+    for (flag, file) in [("--track", &args.track), ("--skills", &args.skills)] {
+        if let Some(f) = file.as_ref().filter(|f| !f.is_file()) {
+            bail!("{flag} {}: no such file", f.display());
+        }
+    }
+    let supervisor = std::env::current_exe()?
+        .parent()
+        .context("directory of the zcoach binary")?
+        .join("zcoach-supervisor");
+    if !supervisor.exists() {
+        bail!(
+            "{} not found: build the process binaries too (cargo build --release --workspace --bins)",
+            supervisor.display()
+        );
+    }
+    std::fs::create_dir_all(&args.dir)
+        .with_context(|| format!("cannot create {}", args.dir.display()))?;
+    let groups = write_study_files(&args.dir, &base, args.assignment)?;
+    let prefix = session_prefix(&args.dir);
+    let ids: Vec<usize> = (1..=args.participants).collect();
+    let started = Instant::now();
+    let bar = crate::progress::bar(ids.len() as u64, "participants");
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<(usize, Done)>> = Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..args.jobs.min(ids.len()) {
+            scope.spawn(|| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&i) = ids.get(k) else { break };
+                    let group = if args.assignment == Assignment::Paper && i > MODELLING_GROUP {
+                        &groups[1]
+                    } else {
+                        &groups[0]
+                    };
+                    let done = participant(&args, &supervisor, &prefix, i, group);
+                    if let Done::Failed(why) = &done {
+                        bar.println(format!("P-{i:02}: {why}"));
+                    }
+                    bar.inc(1);
+                    results.lock().expect("no panic holds it").push((i, done));
+                }
+            });
+        }
+    });
+    bar.finish_and_clear();
+    let results = results.into_inner().expect("no panic holds it");
+    let count = |f: fn(&Done) -> bool| results.iter().filter(|(_, d)| f(d)).count();
+    let failed = count(|d| matches!(d, Done::Failed(_)));
+    eprintln!(
+        "study {}: {} participants in {:.0} s: {} run, {} kept from an earlier run, {} failed",
+        args.dir.display(),
+        results.len(),
+        started.elapsed().as_secs_f64(),
+        count(|d| matches!(d, Done::Ran)),
+        count(|d| matches!(d, Done::Kept)),
+        failed
+    );
+    eprintln!(
+        "  report: zcoach study report {}; the truth: zcoach student show {}/P-01-*.mcap",
+        args.dir.display(),
+        args.dir.display()
+    );
+    if failed > 0 {
+        bail!(
+            "{failed} participants failed (their logs are in {}/logs)",
+            args.dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// The study file of each assignment group, written into the directory; an existing one must
+/// be the same study (a resumed run cannot change the protocol under its recordings).
+fn write_study_files(
+    dir: &Path,
+    base: &StudyConfig,
+    assignment: Assignment,
+) -> Result<Vec<PathBuf>> {
+    let mut configs = vec![("study.toml", base.clone())];
+    if assignment == Assignment::Paper {
+        configs = vec![
+            (
+                "study-participants-1-20.toml",
+                StudyConfig {
+                    stage2: vec![Stage2Mode::StrongSa, Stage2Mode::WeakSa],
+                    ..base.clone()
+                },
+            ),
+            (
+                "study-participants-21-on.toml",
+                StudyConfig {
+                    stage2: vec![Stage2Mode::StrongSa],
+                    ..base.clone()
+                },
+            ),
+        ];
+    }
+    let mut paths = Vec::new();
+    for (name, config) in configs {
+        let path = dir.join(name);
+        let text = format!(
+            "# Written by zcoach study run ({assignment:?} assignment); the recordings of this \
+             directory were made with it.\n{}",
+            toml::to_string(&config).context("study config as TOML")?
+        );
+        match std::fs::read_to_string(&path) {
+            Ok(old) if old == text => {}
+            Ok(_) => bail!(
+                "{} holds a study with other settings: resume it with the same options, or \
+                 use another directory",
+                path.display()
+            ),
+            Err(_) => std::fs::write(&path, &text)
+                .with_context(|| format!("cannot write {}", path.display()))?,
+        }
+        paths.push(path);
+    }
+    if paths.len() == 1 {
+        paths.push(paths[0].clone());
+    }
+    Ok(paths)
+}
+
+/// Session names are unique on the machine while they run: the directory's name, sanitised.
+fn session_prefix(dir: &Path) -> String {
+    let name = std::fs::canonicalize(dir)
+        .ok()
+        .and_then(|d| d.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .unwrap_or_else(|| "study".into());
+    let clean: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(40)
+        .collect();
+    if clean.is_empty() {
+        "study".into()
+    } else {
+        clean
+    }
+}
+
+/// Whether a recording is a whole session: readable, finalised, ended by the coach.
+fn complete(path: &Path, participant: &str) -> Result<(), String> {
+    let rec = Recording::read(path).map_err(|e| format!("{e:#}"))?;
+    if rec.meta("session", "participant") != Some(participant) {
+        return Err(format!(
+            "it is participant {:?}'s",
+            rec.meta("session", "participant").unwrap_or("")
+        ));
+    }
+    if !rec
+        .coach_events
+        .iter()
+        .any(|e| e.kind == CoachEventKind::SessionEnd.code())
+    {
+        return Err("the session did not end".into());
+    }
+    Ok(())
+}
+
+/// Moves a file the study cannot use into `DIR/rejected/`, never over another.
+fn reject(dir: &Path, file: &Path) -> Result<PathBuf> {
+    let rejected = dir.join("rejected");
+    std::fs::create_dir_all(&rejected)?;
+    let name = file
+        .file_name()
+        .context("a file name")?
+        .to_string_lossy()
+        .into_owned();
+    let mut target = rejected.join(&name);
+    let mut n = 1;
+    while target.exists() {
+        target = rejected.join(format!("{name}.{n}"));
+        n += 1;
+    }
+    std::fs::rename(file, &target)?;
+    Ok(target)
+}
+
+fn participant(args: &RunArgs, supervisor: &Path, prefix: &str, i: usize, study: &Path) -> Done {
+    let id = format!("P-{i:02}");
+    let session = format!("{prefix}-{i:02}");
+    let file = args.dir.join(format!("{id}-{session}.mcap"));
+    let mut notes = Vec::new();
+    if file.exists() {
+        match complete(&file, &id) {
+            Ok(()) => return Done::Kept,
+            Err(why) => match reject(&args.dir, &file) {
+                Ok(to) => notes.push(format!(
+                    "{} was not usable ({why}): moved to {} and run again",
+                    file.display(),
+                    to.display()
+                )),
+                Err(e) => {
+                    return Done::Failed(format!("cannot move {} aside: {e}", file.display()));
+                }
+            },
+        }
+    }
+    for leftover in ["partial", "ordering"] {
+        let left = args.dir.join(format!("{id}-{session}.mcap.{leftover}"));
+        if left.exists() {
+            match reject(&args.dir, &left) {
+                Ok(to) => notes.push(format!(
+                    "{} was left by an interrupted session: moved to {} and run again",
+                    left.display(),
+                    to.display()
+                )),
+                Err(e) => {
+                    return Done::Failed(format!("cannot move {} aside: {e}", left.display()));
+                }
+            }
+        }
+    }
+    for n in &notes {
+        eprintln!("{id}: {n}");
+    }
+    let logs = args.dir.join("logs");
+    if let Err(e) = std::fs::create_dir_all(&logs) {
+        return Done::Failed(format!("cannot create {}: {e}", logs.display()));
+    }
+    let log_path = logs.join(format!("{session}.supervisor.log"));
+    let log = match std::fs::File::create(&log_path) {
+        Ok(f) => f,
+        Err(e) => return Done::Failed(format!("cannot create {}: {e}", log_path.display())),
+    };
+    let mut cmd = Command::new(supervisor);
+    cmd.args(["--participant", &id, "--session", &session])
+        .arg("--out")
+        .arg(&args.dir)
+        .arg("--study")
+        .arg(study)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(log);
+    if let Some(t) = &args.track {
+        cmd.arg("--track").arg(t);
+    }
+    if let Some(s) = &args.skills {
+        cmd.arg("--skills").arg(s);
+    }
+    match cmd.status() {
+        Ok(status) if status.success() => match complete(&file, &id) {
+            Ok(()) => Done::Ran,
+            Err(why) => Done::Failed(format!("{} is not whole: {why}", file.display())),
+        },
+        Ok(status) => Done::Failed(format!(
+            "the session failed ({status}); see {}",
+            log_path.display()
+        )),
+        Err(e) => Done::Failed(format!("cannot run {}: {e}", supervisor.display())),
+    }
+}
