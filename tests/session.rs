@@ -596,9 +596,14 @@ fn a_small_study_gives_table_two_and_reports_a_bad_recording() {
         "the broken recording makes the exit non-zero"
     );
     assert!(stderr.contains("broken.mcap"), "{stderr}");
-    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let rows = rows.as_array().unwrap();
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = report["table"].as_array().unwrap();
     assert_eq!(rows.len(), 7, "the seven metrics of Table II");
+    // Every participant of the study is a simulated one with a SkillSA choice or none: the
+    // agreement counts only those whose coach chose a skill.
+    let agreement = report["skill_agreement"].as_array().unwrap();
+    let counted: u64 = agreement.iter().map(|a| a["n"].as_u64().unwrap()).sum();
+    assert!(counted <= 8, "{agreement:?}");
     let jerk = rows.iter().find(|r| r["metric"] == "jerk").unwrap();
     let (na, nb) = (
         jerk["a"]["n"].as_u64().unwrap(),

@@ -50,6 +50,40 @@ pub struct FileReport {
     pub trials: Vec<TrialRow>,
     /// Stage number -> mean pairwise DTW (m), for the stages of two or more trials.
     pub consistency: BTreeMap<u8, f64>,
+    /// The coach's SkillSA choice beside the simulated student's truth, when both exist.
+    pub skill: Option<SkillAgainstTruth>,
+}
+
+/// The skill the coach chose for stage 4 and what the student's hidden profile says at the
+/// start of stage 4 (channel codes; `NO_CHANNEL` when the model learns nothing).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SkillAgainstTruth {
+    pub chosen: u8,
+    pub best: u8,
+    pub weakest: u8,
+}
+
+/// The coach's choice and the truth of a recording: `None` for a person (no `input/truth`)
+/// or a session without a SkillSA choice.
+fn skill_against_truth(rec: &zcoach_recording::Recording) -> Option<SkillAgainstTruth> {
+    let chosen = rec
+        .coach_events
+        .iter()
+        .find(|e| e.kind == zcoach_schemas::codes::CoachEventKind::SkillChosen.code())?
+        .skill;
+    let stage4 = rec
+        .commands
+        .iter()
+        .find(|c| c.stage == 4 && c.finished == 0)?;
+    let truth = rec
+        .truths
+        .iter()
+        .find(|t| t.trial == stage4.trial && t.run == 0)?;
+    Some(SkillAgainstTruth {
+        chosen,
+        best: truth.best_skill,
+        weakest: truth.weakest,
+    })
 }
 
 /// The metrics of one recording, resampled every `resample` seconds.
@@ -130,6 +164,7 @@ pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result
             .to_string(),
         trials,
         consistency,
+        skill: skill_against_truth(&rec),
     })
 }
 

@@ -28,9 +28,13 @@ pub struct CalibrateArgs {
     /// Participants P-01 ... P-N of the study.
     #[arg(long, default_value_t = 50)]
     participants: usize,
-    /// The study seed (the population is seeded by it and each participant's id).
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
+    /// The study file whose seed and trial time limit to use (default: the paper's, seed 1).
+    #[arg(long)]
+    study: Option<std::path::PathBuf>,
+    /// The study seed, instead of the study file's (the population is seeded by it and each
+    /// participant's id).
+    #[arg(long)]
+    seed: Option<u64>,
     #[command(flatten)]
     track: TrackArg,
     /// Trials driven at once.
@@ -63,10 +67,13 @@ fn calibrate(args: CalibrateArgs) -> Result<()> {
     }
     let track = load(&args.track)?;
     let car = VehicleParams::default();
-    let config = StudyConfig {
-        seed: args.seed,
-        ..StudyConfig::default()
+    let mut config = match &args.study {
+        Some(p) => zcoach_runtime::args::load_study(p)?,
+        None => StudyConfig::default(),
     };
+    if let Some(seed) = args.seed {
+        config.seed = seed;
+    }
     let plan = Arc::new(RacePlan::compute(&track, &car));
     let demos = expert_demonstrations(&track, &car, plan.clone(), config.seed);
     let trial = TrialConfig {
@@ -118,7 +125,7 @@ fn calibrate(args: CalibrateArgs) -> Result<()> {
     if args.format.json {
         let report = Report {
             track: track.source().to_owned(),
-            seed: args.seed,
+            seed: config.seed,
             summary: &summary,
             participants: &rows,
         };
@@ -128,7 +135,13 @@ fn calibrate(args: CalibrateArgs) -> Result<()> {
     if args.format.csv {
         return crate::output::write_csv(rows.iter().map(|(id, r)| CsvRow::of(id, r)));
     }
-    print_table(&track.source().to_owned(), &summary);
+    println!(
+        "{}: study seed {}, trial time limit {} s",
+        track.source(),
+        config.seed,
+        config.time_limit
+    );
+    print_table(&summary);
     Ok(())
 }
 
@@ -169,8 +182,8 @@ impl<'a> CsvRow<'a> {
     }
 }
 
-fn print_table(track: &str, c: &Calibration) {
-    println!("{track}: expert lap {:.1} s", c.expert_lap_time);
+fn print_table(c: &Calibration) {
+    println!("expert lap {:.1} s", c.expert_lap_time);
     println!(
         "{:<22} {:>5} {:>9} {:>15} {:>9} {:>15}",
         "trial", "n", "finished", "lap / expert", "progress", "lane invasions"

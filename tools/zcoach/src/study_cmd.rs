@@ -3,7 +3,7 @@
 //! per stage-4 condition (self-practice, Z-COACH = SkillSA) the mean change with its 95 %
 //! interval; Welch's t-test between them, Bonferroni-corrected over the metrics tested.
 
-use crate::metrics_cmd::{FileReport, TrialRow, report};
+use crate::metrics_cmd::{FileReport, SkillAgainstTruth, TrialRow, report};
 use anyhow::{Result, bail};
 use clap::{Args, Subcommand};
 use std::collections::BTreeMap;
@@ -92,6 +92,51 @@ fn change(r: &FileReport) -> ParticipantChange {
     ParticipantChange { condition, change }
 }
 
+/// How often the coach's choice matched the truth, per stage-2 condition.
+#[derive(Debug, serde::Serialize)]
+pub struct Agreement {
+    stage2: String,
+    n: usize,
+    /// Chose the channel the learning model says SkillSA practice gains most.
+    best: usize,
+    /// Chose the weakest channel.
+    weakest: usize,
+}
+
+fn truth_agreement(skills: &[(String, SkillAgainstTruth)]) -> Vec<Agreement> {
+    let mut by: BTreeMap<&str, Agreement> = BTreeMap::new();
+    for (stage2, s) in skills {
+        let a = by.entry(stage2.as_str()).or_insert_with(|| Agreement {
+            stage2: stage2.clone(),
+            n: 0,
+            best: 0,
+            weakest: 0,
+        });
+        a.n += 1;
+        a.best += (s.chosen == s.best) as usize;
+        a.weakest += (s.chosen == s.weakest) as usize;
+    }
+    by.into_values().collect()
+}
+
+/// `k/n = p % [low, high]` with the Wilson score interval at 95 %.
+fn share(k: usize, n: usize) -> String {
+    if n == 0 {
+        return "-".into();
+    }
+    let (k, n) = (k as f64, n as f64);
+    let z = 1.959_963_984_540_054;
+    let p = k / n;
+    let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
+    let half = z / (1.0 + z * z / n) * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
+    format!(
+        "{k}/{n} = {:.0} % [{:.0}, {:.0}]",
+        p * 100.0,
+        (centre - half).max(0.0) * 100.0,
+        (centre + half).min(1.0) * 100.0
+    )
+}
+
 fn cell(s: &Side) -> String {
     match (s.mean, s.low, s.high) {
         (Some(m), Some(l), Some(h)) => format!("{m:+.2} [{l:+.2}, {h:+.2}] n={}", s.n),
@@ -107,12 +152,32 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
     };
     let list = files(&args.paths)?;
     let processed = crate::each_file::each_file(&list, "measuring", |f| {
-        report(f, args.resample, None).map(|r| change(&r))
+        report(f, args.resample, None).map(|r| {
+            let stage2 = r.condition.split('/').next().unwrap_or("").to_string();
+            (change(&r), r.skill.map(|s| (stage2, s)))
+        })
     });
-    let participants = &processed.done;
+    let participants: Vec<ParticipantChange> =
+        processed.done.iter().map(|(c, _)| c.clone()).collect();
+    let skills: Vec<(String, SkillAgainstTruth)> = processed
+        .done
+        .iter()
+        .filter_map(|(_, s)| s.clone())
+        .collect();
+    let agreement = truth_agreement(&skills);
+    let participants = &participants;
     let rows = table(participants, SELF, COACH);
     if args.format.json {
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        #[derive(serde::Serialize)]
+        struct Out<'a> {
+            table: &'a [zcoach_core::analysis::report::TableRow],
+            skill_agreement: &'a [Agreement],
+        }
+        let out = Out {
+            table: &rows,
+            skill_agreement: &agreement,
+        };
+        println!("{}", serde_json::to_string_pretty(&out)?);
     } else if args.format.csv {
         #[derive(serde::Serialize)]
         struct CsvRow {
@@ -170,6 +235,26 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
                 cell(&r.b),
                 p
             );
+        }
+        if !agreement.is_empty() {
+            println!();
+            println!(
+                "The coach's SkillSA skill against the simulated students' truth at stage 4 \
+                 (95 % Wilson intervals)"
+            );
+            println!(
+                "{:<12} {:>4}  {:<32} {:<32}",
+                "stage 2", "n", "= the model's best skill", "= the weakest channel"
+            );
+            for a in &agreement {
+                println!(
+                    "{:<12} {:>4}  {:<32} {:<32}",
+                    a.stage2,
+                    a.n,
+                    share(a.best, a.n),
+                    share(a.weakest, a.n)
+                );
+            }
         }
     }
     processed.outcome("read")
