@@ -14,8 +14,8 @@ pub use clock::{EndReason, TickOutcome, TrialClock};
 pub use config::{ConfigError, Stage2Mode, Stage4Mode, StageTrials, StudyConfig};
 pub use skill::{DisagreementTally, SkillChoice};
 pub use zpd::{
-    LapSegment, LapSegmentation, LatentSkill, SKILLS_FORMAT, SkillSegment, SkillsError, SkillsFile,
-    Trace, rank_channels, rank_skills, segment_gains, zpd, zpd_ablation,
+    LapSegment, LapSegmentation, LatentSkill, SKILLS_FORMAT, SegmentReach, SkillSegment,
+    SkillsError, SkillsFile, Trace, rank_channels, rank_skills, segment_gains, zpd, zpd_ablation,
 };
 
 use crate::blend::Mode;

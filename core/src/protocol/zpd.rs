@@ -248,15 +248,23 @@ pub fn zpd_ablation(skills: &SkillsFile, unassisted: &[Trace], constant: f64) ->
 }
 
 /// Per segment, the bracket of eq. 3: `score(tau_SA) - score(tau_student)`, or with
-/// `assisted = None` the ablation's `constant - score(tau_student)`; `None` where a side
-/// reached no trial. Rank them with [`rank_channels`] and [`rank_skills`].
+/// `assisted = None` the ablation's `constant - score(tau_student)`. Rank them with
+/// [`rank_channels`] and [`rank_skills`].
+///
+/// Segments a side never reached (a novice who leaves the track at the first hairpin reaches
+/// two or three of eight), by this rule:
+/// - reached with assistance but not by the student alone: the student's score there is the
+///   worst (lowest) score the student has on any segment reached, since not getting there is
+///   at least as bad as the worst segment driven; the gain counts;
+/// - not reached with assistance (or by nobody): `None`, no evidence, left out of the ranking
+///   (and counted by [`SegmentReach`]).
 pub fn segment_gains(
     skills: &SkillsFile,
     assisted: Option<&[Trace]>,
     unassisted: &[Trace],
     constant: f64,
 ) -> Vec<Option<f64>> {
-    skills
+    let scored: Vec<(Option<f64>, Option<f64>)> = skills
         .segments
         .iter()
         .map(|seg| {
@@ -265,9 +273,45 @@ pub fn segment_gains(
                 Some(trials) => mean_score(seg, &expert, trials),
                 None => Some(constant),
             };
-            Some(sa? - mean_score(seg, &expert, unassisted)?)
+            (sa, mean_score(seg, &expert, unassisted))
         })
+        .collect();
+    let worst_reached = scored
+        .iter()
+        .filter_map(|(_, student)| *student)
+        .reduce(f64::min);
+    scored
+        .iter()
+        .map(|&(sa, student)| Some(sa? - student.or(worst_reached)?))
         .collect()
+}
+
+/// How many segments each side reached, for the reports: eq. 3's rule for the others is in
+/// [`segment_gains`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct SegmentReach {
+    pub segments: usize,
+    /// Reached by the student's unassisted trials.
+    pub alone: usize,
+    /// Reached by the assisted trials.
+    pub assisted: usize,
+}
+
+impl SegmentReach {
+    pub fn of(skills: &SkillsFile, assisted: &[Trace], unassisted: &[Trace]) -> Self {
+        let reached = |trials: &[Trace]| {
+            skills
+                .segments
+                .iter()
+                .filter(|seg| trials.iter().any(|t| t.s.iter().any(|s| seg.contains(*s))))
+                .count()
+        };
+        SegmentReach {
+            segments: skills.segments.len(),
+            alone: reached(unassisted),
+            assisted: reached(assisted),
+        }
+    }
 }
 
 /// zpd per channel from the segments' gains, weighted by `p_{z,i}`, and its argmax.
@@ -395,12 +439,43 @@ mod tests {
     }
 
     #[test]
-    fn segments_not_reached_are_left_out_and_stations_wrap() {
+    fn segments_nobody_reached_are_left_out_and_stations_wrap() {
         let wrap = segment(95.0, 5.0, [0.0, 1.0, 0.0], 0.0);
         assert!(wrap.contains(99.0) && wrap.contains(1.0) && !wrap.contains(50.0));
         let skills = SkillsFile::new(vec![segment(500.0, 510.0, [0.0, 1.0, 0.0], 0.0)]);
         let c = zpd(&skills, &[trace(0.0, 0.0)], &[trace(2.0, 2.0)]);
         assert_eq!(c.scores, [0.0; 3]);
+    }
+
+    #[test]
+    fn a_segment_reached_only_with_assistance_scores_the_student_at_their_worst() {
+        let skills = SkillsFile::new(vec![
+            segment(0.0, 10.0, [1.0, 0.0, 0.0], 0.0),
+            segment(10.0, 21.0, [0.0, 0.0, 1.0], 0.0),
+        ]);
+        // The student alone stops after the first segment (2 m off there); with assistance
+        // the car reaches the braking segment, on the line.
+        let mut alone = Trace::default();
+        for i in 0..=9 {
+            alone.push(i as f64, Vec2::new(i as f64, 2.0));
+        }
+        let assisted = [trace(2.0, 0.0)];
+        let gains = segment_gains(&skills, Some(&assisted), &[alone.clone()], 0.0);
+        // Segment 0: no gain; segment 1: the assisted score minus the student's worst (-2 m).
+        assert!(gains[0].unwrap().abs() < 1e-9, "{gains:?}");
+        assert!((gains[1].unwrap() - 2.0).abs() < 0.1, "{gains:?}");
+        assert_eq!(
+            zpd(&skills, &assisted, &[alone.clone()]).skill,
+            Channel::Brake
+        );
+        assert_eq!(
+            SegmentReach::of(&skills, &assisted, &[alone]),
+            SegmentReach {
+                segments: 2,
+                alone: 1,
+                assisted: 2
+            }
+        );
     }
 
     #[test]

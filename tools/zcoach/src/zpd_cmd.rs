@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use zcoach_core::control::Channel;
 use zcoach_core::geom::Vec2;
 use zcoach_core::protocol::{
-    SkillChoice, SkillsFile, Trace, rank_channels, rank_skills, segment_gains,
+    SegmentReach, SkillChoice, SkillsFile, Trace, rank_channels, rank_skills, segment_gains,
 };
 use zcoach_recording::Recording;
 
@@ -61,6 +61,10 @@ struct Row {
     participant: String,
     assisted_trials: usize,
     unassisted_trials: usize,
+    /// Segments reached alone and with assistance (eq. 3's rule for the others: the
+    /// student's worst reached score where only the assisted trials got there, left out where
+    /// they did not).
+    reach: SegmentReach,
     zpd: Ranking,
     ablation: Ranking,
     /// zpd over the segmentation's own skills (its segment labels), largest first.
@@ -125,6 +129,7 @@ pub fn run(args: ZpdArgs) -> Result<()> {
             file: file.display().to_string(),
             participant: rec.meta("session", "participant").unwrap_or("").to_string(),
             assisted_trials: assisted.len(),
+            reach: SegmentReach::of(&skills, &assisted, &unassisted),
             unassisted_trials: unassisted.len(),
             zpd: rank_channels(&skills, &gains).into(),
             ablation: rank_channels(&skills, &ablation).into(),
@@ -183,6 +188,10 @@ pub fn run(args: ZpdArgs) -> Result<()> {
                 .map(|s| format!("{} {:.3}", s.skill, s.zpd))
                 .collect();
             println!("             skills: {}", top.join(" > "));
+            println!(
+                "             segments reached: {} of {} alone, {} with assistance",
+                r.reach.alone, r.reach.segments, r.reach.assisted
+            );
         }
     }
     processed.outcome("scored")
