@@ -290,13 +290,11 @@ mod tests {
     use crate::control::Channel;
     use crate::protocol::{Stage4Mode, StageTrials};
 
-    #[test]
-    fn a_short_session_runs_every_stage_with_contiguous_ticks() {
-        let track = Track::default_circuit();
-        let car = VehicleParams::default();
-        let config = StudyConfig {
-            time_limit: 4.0,
-            practice_duration: 6.0,
+    /// One trial per stage, of `time_limit` seconds, and a practice of `practice` seconds.
+    fn one_trial_per_stage(time_limit: f64, practice: f64) -> StudyConfig {
+        StudyConfig {
+            time_limit,
+            practice_duration: practice,
             trials: StageTrials {
                 baseline: 1,
                 assisted: 1,
@@ -304,8 +302,17 @@ mod tests {
                 practice: 1,
                 evaluation: 1,
             },
-            stage4: vec![Stage4Mode::SkillSa],
             ..StudyConfig::default()
+        }
+    }
+
+    #[test]
+    fn a_short_session_runs_every_stage_with_contiguous_ticks() {
+        let track = Track::default_circuit();
+        let car = VehicleParams::default();
+        let config = StudyConfig {
+            stage4: vec![Stage4Mode::SkillSa],
+            ..one_trial_per_stage(4.0, 6.0)
         };
         let r = run_session(&track, &car, &config, "P-01", None, |_| {});
         assert_eq!(r.trials.len(), 5);
@@ -330,18 +337,7 @@ mod tests {
         use crate::drivers::learning::LearningModel;
         let track = Track::default_circuit();
         let car = VehicleParams::default();
-        let short = StudyConfig {
-            time_limit: 20.0,
-            practice_duration: 20.0,
-            trials: StageTrials {
-                baseline: 1,
-                assisted: 1,
-                unassisted: 1,
-                practice: 1,
-                evaluation: 1,
-            },
-            ..StudyConfig::default()
-        };
+        let short = one_trial_per_stage(20.0, 20.0);
         let none = StudyConfig {
             learning: LearningModel::None {},
             ..short.clone()
