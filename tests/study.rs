@@ -85,6 +85,14 @@ fn a_small_study_runs_resumes_and_its_report_follows_the_recordings() {
         })
         .collect();
     let before = report(&dir);
+    // The paper's Table II beside ours, from the data file, every metric compared.
+    let paper = before["paper"].as_array().unwrap();
+    assert_eq!(paper.len(), 7, "{before}");
+    let lap = paper.iter().find(|r| r["metric"] == "lap time").unwrap();
+    assert_eq!(lap["paper_zcoach"], -29.0);
+    // Jerk has a value in every trial (40 s trials finish no lap): ours is compared.
+    let jerk = paper.iter().find(|r| r["metric"] == "jerk").unwrap();
+    assert!(jerk["same_direction"].is_boolean(), "{jerk}");
 
     // Run again: everything is kept. A corrupt recording and an interrupted session are
     // named, moved aside (not deleted) and run again.

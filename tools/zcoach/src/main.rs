@@ -14,6 +14,7 @@ mod fft_cmd;
 mod mcap_cmd;
 mod metrics_cmd;
 mod output;
+mod paper;
 mod population_cmd;
 mod progress;
 mod recording;

@@ -92,6 +92,44 @@ fn change(r: &FileReport) -> ParticipantChange {
     ParticipantChange { condition, change }
 }
 
+/// One metric of the paper's Table II beside this study's.
+#[derive(Debug, serde::Serialize)]
+pub struct PaperComparison {
+    metric: String,
+    better: String,
+    paper_self_practice: f64,
+    paper_zcoach: f64,
+    paper_significant: bool,
+    /// Z-COACH minus self-practice, the paper's and ours.
+    paper_difference: f64,
+    ours_difference: Option<f64>,
+    /// Whether ours has the paper's sign (None when a side has no value).
+    same_direction: Option<bool>,
+}
+
+fn compare_with_paper(rows: &[zcoach_core::analysis::report::TableRow]) -> Vec<PaperComparison> {
+    crate::paper::table2()
+        .into_iter()
+        .map(|p| {
+            let ours = rows
+                .iter()
+                .find(|r| r.metric == p.metric)
+                .and_then(|r| Some(r.b.mean? - r.a.mean?));
+            let paper_difference = p.zcoach_mean - p.self_practice_mean;
+            PaperComparison {
+                same_direction: ours.map(|d| (d > 0.0) == (paper_difference > 0.0)),
+                metric: p.metric,
+                better: p.better,
+                paper_self_practice: p.self_practice_mean,
+                paper_zcoach: p.zcoach_mean,
+                paper_significant: p.significant,
+                paper_difference,
+                ours_difference: ours,
+            }
+        })
+        .collect()
+}
+
 /// How often the coach's choice matched the truth, per stage-2 condition.
 #[derive(Debug, serde::Serialize)]
 pub struct Agreement {
@@ -167,14 +205,17 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
     let agreement = truth_agreement(&skills);
     let participants = &participants;
     let rows = table(participants, SELF, COACH);
+    let paper = compare_with_paper(&rows);
     if args.format.json {
         #[derive(serde::Serialize)]
         struct Out<'a> {
             table: &'a [zcoach_core::analysis::report::TableRow],
+            paper: &'a [PaperComparison],
             skill_agreement: &'a [Agreement],
         }
         let out = Out {
             table: &rows,
+            paper: &paper,
             skill_agreement: &agreement,
         };
         println!("{}", serde_json::to_string_pretty(&out)?);
@@ -236,6 +277,38 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
                 p
             );
         }
+        println!();
+        println!(
+            "The paper's Table II beside this study (data/paper/table2.csv; Z-COACH minus \
+             self-practice, and whether it points the paper's way)"
+        );
+        println!(
+            "{:<16} {:>7} {:<8} {:>14} {:>14} {:>10} {:>10}  same direction",
+            "metric", "better", "paper", "self-practice", "Z-COACH", "paper Z-S", "ours Z-S"
+        );
+        for c in &paper {
+            println!(
+                "{:<16} {:>7} {:<8} {:>14.2} {:>14.2} {:>+10.2} {:>10}  {}",
+                c.metric,
+                c.better,
+                if c.paper_significant { "p<.05" } else { "" },
+                c.paper_self_practice,
+                c.paper_zcoach,
+                c.paper_difference,
+                c.ours_difference
+                    .map_or_else(|| "-".to_string(), |d| format!("{d:+.2}")),
+                match c.same_direction {
+                    Some(true) => "yes",
+                    Some(false) => "no",
+                    None => "-",
+                }
+            );
+        }
+        println!(
+            "  signs: every metric is stage 5 minus stage 1. Our consistency is the mean DTW \
+             distance between a stage's trials (m, lower is more consistent); the paper defines \
+             it the same way but marks it 'higher is better'."
+        );
         if !agreement.is_empty() {
             println!();
             println!(
