@@ -195,3 +195,25 @@ fn an_unknown_learning_model_or_a_bad_parameter_is_refused_before_anything_start
         );
     }
 }
+
+#[test]
+fn the_demo_runs_a_small_study_and_reports_it() {
+    let dir = scratch("demo").join("demo");
+    let o = zcoach(&["demo", "--dir", s(&dir), "--participants", "2"]);
+    let out = text(&o);
+    assert!(o.status.success(), "{out}");
+    assert!(out.contains("2 run, 0 kept"), "{out}");
+    assert!(out.contains("Table II: change from Baseline"), "{out}");
+    assert!(out.contains("The paper's Table II beside this study"), "{out}");
+    let recordings = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "mcap")
+        })
+        .count();
+    assert_eq!(recordings, 2);
+}

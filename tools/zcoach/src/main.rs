@@ -3,6 +3,7 @@
 
 mod calc_cmd;
 mod csv_input;
+mod demo_cmd;
 mod drive;
 mod dtw_cmd;
 mod each_file;
@@ -85,6 +86,8 @@ enum Command {
         #[command(subcommand)]
         command: student_cmd::StudentCommand,
     },
+    /// A small simulated study end to end with its report, in a few minutes.
+    Demo(demo_cmd::DemoArgs),
     /// Study-level results (Table II) from many recordings.
     Study {
         #[command(subcommand)]
@@ -139,6 +142,7 @@ fn main() -> ExitCode {
         Command::Zpd(args) => zpd_cmd::run(args),
         Command::Population { command } => population_cmd::run(command),
         Command::Student { command } => student_cmd::run(command),
+        Command::Demo(args) => demo_cmd::run(args),
         Command::Study { command } => study_cmd::run(command),
         Command::Export { command } => export_cmd::run(command),
         Command::Rerun(args) => rerun_cmd::run(args),

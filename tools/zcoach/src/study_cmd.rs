@@ -21,12 +21,12 @@ pub enum StudyCommand {
 #[derive(Args)]
 pub struct ReportArgs {
     #[arg(required = true)]
-    paths: Vec<PathBuf>,
+    pub(crate) paths: Vec<PathBuf>,
     /// Resampling period before DTW (s).
     #[arg(long, default_value_t = 1.0)]
-    resample: f64,
+    pub(crate) resample: f64,
     #[command(flatten)]
-    format: crate::output::Format,
+    pub(crate) format: crate::output::Format,
 }
 
 const SELF: &str = "self-practice";

@@ -36,27 +36,27 @@ pub enum Assignment {
 #[derive(Args)]
 pub struct RunArgs {
     /// Directory for the recordings (created; an existing one is resumed).
-    dir: PathBuf,
+    pub(crate) dir: PathBuf,
     /// Participants P-01 ... P-N.
     #[arg(long, default_value_t = 50)]
-    participants: usize,
+    pub(crate) participants: usize,
     /// Sessions run at once (each is its own process set).
     #[arg(long, default_value_t = 2)]
-    jobs: usize,
+    pub(crate) jobs: usize,
     /// The study file (default: the paper's protocol, seed 1, the proximal learning model).
     #[arg(long)]
-    study: Option<PathBuf>,
+    pub(crate) study: Option<PathBuf>,
     /// The study seed, instead of the study file's.
     #[arg(long)]
-    seed: Option<u64>,
+    pub(crate) seed: Option<u64>,
     #[arg(long, value_enum, default_value = "paper")]
-    assignment: Assignment,
+    pub(crate) assignment: Assignment,
     /// OpenDRIVE file of the circuit (default: the embedded Z-Park circuit).
     #[arg(long)]
-    track: Option<PathBuf>,
+    pub(crate) track: Option<PathBuf>,
     /// CompILE skills file for the coach's zpd ranking (eq. 3).
     #[arg(long)]
-    skills: Option<PathBuf>,
+    pub(crate) skills: Option<PathBuf>,
 }
 
 /// The most participants a study may have.

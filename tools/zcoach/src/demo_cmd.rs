@@ -1,0 +1,60 @@
+//! `zcoach demo`: the paper's question asked of the product in a few minutes on a fresh
+//! checkout: a small study of simulated participants through the whole protocol (the process
+//! set, one session each, two at a time), then its report (Table II beside the paper's, the
+//! coach's skill against the students' truth) and the first participant's hidden profile.
+
+use crate::output::Format;
+use crate::study_cmd::{ReportArgs, StudyCommand};
+use crate::study_run::{Assignment, RunArgs};
+use anyhow::Result;
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct DemoArgs {
+    /// Where the recordings go (resumed if it holds an earlier demo).
+    #[arg(long, default_value = "sessions/demo")]
+    dir: PathBuf,
+    /// Participants (the paper had 50; `zcoach study run` runs any number).
+    #[arg(long, default_value_t = 8)]
+    participants: usize,
+    /// Sessions at once.
+    #[arg(long, default_value_t = 2)]
+    jobs: usize,
+}
+
+pub fn run(args: DemoArgs) -> Result<()> {
+    eprintln!(
+        "zcoach demo: {} simulated participants through the paper's five stages on the \
+         embedded Z-Park circuit, {} at a time, into {} (about 4 s each on two cores)",
+        args.participants,
+        args.jobs,
+        args.dir.display()
+    );
+    crate::study_run::run(RunArgs {
+        dir: args.dir.clone(),
+        participants: args.participants,
+        jobs: args.jobs,
+        study: None,
+        seed: None,
+        assignment: Assignment::Paper,
+        track: None,
+        skills: None,
+    })?;
+    println!();
+    crate::study_cmd::run(StudyCommand::Report(ReportArgs {
+        paths: vec![args.dir.clone()],
+        resample: 1.0,
+        format: Format {
+            json: false,
+            csv: false,
+        },
+    }))?;
+    println!();
+    println!(
+        "Each participant's hidden profile: zcoach student show {}/P-01-*.mcap; the whole study: \
+         zcoach study run DIR --participants 50; a session in rerun: zcoach rerun FILE --spawn",
+        args.dir.display()
+    );
+    Ok(())
+}
