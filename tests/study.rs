@@ -204,7 +204,10 @@ fn the_demo_runs_a_small_study_and_reports_it() {
     assert!(o.status.success(), "{out}");
     assert!(out.contains("2 run, 0 kept"), "{out}");
     assert!(out.contains("Table II: change from Baseline"), "{out}");
-    assert!(out.contains("The paper's Table II beside this study"), "{out}");
+    assert!(
+        out.contains("The paper's Table II beside this study"),
+        "{out}"
+    );
     let recordings = std::fs::read_dir(&dir)
         .unwrap()
         .filter(|e| {
