@@ -37,19 +37,6 @@ pub fn agent_on(channel: Channel) -> Mode {
     Mode::Custom(a)
 }
 
-/// The channel a student is worst at (ties: steer, throttle, brake).
-pub fn weakest(profile: &StudentProfile) -> Channel {
-    let p = profile.proficiency;
-    let values = [p.steer, p.throttle, p.brake];
-    let mut best = 0;
-    for (i, v) in values.iter().enumerate() {
-        if *v < values[best] {
-            best = i;
-        }
-    }
-    Channel::ALL[best]
-}
-
 /// Drives one novice's baseline trial and the three single-channel assisted ones.
 pub fn calibrate_one(
     track: &Track,
@@ -70,7 +57,7 @@ pub fn calibrate_one(
     };
     CalibrationRow {
         profile: *profile,
-        weakest: weakest(profile),
+        weakest: profile.weakest(),
         baseline: drive(None),
         agent_on: Channel::ALL.map(|c| drive(Some(agent_on(c)))),
     }
@@ -148,9 +135,9 @@ mod tests {
             seed: 1,
             aptitude: [0.0; 3],
         };
-        assert_eq!(weakest(&profile(0.2, 0.3, 0.4)), Channel::Steer);
-        assert_eq!(weakest(&profile(0.5, 0.3, 0.4)), Channel::Throttle);
-        assert_eq!(weakest(&profile(0.5, 0.6, 0.4)), Channel::Brake);
+        assert_eq!(profile(0.2, 0.3, 0.4).weakest(), Channel::Steer);
+        assert_eq!(profile(0.5, 0.3, 0.4).weakest(), Channel::Throttle);
+        assert_eq!(profile(0.5, 0.6, 0.4).weakest(), Channel::Brake);
     }
 
     #[test]

@@ -3,6 +3,7 @@
 //! channel is the expert exactly; the learning dynamics (later) change proficiencies between
 //! trials.
 
+use crate::control::Channel;
 use crate::drivers::pilot::HumanErrors;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -49,6 +50,19 @@ pub struct StudentProfile {
 }
 
 impl StudentProfile {
+    /// The channel this student is worst at (ties: steer, throttle, brake).
+    pub fn weakest(&self) -> Channel {
+        let p = self.proficiency;
+        let values = [p.steer, p.throttle, p.brake];
+        let mut lowest = 0;
+        for (i, v) in values.iter().enumerate() {
+            if *v < values[lowest] {
+                lowest = i;
+            }
+        }
+        Channel::ALL[lowest]
+    }
+
     /// The pilot errors this student makes.
     pub fn errors(&self) -> HumanErrors {
         let p = self.proficiency;

@@ -31,6 +31,6 @@ impl Lessons {
             source.observe(alphas, off_track);
         }
         // Older ticks will get no applied command any more (held in real time): forget them.
-        self.waiting = self.waiting.split_off(&a.tick);
+        self.waiting.retain(|tick, _| *tick > a.tick);
     }
 }

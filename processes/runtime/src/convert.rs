@@ -3,7 +3,6 @@
 
 use zcoach_core::blend::{Alphas, Blend, Mode};
 use zcoach_core::control::{Channel, Controls};
-use zcoach_core::drivers::calibration::weakest;
 use zcoach_core::drivers::learning::{LearningModel, LearningStudent};
 use zcoach_core::protocol::{Condition, EndReason, Stage2Mode, Stage4Mode};
 use zcoach_core::vehicle::VehicleState;
@@ -103,7 +102,7 @@ pub fn student_truth(s: &SimState, student: &LearningStudent, practice_time: f64
             .model()
             .best_skill(profile, practice_time)
             .map_or(NO_CHANNEL, channel_code),
-        weakest: channel_code(weakest(profile)),
+        weakest: channel_code(profile.weakest()),
         reserved: [0; 5],
     }
 }

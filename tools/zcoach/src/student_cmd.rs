@@ -8,7 +8,6 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use serde::Serialize;
 use std::path::PathBuf;
-use zcoach_core::drivers::calibration::weakest;
 use zcoach_core::protocol::StudyConfig;
 use zcoach_core::session::participant_profile;
 use zcoach_recording::Recording;
@@ -97,7 +96,7 @@ fn from_study(id: &str, args: &ShowArgs) -> Result<()> {
             model: config.learning.name(),
             profile,
             rates_per_minute: rates,
-            weakest: weakest(&profile).name(),
+            weakest: profile.weakest().name(),
             best_skill: best.map(|c| c.name()),
         };
         println!("{}", serde_json::to_string_pretty(&out)?);
@@ -123,7 +122,7 @@ fn from_study(id: &str, args: &ShowArgs) -> Result<()> {
     println!(
         "  temperament {:+.2} (-1 timid, +1 over-aggressive); weakest {}; best to coach first {}",
         profile.aggression,
-        weakest(&profile).name(),
+        profile.weakest().name(),
         best.map_or("none (the model learns nothing)", |c| c.name())
     );
     Ok(())
