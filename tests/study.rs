@@ -90,6 +90,13 @@ fn a_small_study_runs_resumes_and_its_report_follows_the_recordings() {
     assert_eq!(paper.len(), 7, "{before}");
     let lap = paper.iter().find(|r| r["metric"] == "lap time").unwrap();
     assert_eq!(lap["paper_zcoach"], -29.0);
+    // Learning curves: every participant in every measured stage (1, 2, 3, 5) once.
+    let curves = before["learning_curves"].as_array().unwrap();
+    let counted: u64 = curves
+        .iter()
+        .map(|c| c["participants"].as_u64().unwrap())
+        .sum();
+    assert_eq!(counted, 4 * 4, "{curves:?}");
     // Jerk has a value in every trial (40 s trials finish no lap): ours is compared.
     let jerk = paper.iter().find(|r| r["metric"] == "jerk").unwrap();
     assert!(jerk["same_direction"].is_boolean(), "{jerk}");

@@ -92,6 +92,54 @@ fn change(r: &FileReport) -> ParticipantChange {
     ParticipantChange { condition, change }
 }
 
+/// A participant's mean progress and mean completed lap time per stage (practice excluded).
+type StageMeans = BTreeMap<u8, (f64, Option<f64>)>;
+
+fn stage_means(r: &FileReport) -> StageMeans {
+    let mut by: BTreeMap<u8, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    for t in &r.trials {
+        let e = by.entry(t.stage).or_default();
+        e.0.push(t.metrics.progress);
+        e.1.extend(t.metrics.lap_time);
+    }
+    by.into_iter()
+        .map(|(stage, (p, l))| (stage, (mean(&p).unwrap_or(0.0), mean(&l))))
+        .collect()
+}
+
+/// One point of a learning curve: a stage of one stage-4 condition.
+#[derive(Debug, serde::Serialize)]
+pub struct CurvePoint {
+    condition: String,
+    stage: u8,
+    participants: usize,
+    progress: f64,
+    /// Mean over the participants with a completed lap in the stage.
+    lap_time: Option<f64>,
+    lap_n: usize,
+}
+
+fn learning_curves(rows: &[(String, StageMeans)]) -> Vec<CurvePoint> {
+    let mut by: BTreeMap<(String, u8), (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    for (condition, stages) in rows {
+        for (stage, (progress, lap)) in stages {
+            let e = by.entry((condition.clone(), *stage)).or_default();
+            e.0.push(*progress);
+            e.1.extend(*lap);
+        }
+    }
+    by.into_iter()
+        .map(|((condition, stage), (p, l))| CurvePoint {
+            condition,
+            stage,
+            participants: p.len(),
+            progress: mean(&p).unwrap_or(0.0),
+            lap_time: mean(&l),
+            lap_n: l.len(),
+        })
+        .collect()
+}
+
 /// One metric of the paper's Table II beside this study's.
 #[derive(Debug, serde::Serialize)]
 pub struct PaperComparison {
@@ -192,16 +240,23 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
     let processed = crate::each_file::each_file(&list, "measuring", |f| {
         report(f, args.resample, None).map(|r| {
             let stage2 = r.condition.split('/').next().unwrap_or("").to_string();
-            (change(&r), r.skill.map(|s| (stage2, s)))
+            (change(&r), r.skill.map(|s| (stage2, s)), stage_means(&r))
         })
     });
     let participants: Vec<ParticipantChange> =
-        processed.done.iter().map(|(c, _)| c.clone()).collect();
+        processed.done.iter().map(|(c, _, _)| c.clone()).collect();
     let skills: Vec<(String, SkillAgainstTruth)> = processed
         .done
         .iter()
-        .filter_map(|(_, s)| s.clone())
+        .filter_map(|(_, s, _)| s.clone())
         .collect();
+    let curves = learning_curves(
+        &processed
+            .done
+            .iter()
+            .map(|(c, _, m)| (c.condition.clone(), m.clone()))
+            .collect::<Vec<_>>(),
+    );
     let agreement = truth_agreement(&skills);
     let participants = &participants;
     let rows = table(participants, SELF, COACH);
@@ -212,11 +267,13 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
             table: &'a [zcoach_core::analysis::report::TableRow],
             paper: &'a [PaperComparison],
             skill_agreement: &'a [Agreement],
+            learning_curves: &'a [CurvePoint],
         }
         let out = Out {
             table: &rows,
             paper: &paper,
             skill_agreement: &agreement,
+            learning_curves: &curves,
         };
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else if args.format.csv {
@@ -309,6 +366,26 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
              distance between a stage's trials (m, lower is more consistent); the paper defines \
              it the same way but marks it 'higher is better'."
         );
+        println!();
+        println!(
+            "Learning curves: per stage and stage-4 condition, the mean over participants of \
+             their trials' progress and of their completed laps"
+        );
+        println!(
+            "{:<14} {:>5} {:>5} {:>9} {:>13}",
+            "condition", "stage", "n", "progress", "lap time (s)"
+        );
+        for c in &curves {
+            println!(
+                "{:<14} {:>5} {:>5} {:>9.3} {:>13}",
+                c.condition,
+                c.stage,
+                c.participants,
+                c.progress,
+                c.lap_time
+                    .map_or_else(|| "-".to_string(), |t| format!("{t:.1} (n={})", c.lap_n))
+            );
+        }
         if !agreement.is_empty() {
             println!();
             println!(
