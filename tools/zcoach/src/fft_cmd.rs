@@ -37,11 +37,26 @@ struct Group {
     rmse_to_expert: f64,
 }
 
+/// Stage 1 against stage 5 for one stage-4 condition: did practice bring the steering
+/// spectrum closer to the expert's (the paper's Fig. 3), measured from where the group began,
+/// so that groups that differed before practice are not mistaken for an effect.
+#[derive(Serialize)]
+struct Change {
+    /// The stage-4 condition (`self-practice`, `skill-sa`).
+    practice: String,
+    participants_trials: [usize; 2],
+    rmse_stage1: f64,
+    rmse_stage5: f64,
+    /// Stage 5 minus stage 1 (negative: closer to the expert).
+    change: f64,
+}
+
 #[derive(Serialize)]
 struct Report {
     frequency: Vec<f64>,
     expert: Vec<f64>,
     groups: Vec<Group>,
+    changes: Vec<Change>,
 }
 
 /// A spectrum's amplitude at `f` by linear interpolation (0 beyond its last bin).
@@ -76,6 +91,7 @@ pub fn run(args: FftArgs) -> Result<()> {
         .collect();
     let on_grid = |s: &Spectrum| grid.iter().map(|&f| at(s, f)).collect::<Vec<f64>>();
     let mut groups: BTreeMap<(String, u8), Vec<Vec<f64>>> = BTreeMap::new();
+    let mut by_practice: BTreeMap<(String, u8), Vec<Vec<f64>>> = BTreeMap::new();
     let mut expert_rows = Vec::new();
     let processed = crate::each_file::each_file(&args.files, "spectra", |file| {
         let rec = Recording::read(file)?;
@@ -104,16 +120,40 @@ pub fn run(args: FftArgs) -> Result<()> {
             if cmd.practice == 1 {
                 continue;
             }
-            let s = amplitude_spectrum(&steer, world.period);
+            let s = on_grid(&amplitude_spectrum(&steer, world.period));
+            if matches!(cmd.stage, 1 | 5) {
+                let practice = condition.rsplit('/').next().unwrap_or("").to_string();
+                by_practice
+                    .entry((practice, cmd.stage))
+                    .or_default()
+                    .push(s.clone());
+            }
             groups
                 .entry((condition.clone(), cmd.stage))
                 .or_default()
-                .push(on_grid(&s));
+                .push(s);
         }
         Ok(())
     });
     let expert = mean(&expert_rows);
+    let changes = by_practice
+        .iter()
+        .filter(|((_, stage), _)| *stage == 1)
+        .filter_map(|((practice, _), first)| {
+            let last = by_practice.get(&(practice.clone(), 5))?;
+            let rmse_stage1 = rmse(&mean(first), &expert)?;
+            let rmse_stage5 = rmse(&mean(last), &expert)?;
+            Some(Change {
+                practice: practice.clone(),
+                participants_trials: [first.len(), last.len()],
+                rmse_stage1,
+                rmse_stage5,
+                change: rmse_stage5 - rmse_stage1,
+            })
+        })
+        .collect();
     let report = Report {
+        changes,
         groups: groups
             .into_iter()
             .map(|((condition, stage), rows)| {
@@ -174,6 +214,21 @@ pub fn run(args: FftArgs) -> Result<()> {
                 "  {:<26} {:>5}  {:>6}  {:.5}  {:.2}",
                 g.condition, g.stage, g.trials, g.rmse_to_expert, peak
             );
+        }
+        if !report.changes.is_empty() {
+            println!("RMSE to the expert's spectrum, stage 1 to stage 5, per stage-4 condition");
+            println!("  practice         trials (1 / 5)  stage 1   stage 5   change");
+            for c in &report.changes {
+                println!(
+                    "  {:<16} {:>6} / {:<6}  {:.5}   {:.5}   {:+.5}",
+                    c.practice,
+                    c.participants_trials[0],
+                    c.participants_trials[1],
+                    c.rmse_stage1,
+                    c.rmse_stage5,
+                    c.change
+                );
+            }
         }
     }
     processed.outcome("read")

@@ -258,6 +258,15 @@ fn fft_of_the_sample_puts_strong_assistance_closest_to_the_expert() {
         rmse(2),
         rmse(1)
     );
+    // The change from stage 1 to stage 5 per stage-4 condition: the sample's SkillSA, from
+    // the same spectra as the groups.
+    let changes = v["changes"].as_array().unwrap();
+    assert_eq!(changes.len(), 1, "{changes:?}");
+    let c = &changes[0];
+    assert_eq!(c["practice"], "skill-sa");
+    assert_eq!(c["rmse_stage1"].as_f64().unwrap(), rmse(1));
+    assert_eq!(c["rmse_stage5"].as_f64().unwrap(), rmse(5));
+    assert!((c["change"].as_f64().unwrap() - (rmse(5) - rmse(1))).abs() < 1e-15);
 }
 
 /// Bad recordings beside the sample: cut short, corrupt chunks, no sim/state channel, a
