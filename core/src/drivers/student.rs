@@ -199,6 +199,23 @@ mod tests {
     }
 
     #[test]
+    fn the_weakest_channel_is_the_lowest_proficiency() {
+        let profile = |steer, throttle, brake| StudentProfile {
+            proficiency: Proficiency {
+                steer,
+                throttle,
+                brake,
+            },
+            aggression: 0.0,
+            seed: 1,
+            aptitude: [0.0; 3],
+        };
+        assert_eq!(profile(0.2, 0.3, 0.4).weakest(), Channel::Steer);
+        assert_eq!(profile(0.5, 0.3, 0.4).weakest(), Channel::Throttle);
+        assert_eq!(profile(0.5, 0.6, 0.4).weakest(), Channel::Brake);
+    }
+
+    #[test]
     fn population_is_seeded_and_varied() {
         let a = Population::novices(7, 20);
         assert_eq!(a, Population::novices(7, 20));

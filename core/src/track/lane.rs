@@ -8,6 +8,7 @@ use super::opendrive::parse::{LaneSection, Road};
 const PAVED_VERGE: [&str; 3] = ["shoulder", "border", "curb"];
 
 /// The driving lane's edges and paved verges at one road station, in road coordinates (t).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct LaneCut {
     pub t_lo: f64,
     pub t_hi: f64,

@@ -10,12 +10,11 @@ mod lane;
 pub mod opendrive;
 pub mod path;
 mod sampling;
+use sampling::LaneSample;
 
 use crate::geom::Vec2;
-use lane::lane_cut;
 pub use opendrive::TrackError;
 use opendrive::chain::{LoopStep, closed_loop};
-use opendrive::geometry::RefSample;
 use opendrive::parse::{OpenDrive, Road};
 pub use path::{Path, PathPose, Projection};
 use serde::Serialize;
@@ -163,8 +162,8 @@ impl Track {
             // Where two roads meet, their end samples are the same point: keep the new road's.
             let previous_end = previous.and_then(|_| cols.pop());
             let first_new = cols.points.len();
-            for rs in &samples {
-                push_sample(source, road, rs, step.reversed, base, &mut cols)?;
+            for sample in &samples {
+                push_sample(road, sample, step.reversed, base, &mut cols);
             }
             if let (Some(prev), Some(end)) = (previous, previous_end) {
                 let gap = (cols.points[first_new] - end).norm();
@@ -358,15 +357,8 @@ impl Columns {
     }
 }
 
-fn push_sample(
-    source: &str,
-    road: &Road,
-    rs: &RefSample,
-    reversed: bool,
-    base: f64,
-    cols: &mut Columns,
-) -> Result<(), TrackError> {
-    let cut = lane_cut(source, road, rs.s)?;
+fn push_sample(road: &Road, sample: &LaneSample, reversed: bool, base: f64, cols: &mut Columns) {
+    let (rs, cut) = (&sample.reference, &sample.cut);
     let t_centre = 0.5 * (cut.t_lo + cut.t_hi);
     let (sin_h, cos_h) = rs.hdg.sin_cos();
     let point = Vec2::new(rs.x - t_centre * sin_h, rs.y + t_centre * cos_h);
@@ -390,5 +382,4 @@ fn push_sample(
     cols.verge_right.push(verge_right);
     cols.elevation.push(road.elevation.value(rs.s));
     cols.grade.push(sign * road.elevation.slope(rs.s));
-    Ok(())
 }

@@ -20,9 +20,29 @@ const PIECE_TOLERANCE: f64 = 0.003;
 /// Most halvings of one half-metre piece (down to 0.5 mm).
 const MAX_SPLITS: u32 = 10;
 
-/// The road's reference line from its plan view, checked for continuity and coverage.
-pub(super) fn lane_samples(source: &str, road: &Road) -> Result<Vec<RefSample>, TrackError> {
-    let mut out: Vec<RefSample> = Vec::with_capacity((road.length / SAMPLE_STEP) as usize + 8);
+/// A sample of the reference line with the lane across it there.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct LaneSample {
+    pub reference: RefSample,
+    pub cut: LaneCut,
+    points: LanePoints,
+}
+
+impl LaneSample {
+    fn at(source: &str, road: &Road, reference: RefSample) -> Result<Self, TrackError> {
+        let cut = lane_cut(source, road, reference.s)?;
+        Ok(LaneSample {
+            reference,
+            cut,
+            points: lane_points(&reference, &cut),
+        })
+    }
+}
+
+/// The road's reference line from its plan view with the lane at every sample, checked for
+/// continuity and coverage.
+pub(super) fn lane_samples(source: &str, road: &Road) -> Result<Vec<LaneSample>, TrackError> {
+    let mut out: Vec<LaneSample> = Vec::with_capacity((road.length / SAMPLE_STEP) as usize + 8);
     let mut covered = 0.0;
     let mut coarse = Vec::new();
     for g in &road.geometries {
@@ -30,13 +50,16 @@ pub(super) fn lane_samples(source: &str, road: &Road) -> Result<Vec<RefSample>, 
         let sampler = g.sampler();
         coarse.clear();
         sampler.uniform_into(SAMPLE_STEP, &mut coarse);
-        out.push(coarse[0]);
-        for pair in coarse.windows(2) {
-            refine_into(source, road, &sampler, pair[0], pair[1], 0, &mut out)?;
+        let mut a = LaneSample::at(source, road, coarse[0])?;
+        out.push(a);
+        for &next in &coarse[1..] {
+            let b = LaneSample::at(source, road, next)?;
+            refine_into(source, road, &sampler, &a, &b, 0, &mut out)?;
+            a = b;
         }
         if start > 0 {
-            let gap = ((out[start].x - out[start - 1].x).hypot(out[start].y - out[start - 1].y))
-                .max((out[start].s - out[start - 1].s).abs());
+            let (first, last) = (out[start].reference, out[start - 1].reference);
+            let gap = ((first.x - last.x).hypot(first.y - last.y)).max((first.s - last.s).abs());
             if gap > JOIN_TOLERANCE {
                 return Err(TrackError::new(
                     source,
@@ -51,7 +74,7 @@ pub(super) fn lane_samples(source: &str, road: &Road) -> Result<Vec<RefSample>, 
         }
         covered = g.s0 + g.length;
     }
-    if let Some(bad) = out.iter().find(|r| {
+    if let Some(bad) = out.iter().map(|l| &l.reference).find(|r| {
         !(r.x.is_finite() && r.y.is_finite() && r.hdg.is_finite() && r.curvature.is_finite())
     }) {
         return Err(TrackError::new(
@@ -77,38 +100,40 @@ pub(super) fn lane_samples(source: &str, road: &Road) -> Result<Vec<RefSample>, 
 }
 
 /// Appends the samples after `a` up to and including `b`, splitting the piece while it is
-/// farther than [`PIECE_TOLERANCE`] from the lane.
+/// farther than [`PIECE_TOLERANCE`] from the lane. Each probe is evaluated once: the middle
+/// one becomes the split point.
 fn refine_into(
     source: &str,
     road: &Road,
     sampler: &GeometrySampler<'_>,
-    a: RefSample,
-    b: RefSample,
+    a: &LaneSample,
+    b: &LaneSample,
     splits: u32,
-    out: &mut Vec<RefSample>,
+    out: &mut Vec<LaneSample>,
 ) -> Result<(), TrackError> {
-    let finite = |r: &RefSample| r.x.is_finite() && r.y.is_finite() && r.hdg.is_finite();
-    if splits < MAX_SPLITS && finite(&a) && finite(&b) {
-        let ends = (lane_points(&a, &lane_cut(source, road, a.s)?), {
-            lane_points(&b, &lane_cut(source, road, b.s)?)
-        });
-        let mut worst: f64 = 0.0;
-        for u in [0.25, 0.5, 0.75] {
-            let exact = sampler.at(&a, a.s + u * (b.s - a.s));
-            let truth = lane_points(&exact, &lane_cut(source, road, exact.s)?);
-            worst = worst.max(piece_error(&ends.0, &ends.1, u, &truth));
+    if splits < MAX_SPLITS {
+        let (s0, s1) = (a.reference.s, b.reference.s);
+        let probe =
+            |u: f64| LaneSample::at(source, road, sampler.at(&a.reference, s0 + u * (s1 - s0)));
+        let mid = probe(0.5)?;
+        let mut worst = piece_error(&a.points, &b.points, 0.5, &mid.points);
+        for u in [0.25, 0.75] {
+            if worst > PIECE_TOLERANCE {
+                break;
+            }
+            worst = worst.max(piece_error(&a.points, &b.points, u, &probe(u)?.points));
         }
         if worst > PIECE_TOLERANCE {
-            let mid = sampler.at(&a, 0.5 * (a.s + b.s));
-            refine_into(source, road, sampler, a, mid, splits + 1, out)?;
-            return refine_into(source, road, sampler, mid, b, splits + 1, out);
+            refine_into(source, road, sampler, a, &mid, splits + 1, out)?;
+            return refine_into(source, road, sampler, &mid, b, splits + 1, out);
         }
     }
-    out.push(b);
+    out.push(*b);
     Ok(())
 }
 
 /// The lane centre, its left normal and the half width at a sample.
+#[derive(Debug, Clone, Copy)]
 struct LanePoints {
     centre: Vec2,
     normal: Vec2,

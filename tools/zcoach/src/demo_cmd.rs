@@ -26,7 +26,7 @@ pub struct DemoArgs {
 pub fn run(args: DemoArgs) -> Result<()> {
     eprintln!(
         "zcoach demo: {} simulated participants through the paper's five stages on the \
-         embedded Z-Park circuit, {} at a time, into {} (about 4 s each on two cores)",
+         embedded Z-Park circuit, {} at a time, into {}",
         args.participants,
         args.jobs,
         args.dir.display()

@@ -12,6 +12,7 @@ mod expert_laps;
 mod export_cmd;
 mod feedback_cmd;
 mod fft_cmd;
+mod jobs;
 mod mcap_cmd;
 mod metrics_cmd;
 mod output;

@@ -95,31 +95,13 @@ fn calibrate(args: CalibrateArgs) -> Result<()> {
         .map(|i| format!("P-{i:02}"))
         .collect();
     let bar = crate::progress::bar(ids.len() as u64, "participants");
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut rows: Vec<(String, CalibrationRow)> = std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..args.jobs.min(ids.len()))
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut mine = Vec::new();
-                    loop {
-                        let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(id) = ids.get(k) else { break };
-                        let profile = participant_profile(&config, id);
-                        let row = calibrate_one(&track, &car, &plan, &demos, &profile, &trial);
-                        bar.inc(1);
-                        mine.push((id.clone(), row));
-                    }
-                    mine
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .flat_map(|w| w.join().expect("a calibration worker panicked"))
-            .collect()
-    });
+    let rows: Vec<(String, CalibrationRow)> = crate::jobs::in_order(args.jobs, &ids, |id| {
+        let profile = participant_profile(&config, id);
+        let row = calibrate_one(&track, &car, &plan, &demos, &profile, &trial);
+        bar.inc(1);
+        (id.clone(), row)
+    })?;
     bar.finish_and_clear();
-    rows.sort_by(|a, b| a.0.cmp(&b.0));
     let only: Vec<CalibrationRow> = rows.iter().map(|(_, r)| r.clone()).collect();
     let summary = Calibration::of(&only, expert_lap);
     if args.format.json {

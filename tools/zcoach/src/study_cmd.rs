@@ -258,8 +258,7 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
             .collect::<Vec<_>>(),
     );
     let agreement = truth_agreement(&skills);
-    let participants = &participants;
-    let rows = table(participants, SELF, COACH);
+    let rows = table(&participants, SELF, COACH);
     let paper = compare_with_paper(&rows);
     if args.format.json {
         #[derive(serde::Serialize)]

@@ -17,8 +17,6 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 use zcoach_core::protocol::{Stage2Mode, StudyConfig};
 use zcoach_recording::Recording;
@@ -111,31 +109,20 @@ pub fn run(args: RunArgs) -> Result<()> {
     let ids: Vec<usize> = (1..=args.participants).collect();
     let started = Instant::now();
     let bar = crate::progress::bar(ids.len() as u64, "participants");
-    let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<(usize, Done)>> = Mutex::new(Vec::new());
-    std::thread::scope(|scope| {
-        for _ in 0..args.jobs.min(ids.len()) {
-            scope.spawn(|| {
-                loop {
-                    let k = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(&i) = ids.get(k) else { break };
-                    let group = if args.assignment == Assignment::Paper && i > MODELLING_GROUP {
-                        &groups[1]
-                    } else {
-                        &groups[0]
-                    };
-                    let done = participant(&args, &supervisor, &prefix, i, group);
-                    if let Done::Failed(why) = &done {
-                        bar.println(format!("P-{i:02}: {why}"));
-                    }
-                    bar.inc(1);
-                    results.lock().expect("no panic holds it").push((i, done));
-                }
-            });
+    let results = crate::jobs::in_order(args.jobs, &ids, |&i| {
+        let group = if args.assignment == Assignment::Paper && i > MODELLING_GROUP {
+            &groups[1]
+        } else {
+            &groups[0]
+        };
+        let done = participant(&args, &supervisor, &prefix, i, group);
+        if let Done::Failed(why) = &done {
+            bar.println(format!("P-{i:02}: {why}"));
         }
-    });
+        bar.inc(1);
+        (i, done)
+    })?;
     bar.finish_and_clear();
-    let results = results.into_inner().expect("no panic holds it");
     let count = |f: fn(&Done) -> bool| results.iter().filter(|(_, d)| f(d)).count();
     let failed = count(|d| matches!(d, Done::Failed(_)));
     eprintln!(

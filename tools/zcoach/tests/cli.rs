@@ -437,3 +437,43 @@ fn rerun_save_never_overwrites_a_file() {
     assert!(fresh.exists() && !dir.join("fresh.rrd.partial").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn population_calibrate_drives_each_participant_alone_and_with_one_channel_assisted() {
+    let v = json(&zcoach(&[
+        "population",
+        "calibrate",
+        "--participants",
+        "3",
+        "--jobs",
+        "2",
+        "--json",
+    ]));
+    let s = &v["summary"];
+    assert_eq!(s["baseline"]["participants"], 3);
+    assert_eq!(s["agent_on"].as_array().unwrap().len(), 3);
+    let shares: f64 = s["weakest_share"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .sum();
+    assert!((shares - 1.0).abs() < 1e-12, "{s}");
+    // In participant order whatever thread drove them, each the study's own profile.
+    let ids: Vec<&str> = v["participants"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p[0].as_str().unwrap())
+        .collect();
+    assert_eq!(ids, ["P-01", "P-02", "P-03"]);
+    let shown = json(&zcoach(&[
+        "student",
+        "show",
+        "--participant",
+        "P-02",
+        "--json",
+    ]));
+    assert_eq!(v["participants"][1][1]["profile"], shown["profile"]);
+    assert!(s["expert_lap_time"].as_f64().unwrap() > 90.0);
+}
