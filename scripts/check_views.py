@@ -14,9 +14,11 @@ MIN_VIEWPORT_SHARE of it standing out from the background; the derived viz/ chan
 it draw). Exits non-zero naming each view that does not, and when the viewer cannot be
 started.
 
-usage: check_views.py ZCOACH_BINARY RECORDING.mcap [--keep DIR] [--rrd FILE.rrd]
+usage: check_views.py ZCOACH_BINARY RECORDING.mcap [--keep DIR] [--rrd FILE.rrd] [--min-views N]
   --keep DIR  also write the screenshots (viewer.png and one PNG per view) to DIR
-  --rrd FILE  check an .rrd made before (by an older zcoach, say) instead
+  --rrd FILE  check an .rrd made before (by an older zcoach, or `zcoach study report --rrd`)
+              instead; the MCAP is then not opened directly
+  --min-views N  the blueprint must have N views (8, zcoach rerun's; 4 for a study report)
 """
 
 import argparse
@@ -223,6 +225,8 @@ def main():
     ap.add_argument("recording")
     ap.add_argument("--keep")
     ap.add_argument("--rrd", help="check this .rrd instead of one made from the recording")
+    ap.add_argument("--min-views", type=int, default=8,
+                    help="views the blueprint must have (zcoach rerun's: 8; study report's: 4)")
     args = ap.parse_args()
     for tool in ["Xvfb", "rerun"]:
         if shutil.which(tool) is None:
@@ -241,7 +245,7 @@ def main():
         # The mirror transforms of /map and /spectra stay (they draw nothing), so that the
         # empty file still has a recording for the blueprint to lay out.
         entities = data_entities(full)
-        kept = [e for e in ["/map", "/spectra"] if e in entities] or entities[:1]
+        kept = [e for e in ["/map", "/spectra", "/about"] if e in entities] or entities[:1]
         drop = []
         for e in entities:
             if e not in kept:
@@ -253,7 +257,7 @@ def main():
             print(f"check_views: the empty recording still holds {left}", file=sys.stderr)
             return 1
         views = views_of(full)
-        if len(views) < 8:
+        if len(views) < args.min_views:
             print(f"check_views: {len(views)} views found in the blueprint: {views}", file=sys.stderr)
             return 1
         with_data = photograph(full, views, d, "full")

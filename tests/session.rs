@@ -334,6 +334,41 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
         Some(skill.name())
     );
 
+    // Table II's inputs per trial, as `zcoach study power` takes them from the headless
+    // session, equal what `zcoach metrics` takes from the recorded `sim/state` messages.
+    let period = VehicleParams::default().control_period;
+    for (k, _) in headless.trials.iter().enumerate() {
+        let from_session = headless.trial_samples(k, period);
+        let states: Vec<_> = rec.states.iter().filter(|s| s.trial == k as u32).collect();
+        assert_eq!(from_session.time.len(), states.len(), "trial {k}: ticks");
+        let last = states.last().unwrap();
+        assert_eq!(from_session.progress, last.progress, "trial {k}: progress");
+        assert_eq!(
+            from_session.lap_time,
+            states
+                .iter()
+                .find(|s| s.lap_completed == 1)
+                .map(|s| s.lap_time),
+            "trial {k}: lap time"
+        );
+        assert_eq!(
+            from_session.lane_invasions,
+            states.iter().map(|s| s.lane_invasion as u32).sum::<u32>(),
+            "trial {k}: lane invasions"
+        );
+        for (i, s) in states.iter().enumerate() {
+            assert_eq!(from_session.time[i], s.run_tick as f64 * period);
+            assert_eq!(
+                (from_session.position[i].x, from_session.position[i].y),
+                (s.x, s.y)
+            );
+            assert_eq!(
+                (from_session.accel[i].x, from_session.accel[i].y),
+                (s.ax, s.ay)
+            );
+        }
+    }
+
     // The truth: one hidden profile per run, and at every trial's start the profile the
     // headless session's student had, bit for bit, with the model's rates and best skill.
     let runs: u32 = headless.trials.iter().map(|t| t.resets + 1).sum();
@@ -599,16 +634,31 @@ fn a_small_study_gives_table_two_and_reports_a_bad_recording() {
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = report["table"].as_array().unwrap();
     assert_eq!(rows.len(), 7, "the seven metrics of Table II");
-    // Every participant of the study is a simulated one with a SkillSA choice or none: the
-    // agreement counts only those whose coach chose a skill.
-    let agreement = report["skill_agreement"].as_array().unwrap();
-    let counted: u64 = agreement.iter().map(|a| a["n"].as_u64().unwrap()).sum();
-    assert!(counted <= 8, "{agreement:?}");
     let jerk = rows.iter().find(|r| r["metric"] == "jerk").unwrap();
     let (na, nb) = (
         jerk["a"]["n"].as_u64().unwrap(),
         jerk["b"]["n"].as_u64().unwrap(),
     );
+    // The Fig. 4 analogue: the coach's choice counts the SkillSA participants (the only ones
+    // it chose for); the constant ablation and the weakest channel count all eight, and
+    // exactly one constant is every participant's best skill.
+    let agreement = report["skill_agreement"].as_array().unwrap();
+    let row = |name: &str| {
+        agreement
+            .iter()
+            .find(|a| a["chooser"] == name)
+            .unwrap_or_else(|| panic!("no row {name}: {agreement:?}"))
+    };
+    assert_eq!(row("coach (strong-sa)")["n"].as_u64(), Some(nb));
+    let constants = ["always steer", "always throttle", "always brake"];
+    for name in constants.into_iter().chain(["weakest channel"]) {
+        assert_eq!(row(name)["n"], 8, "{name}");
+    }
+    let best: u64 = constants
+        .iter()
+        .map(|c| row(c)["best"].as_u64().unwrap())
+        .sum();
+    assert_eq!(best, 8, "{agreement:?}");
     assert_eq!(na + nb, 8, "every good recording counted once");
     assert!(na >= 2 && nb >= 2, "both conditions drawn: {na} / {nb}");
     let p = jerk["p"].as_f64().unwrap();

@@ -85,6 +85,49 @@ fn a_small_study_runs_resumes_and_its_report_follows_the_recordings() {
         })
         .collect();
     let before = report(&dir);
+    // `--rrd`: the report as a rerun recording (CI renders its views); never over a file.
+    let rrd = scratch.join("report.rrd");
+    let o = zcoach(&["study", "report", s(&dir), "--rrd", s(&rrd)]);
+    assert!(o.status.success(), "{}", text(&o));
+    let written = std::fs::read(&rrd).unwrap();
+    assert!(written.len() > 1000, "{} bytes", written.len());
+    let o = zcoach(&["study", "report", s(&dir), "--rrd", s(&rrd)]);
+    assert!(!o.status.success() && text(&o).contains("refusing to overwrite"));
+    assert_eq!(
+        std::fs::read(&rrd).unwrap(),
+        written,
+        "the first file is kept"
+    );
+    // `study power` runs the same participants in one process: one study of these four is
+    // the table the report computed from the process set's recordings, value for value.
+    let o = zcoach(&[
+        "study",
+        "power",
+        "--studies",
+        "1",
+        "--sizes",
+        "4",
+        "--models",
+        "proximal",
+        "--study",
+        s(&study),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let power: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let in_process = power[0]["per_study"][0].as_array().unwrap();
+    let table = before["table"].as_array().unwrap();
+    assert_eq!(in_process.len(), table.len(), "{power}");
+    for (p, t) in in_process.iter().zip(table) {
+        assert_eq!(p["metric"], t["metric"]);
+        assert_eq!(p["self_practice"], t["a"]["mean"], "{}", t["metric"]);
+        assert_eq!(p["zcoach"], t["b"]["mean"], "{}", t["metric"]);
+        assert_eq!(p["p_bonferroni"], t["p_bonferroni"], "{}", t["metric"]);
+    }
+    assert!(
+        table.iter().any(|t| t["a"]["mean"].is_number()),
+        "the comparison compared values: {before}"
+    );
     // The paper's Table II beside ours, from the data file, every metric compared.
     let paper = before["paper"].as_array().unwrap();
     assert_eq!(paper.len(), 7, "{before}");
@@ -226,4 +269,67 @@ fn the_demo_runs_a_small_study_and_reports_it() {
         })
         .count();
     assert_eq!(recordings, 2);
+}
+
+#[test]
+fn study_power_repeats_studies_reproducibly_and_refuses_bad_arguments() {
+    let scratch = scratch("study-power");
+    let study = small_study(&scratch, "");
+    let args = [
+        "study",
+        "power",
+        "--studies",
+        "2",
+        "--sizes",
+        "3,4",
+        "--models",
+        "none,practice",
+        "--study",
+        s(&study),
+        "--json",
+    ];
+    let o = zcoach(&args);
+    assert!(o.status.success(), "{}", text(&o));
+    let rows: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    // Two models by two sizes, each over the two studies, every Table II metric counted.
+    assert_eq!(rows.len(), 4, "{rows:?}");
+    for r in rows {
+        assert_eq!(r["studies"], 2);
+        assert_eq!(r["per_study"].as_array().unwrap().len(), 2);
+        assert_eq!(r["significant"].as_object().unwrap().len(), 7, "{r}");
+        for (metric, k) in r["significant"].as_object().unwrap() {
+            assert!(k.as_u64().unwrap() <= r["tested"][metric].as_u64().unwrap());
+        }
+    }
+    // Nobody learns under `none`: there is no best skill to agree with.
+    assert_eq!(rows[0]["model"], "none");
+    assert_eq!(rows[0]["skill_n"], 0);
+    assert!(rows[2]["skill_n"].as_u64().unwrap() > 0, "{}", rows[2]);
+    // The larger size contains the smaller: N = 4 differs from N = 3 by one participant.
+    assert_ne!(rows[0]["per_study"], rows[1]["per_study"]);
+    // Seeded: the same command gives the same bytes; another seed another population.
+    assert_eq!(zcoach(&args).stdout, o.stdout);
+    let mut other = args.to_vec();
+    other.extend(["--seed", "9"]);
+    assert_ne!(zcoach(&other).stdout, o.stdout);
+    // The text table names every model and size.
+    let t = zcoach(&args[..args.len() - 1]);
+    let out = text(&t);
+    assert!(t.status.success(), "{out}");
+    assert!(
+        out.contains("false positives") || out.contains("Repeated studies"),
+        "{out}"
+    );
+    for bad in [
+        vec!["--models", "osmosis"],
+        vec!["--sizes", "1"],
+        vec!["--studies", "0"],
+    ] {
+        let mut a = vec!["study", "power", "--study", s(&study)];
+        a.extend(bad.iter().copied());
+        let o = zcoach(&a);
+        assert!(!o.status.success(), "{bad:?} accepted");
+        assert!(text(&o).contains(bad[0]), "{bad:?}: {}", text(&o));
+    }
 }

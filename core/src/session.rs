@@ -7,12 +7,14 @@
 //! input and SA processes call, so both sides start from identical drivers.
 
 use crate::agent::{Agent, AgentParams, Demonstration};
+use crate::analysis::metrics::TrialSamples;
 use crate::blend::{Alphas, Blend};
 use crate::control::Controls;
 use crate::drivers::Driver;
 use crate::drivers::learning::LearningStudent;
 use crate::drivers::pilot::Pilot;
 use crate::drivers::student::{Population, StudentProfile};
+use crate::events::TickEvents;
 use crate::expert::{RacePlan, demonstrations};
 use crate::feedback::reference::ExpertReference;
 use crate::feedback::virtual_coach::{CoachParams, VirtualCoach};
@@ -120,6 +122,10 @@ pub struct TickRecord {
     pub applied: Controls,
     pub alphas: Alphas,
     pub forced_student: bool,
+    /// What the sim detected on reaching `state` (lap, lane invasion, off track).
+    pub events: TickEvents,
+    /// Lap fraction covered in this run, 1 at the tick a lap completes (as `sim/state`).
+    pub progress: f64,
 }
 
 /// How a trial ended.
@@ -145,6 +151,36 @@ pub struct SessionRecord {
     pub skill_from_file: bool,
     pub trials: Vec<TrialOutcome>,
     pub ticks: Vec<TickRecord>,
+}
+
+impl SessionRecord {
+    /// The ticks of trial `index` (its place in `trials`).
+    pub fn trial_ticks(&self, index: usize) -> &[TickRecord] {
+        let t = &self.trials[index];
+        let first = self.ticks.partition_point(|r| r.tick < t.first_tick);
+        let end = self.ticks.partition_point(|r| r.tick <= t.last_tick);
+        &self.ticks[first..end]
+    }
+
+    /// What Table II's metrics are computed from for trial `index`, exactly as `zcoach
+    /// metrics` takes it from the trial's `sim/state` messages.
+    pub fn trial_samples(&self, index: usize, period: f64) -> TrialSamples {
+        let ticks = self.trial_ticks(index);
+        TrialSamples {
+            time: ticks.iter().map(|t| t.run_tick as f64 * period).collect(),
+            position: ticks
+                .iter()
+                .map(|t| Vec2::new(t.state.x, t.state.y))
+                .collect(),
+            accel: ticks
+                .iter()
+                .map(|t| Vec2::new(t.state.ax, t.state.ay))
+                .collect(),
+            progress: ticks.last().map_or(0.0, |t| t.progress),
+            lap_time: ticks.iter().find_map(|t| t.events.lap_completed),
+            lane_invasions: ticks.iter().filter(|t| t.events.lane_invasion).count() as u32,
+        }
+    }
 }
 
 /// The SkillSA skill before coached practice: zpd (eq. 3) from the skills file when there is
@@ -234,6 +270,12 @@ pub fn run_session(
                 applied: blended.applied,
                 alphas: blended.alphas,
                 forced_student: blended.forced_student,
+                events: sim.events(),
+                progress: if sim.events().lap_completed.is_some() {
+                    1.0
+                } else {
+                    sim.laps().progress()
+                },
             });
             if protocol.informs_skill(trial) {
                 tally.add(u_student, out.controls);

@@ -24,6 +24,10 @@
 //! | `zpd/K/{steer,throttle,brake}` | BarChart (static) | the coach's last zpd scores |
 //! | `spectra/axes`, `spectra/expert`, `spectra/K/trial_NN` | LineStrips2D (static) | steering amplitude spectra, 0-2 Hz, with axes |
 //!
+//! `zcoach study report --rrd` writes a recording of its own ([`study`]): `learning/{progress,
+//! lap_time}/CONDITION` (Scalars on the `stage` timeline), `agreement/CHOOSER` (BarChart,
+//! static: the share of participants whose truth the chooser matched), `table` (TextDocument).
+//!
 //! Time series are on `sim_time` (the session clock, seconds); every series has its name
 //! and colour (`SeriesLines`).
 
@@ -32,12 +36,14 @@ pub mod events;
 pub mod scenery;
 pub mod session;
 pub mod spectra;
+pub mod study;
 pub mod style;
 
 pub use blueprint::{VIEWS, blueprint, send_blueprint};
 pub use scenery::{Scenery, log_expert_skills};
 pub use session::{SessionExtras, log_session, session_key};
 pub use spectra::SpectrumPlot;
+pub use study::{STUDY_VIEWS, StudyReport, log_study_report};
 
 /// The timeline of the time series.
 pub const SIM_TIME: &str = "sim_time";

@@ -10,6 +10,7 @@ use clap::Args;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use zcoach_core::agent::Demonstration;
 use zcoach_core::analysis::metrics::{
     TrialMetrics, TrialSamples, consistency, resample, trial_metrics,
 };
@@ -54,23 +55,24 @@ pub struct FileReport {
     pub skill: Option<SkillAgainstTruth>,
 }
 
-/// The skill the coach chose for stage 4 and what the student's hidden profile says at the
-/// start of stage 4 (channel codes; `NO_CHANNEL` when the model learns nothing).
+/// The skill the coach chose for stage 4 (if it chose one: SkillSA practice) and what the
+/// student's hidden profile says at the start of stage 4 (channel codes; `NO_CHANNEL` when the
+/// model learns nothing).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct SkillAgainstTruth {
-    pub chosen: u8,
+    pub chosen: Option<u8>,
     pub best: u8,
     pub weakest: u8,
 }
 
-/// The coach's choice and the truth of a recording: `None` for a person (no `input/truth`)
-/// or a session without a SkillSA choice.
+/// The truth of a recording at stage 4 and the coach's choice: `None` for a person (no
+/// `input/truth`) or a session that never reached stage 4.
 fn skill_against_truth(rec: &zcoach_recording::Recording) -> Option<SkillAgainstTruth> {
     let chosen = rec
         .coach_events
         .iter()
-        .find(|e| e.kind == zcoach_schemas::codes::CoachEventKind::SkillChosen.code())?
-        .skill;
+        .find(|e| e.kind == zcoach_schemas::codes::CoachEventKind::SkillChosen.code())
+        .map(|e| e.skill);
     let stage4 = rec
         .commands
         .iter()
@@ -91,16 +93,7 @@ pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result
     let rec = zcoach_recording::Recording::read(file)?;
     let world = crate::recording::world(&rec, file, track)?;
     let period = world.period;
-    let expert: Vec<Vec<Vec2>> = world
-        .demonstrations
-        .iter()
-        .map(|d| {
-            let t: Vec<f64> = (0..d.points.len())
-                .map(|i| i as f64 * CONTROL_PERIOD)
-                .collect();
-            resample(&t, &d.points, resample_period)
-        })
-        .collect();
+    let expert = expert_paths(&world.demonstrations, resample_period);
     let participant = rec
         .metadata
         .get("session")
@@ -111,8 +104,7 @@ pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result
     for s in rec.states.iter().copied() {
         by_trial.entry(s.trial).or_default().push(s);
     }
-    let mut trials = Vec::new();
-    let mut stage_paths: BTreeMap<u8, Vec<Vec<Vec2>>> = BTreeMap::new();
+    let mut measured = Vec::new();
     for (trial, states) in by_trial {
         let cmd = rec
             .commands
@@ -133,29 +125,20 @@ pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result
                 .map(|s| s.lap_time),
             lane_invasions: states.iter().map(|s| s.lane_invasion as u32).sum(),
         };
-        let stage = states[0].stage;
-        stage_paths.entry(stage).or_default().push(resample(
-            &samples.time,
-            &samples.position,
-            resample_period,
-        ));
-        trials.push(TrialRow {
+        let label = TrialLabel {
             participant: cmd
                 .map(|c| text::unpack(&c.participant))
                 .unwrap_or_else(|| participant.clone()),
             trial,
-            stage,
+            stage: states[0].stage,
             mode: cmd
                 .and_then(|c| ModeCode::from_code(c.mode))
                 .map(|m| m.name().to_string())
                 .unwrap_or_else(|| "unknown".into()),
-            metrics: trial_metrics(&samples, &expert, resample_period),
-        });
+        };
+        measured.push((label, samples));
     }
-    let consistency = stage_paths
-        .iter()
-        .filter_map(|(stage, paths)| Some((*stage, consistency(paths)?)))
-        .collect();
+    let (trials, consistency) = measure(measured, &expert, resample_period);
     Ok(FileReport {
         file: file.display().to_string(),
         condition: rec
@@ -166,6 +149,58 @@ pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result
         consistency,
         skill: skill_against_truth(&rec),
     })
+}
+
+/// The expert demonstrations' paths, resampled as the trials' are before DTW.
+pub fn expert_paths(demonstrations: &[Demonstration], resample_period: f64) -> Vec<Vec<Vec2>> {
+    demonstrations
+        .iter()
+        .map(|d| {
+            let t: Vec<f64> = (0..d.points.len())
+                .map(|i| i as f64 * CONTROL_PERIOD)
+                .collect();
+            resample(&t, &d.points, resample_period)
+        })
+        .collect()
+}
+
+/// Which trial a set of samples is.
+pub struct TrialLabel {
+    pub participant: String,
+    pub trial: u32,
+    pub stage: u8,
+    pub mode: String,
+}
+
+/// Table II's metrics of each trial (practice runs left out by the caller) and each stage's
+/// consistency, from the trials' samples: one definition for recordings and in-process
+/// sessions.
+pub fn measure(
+    trials: Vec<(TrialLabel, TrialSamples)>,
+    expert: &[Vec<Vec2>],
+    resample_period: f64,
+) -> (Vec<TrialRow>, BTreeMap<u8, f64>) {
+    let mut rows = Vec::new();
+    let mut stage_paths: BTreeMap<u8, Vec<Vec<Vec2>>> = BTreeMap::new();
+    for (label, samples) in trials {
+        stage_paths.entry(label.stage).or_default().push(resample(
+            &samples.time,
+            &samples.position,
+            resample_period,
+        ));
+        rows.push(TrialRow {
+            participant: label.participant,
+            trial: label.trial,
+            stage: label.stage,
+            mode: label.mode,
+            metrics: trial_metrics(&samples, expert, resample_period),
+        });
+    }
+    let consistency = stage_paths
+        .iter()
+        .filter_map(|(stage, paths)| Some((*stage, consistency(paths)?)))
+        .collect();
+    (rows, consistency)
 }
 
 /// One trial as a CSV row, with its stage's consistency.

@@ -9,6 +9,7 @@ use clap::{Args, Subcommand};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use zcoach_core::analysis::report::{ParticipantChange, Side, table};
+use zcoach_schemas::codes::{ChannelCode, NO_CHANNEL};
 
 #[derive(Subcommand)]
 pub enum StudyCommand {
@@ -16,6 +17,8 @@ pub enum StudyCommand {
     Run(crate::study_run::RunArgs),
     /// Table II from a directory of session recordings (or the files given).
     Report(ReportArgs),
+    /// Repeated studies per learning model and size: false positives and power.
+    Power(crate::study_power::PowerArgs),
 }
 
 #[derive(Args)]
@@ -27,10 +30,14 @@ pub struct ReportArgs {
     pub(crate) resample: f64,
     #[command(flatten)]
     pub(crate) format: crate::output::Format,
+    /// Also write the report as a rerun recording (learning curves, the skill choice against
+    /// the truth, Table II); an existing file is never overwritten.
+    #[arg(long)]
+    pub(crate) rrd: Option<PathBuf>,
 }
 
-const SELF: &str = "self-practice";
-const COACH: &str = "skill-sa";
+pub const SELF: &str = "self-practice";
+pub const COACH: &str = "skill-sa";
 
 fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
@@ -68,7 +75,7 @@ fn mean(v: &[f64]) -> Option<f64> {
 type Pick = &'static dyn Fn(&TrialRow) -> Option<f64>;
 
 /// Evaluation minus Baseline per metric for one recording.
-fn change(r: &FileReport) -> ParticipantChange {
+pub fn change(r: &FileReport) -> ParticipantChange {
     let stage = |s: u8| r.trials.iter().filter(move |t| t.stage == s);
     let per = |s: u8, f: Pick| -> Option<f64> { mean(&stage(s).filter_map(f).collect::<Vec<_>>()) };
     let mut change = BTreeMap::new();
@@ -178,10 +185,14 @@ fn compare_with_paper(rows: &[zcoach_core::analysis::report::TableRow]) -> Vec<P
         .collect()
 }
 
-/// How often the coach's choice matched the truth, per stage-2 condition.
+/// How often a way of choosing the SkillSA skill matched the truth (the Fig. 4 analogue).
 #[derive(Debug, serde::Serialize)]
 pub struct Agreement {
-    stage2: String,
+    /// `coach (strong-sa)`, `coach (weak-sa)`: the coach's zpd choice, by stage-2 condition,
+    /// over the participants it chose for; `always steer|throttle|brake`: the constant
+    /// ablation; `weakest channel`: a coach who knew the proficiencies. The last two over
+    /// every participant with a truth whose model has a best skill.
+    chooser: String,
     n: usize,
     /// Chose the channel the learning model says SkillSA practice gains most.
     best: usize,
@@ -190,19 +201,45 @@ pub struct Agreement {
 }
 
 fn truth_agreement(skills: &[(String, SkillAgainstTruth)]) -> Vec<Agreement> {
-    let mut by: BTreeMap<&str, Agreement> = BTreeMap::new();
-    for (stage2, s) in skills {
-        let a = by.entry(stage2.as_str()).or_insert_with(|| Agreement {
-            stage2: stage2.clone(),
-            n: 0,
-            best: 0,
-            weakest: 0,
-        });
+    let mut rows: Vec<Agreement> = Vec::new();
+    let mut add = |chooser: String, chosen: u8, s: &SkillAgainstTruth| {
+        let i = match rows.iter().position(|a| a.chooser == chooser) {
+            Some(i) => i,
+            None => {
+                rows.push(Agreement {
+                    chooser,
+                    n: 0,
+                    best: 0,
+                    weakest: 0,
+                });
+                rows.len() - 1
+            }
+        };
+        let a = &mut rows[i];
         a.n += 1;
-        a.best += (s.chosen == s.best) as usize;
-        a.weakest += (s.chosen == s.weakest) as usize;
+        a.best += usize::from(chosen == s.best);
+        a.weakest += usize::from(chosen == s.weakest);
+    };
+    let mut sorted: Vec<&(String, SkillAgainstTruth)> = skills.iter().collect();
+    sorted.sort_by(|a, b| a.0.cmp(&b.0));
+    for (stage2, s) in sorted.iter().map(|x| (&x.0, &x.1)) {
+        if let Some(chosen) = s.chosen {
+            add(format!("coach ({stage2})"), chosen, s);
+        }
     }
-    by.into_values().collect()
+    for (name, code) in [
+        ("always steer", ChannelCode::Steer),
+        ("always throttle", ChannelCode::Throttle),
+        ("always brake", ChannelCode::Brake),
+    ] {
+        for (_, s) in skills.iter().filter(|(_, s)| s.best != NO_CHANNEL) {
+            add(name.to_string(), code.code(), s);
+        }
+    }
+    for (_, s) in skills.iter().filter(|(_, s)| s.best != NO_CHANNEL) {
+        add("weakest channel".to_string(), s.weakest, s);
+    }
+    rows
 }
 
 /// `k/n = p % [low, high]` with the Wilson score interval at 95 %.
@@ -223,6 +260,54 @@ fn share(k: usize, n: usize) -> String {
     )
 }
 
+/// Table II and the paper's direction beside it, as markdown (the `--rrd` text view).
+fn table_markdown(
+    rows: &[zcoach_core::analysis::report::TableRow],
+    paper: &[PaperComparison],
+    agreement: &[Agreement],
+) -> String {
+    let mut md = String::from(
+        "# Table II: change from Baseline (stage 1) to Evaluation (stage 5)\n\n\
+         | metric | self-practice | Z-COACH (SkillSA) | p (Bonferroni) |\n|---|---|---|---|\n",
+    );
+    for r in rows {
+        let p = match (r.p, r.p_bonferroni) {
+            (Some(p), Some(pb)) => format!("{p:.4} ({pb:.4})"),
+            _ => "-".into(),
+        };
+        md += &format!("| {} | {} | {} | {p} |\n", r.metric, cell(&r.a), cell(&r.b));
+    }
+    md += "\n## Beside the paper (Z-COACH minus self-practice)\n\n\
+           | metric | better | paper | ours | same direction |\n|---|---|---|---|---|\n";
+    for c in paper {
+        md += &format!(
+            "| {} | {} | {:+.2}{} | {} | {} |\n",
+            c.metric,
+            c.better,
+            c.paper_difference,
+            if c.paper_significant { " *" } else { "" },
+            c.ours_difference
+                .map_or_else(|| "-".to_string(), |d| format!("{d:+.2}")),
+            match c.same_direction {
+                Some(true) => "yes",
+                Some(false) => "no",
+                None => "-",
+            }
+        );
+    }
+    md += "\n## The skill to practise against the truth (95 % Wilson intervals)\n\n\
+           | chosen by | = the model's best skill | = the weakest channel |\n|---|---|---|\n";
+    for a in agreement {
+        md += &format!(
+            "| {} | {} | {} |\n",
+            a.chooser,
+            share(a.best, a.n),
+            share(a.weakest, a.n)
+        );
+    }
+    md
+}
+
 fn cell(s: &Side) -> String {
     match (s.mean, s.low, s.high) {
         (Some(m), Some(l), Some(h)) => format!("{m:+.2} [{l:+.2}, {h:+.2}] n={}", s.n),
@@ -234,6 +319,7 @@ fn cell(s: &Side) -> String {
 pub fn run(cmd: StudyCommand) -> Result<()> {
     let args = match cmd {
         StudyCommand::Run(args) => return crate::study_run::run(args),
+        StudyCommand::Power(args) => return crate::study_power::run(args),
         StudyCommand::Report(args) => args,
     };
     let list = files(&args.paths)?;
@@ -260,6 +346,32 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
     let agreement = truth_agreement(&skills);
     let rows = table(&participants, SELF, COACH);
     let paper = compare_with_paper(&rows);
+    if let Some(path) = &args.rrd {
+        let report = zcoach_rerun::StudyReport {
+            curves: curves
+                .iter()
+                .map(|c| zcoach_rerun::study::CurvePoint {
+                    condition: &c.condition,
+                    stage: c.stage,
+                    progress: c.progress,
+                    lap_time: c.lap_time,
+                })
+                .collect(),
+            agreement: agreement
+                .iter()
+                .map(|a| zcoach_rerun::study::ChooserShare {
+                    chooser: &a.chooser,
+                    agreed: a.best,
+                    n: a.n,
+                })
+                .collect(),
+            table_markdown: table_markdown(&rows, &paper, &agreement),
+        };
+        crate::rrd_file::save(path, "zcoach:study-report", |rec| {
+            zcoach_rerun::log_study_report(rec, &report)
+        })?;
+        eprintln!("wrote {}", path.display());
+    }
     if args.format.json {
         #[derive(serde::Serialize)]
         struct Out<'a> {
@@ -388,17 +500,19 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
         if !agreement.is_empty() {
             println!();
             println!(
-                "The coach's SkillSA skill against the simulated students' truth at stage 4 \
-                 (95 % Wilson intervals)"
+                "The skill to practise with SkillSA against the simulated students' truth at \
+                 stage 4 (the Fig. 4 analogue, 95 % Wilson intervals): the coach's zpd choice \
+                 by stage-2 condition, the constant ablation, and a coach who knew the \
+                 proficiencies (the weakest channel)"
             );
             println!(
-                "{:<12} {:>4}  {:<32} {:<32}",
-                "stage 2", "n", "= the model's best skill", "= the weakest channel"
+                "{:<20} {:>4}  {:<32} {:<32}",
+                "chosen by", "n", "= the model's best skill", "= the weakest channel"
             );
             for a in &agreement {
                 println!(
-                    "{:<12} {:>4}  {:<32} {:<32}",
-                    a.stage2,
+                    "{:<20} {:>4}  {:<32} {:<32}",
+                    a.chooser,
                     a.n,
                     share(a.best, a.n),
                     share(a.weakest, a.n)

@@ -110,11 +110,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     let started = Instant::now();
     let bar = crate::progress::bar(ids.len() as u64, "participants");
     let results = crate::jobs::in_order(args.jobs, &ids, |&i| {
-        let group = if args.assignment == Assignment::Paper && i > MODELLING_GROUP {
-            &groups[1]
-        } else {
-            &groups[0]
-        };
+        let group = &groups[group_of(args.assignment, i)];
         let done = participant(&args, &supervisor, &prefix, i, group);
         if let Done::Failed(why) = &done {
             bar.println(format!("P-{i:02}: {why}"));
@@ -148,16 +144,15 @@ pub fn run(args: RunArgs) -> Result<()> {
     Ok(())
 }
 
-/// The study file of each assignment group, written into the directory; an existing one must
-/// be the same study (a resumed run cannot change the protocol under its recordings).
-fn write_study_files(
-    dir: &Path,
+/// The study of each assignment group with its file name: the paper's two groups (see the
+/// module's doc), or the one study file.
+pub fn group_configs(
     base: &StudyConfig,
     assignment: Assignment,
-) -> Result<Vec<PathBuf>> {
-    let mut configs = vec![("study.toml", base.clone())];
-    if assignment == Assignment::Paper {
-        configs = vec![
+) -> Vec<(&'static str, StudyConfig)> {
+    match assignment {
+        Assignment::Study => vec![("study.toml", base.clone())],
+        Assignment::Paper => vec![
             (
                 "study-participants-1-20.toml",
                 StudyConfig {
@@ -172,8 +167,23 @@ fn write_study_files(
                     ..base.clone()
                 },
             ),
-        ];
+        ],
     }
+}
+
+/// Which of [`group_configs`] participant `i` (1-based) belongs to.
+pub fn group_of(assignment: Assignment, i: usize) -> usize {
+    usize::from(assignment == Assignment::Paper && i > MODELLING_GROUP)
+}
+
+/// The study file of each assignment group, written into the directory; an existing one must
+/// be the same study (a resumed run cannot change the protocol under its recordings).
+fn write_study_files(
+    dir: &Path,
+    base: &StudyConfig,
+    assignment: Assignment,
+) -> Result<Vec<PathBuf>> {
+    let configs = group_configs(base, assignment);
     let mut paths = Vec::new();
     for (name, config) in configs {
         let path = dir.join(name);
@@ -193,9 +203,6 @@ fn write_study_files(
                 .with_context(|| format!("cannot write {}", path.display()))?,
         }
         paths.push(path);
-    }
-    if paths.len() == 1 {
-        paths.push(paths[0].clone());
     }
     Ok(paths)
 }

@@ -1,0 +1,420 @@
+//! `zcoach study power`: the paper's study repeated K times with different seeds, for each
+//! learning hypothesis and study size, and per Table II metric the share of studies that find a
+//! significant Z-COACH vs self-practice difference (Welch, Bonferroni over the metrics, 5 %).
+//! Under `none` nobody learns, so that share is the false-positive rate; under `practice` and
+//! `proximal` it is the power of the paper's design to see what the hypothesis makes happen.
+//!
+//! Each participant runs in this process (`core::session::run_session`: the same ticks as the
+//! process set, tested in `tests/session.rs`), so that hundreds of studies fit in minutes. The
+//! sizes are nested: a study of N participants is the first N of the largest, as if the study
+//! had stopped recruiting there. The metrics are `zcoach metrics`'s, from the same samples.
+
+use crate::metrics_cmd::{FileReport, SkillAgainstTruth, TrialLabel, expert_paths, measure};
+use crate::study_cmd::{COACH, SELF, change};
+use crate::study_run::{Assignment, group_configs, group_of};
+use anyhow::{Result, bail};
+use clap::Args;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+use zcoach_core::analysis::report::{ParticipantChange, table};
+use zcoach_core::drivers::learning::LearningModel;
+use zcoach_core::expert::RacePlan;
+use zcoach_core::protocol::{SkillsFile, StudyConfig};
+use zcoach_core::session::{SessionRecord, expert_demonstrations, run_session};
+use zcoach_core::track::Track;
+use zcoach_core::vehicle::VehicleParams;
+use zcoach_runtime::convert::channel_code;
+
+#[derive(Args)]
+pub struct PowerArgs {
+    /// Studies per learning model (seeds SEED, SEED+1, ...).
+    #[arg(long, default_value_t = 20)]
+    pub(crate) studies: usize,
+    /// Study sizes (participants); each is the first N participants of the largest.
+    #[arg(long, value_delimiter = ',', default_value = "10,20,50")]
+    pub(crate) sizes: Vec<usize>,
+    /// Learning hypotheses, by name, with their default parameters (or the study file's, when
+    /// its `[learning]` names the same model).
+    #[arg(long, value_delimiter = ',', default_value = "none,practice,proximal")]
+    pub(crate) models: Vec<String>,
+    /// The study file (default: the paper's protocol).
+    #[arg(long)]
+    pub(crate) study: Option<PathBuf>,
+    /// The first study's seed (default: the study file's).
+    #[arg(long)]
+    pub(crate) seed: Option<u64>,
+    /// Participants simulated at once.
+    #[arg(long, default_value_t = 2)]
+    pub(crate) jobs: usize,
+    #[arg(long, value_enum, default_value = "paper")]
+    pub(crate) assignment: Assignment,
+    /// OpenDRIVE file of the circuit (default: the embedded Z-Park circuit).
+    #[arg(long)]
+    pub(crate) track: Option<PathBuf>,
+    /// CompILE skills file for the coach's zpd ranking (eq. 3).
+    #[arg(long)]
+    pub(crate) skills: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) format: crate::output::Format,
+}
+
+/// The most studies and participants a run may ask for.
+const MAX_STUDIES: usize = 1000;
+const MAX_PARTICIPANTS: usize = 999;
+/// Significance level after Bonferroni.
+const ALPHA: f64 = 0.05;
+
+/// One learning hypothesis at one study size, over the K studies.
+#[derive(Debug, serde::Serialize)]
+pub struct PowerRow {
+    model: String,
+    participants: usize,
+    studies: usize,
+    /// Per metric: studies where both groups had two or more values (the test was possible).
+    tested: BTreeMap<&'static str, usize>,
+    /// Per metric: studies with p (Bonferroni) < 0.05.
+    significant: BTreeMap<&'static str, usize>,
+    /// Per metric: of those, the ones where Z-COACH was the better group (the paper's arrow).
+    zcoach_better: BTreeMap<&'static str, usize>,
+    /// Studies with at least one significant metric (the family-wise rate).
+    any: usize,
+    /// The coach's SkillSA choice equal to the model's best skill, over all StrongSA
+    /// participants of the studies (none under `none`, which has no best skill).
+    skill_agreement: usize,
+    skill_n: usize,
+    /// Every study's Table II, for a reader who wants more than the shares (JSON only).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    per_study: Vec<Vec<StudyMetric>>,
+}
+
+/// One metric of one study: the two groups' mean changes and the corrected p.
+#[derive(Debug, serde::Serialize)]
+pub struct StudyMetric {
+    metric: &'static str,
+    self_practice: Option<f64>,
+    zcoach: Option<f64>,
+    p_bonferroni: Option<f64>,
+}
+
+/// One simulated participant's contribution.
+struct Outcome {
+    change: ParticipantChange,
+    /// The coach chose the model's best skill (StrongSA participants with a SkillSA choice).
+    agreed: Option<bool>,
+}
+
+pub fn run(args: PowerArgs) -> Result<()> {
+    if !(1..=MAX_STUDIES).contains(&args.studies) {
+        bail!("--studies must be 1 to {MAX_STUDIES}, got {}", args.studies);
+    }
+    if args.sizes.is_empty()
+        || args
+            .sizes
+            .iter()
+            .any(|n| !(2..=MAX_PARTICIPANTS).contains(n))
+    {
+        bail!(
+            "--sizes must be numbers of participants from 2 to {MAX_PARTICIPANTS}, got {:?}",
+            args.sizes
+        );
+    }
+    if !(1..=16).contains(&args.jobs) {
+        bail!("--jobs must be 1 to 16, got {}", args.jobs);
+    }
+    let mut base = match &args.study {
+        Some(p) => zcoach_runtime::args::load_study(p)?,
+        None => StudyConfig::default(),
+    };
+    if let Some(seed) = args.seed {
+        base.seed = seed;
+    }
+    base.validate()?;
+    let models = args
+        .models
+        .iter()
+        .map(|name| model_named(name, &base.learning))
+        .collect::<Result<Vec<_>>>()?;
+    let track = match &args.track {
+        Some(p) => zcoach_runtime::args::load_track(p)?,
+        None => Track::default_circuit(),
+    };
+    let skills: Option<SkillsFile> = match &args.skills {
+        Some(p) => Some(zcoach_runtime::args::load_skills(p, &track)?),
+        None => None,
+    };
+    let car = VehicleParams::default();
+    let largest = *args.sizes.iter().max().expect("sizes checked non-empty");
+    let seeds: Vec<u64> = (0..args.studies as u64)
+        .map(|k| base.seed.wrapping_add(k))
+        .collect();
+    let plan = Arc::new(RacePlan::compute(&track, &car));
+    // The expert paths each seed's metrics compare with (the recordings' own demonstrations).
+    let experts = crate::jobs::in_order(args.jobs, &seeds, |&seed| {
+        expert_paths(
+            &expert_demonstrations(&track, &car, plan.clone(), seed),
+            RESAMPLE,
+        )
+    })?;
+    let mut items = Vec::new();
+    for m in 0..models.len() {
+        for k in 0..seeds.len() {
+            for i in 1..=largest {
+                items.push((m, k, i));
+            }
+        }
+    }
+    let bar = crate::progress::bar(items.len() as u64, "participants");
+    let started = std::time::Instant::now();
+    let outcomes = crate::jobs::in_order(args.jobs, &items, |&(m, k, i)| {
+        let study = StudyConfig {
+            seed: seeds[k],
+            learning: models[m].1,
+            ..base.clone()
+        };
+        let config = &group_configs(&study, args.assignment)[group_of(args.assignment, i)].1;
+        let id = format!("P-{i:02}");
+        let record = run_session(&track, &car, config, &id, skills.as_ref(), |_| {});
+        let out = outcome(&record, config, &id, &experts[k]);
+        bar.inc(1);
+        out
+    })?;
+    bar.finish_and_clear();
+    eprintln!(
+        "{} participants in {} studies in {:.0} s",
+        items.len(),
+        models.len() * seeds.len(),
+        started.elapsed().as_secs_f64()
+    );
+    let mut by_study: BTreeMap<(usize, usize), Vec<Outcome>> = BTreeMap::new();
+    for ((m, k, _), o) in items.iter().zip(outcomes) {
+        by_study.entry((*m, *k)).or_default().push(o);
+    }
+    let rows = power_rows(&models, &args.sizes, seeds.len(), &by_study);
+    print(&rows, &args, seeds[0])
+}
+
+/// The resampling period of the metrics (s), as `zcoach study report`'s default.
+const RESAMPLE: f64 = 1.0;
+
+/// A learning model by name: the study file's when it is that model, else the defaults.
+fn model_named(name: &str, study: &LearningModel) -> Result<(String, LearningModel)> {
+    let model: LearningModel = toml::from_str(&format!("model = {name:?}")).map_err(|_| {
+        anyhow::anyhow!("--models: unknown learning model {name:?} (none, practice, proximal)")
+    })?;
+    let same = std::mem::discriminant(&model) == std::mem::discriminant(study);
+    Ok((name.to_string(), if same { *study } else { model }))
+}
+
+/// Table II's changes and the skill agreement of one in-process session.
+fn outcome(
+    record: &SessionRecord,
+    config: &StudyConfig,
+    id: &str,
+    expert: &[Vec<zcoach_core::geom::Vec2>],
+) -> Outcome {
+    let period = VehicleParams::default().control_period;
+    let measured = record
+        .trials
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| !t.plan.practice)
+        .map(|(index, t)| {
+            let label = TrialLabel {
+                participant: id.to_string(),
+                trial: t.plan.trial,
+                stage: t.plan.stage.number(),
+                mode: t.plan.mode.name().to_string(),
+            };
+            (label, record.trial_samples(index, period))
+        })
+        .collect();
+    let (trials, consistency) = measure(measured, expert, RESAMPLE);
+    let skill = skill_against_truth(record, config);
+    let report = FileReport {
+        file: String::new(),
+        condition: record.condition.name(),
+        trials,
+        consistency,
+        skill,
+    };
+    let strong = record.condition.stage2 == zcoach_core::protocol::Stage2Mode::StrongSa;
+    Outcome {
+        change: change(&report),
+        agreed: skill
+            .filter(|s| strong && s.best != zcoach_schemas::codes::NO_CHANNEL)
+            .and_then(|s| Some(s.chosen? == s.best)),
+    }
+}
+
+/// The coach's choice beside the truth at the start of stage 4, as the recording says it.
+fn skill_against_truth(record: &SessionRecord, config: &StudyConfig) -> Option<SkillAgainstTruth> {
+    let chosen = record.skill.map(|s| channel_code(s.skill));
+    let stage4 = record
+        .trials
+        .iter()
+        .find(|t| t.plan.stage == zcoach_core::protocol::Stage::Practice)?;
+    let profile = &stage4.profile_at_start;
+    Some(SkillAgainstTruth {
+        chosen,
+        best: config
+            .learning
+            .best_skill(profile, config.practice_duration)
+            .map_or(zcoach_schemas::codes::NO_CHANNEL, channel_code),
+        weakest: channel_code(profile.weakest()),
+    })
+}
+
+fn power_rows(
+    models: &[(String, LearningModel)],
+    sizes: &[usize],
+    studies: usize,
+    by_study: &BTreeMap<(usize, usize), Vec<Outcome>>,
+) -> Vec<PowerRow> {
+    let better: BTreeMap<String, String> = crate::paper::table2()
+        .into_iter()
+        .map(|r| (r.metric, r.better))
+        .collect();
+    let mut rows = Vec::new();
+    for (m, (name, _)) in models.iter().enumerate() {
+        for &n in sizes {
+            let mut row = PowerRow {
+                model: name.clone(),
+                participants: n,
+                studies,
+                tested: BTreeMap::new(),
+                significant: BTreeMap::new(),
+                zcoach_better: BTreeMap::new(),
+                any: 0,
+                skill_agreement: 0,
+                skill_n: 0,
+                per_study: Vec::new(),
+            };
+            for k in 0..studies {
+                let outcomes = &by_study[&(m, k)][..n];
+                let changes: Vec<ParticipantChange> =
+                    outcomes.iter().map(|o| o.change.clone()).collect();
+                let mut any = false;
+                let rows = table(&changes, SELF, COACH);
+                row.per_study.push(
+                    rows.iter()
+                        .map(|r| StudyMetric {
+                            metric: r.metric,
+                            self_practice: r.a.mean,
+                            zcoach: r.b.mean,
+                            p_bonferroni: r.p_bonferroni,
+                        })
+                        .collect(),
+                );
+                for r in rows {
+                    *row.tested.entry(r.metric).or_default() += usize::from(r.p.is_some());
+                    let significant = r.p_bonferroni.is_some_and(|p| p < ALPHA);
+                    *row.significant.entry(r.metric).or_default() += usize::from(significant);
+                    let zcoach_better = match (r.a.mean, r.b.mean, better.get(r.metric)) {
+                        (Some(a), Some(b), Some(dir)) => (dir == "higher") == (b > a),
+                        _ => false,
+                    };
+                    *row.zcoach_better.entry(r.metric).or_default() +=
+                        usize::from(significant && zcoach_better);
+                    any |= significant;
+                }
+                row.any += usize::from(any);
+                for o in outcomes {
+                    if let Some(agreed) = o.agreed {
+                        row.skill_n += 1;
+                        row.skill_agreement += usize::from(agreed);
+                    }
+                }
+            }
+            rows.push(row);
+        }
+    }
+    rows
+}
+
+fn print(rows: &[PowerRow], args: &PowerArgs, first_seed: u64) -> Result<()> {
+    if args.format.json {
+        println!("{}", serde_json::to_string_pretty(rows)?);
+        return Ok(());
+    }
+    if args.format.csv {
+        #[derive(serde::Serialize)]
+        struct CsvRow<'a> {
+            model: &'a str,
+            participants: usize,
+            studies: usize,
+            metric: &'a str,
+            tested: usize,
+            significant: usize,
+            zcoach_better: usize,
+        }
+        return crate::output::write_csv(rows.iter().flat_map(|r| {
+            r.tested.iter().map(move |(metric, tested)| CsvRow {
+                model: &r.model,
+                participants: r.participants,
+                studies: r.studies,
+                metric,
+                tested: *tested,
+                significant: r.significant[metric],
+                zcoach_better: r.zcoach_better[metric],
+            })
+        }));
+    }
+    let metrics: Vec<&'static str> = rows
+        .first()
+        .map(|r| r.tested.keys().copied().collect())
+        .unwrap_or_default();
+    println!(
+        "Repeated studies: {} per learning model and size (seeds {first_seed}..{}), {:?} \
+         assignment; the share of studies with a significant Z-COACH vs self-practice \
+         difference (Welch, Bonferroni over the metrics, p < {ALPHA}); in brackets, how many \
+         of those favour Z-COACH",
+        rows.first().map_or(0, |r| r.studies),
+        first_seed
+            + rows
+                .first()
+                .map_or(0, |r| r.studies as u64)
+                .saturating_sub(1),
+        args.assignment
+    );
+    print!("{:<9} {:>4}", "model", "N");
+    for m in &metrics {
+        print!(" {m:>16}");
+    }
+    println!(" {:>12} {:>22}", "any metric", "coach = best (StrongSA)");
+    for r in rows {
+        print!("{:<9} {:>4}", r.model, r.participants);
+        for m in &metrics {
+            let cell = format!(
+                "{:.0} % ({})",
+                100.0 * r.significant[m] as f64 / r.studies as f64,
+                r.zcoach_better[m]
+            );
+            let cell = if r.tested[m] < r.studies {
+                format!("{cell} t{}", r.tested[m])
+            } else {
+                cell
+            };
+            print!(" {cell:>16}");
+        }
+        let agreement = if r.skill_n == 0 {
+            "-".to_string()
+        } else {
+            format!(
+                "{:.0} % of {}",
+                100.0 * r.skill_agreement as f64 / r.skill_n as f64,
+                r.skill_n
+            )
+        };
+        println!(
+            " {:>12} {:>22}",
+            format!("{:.0} %", 100.0 * r.any as f64 / r.studies as f64),
+            agreement
+        );
+    }
+    println!(
+        "  tN: the test was possible in only N studies (a group with fewer than two values). \
+         A study of N participants is the first N of the largest."
+    );
+    Ok(())
+}
