@@ -6,7 +6,7 @@
 use std::collections::BTreeSet;
 use std::time::Duration;
 use zcoach_core::control::Channel;
-use zcoach_core::protocol::StudyConfig;
+use zcoach_core::protocol::{StudyConfig, default_skills_for};
 use zcoach_core::session::run_session;
 use zcoach_core::track::Track;
 use zcoach_core::vehicle::VehicleParams;
@@ -100,7 +100,7 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
         .expect("skill-sa practice: a skill was chosen");
     let skill = ChannelCode::from_code(chosen.skill).unwrap().name();
     assert!(
-        summary.contains(&format!("skill for SkillSA: {skill} (the fallback")),
+        summary.contains(&format!("skill for SkillSA: {skill} (zpd of eq. 3")),
         "{summary}"
     );
     assert!(
@@ -281,12 +281,14 @@ fn a_session_records_everything_consistently_and_matches_the_headless_runner() {
 
     // The same seed through the headless runner: the same session, tick for tick.
     let config: StudyConfig = load_study(&study_path).unwrap();
+    // The coach of the embedded circuit ranks by its shipped skills file (eq. 3).
+    let shipped = default_skills_for(&Track::default_circuit().id()).expect("shipped skills");
     let headless = run_session(
         &Track::default_circuit(),
         &VehicleParams::default(),
         &config,
         PARTICIPANT,
-        None,
+        Some(&shipped),
         |_| {},
     );
     assert_eq!(

@@ -193,7 +193,8 @@ impl SkillSegment {
         }
     }
 
-    fn p(&self, c: Channel) -> f64 {
+    /// p_{z,i} of eq. 3: how much this segment expresses channel `c`.
+    pub fn p(&self, c: Channel) -> f64 {
         match c {
             Channel::Steer => self.p_steer,
             Channel::Throttle => self.p_throttle,

@@ -33,8 +33,8 @@ use zcoach_schemas::{AgentCommand, CoachCommand, CoachEvent, SimEvent, SimState,
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
-    /// CompILE skills file (JSON): rank the SkillSA skill by zpd (eq. 3) instead of the
-    /// fallback.
+    /// CompILE skills file (JSON) to rank the SkillSA skill by zpd (eq. 3); without it the
+    /// embedded circuit's shipped file, and on other tracks the fallback ranking.
     #[arg(long)]
     skills: Option<std::path::PathBuf>,
 }
@@ -141,11 +141,7 @@ fn run(cli: Cli) -> Result<()> {
     let participant = cli.common.participant_field()?;
     let protocol = Protocol::new(&config, &cli.common.participant);
     let track = cli.common.track()?;
-    let skills = cli
-        .skills
-        .as_deref()
-        .map(|p| zcoach_runtime::args::load_skills(p, &track))
-        .transpose()?;
+    let skills = zcoach_runtime::args::skills_for(cli.skills.as_deref(), &track)?;
     let bus = Bus::new(&cli.common.session, "coach")?;
     let sim_events: Subscriber<SimEvent> = bus.subscriber()?;
     let states: Subscriber<SimState> = bus.subscriber()?;

@@ -82,8 +82,7 @@ pub fn load_track(path: &Path) -> Result<Track> {
     Ok(Track::from_xodr(&path.display().to_string(), &text)?)
 }
 
-/// Reads and checks a CompILE skills file (JSON).
-/// Reads a skills file and refuses one learnt on another track than `track`.
+/// Reads a CompILE skills file (JSON) and refuses one learnt on another track than `track`.
 pub fn load_skills(path: &Path, track: &Track) -> Result<SkillsFile> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read skills file {}", path.display()))?;
@@ -91,4 +90,14 @@ pub fn load_skills(path: &Path, track: &Track) -> Result<SkillsFile> {
     let skills = SkillsFile::parse(&name, &text)?;
     skills.check_track(&name, &track.id())?;
     Ok(skills)
+}
+
+/// The skills file the coach ranks by: the one given, else the one shipped with the embedded
+/// circuit when `track` is that circuit (`zcoach_core::protocol::default_skills`), else none
+/// (the coach's fallback ranking).
+pub fn skills_for(path: Option<&Path>, track: &Track) -> Result<Option<SkillsFile>> {
+    match path {
+        Some(p) => load_skills(p, track).map(Some),
+        None => Ok(zcoach_core::protocol::default_skills_for(&track.id())),
+    }
 }

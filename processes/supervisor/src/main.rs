@@ -51,7 +51,7 @@ pub struct Cli {
     #[arg(long, default_value = "sessions")]
     out: PathBuf,
     /// CompILE skills file (JSON) for the coach's zpd ranking of the SkillSA skill; without it
-    /// the coach uses the documented fallback.
+    /// the one shipped with the embedded circuit, and on another track the documented fallback.
     #[arg(long)]
     skills: Option<PathBuf>,
     /// Restarts allowed per process before the session fails.

@@ -52,9 +52,13 @@ pub struct PowerArgs {
     /// OpenDRIVE file of the circuit (default: the embedded Z-Park circuit).
     #[arg(long)]
     pub(crate) track: Option<PathBuf>,
-    /// CompILE skills file for the coach's zpd ranking (eq. 3).
-    #[arg(long)]
+    /// CompILE skills file for the coach's zpd ranking (eq. 3); without it the one shipped
+    /// with the embedded circuit, as the process set's coach.
+    #[arg(long, conflicts_with = "no_skills")]
     pub(crate) skills: Option<PathBuf>,
+    /// Rank by the coach's fallback (the disagreement tally), not eq. 3: the comparison.
+    #[arg(long)]
+    pub(crate) no_skills: bool,
     #[command(flatten)]
     pub(crate) format: crate::output::Format,
 }
@@ -83,6 +87,8 @@ pub struct PowerRow {
     /// participants of the studies (none under `none`, which has no best skill).
     skill_agreement: usize,
     skill_n: usize,
+    /// The coach's choice equal to the weakest channel, over the same participants.
+    skill_weakest: usize,
     /// Every study's Table II, for a reader who wants more than the shares (JSON only).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     per_study: Vec<Vec<StudyMetric>>,
@@ -100,8 +106,9 @@ pub struct StudyMetric {
 /// One simulated participant's contribution.
 struct Outcome {
     change: ParticipantChange,
-    /// The coach chose the model's best skill (StrongSA participants with a SkillSA choice).
-    agreed: Option<bool>,
+    /// Whether the coach chose the model's best skill and the weakest channel (StrongSA
+    /// participants with a SkillSA choice).
+    agreed: Option<(bool, bool)>,
 }
 
 pub fn run(args: PowerArgs) -> Result<()> {
@@ -139,9 +146,10 @@ pub fn run(args: PowerArgs) -> Result<()> {
         Some(p) => zcoach_runtime::args::load_track(p)?,
         None => Track::default_circuit(),
     };
-    let skills: Option<SkillsFile> = match &args.skills {
-        Some(p) => Some(zcoach_runtime::args::load_skills(p, &track)?),
-        None => None,
+    let skills: Option<SkillsFile> = if args.no_skills {
+        None
+    } else {
+        zcoach_runtime::args::skills_for(args.skills.as_deref(), &track)?
     };
     let car = VehicleParams::default();
     let largest = *args.sizes.iter().max().expect("sizes checked non-empty");
@@ -243,7 +251,7 @@ fn outcome(
         change: change(&report),
         agreed: skill
             .filter(|s| strong && s.best != zcoach_schemas::codes::NO_CHANNEL)
-            .and_then(|s| Some(s.chosen? == s.best)),
+            .and_then(|s| Some((s.chosen? == s.best, s.chosen? == s.weakest))),
     }
 }
 
@@ -288,6 +296,7 @@ fn power_rows(
                 any: 0,
                 skill_agreement: 0,
                 skill_n: 0,
+                skill_weakest: 0,
                 per_study: Vec::new(),
             };
             for k in 0..studies {
@@ -320,9 +329,10 @@ fn power_rows(
                 }
                 row.any += usize::from(any);
                 for o in outcomes {
-                    if let Some(agreed) = o.agreed {
+                    if let Some((best, weakest)) = o.agreed {
                         row.skill_n += 1;
-                        row.skill_agreement += usize::from(agreed);
+                        row.skill_agreement += usize::from(best);
+                        row.skill_weakest += usize::from(weakest);
                     }
                 }
             }
@@ -381,7 +391,7 @@ fn print(rows: &[PowerRow], args: &PowerArgs, first_seed: u64) -> Result<()> {
     for m in &metrics {
         print!(" {m:>16}");
     }
-    println!(" {:>12} {:>22}", "any metric", "coach = best (StrongSA)");
+    println!(" {:>12} {:>26}", "any metric", "coach = best, = weakest");
     for r in rows {
         print!("{:<9} {:>4}", r.model, r.participants);
         for m in &metrics {
@@ -401,20 +411,22 @@ fn print(rows: &[PowerRow], args: &PowerArgs, first_seed: u64) -> Result<()> {
             "-".to_string()
         } else {
             format!(
-                "{:.0} % of {}",
+                "{:.0} %, {:.0} % of {}",
                 100.0 * r.skill_agreement as f64 / r.skill_n as f64,
+                100.0 * r.skill_weakest as f64 / r.skill_n as f64,
                 r.skill_n
             )
         };
         println!(
-            " {:>12} {:>22}",
+            " {:>12} {:>26}",
             format!("{:.0} %", 100.0 * r.any as f64 / r.studies as f64),
             agreement
         );
     }
     println!(
         "  tN: the test was possible in only N studies (a group with fewer than two values). \
-         A study of N participants is the first N of the largest."
+         A study of N participants is the first N of the largest. The last column: the \
+         StrongSA participants whose coach chose the model's best skill, the weakest channel."
     );
     Ok(())
 }
