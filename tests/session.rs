@@ -652,6 +652,10 @@ fn a_small_study_gives_table_two_and_reports_a_bad_recording() {
             .unwrap_or_else(|| panic!("no row {name}: {agreement:?}"))
     };
     assert_eq!(row("coach (strong-sa)")["n"].as_u64(), Some(nb));
+    // eq. 3 recomputed from every recording with the embedded circuit's skills file, and the
+    // paper's ablation of it, for all eight.
+    assert_eq!(row("eq. 3 offline (strong-sa)")["n"], 8);
+    assert_eq!(row("eq. 3 ablation")["n"], 8);
     let constants = ["always steer", "always throttle", "always brake"];
     for name in constants.into_iter().chain(["weakest channel"]) {
         assert_eq!(row(name)["n"], 8, "{name}");

@@ -49,6 +49,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
             json: false,
             csv: false,
         },
+        skills: None,
         rrd: None,
     }))?;
     println!();

@@ -15,6 +15,7 @@ use zcoach_core::analysis::metrics::{
     TrialMetrics, TrialSamples, consistency, resample, trial_metrics,
 };
 use zcoach_core::geom::Vec2;
+use zcoach_core::protocol::{SkillChoice, SkillsFile, zpd, zpd_ablation};
 use zcoach_core::vehicle::CONTROL_PERIOD;
 use zcoach_schemas::codes::ModeCode;
 use zcoach_schemas::{SimState, text};
@@ -63,11 +64,19 @@ pub struct SkillAgainstTruth {
     pub chosen: Option<u8>,
     pub best: u8,
     pub weakest: u8,
+    /// eq. 3 recomputed from the recording with the report's skills file, for every
+    /// participant (not only those the coach chose for), and the paper's ablation of it (the
+    /// tau_SA term a constant, 0).
+    pub zpd: Option<u8>,
+    pub ablation: Option<u8>,
 }
 
 /// The truth of a recording at stage 4 and the coach's choice: `None` for a person (no
 /// `input/truth`) or a session that never reached stage 4.
-fn skill_against_truth(rec: &zcoach_recording::Recording) -> Option<SkillAgainstTruth> {
+fn skill_against_truth(
+    rec: &zcoach_recording::Recording,
+    skills: Option<&SkillsFile>,
+) -> Option<SkillAgainstTruth> {
     let chosen = rec
         .coach_events
         .iter()
@@ -81,17 +90,30 @@ fn skill_against_truth(rec: &zcoach_recording::Recording) -> Option<SkillAgainst
         .truths
         .iter()
         .find(|t| t.trial == stage4.trial && t.run == 0)?;
+    let (assisted, unassisted) = crate::zpd_cmd::stage_traces(rec);
+    let offline = skills.filter(|_| !assisted.is_empty() && !unassisted.is_empty());
+    let code = |c: SkillChoice| zcoach_runtime::convert::channel_code(c.skill);
     Some(SkillAgainstTruth {
         chosen,
         best: truth.best_skill,
         weakest: truth.weakest,
+        zpd: offline.map(|s| code(zpd(s, &assisted, &unassisted))),
+        ablation: offline.map(|s| code(zpd_ablation(s, &unassisted, 0.0))),
     })
 }
 
 /// The metrics of one recording, resampled every `resample` seconds.
-pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result<FileReport> {
+/// With `skills` (when learnt on the recording's track) eq. 3 and its ablation are recomputed
+/// for the skill-against-truth comparison.
+pub fn report(
+    file: &Path,
+    resample_period: f64,
+    track: Option<&Path>,
+    skills: Option<&SkillsFile>,
+) -> Result<FileReport> {
     let rec = zcoach_recording::Recording::read(file)?;
     let world = crate::recording::world(&rec, file, track)?;
+    let skills = skills.filter(|s| s.check_track("skills", &world.track.id()).is_ok());
     let period = world.period;
     let expert = expert_paths(&world.demonstrations, resample_period);
     let participant = rec
@@ -147,7 +169,7 @@ pub fn report(file: &Path, resample_period: f64, track: Option<&Path>) -> Result
             .to_string(),
         trials,
         consistency,
-        skill: skill_against_truth(&rec),
+        skill: skill_against_truth(&rec, skills),
     })
 }
 
@@ -229,7 +251,7 @@ pub fn run(args: MetricsArgs) -> Result<()> {
         );
     }
     let processed = crate::each_file::each_file(&args.files, "measuring", |f| {
-        report(f, args.resample, args.track.as_deref())
+        report(f, args.resample, args.track.as_deref(), None)
     });
     let reports = &processed.done;
     if args.format.json {

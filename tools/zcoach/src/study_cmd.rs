@@ -30,6 +30,10 @@ pub struct ReportArgs {
     pub(crate) resample: f64,
     #[command(flatten)]
     pub(crate) format: crate::output::Format,
+    /// CompILE skills file to recompute eq. 3 and its ablation with, for every participant
+    /// (default: the one shipped with the embedded circuit, for recordings made on it).
+    #[arg(long)]
+    pub(crate) skills: Option<PathBuf>,
     /// Also write the report as a rerun recording (learning curves, the skill choice against
     /// the truth, Table II); an existing file is never overwritten.
     #[arg(long)]
@@ -188,10 +192,12 @@ fn compare_with_paper(rows: &[zcoach_core::analysis::report::TableRow]) -> Vec<P
 /// How often a way of choosing the SkillSA skill matched the truth (the Fig. 4 analogue).
 #[derive(Debug, serde::Serialize)]
 pub struct Agreement {
-    /// `coach (strong-sa)`, `coach (weak-sa)`: the coach's zpd choice, by stage-2 condition,
-    /// over the participants it chose for; `always steer|throttle|brake`: the constant
-    /// ablation; `weakest channel`: a coach who knew the proficiencies. The last two over
-    /// every participant with a truth whose model has a best skill.
+    /// `coach (strong-sa)`, `coach (weak-sa)`: the coach's live choice, by stage-2 condition,
+    /// over the participants it chose for; `eq. 3 offline (...)`: eq. 3 recomputed from the
+    /// recording with the report's skills file for every participant; `eq. 3 ablation`: the
+    /// paper's ablation of it (tau_SA a constant); `always steer|throttle|brake`: a constant
+    /// choice; `weakest channel`: a coach who knew the proficiencies. The eq. 3 rows count every
+    /// participant with a truth, the last two those whose model has a best skill.
     chooser: String,
     n: usize,
     /// Chose the channel the learning model says SkillSA practice gains most.
@@ -225,6 +231,16 @@ fn truth_agreement(skills: &[(String, SkillAgainstTruth)]) -> Vec<Agreement> {
     for (stage2, s) in sorted.iter().map(|x| (&x.0, &x.1)) {
         if let Some(chosen) = s.chosen {
             add(format!("coach ({stage2})"), chosen, s);
+        }
+    }
+    for (stage2, s) in sorted.iter().map(|x| (&x.0, &x.1)) {
+        if let Some(chosen) = s.zpd {
+            add(format!("eq. 3 offline ({stage2})"), chosen, s);
+        }
+    }
+    for (_, s) in skills {
+        if let Some(chosen) = s.ablation {
+            add("eq. 3 ablation".to_string(), chosen, s);
         }
     }
     for (name, code) in [
@@ -323,8 +339,19 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
         StudyCommand::Report(args) => args,
     };
     let list = files(&args.paths)?;
+    let skills = match &args.skills {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| anyhow::anyhow!("cannot read skills file {}: {e}", p.display()))?;
+            Some(zcoach_core::protocol::SkillsFile::parse(
+                &p.display().to_string(),
+                &text,
+            )?)
+        }
+        None => zcoach_core::protocol::default_skills().ok(),
+    };
     let processed = crate::each_file::each_file(&list, "measuring", |f| {
-        report(f, args.resample, None).map(|r| {
+        report(f, args.resample, None, skills.as_ref()).map(|r| {
             let stage2 = r.condition.split('/').next().unwrap_or("").to_string();
             (change(&r), r.skill.map(|s| (stage2, s)), stage_means(&r))
         })
@@ -501,17 +528,18 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
             println!();
             println!(
                 "The skill to practise with SkillSA against the simulated students' truth at \
-                 stage 4 (the Fig. 4 analogue, 95 % Wilson intervals): the coach's zpd choice \
-                 by stage-2 condition, the constant ablation, and a coach who knew the \
-                 proficiencies (the weakest channel)"
+                 stage 4 (the Fig. 4 analogue, 95 % Wilson intervals): the coach's live choice \
+                 by stage-2 condition, eq. 3 recomputed for every participant with the skills \
+                 file and the paper's ablation of it (tau_SA a constant), a constant choice, \
+                 and a coach who knew the proficiencies (the weakest channel)"
             );
             println!(
-                "{:<20} {:>4}  {:<32} {:<32}",
+                "{:<26} {:>4}  {:<32} {:<32}",
                 "chosen by", "n", "= the model's best skill", "= the weakest channel"
             );
             for a in &agreement {
                 println!(
-                    "{:<20} {:>4}  {:<32} {:<32}",
+                    "{:<26} {:>4}  {:<32} {:<32}",
                     a.chooser,
                     a.n,
                     share(a.best, a.n),

@@ -265,6 +265,8 @@ fn skill_against_truth(record: &SessionRecord, config: &StudyConfig) -> Option<S
     let profile = &stage4.profile_at_start;
     Some(SkillAgainstTruth {
         chosen,
+        zpd: None,
+        ablation: None,
         best: config
             .learning
             .best_skill(profile, config.practice_duration)

@@ -86,6 +86,28 @@ fn skill_scores(ranked: Vec<(String, f64)>) -> Vec<SkillScore> {
         .collect()
 }
 
+/// The paths eq. 3 compares: the stage-2 (assisted) trials and the stage-1 and 3 trials.
+pub fn stage_traces(rec: &Recording) -> (Vec<Trace>, Vec<Trace>) {
+    let mut by_trial: BTreeMap<u32, (u8, Trace)> = BTreeMap::new();
+    for s in &rec.states {
+        if (1..=3).contains(&s.stage) {
+            by_trial
+                .entry(s.trial)
+                .or_insert_with(|| (s.stage, Trace::default()))
+                .1
+                .push(s.s, Vec2::new(s.x, s.y));
+        }
+    }
+    let of = |assisted: bool| -> Vec<Trace> {
+        by_trial
+            .values()
+            .filter(|(st, _)| (*st == 2) == assisted)
+            .map(|(_, t)| t.clone())
+            .collect()
+    };
+    (of(true), of(false))
+}
+
 pub fn run(args: ZpdArgs) -> Result<()> {
     let text = std::fs::read_to_string(&args.skills)
         .with_context(|| format!("cannot read skills file {}", args.skills.display()))?;
@@ -94,26 +116,7 @@ pub fn run(args: ZpdArgs) -> Result<()> {
         let rec = Recording::read(file)?;
         let world = crate::recording::world(&rec, file, None)?;
         skills.check_track(&args.skills.display().to_string(), &world.track.id())?;
-        let mut by_trial: BTreeMap<u32, (u8, Trace)> = BTreeMap::new();
-        for s in &rec.states {
-            if (1..=3).contains(&s.stage) {
-                by_trial
-                    .entry(s.trial)
-                    .or_insert_with(|| (s.stage, Trace::default()))
-                    .1
-                    .push(s.s, Vec2::new(s.x, s.y));
-            }
-        }
-        let assisted: Vec<Trace> = by_trial
-            .values()
-            .filter(|(st, _)| *st == 2)
-            .map(|(_, t)| t.clone())
-            .collect();
-        let unassisted: Vec<Trace> = by_trial
-            .values()
-            .filter(|(st, _)| *st != 2)
-            .map(|(_, t)| t.clone())
-            .collect();
+        let (assisted, unassisted) = stage_traces(&rec);
         if assisted.is_empty() || unassisted.is_empty() {
             bail!(
                 "{}: zpd needs stage-2 (assisted) and stage-1 or 3 (unassisted) trials; found {} and {}",
