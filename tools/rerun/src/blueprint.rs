@@ -61,7 +61,12 @@ pub fn blueprint() -> Blueprint {
 
 /// Sends the blueprint, made active.
 pub fn send_blueprint(rec: &RecordingStream) -> Result<()> {
-    blueprint().send(
+    send_active(rec, blueprint())
+}
+
+/// Sends `blueprint` as the recording's active and default layout.
+pub fn send_active(rec: &RecordingStream, blueprint: Blueprint) -> Result<()> {
+    blueprint.send(
         rec,
         BlueprintActivation {
             make_active: true,

@@ -9,8 +9,8 @@ use anyhow::Result;
 use rerun::RecordingStream;
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
-    BarChartView, Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel,
-    TextDocumentView, TimeSeriesView, Vertical,
+    BarChartView, Blueprint, BlueprintPanel, Horizontal, SelectionPanel, TextDocumentView,
+    TimeSeriesView, Vertical,
 };
 
 /// The timeline of the learning curves: the protocol's stage number (1 to 5).
@@ -82,13 +82,7 @@ fn part(name: &str) -> String {
 
 /// Logs the report with its blueprint.
 pub fn log_study_report(rec: &RecordingStream, report: &StudyReport) -> Result<()> {
-    blueprint().send(
-        rec,
-        BlueprintActivation {
-            make_active: true,
-            make_default: true,
-        },
-    )?;
+    crate::blueprint::send_active(rec, blueprint())?;
     let mut conditions: Vec<&str> = report.curves.iter().map(|c| c.condition).collect();
     conditions.sort_unstable();
     conditions.dedup();

@@ -166,6 +166,22 @@ pub struct PaperComparison {
     same_direction: Option<bool>,
 }
 
+impl PaperComparison {
+    /// Our difference, `-` when a side has no value.
+    fn ours_text(&self) -> String {
+        self.ours_difference
+            .map_or_else(|| "-".to_string(), |d| format!("{d:+.2}"))
+    }
+
+    fn direction_text(&self) -> &'static str {
+        match self.same_direction {
+            Some(true) => "yes",
+            Some(false) => "no",
+            None => "-",
+        }
+    }
+}
+
 fn compare_with_paper(rows: &[zcoach_core::analysis::report::TableRow]) -> Vec<PaperComparison> {
     crate::paper::table2()
         .into_iter()
@@ -302,13 +318,8 @@ fn table_markdown(
             c.better,
             c.paper_difference,
             if c.paper_significant { " *" } else { "" },
-            c.ours_difference
-                .map_or_else(|| "-".to_string(), |d| format!("{d:+.2}")),
-            match c.same_direction {
-                Some(true) => "yes",
-                Some(false) => "no",
-                None => "-",
-            }
+            c.ours_text(),
+            c.direction_text()
         );
     }
     md += "\n## The skill to practise against the truth (95 % Wilson intervals)\n\n\
@@ -490,13 +501,8 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
                 c.paper_self_practice,
                 c.paper_zcoach,
                 c.paper_difference,
-                c.ours_difference
-                    .map_or_else(|| "-".to_string(), |d| format!("{d:+.2}")),
-                match c.same_direction {
-                    Some(true) => "yes",
-                    Some(false) => "no",
-                    None => "-",
-                }
+                c.ours_text(),
+                c.direction_text()
             );
         }
         println!(

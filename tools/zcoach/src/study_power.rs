@@ -11,7 +11,7 @@
 
 use crate::metrics_cmd::{FileReport, SkillAgainstTruth, TrialLabel, expert_paths, measure};
 use crate::study_cmd::{COACH, SELF, change};
-use crate::study_run::{Assignment, group_configs, group_of};
+use crate::study_run::{Assignment, group_configs, group_of, study_config};
 use anyhow::{Result, bail};
 use clap::Args;
 use std::collections::BTreeMap;
@@ -126,17 +126,7 @@ pub fn run(args: PowerArgs) -> Result<()> {
             args.sizes
         );
     }
-    if !(1..=16).contains(&args.jobs) {
-        bail!("--jobs must be 1 to 16, got {}", args.jobs);
-    }
-    let mut base = match &args.study {
-        Some(p) => zcoach_runtime::args::load_study(p)?,
-        None => StudyConfig::default(),
-    };
-    if let Some(seed) = args.seed {
-        base.seed = seed;
-    }
-    base.validate()?;
+    let base = study_config(args.jobs, args.study.as_deref(), args.seed)?;
     let models = args
         .models
         .iter()

@@ -76,17 +76,7 @@ pub fn run(args: RunArgs) -> Result<()> {
             args.participants
         );
     }
-    if !(1..=16).contains(&args.jobs) {
-        bail!("--jobs must be 1 to 16, got {}", args.jobs);
-    }
-    let mut base = match &args.study {
-        Some(p) => zcoach_runtime::args::load_study(p)?,
-        None => StudyConfig::default(),
-    };
-    if let Some(seed) = args.seed {
-        base.seed = seed;
-    }
-    base.validate()?;
+    let base = study_config(args.jobs, args.study.as_deref(), args.seed)?;
     for (flag, file) in [("--track", &args.track), ("--skills", &args.skills)] {
         if let Some(f) = file.as_ref().filter(|f| !f.is_file()) {
             bail!("{flag} {}: no such file", f.display());
@@ -142,6 +132,23 @@ pub fn run(args: RunArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The study a run starts from (the file's, or the paper's protocol), with `seed` instead of
+/// its own, validated; and the `--jobs` count checked.
+pub fn study_config(jobs: usize, study: Option<&Path>, seed: Option<u64>) -> Result<StudyConfig> {
+    if !(1..=16).contains(&jobs) {
+        bail!("--jobs must be 1 to 16, got {jobs}");
+    }
+    let mut base = match study {
+        Some(p) => zcoach_runtime::args::load_study(p)?,
+        None => StudyConfig::default(),
+    };
+    if let Some(seed) = seed {
+        base.seed = seed;
+    }
+    base.validate()?;
+    Ok(base)
 }
 
 /// The study of each assignment group with its file name: the paper's two groups (see the
