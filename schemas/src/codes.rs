@@ -144,6 +144,7 @@ codes! {
         Coach = 3 => "coach",
         Logger = 4 => "logger",
         Supervisor = 5 => "supervisor",
+        Viewer = 6 => "viewer",
     }
 }
 

@@ -34,7 +34,7 @@ message!(
     "SystemEvent",
     "# What happened to the process set (Z-COACH system/event)
 # kind: 0 process-started, 1 process-died, 2 process-restarted, 3 process-failed, 4 tick-gap, 5 loop-stall
-# process: 0 sim, 1 input, 2 sa, 3 coach, 4 logger, 5 supervisor
+# process: 0 sim, 1 input, 2 sa, 3 coach, 4 logger, 5 supervisor, 6 viewer
 # topic (tick-gap): 0 sim/state, 1 input/student, 2 sa/agent, 3 sa/applied
 uint64 tick
 int64 value

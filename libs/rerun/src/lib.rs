@@ -24,6 +24,10 @@
 //! | `zpd/K/{steer,throttle,brake}` | BarChart (static) | the coach's last zpd scores |
 //! | `spectra/axes`, `spectra/expert`, `spectra/K/trial_NN` | LineStrips2D (static) | steering amplitude spectra, 0-2 Hz, with axes |
 //!
+//! The live viewer process (`zcoach up --view`) logs [`live`]: `live/map/track/{edges,
+//! expert_line}` (static), `live/map/car` (Arrows2D), `live/series/{steer,pedals,alpha}/...`
+//! (Scalars) and `live/coach` (TextLog), with its own blueprint.
+//!
 //! `zcoach study report --rrd` writes a recording of its own ([`study`]): `learning/{progress,
 //! lap_time}/CONDITION` (Scalars on the `stage` timeline), `agreement/CHOOSER` (BarChart,
 //! static: the share of participants whose truth the chooser matched), `table` (TextDocument).
@@ -33,6 +37,7 @@
 
 pub mod blueprint;
 pub mod events;
+pub mod live;
 pub mod scenery;
 pub mod session;
 pub mod spectra;

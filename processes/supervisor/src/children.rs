@@ -31,6 +31,8 @@ pub struct Proc {
     pub log: PathBuf,
     /// The last `FATAL` line it printed on stdout (its cause of death, when it knew one).
     pub fatal: Option<String>,
+    /// An optional process the supervisor stopped restarting.
+    pub given_up: bool,
     /// Run in a process group of its own (all but a keyboard input process, which must stay in
     /// the terminal's foreground group to read it).
     pub own_group: bool,
@@ -44,8 +46,15 @@ pub struct Proc {
 pub fn restartable(code: ProcessCode) -> bool {
     matches!(
         code,
-        ProcessCode::Sa | ProcessCode::Input | ProcessCode::Logger
+        ProcessCode::Sa | ProcessCode::Input | ProcessCode::Logger | ProcessCode::Viewer
     )
+}
+
+/// A process the session does not need (the live viewer): started and restarted like the
+/// others, but one that cannot start or keeps dying is given up, not a failed session, and
+/// the session's end does not wait for it.
+pub fn optional(code: ProcessCode) -> bool {
+    code == ProcessCode::Viewer
 }
 
 pub fn binary_name(code: ProcessCode) -> String {
@@ -64,6 +73,7 @@ impl Proc {
             done: false,
             log: log_dir.join(format!("{}.log", code.name())),
             fatal: None,
+            given_up: false,
             own_group: true,
         }
     }

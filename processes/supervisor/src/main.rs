@@ -14,7 +14,7 @@ mod summary;
 use zcoach_recording::trials::TrialLog;
 
 use anyhow::{Context, Result, bail};
-use children::{Line, Proc, describe, fatal_text, is_ready, restartable, status_value};
+use children::{Line, Proc, describe, fatal_text, is_ready, optional, restartable, status_value};
 use clap::Parser;
 use core::time::Duration;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -54,6 +54,11 @@ pub struct Cli {
     /// the one shipped with the embedded circuit, and on another track the documented fallback.
     #[arg(long)]
     skills: Option<PathBuf>,
+    /// A live view of the session in rerun: `spawn` (the `rerun` viewer on the PATH), a
+    /// `rerun+http://HOST:PORT/proxy` URL, or FILE.rrd. The viewer process only listens; if
+    /// it cannot start or dies too often, the session goes on without it.
+    #[arg(long)]
+    view: Option<String>,
     /// Restarts allowed per process before the session fails.
     #[arg(long, default_value_t = 3)]
     max_restarts: u32,
@@ -192,6 +197,57 @@ impl Supervisor {
         }
     }
 
+    /// Waits for an optional process (the viewer) to be ready; one that ends first is given
+    /// up with its last lines, and the session goes on without it.
+    fn wait_optional(&mut self, code: ProcessCode, timeout: Duration, bar: &ProgressBar) {
+        if let Err(e) = self.wait_ready(&[code], timeout) {
+            self.give_up(code, &format!("{e:#}"), bar);
+        }
+    }
+
+    /// Stops waiting for an optional process: it is not running and counts as done.
+    fn give_up(&mut self, code: ProcessCode, why: &str, bar: &ProgressBar) {
+        let p = self.proc_mut(code);
+        p.signal(Signal::SIGKILL);
+        let deadline = Instant::now() + Duration::from_secs(1);
+        while p.running() && Instant::now() < deadline {
+            let _ = p.poll();
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        p.given_up = true;
+        say(
+            bar,
+            format!(
+                "zcoach-supervisor: the {} is not running, the session goes on without it: {why}",
+                code.name()
+            ),
+        );
+    }
+
+    /// After the session: an optional process that has not ended by itself within a few
+    /// seconds (the viewer flushing its stream) is asked to stop, then killed.
+    fn finish_optional(&mut self) {
+        for p in self.procs.iter_mut().filter(|p| optional(p.code)) {
+            for (signal, wait) in [
+                (None, 10),
+                (Some(Signal::SIGTERM), 5),
+                (Some(Signal::SIGKILL), 1),
+            ] {
+                if !p.running() {
+                    break;
+                }
+                if let Some(s) = signal {
+                    p.signal(s);
+                }
+                let deadline = Instant::now() + Duration::from_secs(wait);
+                while p.running() && Instant::now() < deadline {
+                    let _ = p.poll();
+                    std::thread::sleep(Duration::from_millis(20));
+                }
+            }
+        }
+    }
+
     fn update_status(&mut self) {
         // The newest tick, so that system events carry the tick they happened at.
         let mut newest = None;
@@ -250,6 +306,9 @@ impl Supervisor {
             ));
             bar.tick();
             for i in 0..self.procs.len() {
+                if self.procs[i].given_up {
+                    continue;
+                }
                 let Some(status) = self.procs[i].poll()? else {
                     continue;
                 };
@@ -282,6 +341,16 @@ impl Supervisor {
                 let storage = status.code() == Some(i32::from(zcoach_runtime::ready::EXIT_STORAGE));
                 let session_over = self.proc_mut(ProcessCode::Coach).done;
                 let hopeless = code == ProcessCode::Logger && (storage || session_over);
+                if optional(code) && self.procs[i].restarts >= self.max_restarts {
+                    let why = format!(
+                        "{name} died {} times; last lines of {}:\n{}",
+                        self.procs[i].restarts + 1,
+                        self.procs[i].log.display(),
+                        self.procs[i].log_tail(5)
+                    );
+                    self.give_up(code, &why, bar);
+                    continue;
+                }
                 if hopeless || !restartable(code) || self.procs[i].restarts >= self.max_restarts {
                     self.system_event(SystemEventKind::ProcessFailed, i, status_value(&status));
                     let why = if storage {
@@ -326,7 +395,8 @@ impl Supervisor {
                 };
                 self.system_event(SystemEventKind::ProcessRestarted, i, cleaned as i64);
             }
-            if self.procs.iter().all(|p| p.done) {
+            if self.procs.iter().all(|p| p.done || optional(p.code)) {
+                self.finish_optional();
                 return Ok(Outcome::Complete);
             }
         }
@@ -340,6 +410,7 @@ impl Supervisor {
                 ProcessCode::Input,
                 ProcessCode::Sa,
                 ProcessCode::Sim,
+                ProcessCode::Viewer,
             ]
             .as_slice(),
             [ProcessCode::Logger].as_slice(),
@@ -544,6 +615,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
         outputs: vec![output.clone()],
         max_restarts: cli.max_restarts,
     };
+    if let Some(view) = &cli.view {
+        let mut viewer_args = common.clone();
+        viewer_args.extend(["--view".to_string(), view.clone()]);
+        sup.procs
+            .push(Proc::new(ProcessCode::Viewer, viewer_args, &log_dir));
+    }
     if keyboard {
         // It reads the terminal, so it stays in the terminal's foreground process group.
         sup.proc_mut(ProcessCode::Input).own_group = false;
@@ -564,10 +641,17 @@ fn run(cli: Cli) -> Result<ExitCode> {
         for code in [ProcessCode::Sim, ProcessCode::Sa, ProcessCode::Input] {
             sup.start(code)?;
         }
+        let viewing = cli.view.is_some();
+        if viewing {
+            sup.start(ProcessCode::Viewer)?;
+        }
         sup.wait_ready(
             &[ProcessCode::Sim, ProcessCode::Sa, ProcessCode::Input],
             timeout,
         )?;
+        if viewing {
+            sup.wait_optional(ProcessCode::Viewer, timeout, &bar);
+        }
         sup.start(ProcessCode::Coach)
     })();
     let outcome = match started {

@@ -1,0 +1,91 @@
+//! Between the thread that drains the bus and the one that logs to rerun: the bus side never
+//! waits, so a slow viewer cannot fill a subscriber buffer and stall the loop (the bus's
+//! publishers wait on a full buffer). With `keep_all` (an .rrd file) every frame is kept; for a
+//! live viewer only the newest car frame waits, the older ones are dropped and counted. Texts
+//! (the coach's words, trial starts) are never dropped.
+
+use std::collections::VecDeque;
+use std::sync::{Condvar, Mutex};
+
+/// What the logging thread is given.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Item<F, T> {
+    Frame(F),
+    Text(T),
+    End,
+}
+
+pub struct Mailbox<F, T> {
+    queue: Mutex<(VecDeque<Item<F, T>>, u64)>,
+    ready: Condvar,
+    keep_all: bool,
+}
+
+impl<F, T> Mailbox<F, T> {
+    pub fn new(keep_all: bool) -> Self {
+        Self {
+            queue: Mutex::new((VecDeque::new(), 0)),
+            ready: Condvar::new(),
+            keep_all,
+        }
+    }
+
+    /// Adds an item; a frame replaces the frames not yet taken unless every frame is kept.
+    pub fn put(&self, item: Item<F, T>) {
+        let mut q = self.queue.lock().unwrap_or_else(|e| e.into_inner());
+        if !self.keep_all && matches!(item, Item::Frame(_)) {
+            let before = q.0.len();
+            q.0.retain(|i| !matches!(i, Item::Frame(_)));
+            q.1 += (before - q.0.len()) as u64;
+        }
+        q.0.push_back(item);
+        self.ready.notify_one();
+    }
+
+    /// The next item, waiting for one.
+    pub fn take(&self) -> Item<F, T> {
+        let mut q = self.queue.lock().unwrap_or_else(|e| e.into_inner());
+        loop {
+            if let Some(item) = q.0.pop_front() {
+                return item;
+            }
+            q = self.ready.wait(q).unwrap_or_else(|e| e.into_inner());
+        }
+    }
+
+    /// Frames dropped so far.
+    pub fn skipped(&self) -> u64 {
+        self.queue.lock().unwrap_or_else(|e| e.into_inner()).1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_live_mailbox_keeps_the_newest_frame_and_every_text() {
+        let m: Mailbox<u32, &str> = Mailbox::new(false);
+        m.put(Item::Frame(1));
+        m.put(Item::Text("a"));
+        m.put(Item::Frame(2));
+        m.put(Item::Frame(3));
+        assert_eq!(m.skipped(), 2);
+        assert_eq!(m.take(), Item::Text("a"));
+        assert_eq!(m.take(), Item::Frame(3));
+    }
+
+    #[test]
+    fn a_file_mailbox_keeps_every_frame_in_order() {
+        let m: Mailbox<u32, &str> = Mailbox::new(true);
+        for i in 0..5 {
+            m.put(Item::Frame(i));
+        }
+        m.put(Item::End);
+        assert_eq!(m.skipped(), 0);
+        for i in 0..5 {
+            assert_eq!(m.take(), Item::Frame(i));
+        }
+        assert_eq!(m.take(), Item::End);
+    }
+}

@@ -1,0 +1,140 @@
+//! The live viewer process (`zcoach up --view`): it only listens (the session's data are the
+//! same with it as without), it keeps every frame in an .rrd, and the session runs on without
+//! it when it cannot start, has nobody to talk to, or is killed.
+
+use nix::sys::signal::{Signal, kill};
+use nix::unistd::Pid;
+use std::path::Path;
+use std::process::Command;
+use std::time::{Duration, Instant};
+use zcoach_recording::Recording;
+use zcoach_system_tests::*;
+
+fn study_file(dir: &Path) -> std::path::PathBuf {
+    short_study(dir, 20.0, 10.0, "skill-sa")
+}
+
+fn viewer_log(dir: &Path, session: &str) -> String {
+    std::fs::read_to_string(dir.join("logs").join(session).join("viewer.log")).unwrap_or_default()
+}
+
+fn run(dir: &Path, session: &str, extra: &[&str]) -> (Up, Recording) {
+    let study = study_file(dir);
+    let mut args = vec!["--study", study.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let mut up = Up::start(dir, session, "P-03", &args).unwrap();
+    let status = up.wait(Duration::from_secs(300)).unwrap();
+    assert!(status.success(), "{}", up.lines().join("\n"));
+    let rec = Recording::read(&up.recording()).unwrap();
+    (up, rec)
+}
+
+#[test]
+fn a_view_file_gets_every_tick_and_the_session_is_the_same_as_without_it() {
+    let dir = scratch("viewer-file");
+    let rrd = dir.join("live.rrd");
+    let viewed = unique_session("viewed");
+    let (up, with) = run(&dir, &viewed, &["--view", rrd.to_str().unwrap()]);
+    let (_, without) = run(&dir, &unique_session("plain"), &[]);
+    // The viewer publishes nothing: every topic of the loop is the same.
+    assert_eq!(with.states, without.states);
+    assert_eq!(with.students, without.students);
+    assert_eq!(with.agents, without.agents);
+    assert_eq!(with.applied, without.applied);
+    assert_eq!(with.feedback.len(), without.feedback.len());
+    // Every tick reached the file, none skipped.
+    let log = viewer_log(&dir, &viewed);
+    assert!(
+        log.contains(&format!("{} frames sent, 0 skipped", with.states.len())),
+        "{log}\n{}",
+        up.lines().join("\n")
+    );
+    let written = std::fs::read(&rrd).unwrap();
+    assert!(written.len() > 100_000, "{} bytes", written.len());
+    // A second session asked to write the same file: the viewer refuses, the file stays, the
+    // session runs without it.
+    let again = unique_session("again");
+    let (up, _) = run(&dir, &again, &["--view", rrd.to_str().unwrap()]);
+    let lines = up.lines().join("\n");
+    assert!(lines.contains("goes on without it"), "{lines}");
+    assert!(lines.contains("refusing to overwrite"), "{lines}");
+    assert_eq!(std::fs::read(&rrd).unwrap(), written);
+}
+
+#[test]
+fn without_rerun_on_the_path_or_with_nobody_at_the_url_the_session_runs_on() {
+    let dir = scratch("viewer-missing");
+    let study = study_file(&dir);
+    let session = unique_session("norerun");
+    let empty = dir.join("empty-path");
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = Command::new(bin("zcoach"))
+        .args(["up", "--participant", "P-03", "--session", &session])
+        .arg("--study")
+        .arg(&study)
+        .arg("--out")
+        .arg(&dir)
+        .args(["--view", "spawn"])
+        .env("PATH", &empty)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("the viewer is not running"), "{err}");
+    assert!(err.contains("Rerun Viewer"), "the cause is named: {err}");
+    assert!(Recording::read(&dir.join(format!("P-03-{session}.mcap"))).is_ok());
+
+    let started = Instant::now();
+    let session = unique_session("nobody");
+    let (_, rec) = run(
+        &dir,
+        &session,
+        &["--view", "rerun+http://127.0.0.1:9/proxy"],
+    );
+    assert!(!rec.states.is_empty());
+    assert!(
+        started.elapsed() < Duration::from_secs(60),
+        "the end waited {:?} for the viewer",
+        started.elapsed()
+    );
+    let log = viewer_log(&dir, &session);
+    assert!(log.contains("did not take every frame"), "{log}");
+}
+
+#[test]
+fn a_killed_viewer_is_restarted_into_a_new_file_and_the_session_goes_on() {
+    let dir = scratch("viewer-kill");
+    let study = short_study(&dir, 120.0, 60.0, "self-practice");
+    let rrd = dir.join("live.rrd");
+    let session = unique_session("kill-viewer");
+    let mut up = Up::start(
+        &dir,
+        &session,
+        "P-02",
+        &[
+            "--study",
+            study.to_str().unwrap(),
+            "--view",
+            rrd.to_str().unwrap(),
+        ],
+    )
+    .unwrap();
+    up.wait_for_line("running", Duration::from_secs(120))
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let pid = up.pid_of("viewer").expect("viewer pid");
+    kill(Pid::from_raw(pid), Signal::SIGKILL).unwrap();
+    let status = up.wait(Duration::from_secs(300)).unwrap();
+    let lines = up.lines().join("\n");
+    assert!(status.success(), "{lines}");
+    assert!(
+        lines.contains(&format!("viewer (pid {pid}) died: signal 9")),
+        "{lines}"
+    );
+    assert_ne!(up.pid_of("viewer"), Some(pid), "a new viewer was started");
+    // The recording is whole; the first file is kept, the successor writes its own.
+    let rec = Recording::read(&up.recording()).unwrap();
+    assert!(!rec.states.is_empty());
+    assert!(rrd.exists());
+    assert!(dir.join("live-2.rrd").exists(), "{lines}");
+}
