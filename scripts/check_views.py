@@ -18,7 +18,7 @@ usage: check_views.py ZCOACH_BINARY RECORDING.mcap [--keep DIR] [--rrd FILE.rrd]
   --keep DIR  also write the screenshots (viewer.png and one PNG per view) to DIR
   --rrd FILE  check an .rrd made before (by an older zcoach, or `zcoach study report --rrd`)
               instead; the MCAP is then not opened directly
-  --min-views N  the blueprint must have N views (8, zcoach rerun's; 4 for a study report; 5 live)
+  --min-views N  the blueprint must have N views (8, zcoach rerun's; 4 for a study report; 7 live)
 """
 
 import argparse

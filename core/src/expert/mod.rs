@@ -3,6 +3,7 @@
 
 pub mod racing_line;
 pub mod speed_profile;
+pub mod splits;
 
 use crate::track::{Path, Track};
 use crate::vehicle::VehicleParams;

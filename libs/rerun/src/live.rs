@@ -1,7 +1,8 @@
 //! What the live viewer process logs while a session runs (issue 15, first slice): the track
-//! and the expert's line from above with the car, the student's, the agent's and the applied
-//! commands with the three alphas and the speed as time series, and the coach's words and each
-//! trial's start as a text log, on `sim_time`. Entities under `live/` (the map under
+//! from above with the car and, in assisted trials, the expert's line; the speed and the time
+//! to the expert at the same point of the lap; the student's, the agent's and the applied
+//! commands with the three alphas; the coach's words and each trial's start as a text log; all
+//! on `sim_time`. Entities under `live/` (the map under
 //! `live/map`, mirrored to y up like the offline views'), so that an offline recording and a
 //! live one can be shown side by side.
 
@@ -14,11 +15,20 @@ use rerun::blueprint::{
     Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, TextLogView,
     TimeSeriesView, Vertical,
 };
+use zcoach_core::expert::splits::ExpertSplits;
 use zcoach_core::geom::Vec2;
 use zcoach_schemas::{AgentCommand, AppliedCommand, SimState, StudentInput};
 
 /// The live views, by name.
-pub const LIVE_VIEWS: [&str; 5] = ["Car", "Steering", "Throttle and brake", "Alpha", "Coach"];
+pub const LIVE_VIEWS: [&str; 7] = [
+    "Car",
+    "Steering",
+    "Throttle and brake",
+    "Alpha",
+    "Coach",
+    "Speed",
+    "Time to the expert",
+];
 
 /// One tick as the viewer shows it: the state and the three commands answering it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,6 +57,8 @@ fn blueprint() -> Blueprint {
     ])
     .with_row_shares([0.7, 0.3]);
     let right = Vertical::new([
+        series(LIVE_VIEWS[5], "/live/series/speed"),
+        series(LIVE_VIEWS[6], "/live/series/delta"),
         series(LIVE_VIEWS[1], "/live/series/steer"),
         series(LIVE_VIEWS[2], "/live/series/pedals"),
         series(LIVE_VIEWS[3], "/live/series/alpha"),
@@ -61,6 +73,8 @@ fn blueprint() -> Blueprint {
 pub struct LiveView<'r> {
     rec: &'r RecordingStream,
     period: f64,
+    expert_line: Vec<[f32; 2]>,
+    splits: ExpertSplits,
 }
 
 impl<'r> LiveView<'r> {
@@ -69,6 +83,7 @@ impl<'r> LiveView<'r> {
         rec: &'r RecordingStream,
         track: &zcoach_core::track::Track,
         expert_line: &[Vec2],
+        splits: ExpertSplits,
         period: f64,
     ) -> Result<Self> {
         crate::blueprint::send_active(rec, blueprint())?;
@@ -81,10 +96,16 @@ impl<'r> LiveView<'r> {
                 .with_radii([style::ui_width(0.75)]),
         )?;
         rec.log_static(
-            "live/map/track/expert_line",
-            &rerun::LineStrips2D::new([scenery.expert_line.clone()])
+            "live/series/speed",
+            &rerun::SeriesLines::new()
+                .with_colors([style::CAR])
+                .with_names(["speed (m/s)"]),
+        )?;
+        rec.log_static(
+            "live/series/delta",
+            &rerun::SeriesLines::new()
                 .with_colors([style::EXPERT])
-                .with_radii([style::ui_width(0.75)]),
+                .with_names(["behind the expert at this point of the lap (s)"]),
         )?;
         for (c, channel) in style::CHANNEL_NAMES.iter().enumerate() {
             let group = if c == 0 { "steer" } else { "pedals" };
@@ -103,7 +124,12 @@ impl<'r> LiveView<'r> {
                     .with_names([format!("alpha {channel}")]),
             )?;
         }
-        Ok(Self { rec, period })
+        Ok(Self {
+            rec,
+            period,
+            expert_line: scenery.expert_line,
+            splits,
+        })
     }
 
     fn at(&self, tick: u64) {
@@ -123,6 +149,13 @@ impl<'r> LiveView<'r> {
                 .with_colors([style::CAR])
                 .with_radii([style::ui_width(2.0)]),
         )?;
+        self.rec
+            .log("live/series/speed", &rerun::Scalars::single(s.speed))?;
+        let run_time = s.run_tick as f64 * self.period;
+        if let Some(behind) = self.splits.delta(s.progress, run_time) {
+            self.rec
+                .log("live/series/delta", &rerun::Scalars::single(behind))?;
+        }
         let roles = [
             f.student.map(|u| [u.steer, u.throttle, u.brake]),
             f.agent.map(|u| [u.steer, u.throttle, u.brake]),
@@ -151,6 +184,24 @@ impl<'r> LiveView<'r> {
             }
         }
         Ok(())
+    }
+
+    /// A trial starts at `tick`: the expert's line is drawn in assisted trials only (as the
+    /// paper's participants saw it), and the trial is named in the coach's log.
+    pub fn trial(&self, tick: u64, assisted: bool, text: &str) -> Result<()> {
+        self.at(tick);
+        let entity = "live/map/track/expert_line";
+        if assisted {
+            self.rec.log(
+                entity,
+                &rerun::LineStrips2D::new([self.expert_line.clone()])
+                    .with_colors([style::EXPERT])
+                    .with_radii([style::ui_width(0.75)]),
+            )?;
+        } else {
+            self.rec.log(entity, &rerun::Clear::flat())?;
+        }
+        self.text(tick, text)
     }
 
     /// A line of the coach's log (what it said, a trial's start) at `tick`.

@@ -16,7 +16,8 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
-use zcoach_core::expert::RacePlan;
+use zcoach_core::expert::splits::ExpertSplits;
+use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::session::expert_demonstrations;
 use zcoach_rerun::live::{LiveFrame, LiveView};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Subscriber, ready, run_event_loop};
@@ -94,7 +95,8 @@ fn open(sink: &Sink, session: &str) -> Result<rerun::RecordingStream> {
     })
 }
 
-type Text = (u64, String);
+/// A line of the coach's log at a tick; `Some(assisted)` when it starts a trial.
+type Text = (u64, Option<bool>, String);
 
 /// How long a live viewer is given to take the last frames at the end.
 const FLUSH_TIMEOUT: Duration = Duration::from_secs(3);
@@ -109,10 +111,14 @@ fn run(cli: Cli) -> Result<()> {
     let config = cli.common.study()?;
     let period = car.control_period;
     let plan = Arc::new(RacePlan::compute(&track, &car));
-    let expert = expert_demonstrations(&track, &car, plan, config.seed)
+    let expert = expert_demonstrations(&track, &car, plan.clone(), config.seed)
         .first()
         .map(|d| d.points.clone())
         .unwrap_or_default();
+    // The expert lap the time delta is measured against, driven at the session's rate.
+    let splits = ExpertSplits::from_lap(
+        &demonstrations::record(&track, &car, plan, 1, config.seed)[0].trajectory,
+    );
     let rec = open(&sink, &cli.common.session)?;
     let keep_all = matches!(sink, Sink::File(_));
     let mailbox: Arc<Mailbox<LiveFrame, Text>> = Arc::new(Mailbox::new(keep_all));
@@ -121,7 +127,7 @@ fn run(cli: Cli) -> Result<()> {
         std::thread::Builder::new()
             .name("rerun".into())
             .spawn(move || -> Result<u64> {
-                let view = LiveView::start(&rec, &track, &expert, period)?;
+                let view = LiveView::start(&rec, &track, &expert, splits, period)?;
                 let mut sent = 0u64;
                 loop {
                     match mailbox.take() {
@@ -129,7 +135,8 @@ fn run(cli: Cli) -> Result<()> {
                             view.frame(&f)?;
                             sent += 1;
                         }
-                        Item::Text((tick, t)) => view.text(tick, &t)?,
+                        Item::Text((tick, Some(assisted), t)) => view.trial(tick, assisted, &t)?,
+                        Item::Text((tick, None, t)) => view.text(tick, &t)?,
                         Item::End => break,
                     }
                 }
@@ -163,6 +170,7 @@ fn run(cli: Cli) -> Result<()> {
     if cli.resume {
         mailbox.put(Item::Text((
             0,
+            None,
             "the viewer was restarted: ticks before its restart are missing".into(),
         )));
     }
@@ -186,8 +194,11 @@ fn run(cli: Cli) -> Result<()> {
                 finished |= c.finished == 1;
                 if c.finished == 0 {
                     let mode = ModeCode::from_code(c.mode).map_or("unknown", |m| m.name());
+                    let assisted =
+                        c.alpha_steer > 0.0 || c.alpha_throttle > 0.0 || c.alpha_brake > 0.0;
                     mailbox.put(Item::Text((
                         c.tick,
+                        Some(assisted),
                         format!("trial {} (stage {}): {mode}", c.trial + 1, c.stage),
                     )));
                 }
@@ -218,7 +229,7 @@ fn run(cli: Cli) -> Result<()> {
                     f.applied = Some(u);
                 }
             })?;
-            feedback.drain(|f| mailbox.put(Item::Text((f.tick, text::unpack(&f.text)))))?;
+            feedback.drain(|f| mailbox.put(Item::Text((f.tick, None, text::unpack(&f.text)))))?;
             let newest = pending.keys().next_back().copied().unwrap_or(0);
             let ready: Vec<u64> = pending
                 .iter()
