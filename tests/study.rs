@@ -318,9 +318,17 @@ fn study_power_repeats_studies_reproducibly_and_refuses_bad_arguments() {
     let out = text(&t);
     assert!(t.status.success(), "{out}");
     assert!(
-        out.contains("false positives") || out.contains("Repeated studies"),
+        out.contains("Repeated studies: 2 per learning model"),
         "{out}"
     );
+    for row in [
+        "none         3",
+        "none         4",
+        "practice     3",
+        "practice     4",
+    ] {
+        assert!(out.contains(row), "no row {row:?}: {out}");
+    }
     for bad in [
         vec!["--models", "osmosis"],
         vec!["--sizes", "1"],

@@ -256,6 +256,7 @@ pub fn run_session(
             let out = agent.act(&obs);
             let blended = blend.apply(u_student, out.controls, out.distance_to_expert);
             let (s, d) = sim.track_position();
+            let events = sim.events();
             record.ticks.push(TickRecord {
                 tick,
                 trial,
@@ -270,18 +271,13 @@ pub fn run_session(
                 applied: blended.applied,
                 alphas: blended.alphas,
                 forced_student: blended.forced_student,
-                events: sim.events(),
-                progress: if sim.events().lap_completed.is_some() {
-                    1.0
-                } else {
-                    sim.laps().progress()
-                },
+                events,
+                progress: sim.progress(),
             });
             if protocol.informs_skill(trial) {
                 tally.add(u_student, out.controls);
             }
             trace.push(s, Vec2::new(sim.state().x, sim.state().y));
-            let events = sim.events();
             student.observe(blended.alphas, events.off_track);
             if let Some(t) = events.lap_completed {
                 lap_time = Some(t);

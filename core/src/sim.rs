@@ -72,6 +72,16 @@ impl<'t> Sim<'t> {
         &self.laps
     }
 
+    /// The lap fraction this run has covered, 1 at the tick a lap completes (what
+    /// `sim/state` publishes and Table II's progress is measured from).
+    pub fn progress(&self) -> f64 {
+        if self.events.lap_completed.is_some() {
+            1.0
+        } else {
+            self.laps.progress()
+        }
+    }
+
     pub fn observation(&self) -> Observation<'_> {
         Observation {
             tick: self.tick,

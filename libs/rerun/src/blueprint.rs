@@ -24,7 +24,8 @@ pub const VIEWS: [&str; 8] = [
     "Steering spectra",
 ];
 
-fn series(name: &str, root: &str) -> ContainerLike {
+/// A time-series view of everything under `root`.
+pub(crate) fn series(name: &str, root: &str) -> ContainerLike {
     TimeSeriesView::new(name)
         .with_origin(root)
         .with_contents(["+ $origin/**"])
@@ -52,8 +53,13 @@ pub fn blueprint() -> Blueprint {
         series("Alpha", "/series/alpha"),
         series("Speed", "/series/speed"),
     ]);
-    // The blueprint and selection panels start collapsed: the views get the whole window.
-    Blueprint::new(Horizontal::new([left.into(), right.into()]).with_column_shares([0.6, 0.4]))
+    full_window(Horizontal::new([left.into(), right.into()]).with_column_shares([0.6, 0.4]))
+}
+
+/// A layout of exactly these views, the blueprint and selection panels collapsed so that the
+/// views get the whole window.
+pub(crate) fn full_window(root: impl Into<ContainerLike>) -> Blueprint {
+    Blueprint::new(root)
         .with_auto_views(false)
         .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
         .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))

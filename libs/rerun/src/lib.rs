@@ -36,6 +36,7 @@
 //! and colour (`SeriesLines`).
 
 pub mod blueprint;
+pub mod controls;
 pub mod events;
 pub mod live;
 pub mod scenery;

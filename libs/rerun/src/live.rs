@@ -6,15 +6,13 @@
 //! `live/map`, mirrored to y up like the offline views'), so that an offline recording and a
 //! live one can be shown side by side.
 
-use crate::scenery::{Scenery, xy};
+use crate::blueprint::{full_window, series};
+use crate::controls::{ControlSeries, car_arrow};
+use crate::scenery::Scenery;
 use crate::{SIM_TIME, style};
 use anyhow::Result;
 use rerun::RecordingStream;
-use rerun::blueprint::components::PanelState;
-use rerun::blueprint::{
-    Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, TextLogView,
-    TimeSeriesView, Vertical,
-};
+use rerun::blueprint::{Blueprint, Horizontal, Spatial2DView, TextLogView, Vertical};
 use zcoach_core::expert::splits::ExpertSplits;
 use zcoach_core::geom::Vec2;
 use zcoach_schemas::{AgentCommand, AppliedCommand, SimState, StudentInput};
@@ -39,13 +37,6 @@ pub struct LiveFrame {
     pub applied: Option<AppliedCommand>,
 }
 
-fn series(name: &str, origin: &str) -> rerun::blueprint::ContainerLike {
-    TimeSeriesView::new(name)
-        .with_origin(origin)
-        .with_contents(["+ $origin/**"])
-        .into()
-}
-
 fn blueprint() -> Blueprint {
     let left = Vertical::new([
         Spatial2DView::new(LIVE_VIEWS[0])
@@ -63,17 +54,15 @@ fn blueprint() -> Blueprint {
         series(LIVE_VIEWS[2], "/live/series/pedals"),
         series(LIVE_VIEWS[3], "/live/series/alpha"),
     ]);
-    Blueprint::new(Horizontal::new([left.into(), right.into()]).with_column_shares([0.55, 0.45]))
-        .with_auto_views(false)
-        .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
-        .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+    full_window(Horizontal::new([left.into(), right.into()]).with_column_shares([0.55, 0.45]))
 }
 
 /// A live view being fed.
 pub struct LiveView<'r> {
     rec: &'r RecordingStream,
     period: f64,
-    expert_line: Vec<[f32; 2]>,
+    scenery: Scenery,
+    controls: ControlSeries,
     splits: ExpertSplits,
 }
 
@@ -88,13 +77,7 @@ impl<'r> LiveView<'r> {
     ) -> Result<Self> {
         crate::blueprint::send_active(rec, blueprint())?;
         let scenery = Scenery::new(track, expert_line);
-        crate::scenery::log_y_up(rec, "live/map")?;
-        rec.log_static(
-            "live/map/track/edges",
-            &rerun::LineStrips2D::new([scenery.left_edge.clone(), scenery.right_edge.clone()])
-                .with_colors([style::EDGES])
-                .with_radii([style::ui_width(0.75)]),
-        )?;
+        scenery.log_lane(rec, "live/map")?;
         rec.log_static(
             "live/series/speed",
             &rerun::SeriesLines::new()
@@ -107,27 +90,13 @@ impl<'r> LiveView<'r> {
                 .with_colors([style::EXPERT])
                 .with_names(["behind the expert at this point of the lap (s)"]),
         )?;
-        for (c, channel) in style::CHANNEL_NAMES.iter().enumerate() {
-            let group = if c == 0 { "steer" } else { "pedals" };
-            for (r, role) in style::ROLES.iter().enumerate() {
-                rec.log_static(
-                    format!("live/series/{group}/{channel}/{role}"),
-                    &rerun::SeriesLines::new()
-                        .with_colors([style::role_colour(c, r)])
-                        .with_names([format!("{channel} {role}")]),
-                )?;
-            }
-            rec.log_static(
-                format!("live/series/alpha/{channel}"),
-                &rerun::SeriesLines::new()
-                    .with_colors([style::channel_colour(c)])
-                    .with_names([format!("alpha {channel}")]),
-            )?;
-        }
+        let controls = ControlSeries::new("live/series", "");
+        controls.log_styles(rec)?;
         Ok(Self {
             rec,
             period,
-            expert_line: scenery.expert_line,
+            scenery,
+            controls,
             splits,
         })
     }
@@ -141,14 +110,7 @@ impl<'r> LiveView<'r> {
     pub fn frame(&self, f: &LiveFrame) -> Result<()> {
         let s = &f.state;
         self.at(s.tick);
-        let (dx, dy) = (6.0 * s.yaw.cos(), 6.0 * s.yaw.sin());
-        self.rec.log(
-            "live/map/car",
-            &rerun::Arrows2D::from_vectors([[dx as f32, dy as f32]])
-                .with_origins([xy(Vec2::new(s.x, s.y))])
-                .with_colors([style::CAR])
-                .with_radii([style::ui_width(2.0)]),
-        )?;
+        self.rec.log("live/map/car", &car_arrow(s.x, s.y, s.yaw))?;
         self.rec
             .log("live/series/speed", &rerun::Scalars::single(s.speed))?;
         let run_time = s.run_tick as f64 * self.period;
@@ -156,32 +118,16 @@ impl<'r> LiveView<'r> {
             self.rec
                 .log("live/series/delta", &rerun::Scalars::single(behind))?;
         }
-        let roles = [
-            f.student.map(|u| [u.steer, u.throttle, u.brake]),
-            f.agent.map(|u| [u.steer, u.throttle, u.brake]),
-            f.applied.map(|u| [u.steer, u.throttle, u.brake]),
-        ];
-        for (role, values) in style::ROLES.iter().zip(roles) {
-            let Some(v) = values else { continue };
-            for (c, (channel, x)) in style::CHANNEL_NAMES.iter().zip(v).enumerate() {
-                let group = if c == 0 { "steer" } else { "pedals" };
-                self.rec.log(
-                    format!("live/series/{group}/{channel}/{role}"),
-                    &rerun::Scalars::single(x),
-                )?;
-            }
+        let c = &self.controls;
+        if let Some(u) = f.student {
+            c.log_command(self.rec, "student", [u.steer, u.throttle, u.brake])?;
         }
-        if let Some(a) = f.applied {
-            for (channel, alpha) in
-                style::CHANNEL_NAMES
-                    .iter()
-                    .zip([a.alpha_steer, a.alpha_throttle, a.alpha_brake])
-            {
-                self.rec.log(
-                    format!("live/series/alpha/{channel}"),
-                    &rerun::Scalars::single(alpha),
-                )?;
-            }
+        if let Some(u) = f.agent {
+            c.log_command(self.rec, "agent", [u.steer, u.throttle, u.brake])?;
+        }
+        if let Some(u) = f.applied {
+            c.log_command(self.rec, "applied", [u.steer, u.throttle, u.brake])?;
+            c.log_alphas(self.rec, [u.alpha_steer, u.alpha_throttle, u.alpha_brake])?;
         }
         Ok(())
     }
@@ -192,12 +138,7 @@ impl<'r> LiveView<'r> {
         self.at(tick);
         let entity = "live/map/track/expert_line";
         if assisted {
-            self.rec.log(
-                entity,
-                &rerun::LineStrips2D::new([self.expert_line.clone()])
-                    .with_colors([style::EXPERT])
-                    .with_radii([style::ui_width(0.75)]),
-            )?;
+            self.rec.log(entity, &self.scenery.expert_strip())?;
         } else {
             self.rec.log(entity, &rerun::Clear::flat())?;
         }

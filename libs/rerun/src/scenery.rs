@@ -57,22 +57,31 @@ impl Scenery {
         }
     }
 
-    pub fn log(&self, rec: &RecordingStream) -> Result<()> {
-        log_y_up(rec, "map")?;
+    /// The lane's edges under `ROOT/track/edges` (static), `ROOT` mirrored to y up.
+    pub fn log_lane(&self, rec: &RecordingStream, root: &str) -> Result<()> {
+        log_y_up(rec, root)?;
         rec.log_static(
-            "map/track/edges",
+            format!("{root}/track/edges"),
             &rerun::LineStrips2D::new([self.left_edge.clone(), self.right_edge.clone()])
                 .with_colors([style::EDGES])
                 .with_radii([style::ui_width(0.75)])
                 .with_draw_order(10.0),
         )?;
-        rec.log_static(
-            "map/track/expert_line",
-            &rerun::LineStrips2D::new([self.expert_line.clone()])
-                .with_colors([style::EXPERT])
-                .with_radii([style::ui_width(0.75)])
-                .with_draw_order(20.0),
-        )?;
+        Ok(())
+    }
+
+    /// The expert's line as it is drawn.
+    pub fn expert_strip(&self) -> rerun::LineStrips2D {
+        rerun::LineStrips2D::new([self.expert_line.clone()])
+            .with_colors([style::EXPERT])
+            .with_radii([style::ui_width(0.75)])
+            .with_draw_order(20.0)
+    }
+
+    /// The lane and the expert's line under `map/` (static: a recording's whole session).
+    pub fn log(&self, rec: &RecordingStream) -> Result<()> {
+        self.log_lane(rec, "map")?;
+        rec.log_static("map/track/expert_line", &self.expert_strip())?;
         Ok(())
     }
 }

@@ -6,6 +6,7 @@
 //! alphas, the speed, the zpd bars and the event log, all on the `sim_time` timeline.
 
 use crate::SIM_TIME;
+use crate::controls::{ControlSeries, car_arrow};
 use crate::events;
 use crate::spectra::SpectrumPlot;
 use crate::style;
@@ -189,24 +190,8 @@ fn log_speed_scale(rec: &RecordingStream, bounds: [f64; 4], key: &str, top: f64)
 
 /// The car (an arrow along its heading, 6 m long), the time series and the series' styles.
 fn log_series(rec: &RecordingStream, recording: &Recording, period: f64, key: &str) -> Result<()> {
-    for (c, channel) in style::CHANNEL_NAMES.iter().enumerate() {
-        let group = if c == 0 { "steer" } else { "pedals" };
-        for (r, role) in style::ROLES.iter().enumerate() {
-            rec.log_static(
-                format!("series/{group}/{key}/{channel}/{role}"),
-                &rerun::SeriesLines::new()
-                    .with_colors([style::role_colour(c, r)])
-                    .with_names([format!("{channel} {role}")])
-                    .with_widths([if r == 2 { 2.0 } else { 1.0 }]),
-            )?;
-        }
-        rec.log_static(
-            format!("series/alpha/{key}/{channel}"),
-            &rerun::SeriesLines::new()
-                .with_colors([style::channel_colour(c)])
-                .with_names([format!("alpha {channel}")]),
-        )?;
-    }
+    let controls = ControlSeries::new("series", key);
+    controls.log_styles(rec)?;
     rec.log_static(
         format!("series/speed/{key}"),
         &rerun::SeriesLines::new()
@@ -220,45 +205,23 @@ fn log_series(rec: &RecordingStream, recording: &Recording, period: f64, key: &s
             format!("series/speed/{key}"),
             &rerun::Scalars::single(s.speed),
         )?;
-        let (dx, dy) = (6.0 * s.yaw.cos(), 6.0 * s.yaw.sin());
         rec.log(
             format!("map/sessions/{key}/car"),
-            &rerun::Arrows2D::from_vectors([[dx as f32, dy as f32]])
-                .with_origins([xy(s)])
-                .with_colors([style::CAR])
-                .with_radii([style::ui_width(2.0)])
-                .with_draw_order(60.0),
+            &car_arrow(s.x, s.y, s.yaw),
         )?;
     }
-    let channel = |rec: &RecordingStream, role: &str, tick: u64, v: [f64; 3]| -> Result<()> {
-        rec.set_duration_secs(SIM_TIME, at(tick));
-        for (c, (name, x)) in style::CHANNEL_NAMES.iter().zip(v).enumerate() {
-            let group = if c == 0 { "steer" } else { "pedals" };
-            rec.log(
-                format!("series/{group}/{key}/{name}/{role}"),
-                &rerun::Scalars::single(x),
-            )?;
-        }
-        Ok(())
-    };
     for s in &recording.students {
-        channel(rec, "student", s.tick, [s.steer, s.throttle, s.brake])?;
+        rec.set_duration_secs(SIM_TIME, at(s.tick));
+        controls.log_command(rec, "student", [s.steer, s.throttle, s.brake])?;
     }
     for a in &recording.agents {
-        channel(rec, "agent", a.tick, [a.steer, a.throttle, a.brake])?;
+        rec.set_duration_secs(SIM_TIME, at(a.tick));
+        controls.log_command(rec, "agent", [a.steer, a.throttle, a.brake])?;
     }
     for a in &recording.applied {
-        channel(rec, "applied", a.tick, [a.steer, a.throttle, a.brake])?;
-        for (name, x) in
-            style::CHANNEL_NAMES
-                .iter()
-                .zip([a.alpha_steer, a.alpha_throttle, a.alpha_brake])
-        {
-            rec.log(
-                format!("series/alpha/{key}/{name}"),
-                &rerun::Scalars::single(x),
-            )?;
-        }
+        rec.set_duration_secs(SIM_TIME, at(a.tick));
+        controls.log_command(rec, "applied", [a.steer, a.throttle, a.brake])?;
+        controls.log_alphas(rec, [a.alpha_steer, a.alpha_throttle, a.alpha_brake])?;
     }
     Ok(())
 }

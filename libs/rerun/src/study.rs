@@ -4,14 +4,11 @@
 //! skill matched the simulated students' truth, one bar per chooser) and Table II as text.
 //! Its own blueprint: the four views side by side.
 
+use crate::blueprint::{full_window, series};
 use crate::style;
 use anyhow::Result;
 use rerun::RecordingStream;
-use rerun::blueprint::components::PanelState;
-use rerun::blueprint::{
-    BarChartView, Blueprint, BlueprintPanel, Horizontal, SelectionPanel, TextDocumentView,
-    TimeSeriesView, Vertical,
-};
+use rerun::blueprint::{BarChartView, Blueprint, Horizontal, TextDocumentView, Vertical};
 
 /// The timeline of the learning curves: the protocol's stage number (1 to 5).
 pub const STAGE: &str = "stage";
@@ -50,12 +47,8 @@ pub struct StudyReport<'a> {
 
 fn blueprint() -> Blueprint {
     let curves = Vertical::new([
-        TimeSeriesView::new(STUDY_VIEWS[0])
-            .with_origin("/learning/progress")
-            .into(),
-        TimeSeriesView::new(STUDY_VIEWS[1])
-            .with_origin("/learning/lap_time")
-            .into(),
+        series(STUDY_VIEWS[0], "/learning/progress"),
+        series(STUDY_VIEWS[1], "/learning/lap_time"),
     ]);
     let right = Vertical::new([
         BarChartView::new(STUDY_VIEWS[2])
@@ -65,10 +58,7 @@ fn blueprint() -> Blueprint {
             .with_origin("/table")
             .into(),
     ]);
-    Blueprint::new(Horizontal::new([curves.into(), right.into()]))
-        .with_auto_views(false)
-        .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
-        .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+    full_window(Horizontal::new([curves.into(), right.into()]))
 }
 
 /// An entity-path part from a name (`coach (strong-sa)` is `coach_strong-sa`): the bar

@@ -128,11 +128,7 @@ impl<'t> SimProcess<'t> {
         put_vehicle_state(&mut m, r.sim.state());
         m.s = s;
         m.d = d;
-        m.progress = if ev.lap_completed.is_some() {
-            1.0
-        } else {
-            laps.progress()
-        };
+        m.progress = r.sim.progress();
         m.off_track = ev.off_track;
         m.lap_time = ev.lap_completed.unwrap_or(0.0);
         m.trial = r.command.trial;

@@ -18,7 +18,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use zcoach_core::expert::splits::ExpertSplits;
 use zcoach_core::expert::{RacePlan, demonstrations};
-use zcoach_core::session::expert_demonstrations;
+use zcoach_core::geom::Vec2;
 use zcoach_rerun::live::{LiveFrame, LiveView};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Subscriber, ready, run_event_loop};
 use zcoach_schemas::codes::ModeCode;
@@ -111,14 +111,18 @@ fn run(cli: Cli) -> Result<()> {
     let config = cli.common.study()?;
     let period = car.control_period;
     let plan = Arc::new(RacePlan::compute(&track, &car));
-    let expert = expert_demonstrations(&track, &car, plan.clone(), config.seed)
-        .first()
-        .map(|d| d.points.clone())
-        .unwrap_or_default();
-    // The expert lap the time delta is measured against, driven at the session's rate.
-    let splits = ExpertSplits::from_lap(
-        &demonstrations::record(&track, &car, plan, 1, config.seed)[0].trajectory,
-    );
+    // One expert lap, driven at the session's rate: its line is drawn, and the time delta is
+    // measured against it.
+    let lap = demonstrations::record(&track, &car, plan, 1, config.seed)
+        .swap_remove(0)
+        .trajectory;
+    let expert: Vec<Vec2> = lap
+        .x
+        .iter()
+        .zip(&lap.y)
+        .map(|(&x, &y)| Vec2::new(x, y))
+        .collect();
+    let splits = ExpertSplits::from_lap(&lap);
     let rec = open(&sink, &cli.common.session)?;
     let keep_all = matches!(sink, Sink::File(_));
     let mailbox: Arc<Mailbox<LiveFrame, Text>> = Arc::new(Mailbox::new(keep_all));
@@ -230,15 +234,14 @@ fn run(cli: Cli) -> Result<()> {
                 }
             })?;
             feedback.drain(|f| mailbox.put(Item::Text((f.tick, None, text::unpack(&f.text)))))?;
+            // Ticks come in order: every pending frame but the newest is complete, and the
+            // newest once its applied command is in (or the session is over).
             let newest = pending.keys().next_back().copied().unwrap_or(0);
-            let ready: Vec<u64> = pending
-                .iter()
-                .filter(|(t, f)| f.applied.is_some() || **t < newest || finished)
-                .map(|(t, _)| *t)
-                .collect();
-            for t in ready {
-                if let Some(f) = pending.remove(&t) {
-                    mailbox.put(Item::Frame(f));
+            while let Some(entry) = pending.first_entry() {
+                if *entry.key() < newest || entry.get().applied.is_some() || finished {
+                    mailbox.put(Item::Frame(entry.remove()));
+                } else {
+                    break;
                 }
             }
             Ok(if finished { Flow::Stop } else { Flow::Continue })

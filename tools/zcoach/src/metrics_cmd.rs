@@ -90,15 +90,25 @@ fn skill_against_truth(
         .truths
         .iter()
         .find(|t| t.trial == stage4.trial && t.run == 0)?;
-    let (assisted, unassisted) = crate::zpd_cmd::stage_traces(rec);
-    let offline = skills.filter(|_| !assisted.is_empty() && !unassisted.is_empty());
+    // eq. 3 and its ablation only when asked for (a skills file), from the stage 1-3 paths.
     let code = |c: SkillChoice| zcoach_runtime::convert::channel_code(c.skill);
+    let (zpd_choice, ablation) = skills
+        .and_then(|s| {
+            let (assisted, unassisted) = crate::zpd_cmd::stage_traces(rec);
+            (!assisted.is_empty() && !unassisted.is_empty()).then(|| {
+                (
+                    code(zpd(s, &assisted, &unassisted)),
+                    code(zpd_ablation(s, &unassisted, 0.0)),
+                )
+            })
+        })
+        .unzip();
     Some(SkillAgainstTruth {
         chosen,
         best: truth.best_skill,
         weakest: truth.weakest,
-        zpd: offline.map(|s| code(zpd(s, &assisted, &unassisted))),
-        ablation: offline.map(|s| code(zpd_ablation(s, &unassisted, 0.0))),
+        zpd: zpd_choice,
+        ablation,
     })
 }
 

@@ -5,7 +5,7 @@
 //! `--save` the .rrd is written under a `.partial` name and linked to its name when
 //! complete; an existing file is never overwritten.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::Args;
 use std::path::PathBuf;
 use zcoach_core::analysis::spectrum::amplitude_spectrum;
@@ -59,21 +59,13 @@ pub fn run(args: RerunArgs) -> Result<()> {
         .collect();
     let builder = rerun::RecordingStreamBuilder::new("zcoach")
         .recording_id(format!("zcoach:{}", stems.join("+")));
-    let partial = args.save.as_deref().map(crate::output::partial_name);
-    if let (Some(done), Some(p)) = (&args.save, &partial) {
-        for f in [done, p] {
-            if f.exists() {
-                bail!(
-                    "{} exists already: refusing to overwrite it (remove it, or --save to another name)",
-                    f.display()
-                );
-            }
-        }
-    }
-    let rec = match (&partial, &args.connect) {
-        (Some(p), _) => builder
-            .save(p)
-            .with_context(|| format!("cannot write {}", p.display()))?,
+    let file = args
+        .save
+        .as_deref()
+        .map(crate::rrd_file::NewRrd::reserve)
+        .transpose()?;
+    let rec = match (&file, &args.connect) {
+        (Some(f), _) => f.stream(builder)?,
         (None, Some(addr)) => builder
             .connect_grpc_opts(addr.clone())
             .with_context(|| format!("cannot connect to {addr}"))?,
@@ -137,14 +129,11 @@ pub fn run(args: RerunArgs) -> Result<()> {
     });
     rec.flush_blocking().context("flushing the rerun stream")?;
     drop(rec);
-    if let (Some(p), Some(done)) = (&partial, &args.save) {
+    if let (Some(f), Some(done)) = (file, &args.save) {
         if processed.none_done() {
-            let _ = std::fs::remove_file(p);
+            f.discard();
         } else {
-            // A link, not a rename: it fails rather than replace a file made meanwhile.
-            std::fs::hard_link(p, done)
-                .with_context(|| format!("cannot link {} to {}", p.display(), done.display()))?;
-            std::fs::remove_file(p).with_context(|| format!("cannot remove {}", p.display()))?;
+            f.commit()?;
             println!("wrote {}", done.display());
         }
     }

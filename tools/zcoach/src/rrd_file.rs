@@ -2,7 +2,58 @@
 //! file, under a `.partial` name until the stream is flushed, then linked to its name.
 
 use anyhow::{Context, Result, bail};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// A new .rrd being written: its final name and the `.partial` one it is written under.
+pub struct NewRrd {
+    path: PathBuf,
+    partial: PathBuf,
+}
+
+impl NewRrd {
+    /// Refuses a name (or its `.partial`) that exists already.
+    pub fn reserve(path: &Path) -> Result<Self> {
+        let partial = crate::output::partial_name(path);
+        for f in [path, partial.as_path()] {
+            if f.exists() {
+                bail!(
+                    "{} exists already: refusing to overwrite it (remove it, or write to another name)",
+                    f.display()
+                );
+            }
+        }
+        Ok(Self {
+            path: path.to_path_buf(),
+            partial,
+        })
+    }
+
+    /// A stream saving to the `.partial` file.
+    pub fn stream(&self, builder: rerun::RecordingStreamBuilder) -> Result<rerun::RecordingStream> {
+        builder
+            .save(&self.partial)
+            .with_context(|| format!("cannot write {}", self.partial.display()))
+    }
+
+    /// Gives the flushed and dropped stream's file its name. A link, not a rename: it fails
+    /// rather than replace a file made meanwhile.
+    pub fn commit(self) -> Result<()> {
+        std::fs::hard_link(&self.partial, &self.path).with_context(|| {
+            format!(
+                "cannot link {} to {}",
+                self.partial.display(),
+                self.path.display()
+            )
+        })?;
+        std::fs::remove_file(&self.partial)
+            .with_context(|| format!("cannot remove {}", self.partial.display()))
+    }
+
+    /// Removes the `.partial` file of a stream that logged nothing worth keeping.
+    pub fn discard(self) {
+        let _ = std::fs::remove_file(&self.partial);
+    }
+}
 
 /// Logs `log` into a new .rrd at `path` (recording id `id`).
 pub fn save(
@@ -10,30 +61,16 @@ pub fn save(
     id: &str,
     log: impl FnOnce(&rerun::RecordingStream) -> Result<()>,
 ) -> Result<()> {
-    let partial = crate::output::partial_name(path);
-    for f in [path, partial.as_path()] {
-        if f.exists() {
-            bail!(
-                "{} exists already: refusing to overwrite it (remove it, or write to another name)",
-                f.display()
-            );
-        }
-    }
-    let rec = rerun::RecordingStreamBuilder::new("zcoach")
-        .recording_id(id)
-        .save(&partial)
-        .with_context(|| format!("cannot write {}", partial.display()))?;
+    let file = NewRrd::reserve(path)?;
+    let rec = file.stream(rerun::RecordingStreamBuilder::new("zcoach").recording_id(id))?;
     let logged = log(&rec);
     rec.flush_blocking().context("flushing the rerun stream")?;
     drop(rec);
-    if let Err(e) = logged {
-        let _ = std::fs::remove_file(&partial);
-        return Err(e);
+    match logged {
+        Ok(()) => file.commit(),
+        Err(e) => {
+            file.discard();
+            Err(e)
+        }
     }
-    // A link, not a rename: it fails rather than replace a file made meanwhile.
-    std::fs::hard_link(&partial, path)
-        .with_context(|| format!("cannot link {} to {}", partial.display(), path.display()))?;
-    std::fs::remove_file(&partial)
-        .with_context(|| format!("cannot remove {}", partial.display()))?;
-    Ok(())
 }
