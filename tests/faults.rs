@@ -363,7 +363,12 @@ fn a_gamepad_session_without_a_device_fails_cleanly_before_the_study_starts() {
         &dir,
         &unique_session("no-device"),
         "P-01",
-        &["--input", &format!("gamepad:{}", mapping.display())],
+        // No viewer: a person would drive, and rerun is on the PATH in CI.
+        &[
+            "--input",
+            &format!("gamepad:{}", mapping.display()),
+            "--no-view",
+        ],
     )
     .unwrap();
     let status = up.wait(Duration::from_secs(60)).unwrap();

@@ -1,6 +1,8 @@
 //! Keyboard input for real: `zcoach up --input keyboard` runs in a terminal (a pty), keys are
 //! typed into it, and the recording shows them on the student channel; `q` ends the session
-//! like Ctrl-C, with the recording finalised.
+//! like Ctrl-C, with the recording finalised. A person drives, so the driver's view is
+//! started by default (`--view spawn`); here no `rerun` is on the PATH, and the session runs
+//! on without it.
 
 use nix::libc;
 use std::io::{Read, Write};
@@ -37,12 +39,16 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
     };
     let pty = nix::pty::openpty(Some(&size), None).expect("a pseudo-terminal");
     let log = dir.join("supervisor.log");
+    // No rerun viewer to spawn (the processes are found next to zcoach, not on the PATH).
+    let empty = dir.join("empty-path");
+    std::fs::create_dir_all(&empty).unwrap();
     let mut command = Command::new(bin("zcoach"));
     command
         .args(["up", "--input", "keyboard", "--study"])
         .arg(&study)
         .args(["--session", &session, "--participant", "P-01", "--out"])
         .arg(&dir)
+        .env("PATH", &empty)
         .stdin(Stdio::from(pty.slave.try_clone().unwrap()))
         .stdout(Stdio::from(pty.slave.try_clone().unwrap()))
         .stderr(std::fs::File::create(&log).unwrap());
@@ -95,6 +101,14 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
     assert!(
         log_text.contains("real time"),
         "keyboard implies the real-time clock: {log_text}"
+    );
+    assert!(
+        log_text.contains("a person drives: the driver's view opens"),
+        "the viewer is started by default when a person drives: {log_text}"
+    );
+    assert!(
+        log_text.contains("the viewer is not running") && log_text.contains("Rerun Viewer"),
+        "without rerun the viewer is given up, the cause named: {log_text}"
     );
     let rec = Recording::read(&dir.join(format!("P-01-{session}.mcap"))).expect("finalised");
     assert!(

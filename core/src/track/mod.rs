@@ -10,6 +10,7 @@ mod lane;
 pub mod opendrive;
 pub mod path;
 mod sampling;
+pub mod surface;
 use sampling::LaneSample;
 
 use crate::geom::Vec2;
@@ -274,6 +275,15 @@ impl Track {
     pub fn edges_at(&self, s: f64) -> (Vec2, Vec2) {
         let w = self.half_width_at(s);
         (self.point_at(s, w), self.point_at(s, -w))
+    }
+
+    /// Widths of the paved verges (shoulder, border, curb) left and right of the lane (m).
+    pub fn verges_at(&self, s: f64) -> (f64, f64) {
+        let c = &self.centre;
+        (
+            c.interpolate(&self.verge_left, s),
+            c.interpolate(&self.verge_right, s),
+        )
     }
 
     pub fn elevation_at(&self, s: f64) -> f64 {

@@ -4,12 +4,15 @@
 //! once, so that each can be looked at (and photographed) as it opens. Queries end in `/**`,
 //! the only wildcard rerun's entity-path filters have.
 
-use anyhow::Result;
-use rerun::RecordingStream;
+use anyhow::{Context, Result};
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
     BarChartView, Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal,
     SelectionPanel, Spatial2DView, TextLogView, TimeSeriesView, Vertical,
+};
+use rerun::external::re_log_types::{LogMsg, StoreKind};
+use rerun::{
+    AsComponents, EntityPath, RecordingStream, RecordingStreamBuilder, SerializedComponentBatch,
 };
 
 /// The views' names, as the viewer shows them (the view check finds them by name).
@@ -79,5 +82,83 @@ pub fn send_active(rec: &RecordingStream, blueprint: Blueprint) -> Result<()> {
             make_default: true,
         },
     )?;
+    Ok(())
+}
+
+/// A view's property that rerun 0.36's Rust blueprint API cannot set (`View::add_property` is
+/// crate-private there; its Python API sets them): the archetype is logged at
+/// `view/<id>/<name>` of the blueprint's own store, the path the viewer reads it from.
+pub struct ViewProperty {
+    /// The view's blueprint path (`view/<id>`), from [`view_path`].
+    pub view: EntityPath,
+    /// The archetype's name (`EyeControls3D`).
+    pub name: &'static str,
+    pub batches: Vec<SerializedComponentBatch>,
+}
+
+impl ViewProperty {
+    pub fn new(view: EntityPath, name: &'static str, archetype: &dyn AsComponents) -> Self {
+        Self {
+            view,
+            name,
+            batches: archetype.as_serialized_batches(),
+        }
+    }
+}
+
+/// The blueprint path of a view (None for a container).
+pub fn view_path(view: &ContainerLike) -> Option<EntityPath> {
+    match view {
+        ContainerLike::View(v) => Some(v.blueprint_path()),
+        _ => None,
+    }
+}
+
+/// Sends `blueprint` as the active and default layout with `properties` added to its views:
+/// the blueprint is made by rerun (into memory), the properties logged into the same
+/// blueprint store, and the whole sent before the command that activates it.
+pub fn send_active_with(
+    rec: &RecordingStream,
+    blueprint: Blueprint,
+    properties: &[ViewProperty],
+) -> Result<()> {
+    let app = rec
+        .store_info()
+        .map(|info| info.application_id().clone())
+        .context("the recording has no application id")?;
+    let (made, storage) = RecordingStreamBuilder::new(app.clone())
+        .send_properties(false)
+        .memory()?;
+    send_active(&made, blueprint)?;
+    let mut messages = Vec::new();
+    let mut activation = None;
+    for m in storage.take() {
+        match m {
+            LogMsg::BlueprintActivationCommand(c) => activation = Some(c),
+            m if m.store_id().kind() == StoreKind::Blueprint => messages.push(m),
+            _ => {}
+        }
+    }
+    let activation = activation.context("rerun made a blueprint without its activation")?;
+    let (extra, extra_storage) = RecordingStreamBuilder::new(app)
+        .recording_id(activation.blueprint_id.recording_id().clone())
+        .blueprint()
+        .send_properties(false)
+        .memory()?;
+    extra.set_time_sequence("blueprint", 0);
+    for p in properties {
+        extra.log_serialized_batches(
+            format!("{}/{}", p.view, p.name),
+            false,
+            p.batches.iter().cloned(),
+        )?;
+    }
+    messages.extend(
+        extra_storage
+            .take()
+            .into_iter()
+            .filter(|m| matches!(m, LogMsg::ArrowMsg(..))),
+    );
+    rec.send_blueprint(messages, activation);
     Ok(())
 }

@@ -8,6 +8,7 @@ use zcoach_recording::Recording;
 use zcoach_recording::trials::{TrialLog, channel_name, zpd_source};
 use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEventKind};
 use zcoach_schemas::text::unpack;
+use zcoach_schemas::{CoachEvent, SimEvent, SystemEvent};
 
 /// A log line's level (rerun's TextLogLevel names).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -41,6 +42,104 @@ fn process_name(code: u8) -> String {
     ProcessCode::from_code(code)
         .map(|p| p.name().to_string())
         .unwrap_or_else(|| format!("process {code}"))
+}
+
+/// A coach event that needs nothing but itself to be told: zpd scores, the skill chosen, the
+/// session's end (the trial start and end lines take the recording's commands and results).
+pub fn coach_decision(e: &CoachEvent) -> (Level, String) {
+    match CoachEventKind::from_code(e.kind) {
+        Some(CoachEventKind::ZpdScores) => {
+            let how = zpd_source(e.from_skills == 1);
+            (
+                Level::Info,
+                format!(
+                    "zpd scores ({how}): steer {:.4}, throttle {:.4}, brake {:.4}",
+                    e.zpd_steer, e.zpd_throttle, e.zpd_brake
+                ),
+            )
+        }
+        Some(CoachEventKind::SkillChosen) => (
+            Level::Info,
+            format!(
+                "skill chosen for SkillSA: {} (the highest zpd score)",
+                channel_name(e.skill)
+            ),
+        ),
+        Some(CoachEventKind::SessionEnd) => (Level::Info, "session ends".to_string()),
+        Some(CoachEventKind::TrialStart) => (Level::Info, format!("trial {} starts", e.trial + 1)),
+        Some(CoachEventKind::TrialEnd) => {
+            let result = if e.completed == 1 {
+                format!("lap in {:.2} s", e.lap_time)
+            } else {
+                format!("not finished: {:.1} % of the lap", 100.0 * e.progress)
+            };
+            (
+                Level::Info,
+                format!(
+                    "trial {} ends: {result}, {} lane invasions",
+                    e.trial + 1,
+                    e.lane_invasions
+                ),
+            )
+        }
+        None => (Level::Debug, format!("coach event of kind {}", e.kind)),
+    }
+}
+
+/// A sim event's line (`s`: the car's station then, when known); None for `trial-over`,
+/// whose reason the coach's trial-end line tells.
+pub fn sim_event(e: &SimEvent, s: Option<f64>) -> Option<(Level, String)> {
+    let trial = e.trial + 1;
+    Some(match SimEventKind::from_code(e.kind) {
+        Some(SimEventKind::LaneInvasion) => {
+            let at = s.map(|s| format!(", s = {s:.0} m")).unwrap_or_default();
+            (Level::Warn, format!("lane invasion (trial {trial}{at})"))
+        }
+        Some(SimEventKind::OffTrackStart) => (Level::Warn, format!("off track (trial {trial})")),
+        Some(SimEventKind::OffTrackEnd) => (Level::Info, format!("back on track (trial {trial})")),
+        Some(SimEventKind::Reset) => (
+            Level::Warn,
+            format!("car put back on the lane (trial {trial})"),
+        ),
+        Some(SimEventKind::Lap) => (
+            Level::Info,
+            format!("lap completed in {:.2} s (trial {trial})", e.value),
+        ),
+        Some(SimEventKind::TrialOver) => return None,
+        None => (Level::Debug, format!("sim event of kind {}", e.kind)),
+    })
+}
+
+/// What the coach said, as the log tells it.
+pub fn said(text: &str) -> String {
+    format!("coach says: \"{text}\"")
+}
+
+/// A process event's line.
+pub fn system_event(e: &SystemEvent) -> (Level, String) {
+    let who = process_name(e.process);
+    match SystemEventKind::from_code(e.kind) {
+        Some(SystemEventKind::ProcessStarted) => (Level::Debug, format!("{who} started")),
+        Some(SystemEventKind::ProcessDied) => {
+            (Level::Error, format!("{who} died (status {})", e.value))
+        }
+        Some(SystemEventKind::ProcessRestarted) => (
+            Level::Warn,
+            format!("{who} restarted ({} so far)", e.restarts),
+        ),
+        Some(SystemEventKind::ProcessFailed) => {
+            (Level::Error, format!("{who} failed (status {})", e.value))
+        }
+        Some(SystemEventKind::TickGap) => (
+            Level::Error,
+            format!("{} ticks missing from tick {}", e.value, e.tick),
+        ),
+        Some(SystemEventKind::LoopStall) => (
+            Level::Warn,
+            format!("the sim's loop stalled for {} ms", e.value),
+        ),
+        None => (Level::Debug, format!("system event of kind {}", e.kind)),
+    }
 }
 
 /// Every line of a recording, in tick order (stable: coach, sim, feedback, system within a
@@ -80,89 +179,21 @@ pub fn lines(recording: &Recording, trials: &TrialLog) -> Vec<Line> {
                     ),
                 )
             }
-            Some(CoachEventKind::ZpdScores) => {
-                let how = zpd_source(e.from_skills == 1);
-                (
-                    Level::Info,
-                    format!(
-                        "zpd scores ({how}): steer {:.4}, throttle {:.4}, brake {:.4}",
-                        e.zpd_steer, e.zpd_throttle, e.zpd_brake
-                    ),
-                )
-            }
-            Some(CoachEventKind::SkillChosen) => (
-                Level::Info,
-                format!(
-                    "skill chosen for SkillSA: {} (the highest zpd score)",
-                    channel_name(e.skill)
-                ),
-            ),
-            Some(CoachEventKind::SessionEnd) => (Level::Info, "session ends".to_string()),
-            None => (Level::Debug, format!("coach event of kind {}", e.kind)),
+            _ => coach_decision(e),
         };
         push(e.tick, level, text);
     }
     for e in &recording.sim_events {
-        let trial = e.trial + 1;
-        let (level, text) = match SimEventKind::from_code(e.kind) {
-            Some(SimEventKind::LaneInvasion) => {
-                let at = recording
-                    .state_at(e.tick)
-                    .map(|s| format!(", s = {:.0} m", s.s))
-                    .unwrap_or_default();
-                (Level::Warn, format!("lane invasion (trial {trial}{at})"))
-            }
-            Some(SimEventKind::OffTrackStart) => {
-                (Level::Warn, format!("off track (trial {trial})"))
-            }
-            Some(SimEventKind::OffTrackEnd) => {
-                (Level::Info, format!("back on track (trial {trial})"))
-            }
-            Some(SimEventKind::Reset) => (
-                Level::Warn,
-                format!("car put back on the lane (trial {trial})"),
-            ),
-            Some(SimEventKind::Lap) => (
-                Level::Info,
-                format!("lap completed in {:.2} s (trial {trial})", e.value),
-            ),
-            // The coach's trial-end line tells the result with the reason.
-            Some(SimEventKind::TrialOver) => continue,
-            None => (Level::Debug, format!("sim event of kind {}", e.kind)),
-        };
-        push(e.tick, level, text);
+        let s = recording.state_at(e.tick).map(|s| s.s);
+        if let Some((level, text)) = sim_event(e, s) {
+            push(e.tick, level, text);
+        }
     }
     for f in &recording.feedback {
-        push(
-            f.tick,
-            Level::Info,
-            format!("coach says: \"{}\"", unpack(&f.text)),
-        );
+        push(f.tick, Level::Info, said(&unpack(&f.text)));
     }
     for e in &recording.system_events {
-        let who = process_name(e.process);
-        let (level, text) = match SystemEventKind::from_code(e.kind) {
-            Some(SystemEventKind::ProcessStarted) => (Level::Debug, format!("{who} started")),
-            Some(SystemEventKind::ProcessDied) => {
-                (Level::Error, format!("{who} died (status {})", e.value))
-            }
-            Some(SystemEventKind::ProcessRestarted) => (
-                Level::Warn,
-                format!("{who} restarted ({} so far)", e.restarts),
-            ),
-            Some(SystemEventKind::ProcessFailed) => {
-                (Level::Error, format!("{who} failed (status {})", e.value))
-            }
-            Some(SystemEventKind::TickGap) => (
-                Level::Error,
-                format!("{} ticks missing from tick {}", e.value, e.tick),
-            ),
-            Some(SystemEventKind::LoopStall) => (
-                Level::Warn,
-                format!("the sim's loop stalled for {} ms", e.value),
-            ),
-            None => (Level::Debug, format!("system event of kind {}", e.kind)),
-        };
+        let (level, text) = system_event(e);
         push(e.tick, level, text);
     }
     out.sort_by_key(|l| l.tick);

@@ -54,11 +54,19 @@ pub struct Cli {
     /// the one shipped with the embedded circuit, and on another track the documented fallback.
     #[arg(long)]
     skills: Option<PathBuf>,
-    /// A live view of the session in rerun: `spawn` (the `rerun` viewer on the PATH), a
-    /// `rerun+http://HOST:PORT/proxy` URL, or FILE.rrd. The viewer process only listens; if
-    /// it cannot start or dies too often, the session goes on without it.
+    /// The driver's live view of the session in rerun: `spawn` (the `rerun` viewer on the
+    /// PATH), a `rerun+http://HOST:PORT/proxy` URL, or FILE.rrd. The viewer process only
+    /// listens; if it cannot start or dies too often, the session goes on without it. When a
+    /// person drives (keyboard, gamepad) it is `spawn` unless --no-view.
     #[arg(long)]
     view: Option<String>,
+    /// The experimenter's live view (the whole track, the trial, the event log, the zpd
+    /// scores, the time series): the same forms as --view, shown by the same viewer process.
+    #[arg(long)]
+    experimenter_view: Option<String>,
+    /// No driver's view by default when a person drives.
+    #[arg(long, conflicts_with = "view")]
+    no_view: bool,
     /// Restarts allowed per process before the session fails.
     #[arg(long, default_value_t = 3)]
     max_restarts: u32,
@@ -615,9 +623,27 @@ fn run(cli: Cli) -> Result<ExitCode> {
         outputs: vec![output.clone()],
         max_restarts: cli.max_restarts,
     };
-    if let Some(view) = &cli.view {
+    // A person at the controls sees the car: the driver's view opens unless told otherwise.
+    let driver_view = match (&cli.view, human && !cli.no_view) {
+        (Some(v), _) => Some(v.clone()),
+        (None, true) => {
+            zcoach_runtime::elog!(
+                "zcoach-supervisor: a person drives: the driver's view opens in rerun \
+                 (--view spawn; --no-view to go without)"
+            );
+            Some("spawn".to_string())
+        }
+        (None, false) => None,
+    };
+    let viewing = driver_view.is_some() || cli.experimenter_view.is_some();
+    if viewing {
         let mut viewer_args = common.clone();
-        viewer_args.extend(["--view".to_string(), view.clone()]);
+        if let Some(view) = &driver_view {
+            viewer_args.extend(["--view".to_string(), view.clone()]);
+        }
+        if let Some(view) = &cli.experimenter_view {
+            viewer_args.extend(["--experimenter-view".to_string(), view.clone()]);
+        }
         sup.procs
             .push(Proc::new(ProcessCode::Viewer, viewer_args, &log_dir));
     }
@@ -641,7 +667,6 @@ fn run(cli: Cli) -> Result<ExitCode> {
         for code in [ProcessCode::Sim, ProcessCode::Sa, ProcessCode::Input] {
             sup.start(code)?;
         }
-        let viewing = cli.view.is_some();
         if viewing {
             sup.start(ProcessCode::Viewer)?;
         }

@@ -1,10 +1,12 @@
 //! zcoach-viewer: the session as it runs, in rerun. Subscribes to `sim/state`, the three
-//! commands of each tick, the coach's commands and words; publishes nothing. One thread drains
-//! the bus (it never waits on rerun, see `mailbox`), another logs to the sink: a viewer it
-//! spawns (`spawn`, the `rerun` binary on the PATH), one it connects to (`rerun+http://...`),
-//! or an `.rrd` file (every frame kept; a live viewer gets only the newest frame when it falls
-//! behind, and the skipped ones are counted). Ends with the session (the coach's last command)
-//! or on SIGTERM, after flushing the sink.
+//! commands of each tick, the coach's commands, events and words, the sim's and the process
+//! set's events; publishes nothing. One thread drains the bus (it never waits on rerun, see
+//! `mailbox`); each view has a thread that logs to its sink: a viewer it spawns (`spawn`, the
+//! `rerun` binary on the PATH), one it connects to (`rerun+http://...`), or an `.rrd` file
+//! (every frame kept; a live viewer gets only the newest frame when it falls behind, and the
+//! skipped ones are counted). Two views: the driver's (`--view`) and the experimenter's
+//! (`--experimenter-view`), each a recording with its own layout. Ends with the session (the
+//! coach's last command) or on SIGTERM, after flushing the sinks.
 
 mod mailbox;
 
@@ -19,11 +21,13 @@ use std::sync::Arc;
 use zcoach_core::expert::splits::ExpertSplits;
 use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::geom::Vec2;
-use zcoach_rerun::live::{LiveFrame, LiveView};
+use zcoach_rerun::events::{self, Level};
+use zcoach_rerun::live::{Layout, LiveFrame, LiveView};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Subscriber, ready, run_event_loop};
-use zcoach_schemas::codes::ModeCode;
+use zcoach_schemas::codes::CoachEventKind;
 use zcoach_schemas::{
-    AgentCommand, AppliedCommand, CoachCommand, CoachFeedback, SimState, StudentInput, text,
+    AgentCommand, AppliedCommand, CoachCommand, CoachEvent, CoachFeedback, SimEvent, SimState,
+    StudentInput, SystemEvent, text,
 };
 
 #[derive(Parser, Debug)]
@@ -31,9 +35,14 @@ use zcoach_schemas::{
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
-    /// Where the view goes: `spawn`, a `rerun+http://HOST:PORT/proxy` URL, or FILE.rrd.
-    #[arg(long, default_value = "spawn")]
-    view: String,
+    /// Where the driver's view goes: `spawn`, a `rerun+http://HOST:PORT/proxy` URL, or
+    /// FILE.rrd. The default (`spawn`) when neither view is named.
+    #[arg(long)]
+    view: Option<String>,
+    /// Where the experimenter's view goes (the same forms): a second layout, for a second
+    /// screen or a second machine.
+    #[arg(long)]
+    experimenter_view: Option<String>,
     /// Successor of a viewer that died (the supervisor's restart): says so in the log; the
     /// topics' history gives it the last ticks.
     #[arg(long)]
@@ -71,9 +80,9 @@ fn sink(view: &str) -> Result<Sink> {
     }
 }
 
-fn open(sink: &Sink, session: &str) -> Result<rerun::RecordingStream> {
-    let builder = rerun::RecordingStreamBuilder::new("zcoach-live")
-        .recording_id(format!("zcoach-live:{session}"));
+fn open(sink: &Sink, layout: Layout, session: &str) -> Result<rerun::RecordingStream> {
+    let app = layout.application();
+    let builder = rerun::RecordingStreamBuilder::new(app).recording_id(format!("{app}:{session}"));
     Ok(match sink {
         Sink::Spawn => builder.spawn().context(
             "cannot start the rerun viewer (is `rerun` on the PATH? pip install rerun-sdk)",
@@ -95,43 +104,61 @@ fn open(sink: &Sink, session: &str) -> Result<rerun::RecordingStream> {
     })
 }
 
-/// A line of the coach's log at a tick; `Some(assisted)` when it starts a trial.
-type Text = (u64, Option<bool>, String);
+/// What the logging threads are told besides the car's frames (never dropped).
+#[derive(Debug, Clone)]
+enum Note {
+    Trial(CoachCommand),
+    Said(u64, String),
+    Event(u64, Level, String),
+    Zpd(u64, [f64; 3]),
+}
 
 /// How long a live viewer is given to take the last frames at the end.
 const FLUSH_TIMEOUT: Duration = Duration::from_secs(3);
 
-fn run(cli: Cli) -> Result<()> {
-    let sink = match sink(&cli.view)? {
-        Sink::File(p) if cli.resume && p.exists() => Sink::File(successor_file(&p)),
+/// One layout streamed to one sink, by a thread of its own.
+struct Output {
+    layout: Layout,
+    mailbox: Arc<Mailbox<LiveFrame, Note>>,
+    thread: std::thread::JoinHandle<Result<u64>>,
+}
+
+/// What every output draws from: the track, the expert's lap, the clock.
+struct Scene {
+    track: zcoach_core::track::Track,
+    expert: Vec<Vec2>,
+    splits: ExpertSplits,
+    period: f64,
+}
+
+fn start_output(
+    layout: Layout,
+    view: &str,
+    resume: bool,
+    session: &str,
+    scene: Arc<Scene>,
+) -> Result<Output> {
+    let sink = match sink(view)? {
+        Sink::File(p) if resume && p.exists() => Sink::File(successor_file(&p)),
         other => other,
     };
-    let track = cli.common.track()?;
-    let car = cli.common.car()?;
-    let config = cli.common.study()?;
-    let period = car.control_period;
-    let plan = Arc::new(RacePlan::compute(&track, &car));
-    // One expert lap, driven at the session's rate: its line is drawn, and the time delta is
-    // measured against it.
-    let lap = demonstrations::record(&track, &car, plan, 1, config.seed)
-        .swap_remove(0)
-        .trajectory;
-    let expert: Vec<Vec2> = lap
-        .x
-        .iter()
-        .zip(&lap.y)
-        .map(|(&x, &y)| Vec2::new(x, y))
-        .collect();
-    let splits = ExpertSplits::from_lap(&lap);
-    let rec = open(&sink, &cli.common.session)?;
+    let rec = open(&sink, layout, session)?;
     let keep_all = matches!(sink, Sink::File(_));
-    let mailbox: Arc<Mailbox<LiveFrame, Text>> = Arc::new(Mailbox::new(keep_all));
-    let logger = {
+    let mailbox: Arc<Mailbox<LiveFrame, Note>> = Arc::new(Mailbox::new(keep_all));
+    let thread = {
         let mailbox = mailbox.clone();
         std::thread::Builder::new()
-            .name("rerun".into())
+            .name(format!("rerun-{layout:?}").to_lowercase())
             .spawn(move || -> Result<u64> {
-                let view = LiveView::start(&rec, &track, &expert, splits, period)?;
+                let s = &scene;
+                let mut view = LiveView::start(
+                    &rec,
+                    layout,
+                    &s.track,
+                    &s.expert,
+                    s.splits.clone(),
+                    s.period,
+                )?;
                 let mut sent = 0u64;
                 loop {
                     match mailbox.take() {
@@ -139,8 +166,13 @@ fn run(cli: Cli) -> Result<()> {
                             view.frame(&f)?;
                             sent += 1;
                         }
-                        Item::Text((tick, Some(assisted), t)) => view.trial(tick, assisted, &t)?,
-                        Item::Text((tick, None, t)) => view.text(tick, &t)?,
+                        Item::Text(Note::Trial(c)) => view.trial(&c)?,
+                        Item::Text(Note::Said(tick, t)) => {
+                            view.coach(tick, &t)?;
+                            view.event(tick, Level::Info, &zcoach_rerun::events::said(&t))?;
+                        }
+                        Item::Text(Note::Event(tick, level, t)) => view.event(tick, level, &t)?,
+                        Item::Text(Note::Zpd(tick, z)) => view.zpd(tick, z)?,
                         Item::End => break,
                     }
                 }
@@ -161,7 +193,57 @@ fn run(cli: Cli) -> Result<()> {
                 }
                 Ok(sent)
             })
-            .context("cannot start the logging thread")?
+            .context("cannot start a logging thread")?
+    };
+    Ok(Output {
+        layout,
+        mailbox,
+        thread,
+    })
+}
+
+fn run(cli: Cli) -> Result<()> {
+    let track = cli.common.track()?;
+    let car = cli.common.car()?;
+    let config = cli.common.study()?;
+    let plan = Arc::new(RacePlan::compute(&track, &car));
+    // One expert lap, driven at the session's rate: its line is drawn, and the time delta is
+    // measured against it.
+    let lap = demonstrations::record(&track, &car, plan, 1, config.seed)
+        .swap_remove(0)
+        .trajectory;
+    let expert: Vec<Vec2> = lap
+        .x
+        .iter()
+        .zip(&lap.y)
+        .map(|(&x, &y)| Vec2::new(x, y))
+        .collect();
+    let scene = Arc::new(Scene {
+        splits: ExpertSplits::from_lap(&lap),
+        track,
+        expert,
+        period: car.control_period,
+    });
+    let mut wanted = Vec::new();
+    if let Some(v) = &cli.view {
+        wanted.push((Layout::Driver, v.as_str()));
+    }
+    if let Some(v) = &cli.experimenter_view {
+        wanted.push((Layout::Experimenter, v.as_str()));
+    }
+    if wanted.is_empty() {
+        wanted.push((Layout::Driver, "spawn"));
+    }
+    let outputs = wanted
+        .into_iter()
+        .map(|(layout, view)| {
+            start_output(layout, view, cli.resume, &cli.common.session, scene.clone())
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let put = |item: Item<LiveFrame, Note>| {
+        for o in &outputs {
+            o.mailbox.put(item.clone());
+        }
     };
     let bus = Bus::new(&cli.common.session, "viewer")?;
     let states: Subscriber<SimState> = bus.subscriber()?;
@@ -170,17 +252,21 @@ fn run(cli: Cli) -> Result<()> {
     let applied: Subscriber<AppliedCommand> = bus.subscriber()?;
     let commands: Subscriber<CoachCommand> = bus.subscriber()?;
     let feedback: Subscriber<CoachFeedback> = bus.subscriber()?;
+    let coach_events: Subscriber<CoachEvent> = bus.subscriber()?;
+    let sim_events: Subscriber<SimEvent> = bus.subscriber()?;
+    let system_events: Subscriber<SystemEvent> = bus.subscriber()?;
     ready::announce("viewer");
     if cli.resume {
-        mailbox.put(Item::Text((
+        put(Item::Text(Note::Event(
             0,
-            None,
+            Level::Warn,
             "the viewer was restarted: ticks before its restart are missing".into(),
         )));
     }
     // A tick's state and commands arrive on four topics; a frame goes out with its applied
     // command (the last of them), or alone when a newer state shows it will not come.
     let mut pending: BTreeMap<u64, LiveFrame> = BTreeMap::new();
+    let mut last_s = None;
     run_event_loop(
         &[
             states.listener(),
@@ -189,6 +275,9 @@ fn run(cli: Cli) -> Result<()> {
             applied.listener(),
             commands.listener(),
             feedback.listener(),
+            coach_events.listener(),
+            sim_events.listener(),
+            system_events.listener(),
         ],
         None,
         Duration::from_millis(50),
@@ -197,17 +286,11 @@ fn run(cli: Cli) -> Result<()> {
             commands.drain(|c| {
                 finished |= c.finished == 1;
                 if c.finished == 0 {
-                    let mode = ModeCode::from_code(c.mode).map_or("unknown", |m| m.name());
-                    let assisted =
-                        c.alpha_steer > 0.0 || c.alpha_throttle > 0.0 || c.alpha_brake > 0.0;
-                    mailbox.put(Item::Text((
-                        c.tick,
-                        Some(assisted),
-                        format!("trial {} (stage {}): {mode}", c.trial + 1, c.stage),
-                    )));
+                    put(Item::Text(Note::Trial(c)));
                 }
             })?;
             states.drain(|s| {
+                last_s = Some(s.s);
                 pending.insert(
                     s.tick,
                     LiveFrame {
@@ -233,13 +316,36 @@ fn run(cli: Cli) -> Result<()> {
                     f.applied = Some(u);
                 }
             })?;
-            feedback.drain(|f| mailbox.put(Item::Text((f.tick, None, text::unpack(&f.text)))))?;
+            feedback.drain(|f| put(Item::Text(Note::Said(f.tick, text::unpack(&f.text)))))?;
+            coach_events.drain(|e| {
+                let kind = CoachEventKind::from_code(e.kind);
+                if kind == Some(CoachEventKind::ZpdScores) {
+                    put(Item::Text(Note::Zpd(
+                        e.tick,
+                        [e.zpd_steer, e.zpd_throttle, e.zpd_brake],
+                    )));
+                }
+                // The trial's start is told from its command (with the mode and skill).
+                if kind != Some(CoachEventKind::TrialStart) {
+                    let (level, line) = events::coach_decision(&e);
+                    put(Item::Text(Note::Event(e.tick, level, line)));
+                }
+            })?;
+            sim_events.drain(|e| {
+                if let Some((level, line)) = events::sim_event(&e, last_s) {
+                    put(Item::Text(Note::Event(e.tick, level, line)));
+                }
+            })?;
+            system_events.drain(|e| {
+                let (level, line) = events::system_event(&e);
+                put(Item::Text(Note::Event(e.tick, level, line)));
+            })?;
             // Ticks come in order: every pending frame but the newest is complete, and the
             // newest once its applied command is in (or the session is over).
             let newest = pending.keys().next_back().copied().unwrap_or(0);
             while let Some(entry) = pending.first_entry() {
                 if *entry.key() < newest || entry.get().applied.is_some() || finished {
-                    mailbox.put(Item::Frame(entry.remove()));
+                    put(Item::Frame(entry.remove()));
                 } else {
                     break;
                 }
@@ -247,14 +353,18 @@ fn run(cli: Cli) -> Result<()> {
             Ok(if finished { Flow::Stop } else { Flow::Continue })
         },
     )?;
-    mailbox.put(Item::End);
-    let sent = logger
-        .join()
-        .map_err(|_| anyhow::anyhow!("the logging thread panicked"))??;
-    zcoach_runtime::elog!(
-        "zcoach-viewer: {sent} frames sent, {} skipped (the viewer fell behind)",
-        mailbox.skipped()
-    );
+    put(Item::End);
+    for o in outputs {
+        let sent = o
+            .thread
+            .join()
+            .map_err(|_| anyhow::anyhow!("the logging thread panicked"))??;
+        zcoach_runtime::elog!(
+            "zcoach-viewer: {:?} view: {sent} frames sent, {} skipped (the viewer fell behind)",
+            o.layout,
+            o.mailbox.skipped()
+        );
+    }
     Ok(())
 }
 

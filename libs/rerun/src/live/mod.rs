@@ -1,0 +1,299 @@
+//! What the live viewer process logs while a session runs (issue 15), on `sim_time`, under
+//! `live/`: the driver's 3-D scene (`live/world`, see [`world`]), the track from above with the
+//! car, the trial's path so far and, in assisted trials, the expert's line (`live/map`,
+//! mirrored to y up like the offline views'); the dashboard (`live/dashboard`: lap timer,
+//! speed, time to the expert at the same point of the lap), the coach's words
+//! (`live/coach`), the trial being driven (`live/trial`), the event log (`live/events`),
+//! the zpd scores (`live/zpd`) and the time series (`live/series`). A recording holds all of
+//! it; its [`Layout`] picks what is on screen.
+
+pub mod layout;
+pub mod world;
+
+use crate::controls::{ControlSeries, car_arrow};
+use crate::events::Level;
+use crate::scenery::Scenery;
+use crate::{SIM_TIME, style};
+use anyhow::Result;
+pub use layout::{DRIVER_VIEWS, EXPERIMENTER_VIEWS, Layout};
+use rerun::RecordingStream;
+use world::World;
+use zcoach_core::expert::splits::ExpertSplits;
+use zcoach_core::geom::Vec2;
+use zcoach_schemas::codes::{ChannelCode, ModeCode};
+use zcoach_schemas::{AgentCommand, AppliedCommand, CoachCommand, SimState, StudentInput};
+
+/// One tick as the viewer shows it: the state and the three commands answering it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiveFrame {
+    pub state: SimState,
+    pub student: Option<StudentInput>,
+    pub agent: Option<AgentCommand>,
+    pub applied: Option<AppliedCommand>,
+}
+
+/// The trial's path is drawn again every this many frames (and at the trial's end): a strip
+/// re-sent as it grows, so that a long trial costs a few hundred logs, not one per tick.
+const PATH_EVERY: u64 = 10;
+
+const PATH: &str = "live/map/path";
+const MAP_EXPERT_LINE: &str = "live/map/track/expert_line";
+
+/// `m:ss.s`, as lap timers show it.
+pub fn lap_clock(seconds: f64) -> String {
+    // Rounded to the tenth first, so that 119.96 s reads 2:00.0, not 1:60.0.
+    let tenths = (seconds.max(0.0) * 10.0).round() as u64;
+    format!("{}:{:02}.{}", tenths / 600, tenths % 600 / 10, tenths % 10)
+}
+
+/// What the trial command says, in words: `trial 4 (stage 2): skill-sa on steer, alpha 0.80`.
+pub fn trial_words(c: &CoachCommand) -> String {
+    let mode = ModeCode::from_code(c.mode).map_or("unknown", |m| m.name());
+    let skill = ChannelCode::from_code(c.skill)
+        .map(|k| format!(" on {}", k.name()))
+        .unwrap_or_default();
+    format!("trial {} (stage {}): {mode}{skill}", c.trial + 1, c.stage)
+}
+
+/// The trial's alphas put the expert's line on screen (the paper drew it in every assisted
+/// mode).
+pub fn assisted(c: &CoachCommand) -> bool {
+    c.alpha_steer > 0.0 || c.alpha_throttle > 0.0 || c.alpha_brake > 0.0
+}
+
+/// A live view being fed.
+pub struct LiveView<'r> {
+    rec: &'r RecordingStream,
+    period: f64,
+    scenery: Scenery,
+    world: World,
+    controls: ControlSeries,
+    splits: ExpertSplits,
+    /// The trial in words, for the dashboard.
+    trial: String,
+    /// The trial's path so far, and the frames since it was last drawn.
+    path: Vec<[f32; 2]>,
+    since_drawn: u64,
+    last_lap: Option<f64>,
+}
+
+impl<'r> LiveView<'r> {
+    /// Sends the layout, the track in 2-D and 3-D, and the series' styles.
+    pub fn start(
+        rec: &'r RecordingStream,
+        layout: Layout,
+        track: &zcoach_core::track::Track,
+        expert_line: &[Vec2],
+        splits: ExpertSplits,
+        period: f64,
+    ) -> Result<Self> {
+        layout.send(rec)?;
+        let scenery = Scenery::new(track, expert_line);
+        scenery.log_lane(rec, "live/map")?;
+        let world = World::new(track, &scenery);
+        world.log_static(rec, &scenery)?;
+        rec.log_static(
+            "live/series/speed",
+            &rerun::SeriesLines::new()
+                .with_colors([style::CAR])
+                .with_names(["speed (m/s)"]),
+        )?;
+        rec.log_static(
+            "live/series/delta",
+            &rerun::SeriesLines::new()
+                .with_colors([style::EXPERT])
+                .with_names(["behind the expert at this point of the lap (s)"]),
+        )?;
+        let controls = ControlSeries::new("live/series", "");
+        controls.log_styles(rec)?;
+        Ok(Self {
+            rec,
+            period,
+            scenery,
+            world,
+            controls,
+            splits,
+            trial: String::new(),
+            path: Vec::new(),
+            since_drawn: 0,
+            last_lap: None,
+        })
+    }
+
+    fn at(&self, tick: u64) {
+        self.rec
+            .set_duration_secs(SIM_TIME, tick as f64 * self.period);
+    }
+
+    fn draw_path(&mut self) -> Result<()> {
+        self.since_drawn = 0;
+        if self.path.len() > 1 {
+            self.rec.log(
+                PATH,
+                &rerun::LineStrips2D::new([self.path.clone()])
+                    .with_colors([style::CAR])
+                    .with_radii([style::ui_width(1.5)])
+                    .with_draw_order(25.0),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The car (in 2-D and 3-D), the dashboard, the path and the commands of one tick.
+    pub fn frame(&mut self, f: &LiveFrame) -> Result<()> {
+        let s = &f.state;
+        self.at(s.tick);
+        self.rec.log("live/map/car", &car_arrow(s.x, s.y, s.yaw))?;
+        // The arrow is a car's length: a dot under it finds the car on the whole track.
+        self.rec.log(
+            "live/map/car_dot",
+            &rerun::Points2D::new([[s.x as f32, s.y as f32]])
+                .with_colors([style::CAR])
+                .with_radii([style::ui_width(5.0)])
+                .with_draw_order(30.0),
+        )?;
+        self.world.car(self.rec, s.x, s.y, s.yaw, s.s)?;
+        self.rec
+            .log("live/series/speed", &rerun::Scalars::single(s.speed))?;
+        let run_time = s.run_tick as f64 * self.period;
+        let behind = self.splits.delta(s.progress, run_time);
+        if let Some(behind) = behind {
+            self.rec
+                .log("live/series/delta", &rerun::Scalars::single(behind))?;
+        }
+        if s.lap_completed == 1 {
+            self.last_lap = Some(s.lap_time);
+        }
+        self.rec
+            .log("live/dashboard", &self.dashboard(s, run_time, behind))?;
+        self.path.push([s.x as f32, s.y as f32]);
+        self.since_drawn += 1;
+        if self.since_drawn >= PATH_EVERY {
+            self.draw_path()?;
+        }
+        let c = &self.controls;
+        if let Some(u) = f.student {
+            c.log_command(self.rec, "student", [u.steer, u.throttle, u.brake])?;
+        }
+        if let Some(u) = f.agent {
+            c.log_command(self.rec, "agent", [u.steer, u.throttle, u.brake])?;
+        }
+        if let Some(u) = f.applied {
+            c.log_command(self.rec, "applied", [u.steer, u.throttle, u.brake])?;
+            c.log_alphas(self.rec, [u.alpha_steer, u.alpha_throttle, u.alpha_brake])?;
+        }
+        Ok(())
+    }
+
+    fn dashboard(&self, s: &SimState, run_time: f64, behind: Option<f64>) -> rerun::TextDocument {
+        let delta = behind.map_or("–".to_string(), |d| format!("{d:+.2} s"));
+        let last = self
+            .last_lap
+            .map_or(String::new(), |t| format!(" · last lap {}", lap_clock(t)));
+        rerun::TextDocument::from_markdown(format!(
+            "# {}\n\n## {:.0} km/h · {delta} to the expert\n\ngear {} · {:.0} % of the lap{last}\n\n{}",
+            lap_clock(run_time),
+            s.speed * 3.6,
+            s.gear,
+            100.0 * s.progress,
+            self.trial
+        ))
+    }
+
+    /// A trial starts: the expert's line is drawn in assisted trials only (as the paper's
+    /// participants saw it), the path starts again, the trial is named in the coach's log,
+    /// the event log and the experimenter's trial panel.
+    pub fn trial(&mut self, c: &CoachCommand) -> Result<()> {
+        if !self.path.is_empty() {
+            self.draw_path()?;
+        }
+        self.at(c.tick);
+        if assisted(c) {
+            self.rec
+                .log(MAP_EXPERT_LINE, &self.scenery.expert_strip())?;
+            self.rec
+                .log(world::EXPERT_LINE, &self.world.expert_strip())?;
+        } else {
+            self.rec.log(MAP_EXPERT_LINE, &rerun::Clear::flat())?;
+            self.rec.log(world::EXPERT_LINE, &rerun::Clear::flat())?;
+        }
+        self.rec.log(PATH, &rerun::Clear::flat())?;
+        self.path.clear();
+        self.trial = trial_words(c);
+        let participant = zcoach_schemas::text::unpack(&c.participant);
+        self.rec.log(
+            "live/trial",
+            &rerun::TextDocument::from_markdown(format!(
+                "## {}\n\nparticipant {participant} · trial {} of the stage\n\n\
+                 alpha steer {:.2} · throttle {:.2} · brake {:.2}\n\ntime limit {:.0} s",
+                self.trial,
+                c.stage_trial + 1,
+                c.alpha_steer,
+                c.alpha_throttle,
+                c.alpha_brake,
+                c.time_limit
+            )),
+        )?;
+        self.coach(c.tick, &self.trial.clone())?;
+        self.event(c.tick, Level::Info, &format!("{} starts", self.trial))
+    }
+
+    /// A line of the coach's log (what it said, a trial's start) at `tick`.
+    pub fn coach(&self, tick: u64, text: &str) -> Result<()> {
+        self.at(tick);
+        self.rec.log("live/coach", &rerun::TextLog::new(text))?;
+        Ok(())
+    }
+
+    /// A line of the experimenter's event log at `tick`.
+    pub fn event(&self, tick: u64, level: Level, text: &str) -> Result<()> {
+        self.at(tick);
+        self.rec.log(
+            "live/events",
+            &rerun::TextLog::new(text).with_level(level.name()),
+        )?;
+        Ok(())
+    }
+
+    /// The coach's zpd scores (steer, throttle, brake), as bars.
+    pub fn zpd(&self, tick: u64, scores: [f64; 3]) -> Result<()> {
+        self.at(tick);
+        for (c, name) in style::CHANNEL_NAMES.iter().enumerate() {
+            self.rec.log(
+                format!("live/zpd/{name}"),
+                &rerun::BarChart::new(vec![scores[c]])
+                    .with_abscissa(vec![c as f64])
+                    .with_color(style::channel_colour(c)),
+            )?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bytemuck::Zeroable;
+
+    #[test]
+    fn the_lap_clock_reads_like_a_timer() {
+        assert_eq!(lap_clock(0.0), "0:00.0");
+        assert_eq!(lap_clock(83.44), "1:23.4");
+        assert_eq!(lap_clock(119.96), "2:00.0");
+        assert_eq!(lap_clock(-1.0), "0:00.0");
+    }
+
+    #[test]
+    fn a_trial_is_told_with_its_mode_and_skill() {
+        let mut c = CoachCommand::zeroed();
+        c.trial = 3;
+        c.stage = 2;
+        c.mode = ModeCode::SkillSa.code();
+        c.skill = ChannelCode::Throttle.code();
+        c.alpha_throttle = 0.8;
+        assert_eq!(trial_words(&c), "trial 4 (stage 2): skill-sa on throttle");
+        assert!(assisted(&c));
+        c.alpha_throttle = 0.0;
+        assert!(!assisted(&c));
+    }
+}
