@@ -1,12 +1,16 @@
 #!/usr/bin/env python3
-"""Reads an .rrd written by the live viewer (`zcoach up --view FILE.rrd`) back with the
-rerun-sdk Python package of the crate's version and checks it against the session's MCAP
-(decoded by mcap-ros2-support): one car pose and one speed per recorded tick, the coach's log
-with every trial start and everything the coach said, the expert's line drawn at the start of
-each assisted trial and cleared at the start of each other one, and a blueprint of seven views.
-Exits non-zero on any difference.
+"""Reads the two .rrd files the live viewer wrote for one session (`zcoach up --view
+DRIVER.rrd --experimenter-view EXPERIMENTER.rrd`) back with the rerun-sdk Python package of
+the crate's version and checks them against the session's MCAP (decoded by
+mcap-ros2-support). In each file: one car pose (2-D and 3-D) and one speed per recorded tick,
+a dashboard per tick, the coach's log with every trial start and everything the coach said,
+the event log with a line per trial start, coach decision, sim event (but trial-over) and
+process event, the zpd scores each time the coach sent them, the expert's line (2-D and 3-D)
+set at the start of every trial, drawn and cleared. The driver's blueprint: six views, the
+3-D eye following the camera behind the car (EyeControls3D's tracking entity); the
+experimenter's: nine views. Exits non-zero on any difference.
 
-usage: check_live_rrd.py LIVE.rrd SESSION.mcap
+usage: check_live_rrd.py DRIVER.rrd EXPERIMENTER.rrd SESSION.mcap
 """
 
 import collections
@@ -17,21 +21,52 @@ import rerun.experimental as rrx
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
+EYE = "/live/world/car/eye"
+TRIAL_START, ZPD_SCORES, TRIAL_OVER = 0, 2, 5
 
-def main():
-    rrd, recording = sys.argv[1], sys.argv[2]
-    states = feedback = 0
+
+def session_counts(recording):
+    n = collections.Counter()
     trials = {}
     with open(recording, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         for _s, channel, _m, msg in reader.iter_decoded_messages(
-                topics=["sim/state", "coach/command", "coach/feedback"]):
-            if channel.topic == "sim/state":
-                states += 1
-            elif channel.topic == "coach/feedback":
-                feedback += 1
-            elif msg.finished == 0:
-                trials[msg.trial] = max(msg.alpha_steer, msg.alpha_throttle, msg.alpha_brake) > 0
+                topics=["sim/state", "coach/command", "coach/feedback", "coach/event", "sim/event",
+                        "system/event"]):
+            t = channel.topic
+            if t == "coach/command":
+                if msg.finished == 0:
+                    trials[msg.trial] = max(msg.alpha_steer, msg.alpha_throttle, msg.alpha_brake) > 0
+            elif t == "coach/event":
+                n["zpd"] += msg.kind == ZPD_SCORES
+                n["decisions"] += msg.kind != TRIAL_START
+            elif t == "sim/event":
+                n["sim events"] += msg.kind != TRIAL_OVER
+            else:
+                n[t] += 1
+    return n, trials
+
+
+def blueprint_of(reader):
+    """(views, tracking entities of EyeControls3D) of the first blueprint."""
+    views, tracking = set(), []
+    blueprints = reader.blueprints()
+    if not blueprints:
+        return views, tracking
+    for chunk in reader.store(store=blueprints[0]).stream():
+        path = chunk.entity_path
+        if path.startswith("/view/") and path.count("/") == 2:
+            views.add(path)
+        if path.endswith("/EyeControls3D"):
+            batch = chunk.to_record_batch()
+            if "EyeControls3D:tracking_entity" in batch.schema.names:
+                for v in batch.column("EyeControls3D:tracking_entity").to_pylist():
+                    tracking += v if isinstance(v, list) else [v]
+    return views, tracking
+
+
+def check(rrd, n, trials, want_views, bad):
+    states, feedback = n["sim/state"], n["coach/feedback"]
     assisted = sum(trials.values())
     reader = rrx.RrdReader(rrd)
     rows = collections.Counter()
@@ -41,37 +76,58 @@ def main():
     for c in reader.store().schema().component_columns():
         if c.archetype:
             archetypes[c.entity_path].add(c.archetype.split(".")[-1])
-    bad = []
 
-    def expect(entity, n, archetype):
-        if archetype not in archetypes.get(entity, set()):
-            bad.append(f"{entity}: no {archetype} (has {sorted(archetypes.get(entity, []))})")
-        if rows[entity] != n:
-            bad.append(f"{entity}: {rows[entity]} rows, expected {n}")
+    def expect(entity, count, *kinds):
+        for kind in kinds:
+            if kind not in archetypes.get(entity, set()):
+                bad.append(f"{rrd}: {entity}: no {kind} (has {sorted(archetypes.get(entity, []))})")
+        if rows[entity] != count:
+            bad.append(f"{rrd}: {entity}: {rows[entity]} rows, expected {count}")
 
+    line_kinds = ["Clear"] if assisted < len(trials) else []
     expect("/live/map/car", states, "Arrows2D")
+    # The 3-D car: its box (static) and a pose per tick.
+    expect("/live/world/car", states + 1, "Boxes3D", "Transform3D")
+    expect(EYE, 2, "Pinhole", "Transform3D")
     expect("/live/series/speed", states + 1, "Scalars")
+    expect("/live/dashboard", states, "TextDocument")
     expect("/live/coach", len(trials) + feedback, "TextLog")
-    expect("/live/map/track/expert_line", len(trials), "LineStrips2D" if assisted else "Clear")
-    if assisted < len(trials) and "Clear" not in archetypes.get("/live/map/track/expert_line", set()):
-        bad.append("the expert line is never cleared, though some trials are unassisted")
-    if assisted == 0:
+    expect("/live/events", len(trials) + feedback + n["decisions"] + n["sim events"]
+           + n["system/event"], "TextLog")
+    expect("/live/trial", len(trials), "TextDocument")
+    expect("/live/zpd/steer", n["zpd"], "BarChart")
+    expect("/live/map/track/expert_line", len(trials), "LineStrips2D", *line_kinds)
+    expect("/live/world/expert_line", len(trials), "LineStrips3D", *line_kinds)
+    for mesh in ["lane", "verges"]:
+        expect(f"/live/world/road/{mesh}", 1, "Mesh3D")
+    views, tracking = blueprint_of(reader)
+    if len(views) != want_views:
+        bad.append(f"{rrd}: the blueprint has {len(views)} views, expected {want_views}")
+    return len(views), tracking
+
+
+def main():
+    driver, experimenter, recording = sys.argv[1:4]
+    n, trials = session_counts(recording)
+    bad = []
+    if sum(trials.values()) == 0:
         bad.append("the session has no assisted trial: nothing to check the expert line against")
-    blueprints = reader.blueprints()
-    views = set()
-    if blueprints:
-        entities = {c.entity_path for c in reader.store(store=blueprints[0]).schema().component_columns()}
-        views = {e for e in entities if e.startswith("/view/") and e.count("/") == 2}
-    if len(views) < 7:
-        bad.append(f"the blueprint has {len(views)} views, expected 7")
+    if n["zpd"] == 0:
+        bad.append("the coach never sent zpd scores: nothing to check the bars against")
+    driver_views, tracking = check(driver, n, trials, 6, bad)
+    if tracking != [EYE]:
+        bad.append(f"{driver}: the 3-D eye tracks {tracking}, expected [{EYE!r}]")
+    experimenter_views, _ = check(experimenter, n, trials, 9, bad)
     if bad:
-        print(f"{len(bad)} problems in the live .rrd (rerun-sdk {rr.__version__}):")
+        print(f"{len(bad)} problems in the live .rrd files (rerun-sdk {rr.__version__}):")
         for b in bad:
             print("  " + b)
         return 1
-    print(f"live .rrd read back by rerun-sdk {rr.__version__}: {states} car poses for {states} ticks, "
-          f"{len(trials)} trials ({assisted} assisted; the expert line set at each start, drawn and cleared), "
-          f"{feedback} things the coach said, {len(views)} views")
+    print(f"live .rrd files read back by rerun-sdk {rr.__version__}: {n['sim/state']} car poses "
+          f"(2-D and 3-D) and dashboards for {n['sim/state']} ticks, {len(trials)} trials "
+          f"({sum(trials.values())} assisted; the expert line set at each start), "
+          f"{n['coach/feedback']} things the coach said, {n['zpd']} zpd scores; the driver's "
+          f"{driver_views} views with the eye behind the car, the experimenter's {experimenter_views}")
     return 0
 
 

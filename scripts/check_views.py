@@ -18,7 +18,7 @@ usage: check_views.py ZCOACH_BINARY RECORDING.mcap [--keep DIR] [--rrd FILE.rrd]
   --keep DIR  also write the screenshots (viewer.png and one PNG per view) to DIR
   --rrd FILE  check an .rrd made before (by an older zcoach, or `zcoach study report --rrd`)
               instead; the MCAP is then not opened directly
-  --min-views N  the blueprint must have N views (8, zcoach rerun's; 4 for a study report; 7 live)
+  --min-views N  the blueprint must have N views (8, zcoach rerun's; 4 for a study report; 6 and 9 live)
 """
 
 import argparse
@@ -242,10 +242,12 @@ def main():
             subprocess.run([args.zcoach, "rerun", args.recording, "--save", full], check=True,
                            capture_output=True)
         empty = os.path.join(d, "empty.rrd")
-        # The mirror transforms of /map and /spectra stay (they draw nothing), so that the
-        # empty file still has a recording for the blueprint to lay out.
+        # The mirror transforms of /map, /spectra and /live/map and the axes of /live/world
+        # stay (they draw nothing), so that the empty file still has a recording for the
+        # blueprint to lay out.
         entities = data_entities(full)
-        kept = [e for e in ["/map", "/spectra", "/about"] if e in entities] or entities[:1]
+        frames = ["/map", "/spectra", "/about", "/live/map", "/live/world"]
+        kept = [e for e in frames if e in entities] or entities[:1]
         drop = []
         for e in entities:
             if e not in kept:

@@ -30,11 +30,21 @@ fn run(dir: &Path, session: &str, extra: &[&str]) -> (Up, Recording) {
 }
 
 #[test]
-fn a_view_file_gets_every_tick_and_the_session_is_the_same_as_without_it() {
+fn view_files_get_every_tick_and_the_session_is_the_same_as_without_them() {
     let dir = scratch("viewer-file");
     let rrd = dir.join("live.rrd");
+    let experimenter = dir.join("experimenter.rrd");
     let viewed = unique_session("viewed");
-    let (up, with) = run(&dir, &viewed, &["--view", rrd.to_str().unwrap()]);
+    let (up, with) = run(
+        &dir,
+        &viewed,
+        &[
+            "--view",
+            rrd.to_str().unwrap(),
+            "--experimenter-view",
+            experimenter.to_str().unwrap(),
+        ],
+    );
     let (_, without) = run(&dir, &unique_session("plain"), &[]);
     // The viewer publishes nothing: every topic of the loop is the same.
     assert_eq!(with.states, without.states);
@@ -42,15 +52,21 @@ fn a_view_file_gets_every_tick_and_the_session_is_the_same_as_without_it() {
     assert_eq!(with.agents, without.agents);
     assert_eq!(with.applied, without.applied);
     assert_eq!(with.feedback.len(), without.feedback.len());
-    // Every tick reached the file, none skipped.
+    // Every tick reached both files, none skipped.
     let log = viewer_log(&dir, &viewed);
-    assert!(
-        log.contains(&format!("{} frames sent, 0 skipped", with.states.len())),
-        "{log}\n{}",
-        up.lines().join("\n")
-    );
+    for layout in ["Driver", "Experimenter"] {
+        assert!(
+            log.contains(&format!(
+                "{layout} view: {} frames sent, 0 skipped",
+                with.states.len()
+            )),
+            "{log}\n{}",
+            up.lines().join("\n")
+        );
+    }
     let written = std::fs::read(&rrd).unwrap();
     assert!(written.len() > 100_000, "{} bytes", written.len());
+    assert!(std::fs::metadata(&experimenter).unwrap().len() > 100_000);
     // A second session asked to write the same file: the viewer refuses, the file stays, the
     // session runs without it.
     let again = unique_session("again");
