@@ -12,6 +12,8 @@
 //! Targets (issue 3): loop p50 within 2x of three raw hops (1.5 round trips) of the floor, and
 //! the 3,600-tick trial in under 2 s of wall time.
 
+mod live;
+
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use core::time::Duration;
@@ -75,6 +77,19 @@ enum Cmd {
         round_trips: u64,
         /// Where the session and the JSON go.
         #[arg(long, default_value = "target/bench-loop")]
+        out: PathBuf,
+    },
+    /// The live viewer's cost: real-time sessions at each rate without and with the
+    /// driver's view (latency, jitter, the viewer's lag, frames skipped, its CPU share).
+    Live {
+        /// Length of each session's trial (s).
+        #[arg(long, default_value_t = 60.0)]
+        seconds: f64,
+        /// Control rates (Hz).
+        #[arg(long, value_delimiter = ',', default_values_t = [20.0, 60.0])]
+        rates: Vec<f64>,
+        /// Where the sessions and the JSON go.
+        #[arg(long, default_value = "target/bench-live")]
         out: PathBuf,
     },
     /// The ping side of the floor alone.
@@ -206,7 +221,7 @@ struct Report {
     ticks_per_s: f64,
 }
 
-fn machine() -> String {
+pub(crate) fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|t| {
@@ -268,6 +283,11 @@ fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let r = match cli.command {
         Cmd::All { round_trips, out } => all(round_trips, &out),
+        Cmd::Live {
+            seconds,
+            rates,
+            out,
+        } => live::live(seconds, &rates, &out),
         Cmd::Floor { round_trips } => floor(round_trips).map(|s| {
             println!(
                 "round trip: p50 {:.1} us, p99 {:.1} us, max {:.1} us ({} samples)",

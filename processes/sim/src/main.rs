@@ -16,7 +16,7 @@ use zcoach_core::sim::Sim;
 use zcoach_core::track::Track;
 use zcoach_core::vehicle::VehicleParams;
 use zcoach_runtime::convert::{applied_controls, end_reason_code, put_vehicle_state};
-use zcoach_runtime::timing::LatencySummary;
+use zcoach_runtime::timing::{LatencySummary, TickTime, monotonic_ns};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::codes::{EndReason as WireReason, ProcessCode, SimEventKind, SystemEventKind};
 use zcoach_schemas::{AppliedCommand, CoachCommand, SimEvent, SimState, SystemEvent};
@@ -32,6 +32,10 @@ struct Cli {
     /// Write loop timing (per-tick state -> command latency, wall time per trial) as JSON here.
     #[arg(long)]
     stats: Option<std::path::PathBuf>,
+    /// Add each state's publish time on the monotonic clock to the stats (for the viewer's
+    /// lag in `zcoach-bench live`).
+    #[arg(long, requires = "stats")]
+    tick_times: bool,
 }
 
 /// Wall time of one trial.
@@ -54,7 +58,13 @@ struct Stats {
     /// From publishing `sim/state` of a tick to receiving `sa/applied` for it: the three hops
     /// state -> input -> SA -> sim, with the student model, agent and blend in between.
     loop_latency: Option<LatencySummary>,
+    /// Real time: how far each tick fell from one period after the one before (|interval -
+    /// period|), over the ticks of a trial.
+    tick_jitter: Option<LatencySummary>,
     trials: Vec<TrialTiming>,
+    /// With --tick-times: `[tick, ns]` of each `sim/state` publish (monotonic clock).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    state_published_ns: Vec<TickTime>,
 }
 
 /// The trial being driven.
@@ -89,6 +99,9 @@ struct SimProcess<'t> {
     /// When the awaited state was published.
     published_at: Instant,
     latencies_ns: Vec<u64>,
+    jitter_ns: Vec<u64>,
+    /// `Some` with --tick-times.
+    publish_times: Option<Vec<TickTime>>,
     trial_started: Instant,
     trial_first_tick: u64,
     trials: Vec<TrialTiming>,
@@ -145,6 +158,9 @@ impl<'t> SimProcess<'t> {
         r.awaiting = tick;
         let (trial, run) = (m.trial, m.run);
         self.published_at = Instant::now();
+        if let Some(times) = &mut self.publish_times {
+            times.push([m.tick, monotonic_ns()]);
+        }
         self.states.send(&m)?;
         if ev.lane_invasion {
             self.event(
@@ -300,6 +316,8 @@ fn run(cli: Cli) -> Result<()> {
         holding: false,
         published_at: Instant::now(),
         latencies_ns: Vec::with_capacity(1 << 16),
+        jitter_ns: Vec::with_capacity(1 << 16),
+        publish_times: cli.tick_times.then(|| Vec::with_capacity(1 << 16)),
         trial_started: Instant::now(),
         trial_first_tick: 0,
         trials: Vec::new(),
@@ -344,6 +362,7 @@ fn run(cli: Cli) -> Result<()> {
                 let now = Instant::now();
                 if let (Some(before), Some(period)) = (last_interval, interval) {
                     let gap = now.duration_since(before);
+                    p.jitter_ns.push(gap.abs_diff(period).as_nanos() as u64);
                     if gap > 2 * period {
                         let ms = gap.as_secs_f64() * 1e3;
                         p.stalls += 1;
@@ -396,7 +415,9 @@ fn run(cli: Cli) -> Result<()> {
             stalls: p.stalls,
             longest_stall_ms: p.longest_stall_ms,
             loop_latency: LatencySummary::of(&mut p.latencies_ns),
+            tick_jitter: LatencySummary::of(&mut p.jitter_ns),
             trials: std::mem::take(&mut p.trials),
+            state_published_ns: p.publish_times.take().unwrap_or_default(),
         };
         std::fs::write(path, serde_json::to_string_pretty(&stats)?)
             .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;

@@ -67,6 +67,11 @@ pub struct Cli {
     /// No driver's view by default when a person drives.
     #[arg(long, conflicts_with = "view")]
     no_view: bool,
+    /// The sim and the viewer note each tick's publish and log times (monotonic clock) in
+    /// their stats files in the log directory: what `zcoach-bench live` measures the viewer's
+    /// lag with.
+    #[arg(long)]
+    tick_times: bool,
     /// Restarts allowed per process before the session fails.
     #[arg(long, default_value_t = 3)]
     max_restarts: u32,
@@ -583,6 +588,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
     if realtime {
         sim_args.push("--realtime".to_string());
     }
+    if cli.tick_times {
+        sim_args.push("--tick-times".to_string());
+    }
     let mut logger_args = common.clone();
     logger_args.extend([
         "--output".to_string(),
@@ -638,6 +646,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
     let viewing = driver_view.is_some() || cli.experimenter_view.is_some();
     if viewing {
         let mut viewer_args = common.clone();
+        viewer_args.extend([
+            "--stats".to_string(),
+            log_dir.join("viewer-stats.json").display().to_string(),
+        ]);
+        if cli.tick_times {
+            viewer_args.push("--tick-times".to_string());
+        }
         if let Some(view) = &driver_view {
             viewer_args.extend(["--view".to_string(), view.clone()]);
         }

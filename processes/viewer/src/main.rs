@@ -23,6 +23,7 @@ use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::geom::Vec2;
 use zcoach_rerun::events::{self, Level};
 use zcoach_rerun::live::{Layout, LiveFrame, LiveView};
+use zcoach_runtime::timing::{TickTime, cpu_seconds, monotonic_ns};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Subscriber, ready, run_event_loop};
 use zcoach_schemas::codes::CoachEventKind;
 use zcoach_schemas::{
@@ -47,6 +48,33 @@ struct Cli {
     /// topics' history gives it the last ticks.
     #[arg(long)]
     resume: bool,
+    /// Write what was sent and skipped per view, and the process's CPU time, as JSON here.
+    #[arg(long)]
+    stats: Option<PathBuf>,
+    /// Add each frame's log-call time on the monotonic clock to the stats (the lag from the
+    /// sim's publish, in `zcoach-bench live`).
+    #[arg(long, requires = "stats")]
+    tick_times: bool,
+}
+
+/// What one view did, for `--stats`.
+#[derive(serde::Serialize)]
+struct ViewStats {
+    layout: String,
+    frames_sent: u64,
+    frames_skipped: u64,
+    /// With --tick-times: `[tick, ns]` of each frame's log call (monotonic clock).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    logged_ns: Vec<TickTime>,
+}
+
+/// What `--stats` writes.
+#[derive(serde::Serialize)]
+struct Stats {
+    views: Vec<ViewStats>,
+    /// CPU time of the whole process (user and system) and its wall time, from the start.
+    cpu_s: f64,
+    wall_s: f64,
 }
 
 /// The sink a `--view` names.
@@ -120,7 +148,7 @@ const FLUSH_TIMEOUT: Duration = Duration::from_secs(3);
 struct Output {
     layout: Layout,
     mailbox: Arc<Mailbox<LiveFrame, Note>>,
-    thread: std::thread::JoinHandle<Result<u64>>,
+    thread: std::thread::JoinHandle<Result<(u64, Vec<TickTime>)>>,
 }
 
 /// What every output draws from: the track, the expert's lap, the clock.
@@ -137,6 +165,7 @@ fn start_output(
     resume: bool,
     session: &str,
     scene: Arc<Scene>,
+    tick_times: bool,
 ) -> Result<Output> {
     let sink = match sink(view)? {
         Sink::File(p) if resume && p.exists() => Sink::File(successor_file(&p)),
@@ -149,7 +178,7 @@ fn start_output(
         let mailbox = mailbox.clone();
         std::thread::Builder::new()
             .name(format!("rerun-{layout:?}").to_lowercase())
-            .spawn(move || -> Result<u64> {
+            .spawn(move || -> Result<(u64, Vec<TickTime>)> {
                 let s = &scene;
                 let mut view = LiveView::start(
                     &rec,
@@ -160,9 +189,13 @@ fn start_output(
                     s.period,
                 )?;
                 let mut sent = 0u64;
+                let mut logged = Vec::new();
                 loop {
                     match mailbox.take() {
                         Item::Frame(f) => {
+                            if tick_times {
+                                logged.push([f.state.tick, monotonic_ns()]);
+                            }
                             view.frame(&f)?;
                             sent += 1;
                         }
@@ -191,7 +224,7 @@ fn start_output(
                     // process is ending, so its memory goes with it.
                     std::mem::forget(rec);
                 }
-                Ok(sent)
+                Ok((sent, logged))
             })
             .context("cannot start a logging thread")?
     };
@@ -203,6 +236,7 @@ fn start_output(
 }
 
 fn run(cli: Cli) -> Result<()> {
+    let (started, cpu_at_start) = (std::time::Instant::now(), cpu_seconds());
     let track = cli.common.track()?;
     let car = cli.common.car()?;
     let config = cli.common.study()?;
@@ -237,7 +271,14 @@ fn run(cli: Cli) -> Result<()> {
     let outputs = wanted
         .into_iter()
         .map(|(layout, view)| {
-            start_output(layout, view, cli.resume, &cli.common.session, scene.clone())
+            start_output(
+                layout,
+                view,
+                cli.resume,
+                &cli.common.session,
+                scene.clone(),
+                cli.tick_times,
+            )
         })
         .collect::<Result<Vec<_>>>()?;
     let put = |item: Item<LiveFrame, Note>| {
@@ -354,8 +395,9 @@ fn run(cli: Cli) -> Result<()> {
         },
     )?;
     put(Item::End);
+    let mut views = Vec::new();
     for o in outputs {
-        let sent = o
+        let (sent, logged) = o
             .thread
             .join()
             .map_err(|_| anyhow::anyhow!("the logging thread panicked"))??;
@@ -364,6 +406,21 @@ fn run(cli: Cli) -> Result<()> {
             o.layout,
             o.mailbox.skipped()
         );
+        views.push(ViewStats {
+            layout: format!("{:?}", o.layout).to_lowercase(),
+            frames_sent: sent,
+            frames_skipped: o.mailbox.skipped(),
+            logged_ns: logged,
+        });
+    }
+    if let Some(path) = &cli.stats {
+        let stats = Stats {
+            views,
+            cpu_s: cpu_seconds() - cpu_at_start,
+            wall_s: started.elapsed().as_secs_f64(),
+        };
+        std::fs::write(path, serde_json::to_string_pretty(&stats)?)
+            .with_context(|| format!("cannot write {}", path.display()))?;
     }
     Ok(())
 }
