@@ -26,6 +26,7 @@ TRIAL_START, ZPD_SCORES, TRIAL_OVER = 0, 2, 5
 
 
 def session_counts(recording):
+    """Messages per kind, and per trial (its start tick, assisted or not)."""
     n = collections.Counter()
     trials = {}
     with open(recording, "rb") as f:
@@ -36,7 +37,8 @@ def session_counts(recording):
             t = channel.topic
             if t == "coach/command":
                 if msg.finished == 0:
-                    trials[msg.trial] = max(msg.alpha_steer, msg.alpha_throttle, msg.alpha_brake) > 0
+                    trials[msg.trial] = (msg.tick,
+                                         max(msg.alpha_steer, msg.alpha_throttle, msg.alpha_brake) > 0)
             elif t == "coach/event":
                 n["zpd"] += msg.kind == ZPD_SCORES
                 n["decisions"] += msg.kind != TRIAL_START
@@ -45,6 +47,15 @@ def session_counts(recording):
             else:
                 n[t] += 1
     return n, trials
+
+
+def period_ns(recording):
+    """The control period of the session (its metadata's rate), in ns."""
+    with open(recording, "rb") as f:
+        for m in make_reader(f).iter_metadata():
+            if m.name == "run" and "rate_hz" in m.metadata:
+                return round(1e9 / float(m.metadata["rate_hz"]))
+    raise SystemExit(f"check_live_rrd: {recording} has no run metadata with rate_hz")
 
 
 def blueprint_of(reader):
@@ -65,9 +76,25 @@ def blueprint_of(reader):
     return views, tracking
 
 
+def line_per_trial(reader, entity, strips):
+    """{start time (ns): True when the line was drawn, False when cleared} of `entity`."""
+    out = {}
+    for chunk in reader.stream():
+        if chunk.entity_path != entity:
+            continue
+        batch = chunk.to_record_batch()
+        times = batch.column("sim_time").cast("int64").to_pylist()
+        for column, drawn in [(strips, True), ("Clear:is_recursive", False)]:
+            if column in batch.schema.names:
+                for t, v in zip(times, batch.column(column).to_pylist()):
+                    if v is not None:
+                        out[t] = drawn
+    return out
+
+
 def check(rrd, n, trials, want_views, bad):
     states, feedback = n["sim/state"], n["coach/feedback"]
-    assisted = sum(trials.values())
+    assisted = sum(a for _, a in trials.values())
     reader = rrx.RrdReader(rrd)
     rows = collections.Counter()
     for chunk in reader.stream():
@@ -98,6 +125,13 @@ def check(rrd, n, trials, want_views, bad):
     expect("/live/zpd/steer", n["zpd"], "BarChart")
     expect("/live/map/track/expert_line", len(trials), "LineStrips2D", *line_kinds)
     expect("/live/world/expert_line", len(trials), "LineStrips3D", *line_kinds)
+    # Trial by trial: drawn at each assisted trial's start, cleared at every other's.
+    want = {tick * n["period_ns"]: a for tick, a in trials.values()}
+    for entity, strips in [("/live/map/track/expert_line", "LineStrips2D:strips"),
+                           ("/live/world/expert_line", "LineStrips3D:strips")]:
+        got = line_per_trial(reader, entity, strips)
+        if got != want:
+            bad.append(f"{rrd}: {entity} per trial start (ns: drawn) {got}, expected {want}")
     for mesh in ["lane", "verges"]:
         expect(f"/live/world/road/{mesh}", 1, "Mesh3D")
     views, tracking = blueprint_of(reader)
@@ -109,8 +143,9 @@ def check(rrd, n, trials, want_views, bad):
 def main():
     driver, experimenter, recording = sys.argv[1:4]
     n, trials = session_counts(recording)
+    n["period_ns"] = period_ns(recording)
     bad = []
-    if sum(trials.values()) == 0:
+    if sum(a for _, a in trials.values()) == 0:
         bad.append("the session has no assisted trial: nothing to check the expert line against")
     if n["zpd"] == 0:
         bad.append("the coach never sent zpd scores: nothing to check the bars against")
@@ -125,7 +160,8 @@ def main():
         return 1
     print(f"live .rrd files read back by rerun-sdk {rr.__version__}: {n['sim/state']} car poses "
           f"(2-D and 3-D) and dashboards for {n['sim/state']} ticks, {len(trials)} trials "
-          f"({sum(trials.values())} assisted; the expert line set at each start), "
+          f"({sum(a for _, a in trials.values())} assisted; the expert line drawn at each of their "
+          f"starts and cleared at the others'), "
           f"{n['coach/feedback']} things the coach said, {n['zpd']} zpd scores; the driver's "
           f"{driver_views} views with the eye behind the car, the experimenter's {experimenter_views}")
     return 0

@@ -24,9 +24,25 @@
 //! | `zpd/K/{steer,throttle,brake}` | BarChart (static) | the coach's last zpd scores |
 //! | `spectra/axes`, `spectra/expert`, `spectra/K/trial_NN` | LineStrips2D (static) | steering amplitude spectra, 0-2 Hz, with axes |
 //!
-//! The live viewer process (`zcoach up --view`) logs [`live`]: `live/map/track/{edges,
-//! expert_line}` (static), `live/map/car` (Arrows2D), `live/series/{steer,pedals,alpha}/...`
-//! (Scalars) and `live/coach` (TextLog), with its own blueprint.
+//! The live viewer process (`zcoach up --view`, `--experimenter-view`) logs [`live`], with a
+//! layout per viewer ([`live::Layout`]):
+//!
+//! | entity | archetype | what |
+//! |---|---|---|
+//! | `live/map/track/edges` | LineStrips2D (static) | the lane's edges, from above |
+//! | `live/map/track/expert_line`, `live/world/expert_line` | LineStrips2D / LineStrips3D, or Clear | the expert's line, set at every trial's start: drawn in assisted trials, cleared in the others |
+//! | `live/map/car`, `live/map/car_dot` | Arrows2D, Points2D | the car from above |
+//! | `live/map/path` | LineStrips2D, Clear | the trial's path so far |
+//! | `live/world/road/{lane,verges}`, `live/world/ground` | Mesh3D (static) | the road surface at the track's elevation, the grass |
+//! | `live/world/road/edges` | LineStrips3D (static) | the lane's edges in 3-D |
+//! | `live/world/car` | Boxes3D (static), Transform3D | the car and its pose per tick |
+//! | `live/world/car/eye` | Transform3D, Pinhole (static) | the camera behind the car that the driver's 3-D view tracks |
+//! | `live/dashboard` | TextDocument | lap timer, speed, time to the expert, gear, lap fraction, last lap, trial |
+//! | `live/coach` | TextLog | trial starts and what the coach said |
+//! | `live/trial` | TextDocument | the trial being driven: stage, mode, skill, alphas, limit |
+//! | `live/events` | TextLog | the event log with levels |
+//! | `live/zpd/{steer,throttle,brake}` | BarChart | the coach's zpd scores when it sends them |
+//! | `live/series/{speed,delta,steer,pedals,alpha}/...` | Scalars | the time series |
 //!
 //! `zcoach study report --rrd` writes a recording of its own ([`study`]): `learning/{progress,
 //! lap_time}/CONDITION` (Scalars on the `stage` timeline), `agreement/CHOOSER` (BarChart,

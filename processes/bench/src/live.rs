@@ -1,6 +1,7 @@
 //! `zcoach-bench live`: what the live viewer costs the loop, in one run. For each rate (20 and
-//! 60 Hz by default) one real-time session of a single unassisted trial is run without the
-//! viewer and one with the driver's view on; from the sim's stats: the control-loop latency
+//! 60 Hz by default) real-time sessions of a single unassisted trial are run without the
+//! viewer and with the driver's view on, alternately (`--repeats` pairs, their samples
+//! pooled: a p99 of one minute at 20 Hz rests on 12 ticks); from the sim's stats: the control-loop latency
 //! (state -> input -> SA -> sim) and the tick jitter (|interval - period|); from the viewer's:
 //! frames sent and skipped, its CPU time over its wall time, and, paired by tick on the
 //! machine's monotonic clock, the lag from the sim's `sim/state` publish to the viewer's rerun
@@ -23,10 +24,12 @@ use zcoach_runtime::timing::{LatencySummary, TickTime, tick_lags};
 struct SimStats {
     ticks: u64,
     late_commands: u64,
-    loop_latency: Option<LatencySummary>,
-    tick_jitter: Option<LatencySummary>,
     #[serde(default)]
     state_published_ns: Vec<TickTime>,
+    #[serde(default)]
+    latency_samples_ns: Vec<u64>,
+    #[serde(default)]
+    jitter_samples_ns: Vec<u64>,
 }
 
 #[derive(Deserialize)]
@@ -44,11 +47,60 @@ struct ViewerStats {
     wall_s: f64,
 }
 
-/// One session's numbers.
+/// One session's samples.
+#[derive(Default)]
+struct Samples {
+    sessions: u32,
+    ticks: u64,
+    late_commands: u64,
+    latency_ns: Vec<u64>,
+    jitter_ns: Vec<u64>,
+    lag_ns: Vec<u64>,
+    frames_sent: u64,
+    frames_skipped: u64,
+    cpu_s: f64,
+    wall_s: f64,
+}
+
+impl Samples {
+    fn add(&mut self, other: Samples) {
+        self.sessions += other.sessions;
+        self.ticks += other.ticks;
+        self.late_commands += other.late_commands;
+        self.latency_ns.extend(other.latency_ns);
+        self.jitter_ns.extend(other.jitter_ns);
+        self.lag_ns.extend(other.lag_ns);
+        self.frames_sent += other.frames_sent;
+        self.frames_skipped += other.frames_skipped;
+        self.cpu_s += other.cpu_s;
+        self.wall_s += other.wall_s;
+    }
+
+    fn summary(mut self, rate_hz: f64, viewer: bool) -> Result<Run> {
+        Ok(Run {
+            rate_hz,
+            viewer,
+            sessions: self.sessions,
+            ticks: self.ticks,
+            late_commands: self.late_commands,
+            loop_latency: LatencySummary::of(&mut self.latency_ns)
+                .context("no loop latency measured")?,
+            tick_jitter: LatencySummary::of(&mut self.jitter_ns)
+                .context("no tick jitter measured")?,
+            viewer_lag: LatencySummary::of(&mut self.lag_ns),
+            frames_sent: viewer.then_some(self.frames_sent),
+            frames_skipped: viewer.then_some(self.frames_skipped),
+            viewer_cpu_share: viewer.then(|| self.cpu_s / self.wall_s.max(1e-9)),
+        })
+    }
+}
+
+/// The pooled numbers of one rate with or without the viewer.
 #[derive(Serialize)]
 pub struct Run {
     rate_hz: f64,
     viewer: bool,
+    sessions: u32,
     ticks: u64,
     late_commands: u64,
     loop_latency: LatencySummary,
@@ -65,6 +117,7 @@ struct Report {
     machine: String,
     sink: String,
     seconds: f64,
+    repeats: u32,
     runs: Vec<Run>,
 }
 
@@ -113,13 +166,13 @@ fn read<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
     serde_json::from_str(&text).with_context(|| format!("parse {}", path.display()))
 }
 
-fn session(out: &Path, study: &Path, rate: f64, view: Option<&str>) -> Result<Run> {
+fn session(out: &Path, study: &Path, rate: f64, view: Option<&str>, k: u32) -> Result<Samples> {
     let bin_dir = std::env::current_exe()?
         .parent()
         .context("bin dir")?
         .to_path_buf();
     let session = format!(
-        "bench-live-{}-{rate}-{}",
+        "bench-live-{}-{rate}-{k}-{}",
         std::process::id(),
         if view.is_some() { "view" } else { "plain" }
     );
@@ -145,28 +198,24 @@ fn session(out: &Path, study: &Path, rate: f64, view: Option<&str>) -> Result<Ru
     }
     let logs = out.join("logs").join(&session);
     let sim: SimStats = read(&logs.join("sim-stats.json"))?;
-    let mut run = Run {
-        rate_hz: rate,
-        viewer: view.is_some(),
+    let mut samples = Samples {
+        sessions: 1,
         ticks: sim.ticks,
         late_commands: sim.late_commands,
-        loop_latency: sim.loop_latency.context("no loop latency measured")?,
-        tick_jitter: sim.tick_jitter.context("no tick jitter measured")?,
-        viewer_lag: None,
-        frames_sent: None,
-        frames_skipped: None,
-        viewer_cpu_share: None,
+        latency_ns: sim.latency_samples_ns,
+        jitter_ns: sim.jitter_samples_ns,
+        ..Samples::default()
     };
     if view.is_some() {
         let v: ViewerStats = read(&logs.join("viewer-stats.json"))?;
         let first = v.views.first().context("the viewer had no view")?;
-        run.viewer_lag =
-            LatencySummary::of(&mut tick_lags(&sim.state_published_ns, &first.logged_ns));
-        run.frames_sent = Some(first.frames_sent);
-        run.frames_skipped = Some(first.frames_skipped);
-        run.viewer_cpu_share = Some(v.cpu_s / v.wall_s.max(1e-9));
+        samples.lag_ns = tick_lags(&sim.state_published_ns, &first.logged_ns);
+        samples.frames_sent = first.frames_sent;
+        samples.frames_skipped = first.frames_skipped;
+        samples.cpu_s = v.cpu_s;
+        samples.wall_s = v.wall_s;
     }
-    Ok(run)
+    Ok(samples)
 }
 
 fn ms(us: f64) -> String {
@@ -174,7 +223,7 @@ fn ms(us: f64) -> String {
 }
 
 /// Runs the sessions, prints the table, writes `bench-live.json`.
-pub fn live(seconds: f64, rates: &[f64], out: &Path) -> Result<()> {
+pub fn live(seconds: f64, rates: &[f64], repeats: u32, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out)?;
     let study = out.join("bench-live-study.toml");
     std::fs::write(
@@ -199,13 +248,19 @@ pub fn live(seconds: f64, rates: &[f64], out: &Path) -> Result<()> {
                 file.display().to_string()
             }
         };
-        runs.push(session(out, &study, rate, None)?);
-        runs.push(session(out, &study, rate, Some(&view))?);
+        let (mut off, mut on) = (Samples::default(), Samples::default());
+        for k in 0..repeats.max(1) {
+            off.add(session(out, &study, rate, None, k)?);
+            on.add(session(out, &study, rate, Some(&view), k)?);
+        }
+        runs.push(off.summary(rate, false)?);
+        runs.push(on.summary(rate, true)?);
     }
     let report = Report {
         machine: crate::machine(),
         sink,
         seconds,
+        repeats: repeats.max(1),
         runs,
     };
     println!("machine: {}", report.machine);

@@ -88,6 +88,9 @@ enum Cmd {
         /// Control rates (Hz).
         #[arg(long, value_delimiter = ',', default_values_t = [20.0, 60.0])]
         rates: Vec<f64>,
+        /// Sessions per rate and condition (alternating), their samples pooled.
+        #[arg(long, default_value_t = 2)]
+        repeats: u32,
         /// Where the sessions and the JSON go.
         #[arg(long, default_value = "target/bench-live")]
         out: PathBuf,
@@ -286,8 +289,9 @@ fn main() -> std::process::ExitCode {
         Cmd::Live {
             seconds,
             rates,
+            repeats,
             out,
-        } => live::live(seconds, &rates, &out),
+        } => live::live(seconds, &rates, repeats, &out),
         Cmd::Floor { round_trips } => floor(round_trips).map(|s| {
             println!(
                 "round trip: p50 {:.1} us, p99 {:.1} us, max {:.1} us ({} samples)",

@@ -11,6 +11,7 @@ pub mod args;
 pub mod bus;
 pub mod convert;
 pub mod event_loop;
+pub mod priority;
 pub mod publish;
 pub mod ready;
 pub mod resume;

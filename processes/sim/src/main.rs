@@ -62,9 +62,14 @@ struct Stats {
     /// period|), over the ticks of a trial.
     tick_jitter: Option<LatencySummary>,
     trials: Vec<TrialTiming>,
-    /// With --tick-times: `[tick, ns]` of each `sim/state` publish (monotonic clock).
+    /// With --tick-times: `[tick, ns]` of each `sim/state` publish (monotonic clock), and
+    /// every loop latency and tick jitter sample (ns), for pooling over repeated runs.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     state_published_ns: Vec<TickTime>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    latency_samples_ns: Vec<u64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    jitter_samples_ns: Vec<u64>,
 }
 
 /// The trial being driven.
@@ -408,7 +413,18 @@ fn run(cli: Cli) -> Result<()> {
         end
     );
     if let Some(path) = &cli.stats {
+        let samples = |v: &Vec<u64>| {
+            if cli.tick_times {
+                v.clone()
+            } else {
+                Vec::new()
+            }
+        };
+        let (latency_samples_ns, jitter_samples_ns) =
+            (samples(&p.latencies_ns), samples(&p.jitter_ns));
         let stats = Stats {
+            latency_samples_ns,
+            jitter_samples_ns,
             clock: if cli.realtime { "realtime" } else { "lockstep" },
             ticks: p.tick,
             late_commands: p.late,

@@ -28,6 +28,9 @@ use zcoach_runtime::{Bus, CommonArgs, Publisher, Subscriber};
 use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEventKind};
 use zcoach_schemas::{CoachCommand, CoachEvent, SimEvent, SimState, SystemEvent};
 
+/// How often a real-time session's viewer drains the bus (ms).
+const VIEWER_POLL_MS: u64 = 4;
+
 #[derive(Parser, Debug)]
 #[command(
     name = "zcoach-supervisor",
@@ -652,6 +655,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
         ]);
         if cli.tick_times {
             viewer_args.push("--tick-times".to_string());
+        }
+        if realtime {
+            // A quarter of a 60 Hz frame: the lag it adds stays well inside a frame.
+            viewer_args.extend(["--poll-ms".to_string(), VIEWER_POLL_MS.to_string()]);
         }
         if let Some(view) = &driver_view {
             viewer_args.extend(["--view".to_string(), view.clone()]);

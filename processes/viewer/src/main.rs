@@ -48,6 +48,10 @@ struct Cli {
     /// topics' history gives it the last ticks.
     #[arg(long)]
     resume: bool,
+    /// Drain the bus every this many milliseconds instead of waking on every sample (the
+    /// supervisor's choice in real time; lockstep ticks come too fast to poll).
+    #[arg(long)]
+    poll_ms: Option<u64>,
     /// Write what was sent and skipped per view, and the process's CPU time, as JSON here.
     #[arg(long)]
     stats: Option<PathBuf>,
@@ -308,92 +312,95 @@ fn run(cli: Cli) -> Result<()> {
     // command (the last of them), or alone when a newer state shows it will not come.
     let mut pending: BTreeMap<u64, LiveFrame> = BTreeMap::new();
     let mut last_s = None;
-    run_event_loop(
-        &[
-            states.listener(),
-            students.listener(),
-            agents.listener(),
-            applied.listener(),
-            commands.listener(),
-            feedback.listener(),
-            coach_events.listener(),
-            sim_events.listener(),
-            system_events.listener(),
-        ],
-        None,
-        Duration::from_millis(50),
-        |_| {
-            let mut finished = false;
-            commands.drain(|c| {
-                finished |= c.finished == 1;
-                if c.finished == 0 {
-                    put(Item::Text(Note::Trial(c)));
-                }
-            })?;
-            states.drain(|s| {
-                last_s = Some(s.s);
-                pending.insert(
-                    s.tick,
-                    LiveFrame {
-                        state: s,
-                        student: None,
-                        agent: None,
-                        applied: None,
-                    },
-                );
-            })?;
-            students.drain(|u| {
-                if let Some(f) = pending.get_mut(&u.tick) {
-                    f.student = Some(u);
-                }
-            })?;
-            agents.drain(|u| {
-                if let Some(f) = pending.get_mut(&u.tick) {
-                    f.agent = Some(u);
-                }
-            })?;
-            applied.drain(|u| {
-                if let Some(f) = pending.get_mut(&u.tick) {
-                    f.applied = Some(u);
-                }
-            })?;
-            feedback.drain(|f| put(Item::Text(Note::Said(f.tick, text::unpack(&f.text)))))?;
-            coach_events.drain(|e| {
-                let kind = CoachEventKind::from_code(e.kind);
-                if kind == Some(CoachEventKind::ZpdScores) {
-                    put(Item::Text(Note::Zpd(
-                        e.tick,
-                        [e.zpd_steer, e.zpd_throttle, e.zpd_brake],
-                    )));
-                }
-                // The trial's start is told from its command (with the mode and skill).
-                if kind != Some(CoachEventKind::TrialStart) {
-                    let (level, line) = events::coach_decision(&e);
-                    put(Item::Text(Note::Event(e.tick, level, line)));
-                }
-            })?;
-            sim_events.drain(|e| {
-                if let Some((level, line)) = events::sim_event(&e, last_s) {
-                    put(Item::Text(Note::Event(e.tick, level, line)));
-                }
-            })?;
-            system_events.drain(|e| {
-                let (level, line) = events::system_event(&e);
-                put(Item::Text(Note::Event(e.tick, level, line)));
-            })?;
-            // Ticks come in order: every pending frame but the newest is complete, and the
-            // newest once its applied command is in (or the session is over).
-            let newest = pending.keys().next_back().copied().unwrap_or(0);
-            while let Some(entry) = pending.first_entry() {
-                if *entry.key() < newest || entry.get().applied.is_some() || finished {
-                    put(Item::Frame(entry.remove()));
-                } else {
-                    break;
-                }
+    // Lockstep: woken by every sample. Real time (--poll-ms): woken by the clock and the
+    // coach's commands only, out of step with the tick's chain state -> input -> SA -> sim,
+    // so that the viewer does not take a core from the processes of the tick it shows.
+    let every_topic = [
+        states.listener(),
+        students.listener(),
+        agents.listener(),
+        applied.listener(),
+        commands.listener(),
+        feedback.listener(),
+        coach_events.listener(),
+        sim_events.listener(),
+        system_events.listener(),
+    ];
+    let (listeners, poll) = match cli.poll_ms {
+        Some(ms) => (&every_topic[4..5], Some(Duration::from_millis(ms.max(1)))),
+        None => (&every_topic[..], None),
+    };
+    run_event_loop(listeners, poll, Duration::from_millis(50), |_| {
+        let mut finished = false;
+        commands.drain(|c| {
+            finished |= c.finished == 1;
+            if c.finished == 0 {
+                put(Item::Text(Note::Trial(c)));
             }
-            Ok(if finished { Flow::Stop } else { Flow::Continue })
-        },
-    )?;
+        })?;
+        states.drain(|s| {
+            last_s = Some(s.s);
+            pending.insert(
+                s.tick,
+                LiveFrame {
+                    state: s,
+                    student: None,
+                    agent: None,
+                    applied: None,
+                },
+            );
+        })?;
+        students.drain(|u| {
+            if let Some(f) = pending.get_mut(&u.tick) {
+                f.student = Some(u);
+            }
+        })?;
+        agents.drain(|u| {
+            if let Some(f) = pending.get_mut(&u.tick) {
+                f.agent = Some(u);
+            }
+        })?;
+        applied.drain(|u| {
+            if let Some(f) = pending.get_mut(&u.tick) {
+                f.applied = Some(u);
+            }
+        })?;
+        feedback.drain(|f| put(Item::Text(Note::Said(f.tick, text::unpack(&f.text)))))?;
+        coach_events.drain(|e| {
+            let kind = CoachEventKind::from_code(e.kind);
+            if kind == Some(CoachEventKind::ZpdScores) {
+                put(Item::Text(Note::Zpd(
+                    e.tick,
+                    [e.zpd_steer, e.zpd_throttle, e.zpd_brake],
+                )));
+            }
+            // The trial's start is told from its command (with the mode and skill).
+            if kind != Some(CoachEventKind::TrialStart) {
+                let (level, line) = events::coach_decision(&e);
+                put(Item::Text(Note::Event(e.tick, level, line)));
+            }
+        })?;
+        sim_events.drain(|e| {
+            if let Some((level, line)) = events::sim_event(&e, last_s) {
+                put(Item::Text(Note::Event(e.tick, level, line)));
+            }
+        })?;
+        system_events.drain(|e| {
+            let (level, line) = events::system_event(&e);
+            put(Item::Text(Note::Event(e.tick, level, line)));
+        })?;
+        // Ticks come in order: every pending frame but the newest is complete, and the
+        // newest once its applied command is in (or the session is over).
+        let newest = pending.keys().next_back().copied().unwrap_or(0);
+        while let Some(entry) = pending.first_entry() {
+            if *entry.key() < newest || entry.get().applied.is_some() || finished {
+                put(Item::Frame(entry.remove()));
+            } else {
+                break;
+            }
+        }
+        Ok(if finished { Flow::Stop } else { Flow::Continue })
+    })?;
     put(Item::End);
     let mut views = Vec::new();
     for o in outputs {
@@ -425,8 +432,18 @@ fn run(cli: Cli) -> Result<()> {
     Ok(())
 }
 
+/// How much lower than the loop's processes the viewer is scheduled (nice levels).
+const NICE: i32 = 10;
+
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    let cli = Cli::parse();
+    // Before any thread starts, so that every thread of the viewer inherits it.
+    if let Err(e) = zcoach_runtime::priority::lower_priority(NICE) {
+        zcoach_runtime::elog!(
+            "zcoach-viewer: cannot lower its priority ({e}); it runs at the loop's"
+        );
+    }
+    match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             zcoach_runtime::elog!("zcoach-viewer: error: {e:#}");
