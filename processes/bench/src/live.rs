@@ -7,13 +7,14 @@
 //! machine's monotonic clock, the lag from the sim's `sim/state` publish to the viewer's rerun
 //! log call for that tick.
 //!
-//! The viewer streams to a rerun gRPC server (`rerun --serve-grpc`, no window) when `rerun` is
-//! on the PATH, as it would to a viewer on the same machine, else to an .rrd file; the sink is
-//! printed. Targets (issue 15): p99 latency and jitter with the viewer within 10 % of the run
+//! The viewer streams to a rerun gRPC server (`rerun --serve-grpc`, no window, at the viewer's
+//! priority as a viewer it spawned would be) when `rerun` is on the PATH, as it would to a
+//! viewer on the same machine, else to an .rrd file; the sink is printed. Targets (issue 15): p99 latency and jitter with the viewer within 10 % of the run
 //! without it; the lag's p99 below one frame at 60 Hz (16.7 ms).
 
 use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -121,6 +122,9 @@ struct Report {
     runs: Vec<Run>,
 }
 
+/// The viewer process's nice value (`zcoach-viewer`'s own).
+const VIEWER_NICE: i32 = 10;
+
 /// A rerun gRPC server on a free port, stopped when dropped.
 struct RerunServer {
     child: Child,
@@ -134,7 +138,13 @@ impl RerunServer {
             .local_addr()
             .ok()?
             .port();
-        let child = Command::new("rerun")
+        let mut command = Command::new("rerun");
+        // At the viewer process's priority, as a viewer it spawns (`--view spawn`) inherits it.
+        // SAFETY: between fork and exec only nice(2), which is async-signal-safe.
+        unsafe {
+            command.pre_exec(|| zcoach_runtime::priority::lower_priority(VIEWER_NICE).map(|_| ()));
+        }
+        let child = command
             .args(["--serve-grpc", "--port", &port.to_string()])
             .stdout(Stdio::null())
             .stderr(std::fs::File::create(log).ok()?)
@@ -265,8 +275,9 @@ pub fn live(seconds: f64, rates: &[f64], repeats: u32, out: &Path) -> Result<()>
     };
     println!("machine: {}", report.machine);
     println!(
-        "viewer sink: {}; {} s real-time trial per run",
-        report.sink, seconds
+        "viewer sink: {}; a {seconds} s real-time trial per session, {} sessions per row \
+         (alternating without and with the viewer), samples pooled",
+        report.sink, report.repeats
     );
     println!(
         "{:>5} {:>6} {:>6} | {:>9} {:>9} | {:>9} {:>9} | {:>8} {:>8} | {:>7} {:>7} | {:>5}",

@@ -432,7 +432,8 @@ fn run(cli: Cli) -> Result<()> {
     Ok(())
 }
 
-/// How much lower than the loop's processes the viewer is scheduled (nice levels).
+/// How much lower than the loop's processes the viewer is scheduled (nice levels); a rerun
+/// viewer it spawns (`--view spawn`) inherits it.
 const NICE: i32 = 10;
 
 fn main() -> ExitCode {
