@@ -163,6 +163,55 @@ struct Scene {
     period: f64,
 }
 
+/// Logs what comes through `mailbox` to `rec` until the session's end, then flushes: frames
+/// sent, and with `tick_times` each frame's log-call time.
+fn stream(
+    rec: &rerun::RecordingStream,
+    layout: Layout,
+    scene: &Scene,
+    mailbox: &Mailbox<LiveFrame, Note>,
+    keep_all: bool,
+    tick_times: bool,
+) -> Result<(u64, Vec<TickTime>)> {
+    let s = scene;
+    let mut view = LiveView::start(rec, layout, &s.track, &s.expert, s.splits.clone(), s.period)?;
+    let mut sent = 0u64;
+    let mut logged = Vec::new();
+    loop {
+        match mailbox.take() {
+            Item::Frame(f) => {
+                if tick_times {
+                    logged.push([f.state.tick, monotonic_ns()]);
+                }
+                view.frame(&f)?;
+                sent += 1;
+            }
+            Item::Text(Note::Trial(c)) => view.trial(&c)?,
+            Item::Text(Note::Said(tick, t)) => {
+                view.coach(tick, &t)?;
+                view.event(tick, Level::Info, &zcoach_rerun::events::said(&t))?;
+            }
+            Item::Text(Note::Event(tick, level, t)) => view.event(tick, level, &t)?,
+            Item::Text(Note::Zpd(tick, z)) => view.zpd(tick, z)?,
+            Item::End => break,
+        }
+    }
+    // A file is flushed whatever it takes; a viewer that does not take the data
+    // (a URL nobody listens on) gets a few seconds, then the rest is dropped.
+    let flushed = if keep_all {
+        rec.flush_blocking()
+    } else {
+        rec.flush_with_timeout(FLUSH_TIMEOUT)
+    };
+    if let Err(e) = flushed {
+        zcoach_runtime::elog!("zcoach-viewer: the viewer did not take every frame: {e}");
+        // Dropping the last handle would flush again, without a time limit: a leaked handle
+        // keeps the stream from being dropped; the process is ending, its memory goes with it.
+        std::mem::forget(rec.clone());
+    }
+    Ok((sent, logged))
+}
+
 fn start_output(
     layout: Layout,
     view: &str,
@@ -182,53 +231,15 @@ fn start_output(
         let mailbox = mailbox.clone();
         std::thread::Builder::new()
             .name(format!("rerun-{layout:?}").to_lowercase())
-            .spawn(move || -> Result<(u64, Vec<TickTime>)> {
-                let s = &scene;
-                let mut view = LiveView::start(
-                    &rec,
-                    layout,
-                    &s.track,
-                    &s.expert,
-                    s.splits.clone(),
-                    s.period,
-                )?;
-                let mut sent = 0u64;
-                let mut logged = Vec::new();
-                loop {
-                    match mailbox.take() {
-                        Item::Frame(f) => {
-                            if tick_times {
-                                logged.push([f.state.tick, monotonic_ns()]);
-                            }
-                            view.frame(&f)?;
-                            sent += 1;
-                        }
-                        Item::Text(Note::Trial(c)) => view.trial(&c)?,
-                        Item::Text(Note::Said(tick, t)) => {
-                            view.coach(tick, &t)?;
-                            view.event(tick, Level::Info, &zcoach_rerun::events::said(&t))?;
-                        }
-                        Item::Text(Note::Event(tick, level, t)) => view.event(tick, level, &t)?,
-                        Item::Text(Note::Zpd(tick, z)) => view.zpd(tick, z)?,
-                        Item::End => break,
-                    }
-                }
-                // A file is flushed whatever it takes; a viewer that does not take the data
-                // (a URL nobody listens on) gets a few seconds, then the rest is dropped.
-                let flushed = if keep_all {
-                    rec.flush_blocking()
-                } else {
-                    rec.flush_with_timeout(FLUSH_TIMEOUT)
-                };
-                if let Err(e) = flushed {
-                    zcoach_runtime::elog!(
-                        "zcoach-viewer: the viewer did not take every frame: {e}"
-                    );
-                    // Dropping the stream would flush again, without a time limit: the
-                    // process is ending, so its memory goes with it.
+            .spawn(move || {
+                let streamed = stream(&rec, layout, &scene, &mailbox, keep_all, tick_times);
+                if streamed.is_err() {
+                    // Nothing takes from the mailbox any more: it must not keep filling; and
+                    // the broken stream is not flushed again on its way out.
+                    mailbox.close();
                     std::mem::forget(rec);
                 }
-                Ok((sent, logged))
+                streamed
             })
             .context("cannot start a logging thread")?
     };
@@ -403,11 +414,25 @@ fn run(cli: Cli) -> Result<()> {
     })?;
     put(Item::End);
     let mut views = Vec::new();
+    let mut failed = Vec::new();
     for o in outputs {
-        let (sent, logged) = o
+        let streamed = o
             .thread
             .join()
-            .map_err(|_| anyhow::anyhow!("the logging thread panicked"))??;
+            .map_err(|_| anyhow::anyhow!("the logging thread panicked"))
+            .and_then(|r| r);
+        let (sent, logged) = match streamed {
+            Ok(r) => r,
+            Err(e) => {
+                zcoach_runtime::elog!(
+                    "zcoach-viewer: the {:?} view failed: {e:#}; {} messages after it were not sent",
+                    o.layout,
+                    o.mailbox.dropped()
+                );
+                failed.push(format!("{:?}", o.layout));
+                (0, Vec::new())
+            }
+        };
         zcoach_runtime::elog!(
             "zcoach-viewer: {:?} view: {sent} frames sent, {} skipped (the viewer fell behind)",
             o.layout,
@@ -428,6 +453,9 @@ fn run(cli: Cli) -> Result<()> {
         };
         std::fs::write(path, serde_json::to_string_pretty(&stats)?)
             .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if !failed.is_empty() {
+        bail!("the {} view failed (see above)", failed.join(" and "));
     }
     Ok(())
 }
