@@ -4,9 +4,10 @@ DRIVER.rrd --experimenter-view EXPERIMENTER.rrd`) back with the rerun-sdk Python
 the crate's version and checks them against the session's MCAP (decoded by
 mcap-ros2-support). In each file: one car pose (2-D and 3-D) and one speed per recorded tick,
 a dashboard per tick, the coach's log with every trial start and everything the coach said,
-the event log with a line per trial start, coach decision, sim event (but trial-over) and
-process event, the zpd scores each time the coach sent them, the expert's line (2-D and 3-D)
-set at the start of every trial, drawn and cleared. The driver's blueprint: six views, the
+the event log with a line per coach event (trial starts and ends, zpd, skill, session end),
+thing the coach said, sim event (but trial-over) and process event, the zpd scores each time
+the coach sent them, the expert's line (2-D and 3-D) drawn at the start of every assisted
+trial and cleared at every other's. The driver's blueprint: six views, the
 3-D eye following the camera behind the car (EyeControls3D's tracking entity); the
 experimenter's: nine views. Exits non-zero on any difference.
 
@@ -119,7 +120,8 @@ def check(rrd, n, trials, want_views, bad):
     expect("/live/series/speed", states + 1, "Scalars")
     expect("/live/dashboard", states, "TextDocument")
     expect("/live/coach", len(trials) + feedback, "TextLog")
-    expect("/live/events", len(trials) + feedback + n["decisions"] + n["sim events"]
+    # A trial's start is told once, from its command.
+    expect("/live/events", len(trials) + n["decisions"] + feedback + n["sim events"]
            + n["system/event"], "TextLog")
     expect("/live/trial", len(trials), "TextDocument")
     expect("/live/zpd/steer", n["zpd"], "BarChart")

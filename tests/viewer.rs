@@ -154,3 +154,35 @@ fn a_killed_viewer_is_restarted_into_a_new_file_and_the_session_goes_on() {
     assert!(rrd.exists());
     assert!(dir.join("live-2.rrd").exists(), "{lines}");
 }
+
+#[test]
+fn the_live_benchmark_runs_without_rerun_on_the_path_writing_a_file_per_session() {
+    // No rerun: the viewer writes .rrd files; with two sessions per row each needs its own
+    // (a viewer refuses to overwrite a file).
+    let dir = scratch("bench-live");
+    let empty = dir.join("empty-path");
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = Command::new(bin("zcoach-bench"))
+        .args(["live", "--seconds", "1", "--repeats", "2", "--rates", "20"])
+        .arg("--out")
+        .arg(&dir)
+        .env("PATH", &empty)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("an .rrd file"), "{text}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("bench-live.json")).unwrap())
+            .unwrap();
+    let with = &report["runs"][1];
+    assert_eq!(with["viewer"], true);
+    assert_eq!(with["sessions"], 2);
+    // Both sessions' viewers sent every tick (21 ticks of a 1 s trial at 20 Hz each).
+    assert_eq!(with["frames_sent"], with["ticks"], "{with}");
+    assert_eq!(with["frames_skipped"], 0);
+}

@@ -17,6 +17,8 @@ pub struct Trial {
     /// The raw mode code (None until the trial's command is seen).
     pub mode_code: Option<u8>,
     pub practice: bool,
+    /// The blend's alphas (steer, throttle, brake) the coach set for the trial.
+    pub alphas: Option<[f64; 3]>,
     /// The lap time (s) when the lap was completed.
     pub lap_time: Option<f64>,
     /// Progress (0..1) and lane invasions at the end (None until the trial ended).
@@ -116,6 +118,7 @@ impl TrialLog {
             t.mode = format!("{} ({})", t.mode, channel_name(c.skill));
         }
         t.practice = c.practice == 1;
+        t.alphas = Some([c.alpha_steer, c.alpha_throttle, c.alpha_brake]);
     }
 
     pub fn event(&mut self, e: &CoachEvent) {

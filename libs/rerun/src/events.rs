@@ -44,10 +44,35 @@ fn process_name(code: u8) -> String {
         .unwrap_or_else(|| format!("process {code}"))
 }
 
-/// A coach event that needs nothing but itself to be told: zpd scores, the skill chosen, the
-/// session's end (the trial start and end lines take the recording's commands and results).
-pub fn coach_decision(e: &CoachEvent) -> (Level, String) {
+/// A trial's start with its mode and alphas, once its command is in `trials`.
+pub fn trial_start(trials: &TrialLog, trial: u32) -> String {
+    let alphas = trials
+        .trials
+        .get(&trial)
+        .and_then(|t| t.alphas)
+        .map(|[s, t, b]| format!(" (alpha steer {s:.2}, throttle {t:.2}, brake {b:.2})"))
+        .unwrap_or_default();
+    format!("{} starts{alphas}", trials.label(trial))
+}
+
+/// A coach event's line: a trial's start with its mode and alphas and its end with the
+/// result and reason (from `trials`, fed up to this event), the zpd scores, the skill chosen,
+/// the session's end. The same line for a recording told afterwards and a session shown live.
+pub fn coach_event(e: &CoachEvent, trials: &TrialLog) -> (Level, String) {
+    let trial = trials.trials.get(&e.trial);
     match CoachEventKind::from_code(e.kind) {
+        Some(CoachEventKind::TrialStart) => (Level::Info, trial_start(trials, e.trial)),
+        Some(CoachEventKind::TrialEnd) => {
+            let result = trial.map(|t| t.result()).unwrap_or_default();
+            (
+                Level::Info,
+                format!(
+                    "trial {} ends: {result}, {} lane invasions",
+                    e.trial + 1,
+                    e.lane_invasions
+                ),
+            )
+        }
         Some(CoachEventKind::ZpdScores) => {
             let how = zpd_source(e.from_skills == 1);
             (
@@ -66,22 +91,6 @@ pub fn coach_decision(e: &CoachEvent) -> (Level, String) {
             ),
         ),
         Some(CoachEventKind::SessionEnd) => (Level::Info, "session ends".to_string()),
-        Some(CoachEventKind::TrialStart) => (Level::Info, format!("trial {} starts", e.trial + 1)),
-        Some(CoachEventKind::TrialEnd) => {
-            let result = if e.completed == 1 {
-                format!("lap in {:.2} s", e.lap_time)
-            } else {
-                format!("not finished: {:.1} % of the lap", 100.0 * e.progress)
-            };
-            (
-                Level::Info,
-                format!(
-                    "trial {} ends: {result}, {} lane invasions",
-                    e.trial + 1,
-                    e.lane_invasions
-                ),
-            )
-        }
         None => (Level::Debug, format!("coach event of kind {}", e.kind)),
     }
 }
@@ -148,39 +157,7 @@ pub fn lines(recording: &Recording, trials: &TrialLog) -> Vec<Line> {
     let mut out = Vec::new();
     let mut push = |tick, level, text: String| out.push(Line { tick, level, text });
     for e in &recording.coach_events {
-        let label = trials.label(e.trial);
-        let (level, text) = match CoachEventKind::from_code(e.kind) {
-            Some(CoachEventKind::TrialStart) => {
-                let alphas = recording
-                    .commands
-                    .iter()
-                    .find(|c| c.trial == e.trial && c.finished == 0)
-                    .map(|c| {
-                        format!(
-                            " (alpha steer {:.2}, throttle {:.2}, brake {:.2})",
-                            c.alpha_steer, c.alpha_throttle, c.alpha_brake
-                        )
-                    })
-                    .unwrap_or_default();
-                (Level::Info, format!("{label} starts{alphas}"))
-            }
-            Some(CoachEventKind::TrialEnd) => {
-                let result = trials
-                    .trials
-                    .get(&e.trial)
-                    .map(|t| t.result())
-                    .unwrap_or_default();
-                (
-                    Level::Info,
-                    format!(
-                        "trial {} ends: {result}, {} lane invasions",
-                        e.trial + 1,
-                        e.lane_invasions
-                    ),
-                )
-            }
-            _ => coach_decision(e),
-        };
+        let (level, text) = coach_event(e, trials);
         push(e.tick, level, text);
     }
     for e in &recording.sim_events {

@@ -15,7 +15,7 @@
 use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use std::os::unix::process::CommandExt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 use zcoach_runtime::timing::{LatencySummary, TickTime, tick_lags};
@@ -171,12 +171,36 @@ impl Drop for RerunServer {
     }
 }
 
+/// Where the viewer's stream goes in the sessions with it.
+enum Sink {
+    Server(RerunServer),
+    /// An .rrd file per session (a viewer refuses to overwrite one).
+    Files,
+}
+
+impl Sink {
+    fn describe(&self) -> String {
+        match self {
+            Sink::Server(s) => format!("rerun --serve-grpc ({})", s.url),
+            Sink::Files => "an .rrd file per session (no rerun on the PATH)".into(),
+        }
+    }
+
+    /// The `--view` of session `name`.
+    fn view(&self, out: &Path, name: &str) -> String {
+        match self {
+            Sink::Server(s) => s.url.clone(),
+            Sink::Files => out.join(format!("{name}.rrd")).display().to_string(),
+        }
+    }
+}
+
 fn read<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
     let text = std::fs::read_to_string(path).with_context(|| format!("read {}", path.display()))?;
     serde_json::from_str(&text).with_context(|| format!("parse {}", path.display()))
 }
 
-fn session(out: &Path, study: &Path, rate: f64, view: Option<&str>, k: u32) -> Result<Samples> {
+fn session(out: &Path, study: &Path, rate: f64, sink: Option<&Sink>, k: u32) -> Result<Samples> {
     let bin_dir = std::env::current_exe()?
         .parent()
         .context("bin dir")?
@@ -184,7 +208,7 @@ fn session(out: &Path, study: &Path, rate: f64, view: Option<&str>, k: u32) -> R
     let session = format!(
         "bench-live-{}-{rate}-{k}-{}",
         std::process::id(),
-        if view.is_some() { "view" } else { "plain" }
+        if sink.is_some() { "view" } else { "plain" }
     );
     let mut command = Command::new(bin_dir.join("zcoach-supervisor"));
     command
@@ -193,8 +217,8 @@ fn session(out: &Path, study: &Path, rate: f64, view: Option<&str>, k: u32) -> R
         .arg("--out")
         .arg(out)
         .args(["--realtime", "--rate", &rate.to_string(), "--tick-times"]);
-    if let Some(view) = view {
-        command.args(["--view", view]);
+    if let Some(sink) = sink {
+        command.args(["--view", &sink.view(out, &session)]);
     }
     let status = command
         .stderr(Stdio::null())
@@ -216,7 +240,7 @@ fn session(out: &Path, study: &Path, rate: f64, view: Option<&str>, k: u32) -> R
         jitter_ns: sim.jitter_samples_ns,
         ..Samples::default()
     };
-    if view.is_some() {
+    if sink.is_some() {
         let v: ViewerStats = read(&logs.join("viewer-stats.json"))?;
         let first = v.views.first().context("the viewer had no view")?;
         samples.lag_ns = tick_lags(&sim.state_published_ns, &first.logged_ns);
@@ -242,33 +266,23 @@ pub fn live(seconds: f64, rates: &[f64], repeats: u32, out: &Path) -> Result<()>
             "# One unassisted trial of {seconds} s.\nseed = 1\ntime_limit = {seconds}\n\n[trials]\nbaseline = 1\nassisted = 0\nunassisted = 0\npractice = 0\nevaluation = 0\n"
         ),
     )?;
-    let server = RerunServer::start(&out.join("rerun-server.log"));
+    let sink = match RerunServer::start(&out.join("rerun-server.log")) {
+        Some(server) => Sink::Server(server),
+        None => Sink::Files,
+    };
     let mut runs = Vec::new();
-    let mut sink = String::new();
-    for (k, &rate) in rates.iter().enumerate() {
-        let view = match &server {
-            Some(s) => {
-                sink = format!("rerun --serve-grpc ({})", s.url);
-                s.url.clone()
-            }
-            None => {
-                let file: PathBuf =
-                    out.join(format!("live-{}-{k}-{rate}hz.rrd", std::process::id()));
-                sink = "an .rrd file (no rerun on the PATH)".into();
-                file.display().to_string()
-            }
-        };
+    for &rate in rates {
         let (mut off, mut on) = (Samples::default(), Samples::default());
         for k in 0..repeats.max(1) {
             off.add(session(out, &study, rate, None, k)?);
-            on.add(session(out, &study, rate, Some(&view), k)?);
+            on.add(session(out, &study, rate, Some(&sink), k)?);
         }
         runs.push(off.summary(rate, false)?);
         runs.push(on.summary(rate, true)?);
     }
     let report = Report {
         machine: crate::machine(),
-        sink,
+        sink: sink.describe(),
         seconds,
         repeats: repeats.max(1),
         runs,

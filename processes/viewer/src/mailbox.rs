@@ -10,11 +10,12 @@
 use std::collections::VecDeque;
 use std::sync::{Condvar, Mutex};
 
-/// What the logging thread is given.
+/// What the logging thread is given: the car's frames (the ones a live viewer may skip) and
+/// notes (never skipped).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Item<F, T> {
     Frame(F),
-    Text(T),
+    Note(T),
     End,
 }
 
@@ -96,14 +97,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_live_mailbox_keeps_the_newest_frame_and_every_text() {
+    fn a_live_mailbox_keeps_the_newest_frame_and_every_note() {
         let m: Mailbox<u32, &str> = Mailbox::new(false);
         m.put(Item::Frame(1));
-        m.put(Item::Text("a"));
+        m.put(Item::Note("a"));
         m.put(Item::Frame(2));
         m.put(Item::Frame(3));
         assert_eq!(m.skipped(), 2);
-        assert_eq!(m.take(), Item::Text("a"));
+        assert_eq!(m.take(), Item::Note("a"));
         assert_eq!(m.take(), Item::Frame(3));
     }
 
@@ -111,7 +112,7 @@ mod tests {
     fn a_closed_mailbox_holds_nothing_and_counts_what_it_dropped() {
         let m: Mailbox<u32, &str> = Mailbox::new(true);
         m.put(Item::Frame(1));
-        m.put(Item::Text("a"));
+        m.put(Item::Note("a"));
         m.close();
         for i in 0..1000 {
             m.put(Item::Frame(i));

@@ -21,6 +21,7 @@ use std::sync::Arc;
 use zcoach_core::expert::splits::ExpertSplits;
 use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::geom::Vec2;
+use zcoach_recording::trials::TrialLog;
 use zcoach_rerun::events::{self, Level};
 use zcoach_rerun::live::{Layout, LiveFrame, LiveView};
 use zcoach_runtime::timing::{TickTime, cpu_seconds, monotonic_ns};
@@ -139,7 +140,8 @@ fn open(sink: &Sink, layout: Layout, session: &str) -> Result<rerun::RecordingSt
 /// What the logging threads are told besides the car's frames (never dropped).
 #[derive(Debug, Clone)]
 enum Note {
-    Trial(CoachCommand),
+    /// A trial's command, its label and whether it is assisted.
+    Trial(CoachCommand, String, bool),
     Said(u64, String),
     Event(u64, Level, String),
     Zpd(u64, [f64; 3]),
@@ -186,13 +188,13 @@ fn stream(
                 view.frame(&f)?;
                 sent += 1;
             }
-            Item::Text(Note::Trial(c)) => view.trial(&c)?,
-            Item::Text(Note::Said(tick, t)) => {
+            Item::Note(Note::Trial(c, label, assisted)) => view.trial(&c, &label, assisted)?,
+            Item::Note(Note::Said(tick, t)) => {
                 view.coach(tick, &t)?;
                 view.event(tick, Level::Info, &zcoach_rerun::events::said(&t))?;
             }
-            Item::Text(Note::Event(tick, level, t)) => view.event(tick, level, &t)?,
-            Item::Text(Note::Zpd(tick, z)) => view.zpd(tick, z)?,
+            Item::Note(Note::Event(tick, level, t)) => view.event(tick, level, &t)?,
+            Item::Note(Note::Zpd(tick, z)) => view.zpd(tick, z)?,
             Item::End => break,
         }
     }
@@ -313,7 +315,7 @@ fn run(cli: Cli) -> Result<()> {
     let system_events: Subscriber<SystemEvent> = bus.subscriber()?;
     ready::announce("viewer");
     if cli.resume {
-        put(Item::Text(Note::Event(
+        put(Item::Note(Note::Event(
             0,
             Level::Warn,
             "the viewer was restarted: ticks before its restart are missing".into(),
@@ -323,6 +325,9 @@ fn run(cli: Cli) -> Result<()> {
     // command (the last of them), or alone when a newer state shows it will not come.
     let mut pending: BTreeMap<u64, LiveFrame> = BTreeMap::new();
     let mut last_s = None;
+    // The session's trials as the messages tell them (the reading the supervisor's summary
+    // and the offline view use): their labels, whether assisted, how they ended.
+    let mut trials = TrialLog::default();
     // Lockstep: woken by every sample. Real time (--poll-ms): woken by the clock and the
     // coach's commands only, out of step with the tick's chain state -> input -> SA -> sim,
     // so that the viewer does not take a core from the processes of the tick it shows.
@@ -345,8 +350,12 @@ fn run(cli: Cli) -> Result<()> {
         let mut finished = false;
         commands.drain(|c| {
             finished |= c.finished == 1;
-            if c.finished == 0 {
-                put(Item::Text(Note::Trial(c)));
+            trials.command(&c);
+            if let (0, Some(t)) = (c.finished, trials.trials.get(&c.trial)) {
+                let label = trials.label(c.trial);
+                put(Item::Note(Note::Trial(c, label, t.assisted())));
+                let line = events::trial_start(&trials, c.trial);
+                put(Item::Note(Note::Event(c.tick, Level::Info, line)));
             }
         })?;
         states.drain(|s| {
@@ -376,29 +385,30 @@ fn run(cli: Cli) -> Result<()> {
                 f.applied = Some(u);
             }
         })?;
-        feedback.drain(|f| put(Item::Text(Note::Said(f.tick, text::unpack(&f.text)))))?;
-        coach_events.drain(|e| {
-            let kind = CoachEventKind::from_code(e.kind);
-            if kind == Some(CoachEventKind::ZpdScores) {
-                put(Item::Text(Note::Zpd(
-                    e.tick,
-                    [e.zpd_steer, e.zpd_throttle, e.zpd_brake],
-                )));
-            }
-            // The trial's start is told from its command (with the mode and skill).
-            if kind != Some(CoachEventKind::TrialStart) {
-                let (level, line) = events::coach_decision(&e);
-                put(Item::Text(Note::Event(e.tick, level, line)));
+        feedback.drain(|f| put(Item::Note(Note::Said(f.tick, text::unpack(&f.text)))))?;
+        // The sim's trial-over comes before the coach's trial end: drained first, so that
+        // the end's line has its reason.
+        sim_events.drain(|e| {
+            trials.sim_event(&e);
+            if let Some((level, line)) = events::sim_event(&e, last_s) {
+                put(Item::Note(Note::Event(e.tick, level, line)));
             }
         })?;
-        sim_events.drain(|e| {
-            if let Some((level, line)) = events::sim_event(&e, last_s) {
-                put(Item::Text(Note::Event(e.tick, level, line)));
+        coach_events.drain(|e| {
+            trials.event(&e);
+            if CoachEventKind::from_code(e.kind) == Some(CoachEventKind::ZpdScores) {
+                let z = [e.zpd_steer, e.zpd_throttle, e.zpd_brake];
+                put(Item::Note(Note::Zpd(e.tick, z)));
+            }
+            // A trial's start is told by its command, which may come after this event.
+            if CoachEventKind::from_code(e.kind) != Some(CoachEventKind::TrialStart) {
+                let (level, line) = events::coach_event(&e, &trials);
+                put(Item::Note(Note::Event(e.tick, level, line)));
             }
         })?;
         system_events.drain(|e| {
             let (level, line) = events::system_event(&e);
-            put(Item::Text(Note::Event(e.tick, level, line)));
+            put(Item::Note(Note::Event(e.tick, level, line)));
         })?;
         // Ticks come in order: every pending frame but the newest is complete, and the
         // newest once its applied command is in (or the session is over).

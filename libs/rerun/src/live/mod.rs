@@ -20,7 +20,6 @@ use rerun::RecordingStream;
 use world::World;
 use zcoach_core::expert::splits::ExpertSplits;
 use zcoach_core::geom::Vec2;
-use zcoach_schemas::codes::{ChannelCode, ModeCode};
 use zcoach_schemas::{AgentCommand, AppliedCommand, CoachCommand, SimState, StudentInput};
 
 /// One tick as the viewer shows it: the state and the three commands answering it.
@@ -44,21 +43,6 @@ pub fn lap_clock(seconds: f64) -> String {
     // Rounded to the tenth first, so that 119.96 s reads 2:00.0, not 1:60.0.
     let tenths = (seconds.max(0.0) * 10.0).round() as u64;
     format!("{}:{:02}.{}", tenths / 600, tenths % 600 / 10, tenths % 10)
-}
-
-/// What the trial command says, in words: `trial 4 (stage 2): skill-sa on steer, alpha 0.80`.
-pub fn trial_words(c: &CoachCommand) -> String {
-    let mode = ModeCode::from_code(c.mode).map_or("unknown", |m| m.name());
-    let skill = ChannelCode::from_code(c.skill)
-        .map(|k| format!(" on {}", k.name()))
-        .unwrap_or_default();
-    format!("trial {} (stage {}): {mode}{skill}", c.trial + 1, c.stage)
-}
-
-/// The trial's alphas put the expert's line on screen (the paper drew it in every assisted
-/// mode).
-pub fn assisted(c: &CoachCommand) -> bool {
-    c.alpha_steer > 0.0 || c.alpha_throttle > 0.0 || c.alpha_brake > 0.0
 }
 
 /// A live view being fed.
@@ -200,15 +184,16 @@ impl<'r> LiveView<'r> {
         ))
     }
 
-    /// A trial starts: the expert's line is drawn in assisted trials only (as the paper's
-    /// participants saw it), the path starts again, the trial is named in the coach's log,
-    /// the event log and the experimenter's trial panel.
-    pub fn trial(&mut self, c: &CoachCommand) -> Result<()> {
+    /// A trial starts (its command, its label and whether it is assisted, as the session's
+    /// `TrialLog` tells them): the expert's line is drawn in assisted trials only (as the
+    /// paper's participants saw it), the path starts again, the trial is named in the coach's
+    /// log and the experimenter's trial panel.
+    pub fn trial(&mut self, c: &CoachCommand, label: &str, assisted: bool) -> Result<()> {
         if !self.path.is_empty() {
             self.draw_path()?;
         }
         self.at(c.tick);
-        if assisted(c) {
+        if assisted {
             self.rec
                 .log(MAP_EXPERT_LINE, &self.scenery.expert_strip())?;
             self.rec
@@ -219,7 +204,7 @@ impl<'r> LiveView<'r> {
         }
         self.rec.log(PATH, &rerun::Clear::flat())?;
         self.path.clear();
-        self.trial = trial_words(c);
+        self.trial = label.to_string();
         let participant = zcoach_schemas::text::unpack(&c.participant);
         self.rec.log(
             "live/trial",
@@ -234,8 +219,7 @@ impl<'r> LiveView<'r> {
                 c.time_limit
             )),
         )?;
-        self.coach(c.tick, &self.trial.clone())?;
-        self.event(c.tick, Level::Info, &format!("{} starts", self.trial))
+        self.coach(c.tick, label)
     }
 
     /// A line of the coach's log (what it said, a trial's start) at `tick`.
@@ -273,7 +257,6 @@ impl<'r> LiveView<'r> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use bytemuck::Zeroable;
 
     #[test]
     fn the_lap_clock_reads_like_a_timer() {
@@ -281,19 +264,5 @@ mod tests {
         assert_eq!(lap_clock(83.44), "1:23.4");
         assert_eq!(lap_clock(119.96), "2:00.0");
         assert_eq!(lap_clock(-1.0), "0:00.0");
-    }
-
-    #[test]
-    fn a_trial_is_told_with_its_mode_and_skill() {
-        let mut c = CoachCommand::zeroed();
-        c.trial = 3;
-        c.stage = 2;
-        c.mode = ModeCode::SkillSa.code();
-        c.skill = ChannelCode::Throttle.code();
-        c.alpha_throttle = 0.8;
-        assert_eq!(trial_words(&c), "trial 4 (stage 2): skill-sa on throttle");
-        assert!(assisted(&c));
-        c.alpha_throttle = 0.0;
-        assert!(!assisted(&c));
     }
 }
