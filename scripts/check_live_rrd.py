@@ -6,12 +6,14 @@ mcap-ros2-support). In each file: one car pose (2-D and 3-D) and one speed per r
 a dashboard per tick, the coach's log with every trial start and everything the coach said,
 the event log with a line per coach event (trial starts and ends, zpd, skill, session end),
 thing the coach said, sim event (but trial-over) and process event, the zpd scores each time
-the coach sent them, the expert's line (2-D and 3-D) drawn at the start of every assisted
-trial and cleared at every other's. The driver's blueprint: six views, the
-3-D eye following the camera behind the car (EyeControls3D's tracking entity); the
-experimenter's: nine views. Exits non-zero on any difference.
+the coach sent them, the expert's line (2-D and 3-D) drawn at the start of every trial
+(`--expert-line always`, the default and the paper's) or of every assisted trial and cleared
+at the others' (`assisted`). The driver's blueprint: six views, the 3-D eye following the
+camera behind the car (EyeControls3D's tracking entity); the experimenter's: nine views, the
+track view drawing y up (a y-mirror between its origin and the map). Exits non-zero on any
+difference.
 
-usage: check_live_rrd.py DRIVER.rrd EXPERIMENTER.rrd SESSION.mcap
+usage: check_live_rrd.py DRIVER.rrd EXPERIMENTER.rrd SESSION.mcap [always|assisted]
 """
 
 import collections
@@ -77,6 +79,60 @@ def blueprint_of(reader):
     return views, tracking
 
 
+def view_origins(reader):
+    """{view name: its space origin} of the first blueprint."""
+    out = {}
+    blueprints = reader.blueprints()
+    if not blueprints:
+        return out
+    for chunk in reader.store(store=blueprints[0]).stream():
+        path = chunk.entity_path
+        if not (path.startswith("/view/") and path.count("/") == 2):
+            continue
+        batch = chunk.to_record_batch()
+        names = batch.schema.names
+        name_col = next((c for c in names if c.endswith(":display_name")), None)
+        origin_col = next((c for c in names if c.endswith(":space_origin")), None)
+        if name_col and origin_col:
+            for name, origin in zip(batch.column(name_col).to_pylist(),
+                                    batch.column(origin_col).to_pylist()):
+                name = name[0] if isinstance(name, list) else name
+                origin = origin[0] if isinstance(origin, list) else origin
+                if name is not None and origin is not None:
+                    out[name] = origin
+    return out
+
+
+def mirror_y_entities(reader):
+    """Entities whose static Transform3D scales y by -1 (the y-up mirror)."""
+    out = set()
+    for chunk in reader.stream():
+        batch = chunk.to_record_batch()
+        if "Transform3D:scale" not in batch.schema.names:
+            continue
+        for v in batch.column("Transform3D:scale").to_pylist():
+            v = v[0] if v and isinstance(v[0], list) else v
+            if v and len(v) == 3 and v[1] < 0:
+                out.add(chunk.entity_path)
+    return out
+
+
+def check_map_is_y_up(rrd, bad):
+    """The track view draws y up: a y-mirror lies strictly between its origin and the map's
+    entities (a view ignores its own origin's transform: issue 21, item 10)."""
+    reader = rrx.RrdReader(rrd)
+    origin = view_origins(reader).get("Track")
+    mirrors = mirror_y_entities(reader)
+    car = "/live/map/car"
+    applied = [m for m in mirrors
+               if origin is not None and (car + "/").startswith(m.rstrip("/") + "/")
+               and m.rstrip("/") != origin.rstrip("/") and m.startswith(origin.rstrip("/") + "/")]
+    if not applied:
+        bad.append(f"{rrd}: the Track view (origin {origin!r}) draws y down: no y-mirror between "
+                   f"its origin and {car} (mirrors at {sorted(mirrors)})")
+    return origin
+
+
 def line_per_trial(reader, entity, strips):
     """{start time (ns): True when the line was drawn, False when cleared} of `entity`."""
     out = {}
@@ -93,9 +149,10 @@ def line_per_trial(reader, entity, strips):
     return out
 
 
-def check(rrd, n, trials, want_views, bad):
+def check(rrd, n, trials, want_views, bad, only_assisted):
     states, feedback = n["sim/state"], n["coach/feedback"]
-    assisted = sum(a for _, a in trials.values())
+    shown = {t: (a or not only_assisted) for t, (_, a) in trials.items()}
+    drawn = sum(shown.values())
     reader = rrx.RrdReader(rrd)
     rows = collections.Counter()
     for chunk in reader.stream():
@@ -112,7 +169,7 @@ def check(rrd, n, trials, want_views, bad):
         if rows[entity] != count:
             bad.append(f"{rrd}: {entity}: {rows[entity]} rows, expected {count}")
 
-    line_kinds = ["Clear"] if assisted < len(trials) else []
+    line_kinds = ["Clear"] if drawn < len(trials) else []
     expect("/live/map/car", states, "Arrows2D")
     # The 3-D car: its box (static) and a pose per tick.
     expect("/live/world/car", states + 1, "Boxes3D", "Transform3D")
@@ -127,8 +184,8 @@ def check(rrd, n, trials, want_views, bad):
     expect("/live/zpd/steer", n["zpd"], "BarChart")
     expect("/live/map/track/expert_line", len(trials), "LineStrips2D", *line_kinds)
     expect("/live/world/expert_line", len(trials), "LineStrips3D", *line_kinds)
-    # Trial by trial: drawn at each assisted trial's start, cleared at every other's.
-    want = {tick * n["period_ns"]: a for tick, a in trials.values()}
+    # Trial by trial: drawn at each trial's start that shows it, cleared at every other's.
+    want = {tick * n["period_ns"]: shown[t] for t, (tick, _) in trials.items()}
     for entity, strips in [("/live/map/track/expert_line", "LineStrips2D:strips"),
                            ("/live/world/expert_line", "LineStrips3D:strips")]:
         got = line_per_trial(reader, entity, strips)
@@ -144,17 +201,19 @@ def check(rrd, n, trials, want_views, bad):
 
 def main():
     driver, experimenter, recording = sys.argv[1:4]
+    only_assisted = (sys.argv[4:5] or ["always"])[0] == "assisted"
     n, trials = session_counts(recording)
     n["period_ns"] = period_ns(recording)
     bad = []
-    if sum(a for _, a in trials.values()) == 0:
-        bad.append("the session has no assisted trial: nothing to check the expert line against")
+    if sum(a for _, a in trials.values()) in (0, len(trials)):
+        bad.append("the session needs assisted and unassisted trials to check the expert line")
     if n["zpd"] == 0:
         bad.append("the coach never sent zpd scores: nothing to check the bars against")
-    driver_views, tracking = check(driver, n, trials, 6, bad)
+    driver_views, tracking = check(driver, n, trials, 6, bad, only_assisted)
     if tracking != [EYE]:
         bad.append(f"{driver}: the 3-D eye tracks {tracking}, expected [{EYE!r}]")
-    experimenter_views, _ = check(experimenter, n, trials, 9, bad)
+    experimenter_views, _ = check(experimenter, n, trials, 9, bad, only_assisted)
+    map_origin = check_map_is_y_up(experimenter, bad)
     if bad:
         print(f"{len(bad)} problems in the live .rrd files (rerun-sdk {rr.__version__}):")
         for b in bad:
@@ -162,10 +221,11 @@ def main():
         return 1
     print(f"live .rrd files read back by rerun-sdk {rr.__version__}: {n['sim/state']} car poses "
           f"(2-D and 3-D) and dashboards for {n['sim/state']} ticks, {len(trials)} trials "
-          f"({sum(a for _, a in trials.values())} assisted; the expert line drawn at each of their "
-          f"starts and cleared at the others'), "
+          f"({sum(a for _, a in trials.values())} assisted; the expert line drawn at the start of "
+          f"{'each assisted one and cleared at the others' if only_assisted else 'every one'}), "
           f"{n['coach/feedback']} things the coach said, {n['zpd']} zpd scores; the driver's "
-          f"{driver_views} views with the eye behind the car, the experimenter's {experimenter_views}")
+          f"{driver_views} views with the eye behind the car, the experimenter's {experimenter_views} "
+          f"(its track view from {map_origin}, the map below it mirrored to y up)")
     return 0
 
 

@@ -216,6 +216,13 @@ fn truncations_foreign_files_and_random_bytes_end_in_clear_errors() {
         let cut = good.len() * k / 7;
         cases.push((format!("cut-{k}.mcap"), good[..cut].to_vec()));
     }
+    // Issue 21, item 9: cut where a record ends (`mcap cat` printed what was there and
+    // exited 0), and the magic alone.
+    cases.push((
+        "cut-at-a-chunk.mcap".into(),
+        good[..chunks(good)[2] as usize].to_vec(),
+    ));
+    cases.push(("magic-only.mcap".into(), mcap::MAGIC.to_vec()));
     let mut x = 0x2545_f491_4f6c_dd1du64;
     let mut random = |n: usize| -> Vec<u8> {
         (0..n)

@@ -15,13 +15,18 @@ fn long_study(dir: &std::path::Path) -> std::path::PathBuf {
 }
 
 fn start_long(tag: &str) -> (Up, std::path::PathBuf) {
+    start_long_with_env(tag, &[])
+}
+
+fn start_long_with_env(tag: &str, env: &[(&str, &str)]) -> (Up, std::path::PathBuf) {
     let dir = scratch(tag);
     let study = long_study(&dir);
-    let up = Up::start(
+    let up = Up::start_with_env(
         &dir,
         &unique_session(tag),
         "P-02",
         &["--study", study.to_str().unwrap()],
+        env,
     )
     .unwrap();
     up.wait_for_line("running", Duration::from_secs(120))
@@ -219,6 +224,54 @@ fn sigterm_to_the_supervisor_ends_every_child_and_finalises_the_recording() {
     );
 }
 
+/// After a stop, the recording has its final name and nothing is left beside it.
+fn finished_alone(up: &Up) -> Recording {
+    let rec = Recording::read(&up.recording())
+        .unwrap_or_else(|e| panic!("{e:#}\n{}", up.lines().join("\n")));
+    for left in [up.partial(), ordering(&up.recording())] {
+        assert!(!left.exists(), "{} left", left.display());
+    }
+    rec
+}
+
+fn ordering(output: &std::path::Path) -> std::path::PathBuf {
+    let mut p = output.as_os_str().to_owned();
+    p.push(".ordering");
+    p.into()
+}
+
+/// Issue 21, item 3: the logger's end-of-session rewrite of a large recording takes longer
+/// than the seconds a stopping process gets (a 59 MB file was killed 5 s into it); it is
+/// given the time its size needs. The delay stands for the large file.
+#[test]
+fn a_stop_gives_the_logger_the_time_its_rewrite_needs() {
+    let env = [("ZCOACH_FAULT_FINISH_DELAY_MS", "7000")];
+    let (mut up, _dir) = start_long_with_env("slow-finish", &env);
+    kill(Pid::from_raw(up.child.id() as i32), Signal::SIGTERM).unwrap();
+    let status = up.wait(Duration::from_secs(60)).unwrap();
+    assert_eq!(status.code(), Some(130), "{}", up.lines().join("\n"));
+    let said = up.lines().join("\n");
+    assert!(said.contains("in canonical order: waiting up to"), "{said}");
+    assert!(!said.contains("killing it"), "{said}");
+    finished_alone(&up);
+}
+
+/// Issue 21, item 3: a rewrite that does not finish in its time is killed, and the finished
+/// `.partial` becomes the recording as it is: the next start is not refused over it.
+#[test]
+fn a_rewrite_that_cannot_finish_publishes_the_finished_recording_as_written() {
+    let env = [("ZCOACH_FAULT_FINISH_DELAY_MS", "600000")];
+    let (mut up, _dir) = start_long_with_env("stuck-finish", &env);
+    kill(Pid::from_raw(up.child.id() as i32), Signal::SIGTERM).unwrap();
+    let status = up.wait(Duration::from_secs(60)).unwrap();
+    assert_eq!(status.code(), Some(130), "{}", up.lines().join("\n"));
+    let said = up.lines().join("\n");
+    assert!(said.contains("published as written"), "{said}");
+    let rec = finished_alone(&up);
+    let (first, last) = contiguous(rec.states.iter().map(|s| s.tick)).unwrap();
+    assert!(first == 0 && last > 0);
+}
+
 /// `zcoach up` with arguments that must be refused: non-zero exit, the message, nothing
 /// started, no recording.
 fn refused(args: &[&str], expect: &[&str]) {
@@ -387,6 +440,27 @@ fn a_gamepad_session_without_a_device_fails_cleanly_before_the_study_starts() {
     for pid in up.all_pids() {
         assert!(!alive(pid), "process {pid} left running");
     }
+    // Issue 21, item 6: no tick ran, so no (empty, "complete") recording is left, and the
+    // same command fails for the same reason, not over a file the first run left.
+    assert!(lines.contains("no recording was written"), "{lines}");
+    assert!(!up.recording().exists() && !up.partial().exists());
+    let mut again = Up::start(
+        &dir,
+        &up.session,
+        "P-01",
+        &[
+            "--input",
+            &format!("gamepad:{}", mapping.display()),
+            "--no-view",
+        ],
+    )
+    .unwrap();
+    assert!(!again.wait(Duration::from_secs(60)).unwrap().success());
+    let lines = again.lines().join("\n");
+    assert!(
+        lines.contains("no game controller or wheel connected") && !lines.contains("exists"),
+        "{lines}"
+    );
 }
 
 #[test]

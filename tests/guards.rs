@@ -261,14 +261,6 @@ fn a_logger_that_cannot_finish_its_file_fails_the_session_instead_of_hanging() {
     );
 }
 
-/// Whether this machine lets a test mount a small tmpfs in a namespace of its own.
-fn can_mount_tmpfs() -> bool {
-    Command::new("unshare")
-        .args(["-Urm", "sh", "-c", "mount -t tmpfs -o size=64k none /mnt"])
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
 #[test]
 fn a_full_disk_names_the_error_keeps_what_was_written_and_stops_in_order() {
     if !can_mount_tmpfs() {

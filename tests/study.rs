@@ -341,3 +341,126 @@ fn study_power_repeats_studies_reproducibly_and_refuses_bad_arguments() {
         assert!(text(&o).contains(bad[0]), "{bad:?}: {}", text(&o));
     }
 }
+
+/// The session names of a study folder's participants (as `zcoach study run` makes them).
+fn study_session(dir: &Path, i: usize) -> String {
+    let name = std::fs::canonicalize(dir).unwrap();
+    format!("{}-{i:02}", name.file_name().unwrap().to_string_lossy())
+}
+
+fn alive(pid: i32) -> bool {
+    nix::sys::signal::kill(nix::unistd::Pid::from_raw(pid), None).is_ok()
+}
+
+/// Issue 21, items 1 and 2: a second runner of a folder is refused naming the first, whose
+/// files it leaves alone; the first one's sessions end with it when it is killed (SIGKILL);
+/// a resume started at once waits for them and finishes the study.
+#[test]
+fn one_runner_per_study_folder_and_its_sessions_end_with_it() {
+    let scratch = scratch("study-lock");
+    let study = scratch.join("long.toml");
+    std::fs::write(
+        &study,
+        "seed = 5\ntime_limit = 240.0\npractice_duration = 60.0\n\n[trials]\nbaseline = 1\n\
+         assisted = 1\nunassisted = 1\npractice = 1\nevaluation = 1\n",
+    )
+    .unwrap();
+    let dir = scratch.join("runs");
+    let args = [
+        "study",
+        "run",
+        s(&dir),
+        "--participants",
+        "2",
+        "--jobs",
+        "2",
+        "--study",
+        s(&study),
+    ];
+    let mut first = Command::new(bin("zcoach"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let partial = |i| {
+        dir.join(format!("P-0{i}-{}.mcap.partial", study_session(&dir, i)))
+            .exists()
+    };
+    let started = std::time::Instant::now();
+    while !(dir.exists() && partial(1) && partial(2)) {
+        assert!(started.elapsed().as_secs() < 60, "no session started");
+        assert!(first.try_wait().unwrap().is_none(), "the runner ended early");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let second = zcoach(&args);
+    assert_eq!(second.status.code(), Some(1), "{}", text(&second));
+    assert!(
+        text(&second).contains("is being run already")
+            && text(&second).contains(&first.id().to_string()),
+        "{}",
+        text(&second)
+    );
+    assert!(partial(1) && partial(2), "the second runner moved a live file");
+    assert!(!dir.join("rejected").exists());
+    // The first runner's supervisors, by the session locks they hold.
+    let supervisors: Vec<i32> = (1..=2)
+        .map(|i| {
+            zcoach_runtime::session::running(&study_session(&dir, i))
+                .unwrap()
+                .expect("a running session")
+                .parse()
+                .unwrap()
+        })
+        .collect();
+    first.kill().unwrap();
+    first.wait().unwrap();
+    let resume = Command::new(bin("zcoach"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let killed = std::time::Instant::now();
+    while supervisors.iter().any(|&p| alive(p)) {
+        assert!(
+            killed.elapsed().as_secs() < 30,
+            "the killed runner's supervisors run on: {supervisors:?}"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let resumed = resume.wait_with_output().unwrap();
+    assert!(resumed.status.success(), "{}", text(&resumed));
+    assert!(text(&resumed).contains("2 run, 0 kept"), "{}", text(&resumed));
+    for i in 1..=2 {
+        let f = dir.join(format!("P-0{i}-{}.mcap", study_session(&dir, i)));
+        Recording::read(&f).unwrap_or_else(|e| panic!("{}: {e:#}", f.display()));
+    }
+}
+
+/// Issue 21, item 9: with stderr not a terminal, each failed participant's reason is printed,
+/// with its supervisor's last words.
+#[test]
+fn a_failed_participant_says_why_without_a_terminal() {
+    let scratch = scratch("study-why");
+    let study = small_study(&scratch, "");
+    let dir = scratch.join("runs");
+    std::fs::create_dir_all(dir.join("logs")).unwrap();
+    // The supervisor's log folder is taken by a file: it fails before it starts anything.
+    std::fs::write(dir.join("logs").join(study_session(&dir, 1)), b"in the way").unwrap();
+    let o = zcoach(&[
+        "study",
+        "run",
+        s(&dir),
+        "--participants",
+        "1",
+        "--study",
+        s(&study),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let why = text(&o);
+    assert!(
+        why.contains("P-01: the session failed") && why.contains("cannot create"),
+        "{why}"
+    );
+}

@@ -87,3 +87,54 @@ fn line_numbers_of_errors_are_right_deep_in_a_large_file() {
     let line = 1 + text[..text.find("<cubic/>").unwrap()].matches('\n').count();
     refused(&text, &format!("line {line}: <cubic> of road \"0\""));
 }
+
+/// Issue 21, item 8: a lane 1e100 m wide (took 4.9 s and 496 MB, then blamed the loop).
+#[test]
+fn a_lane_width_beyond_any_road_is_refused_at_its_width_element() {
+    let text = GOOD.replacen(
+        r#"<width sOffset="0" a="1.0000000000000000e+01""#,
+        r#"<width sOffset="0" a="1e100""#,
+        1,
+    );
+    let msg = refused(&text, "lane width reaches 1e100 m");
+    assert!(msg.contains("line 42: <width> of road \"0\""), "{msg}");
+    // A cubic term that grows past the bound inside its stretch, though a is sane.
+    let text = GOOD.replacen(
+        r#"<width sOffset="0" a="1.0000000000000000e+01" b="0" c="0" d="0""#,
+        r#"<width sOffset="0" a="1.0000000000000000e+01" b="0" c="0" d="1e-3""#,
+        1,
+    );
+    refused(&text, "lane width reaches");
+}
+
+/// Issue 21, item 8: an elevation of 1e300 (accepted, and the car could not move), and a
+/// climb no car makes.
+#[test]
+fn an_elevation_beyond_any_circuit_is_refused() {
+    let text = GOOD.replacen(
+        r#"<elevation s="0" a="0.0000000000000000e+00""#,
+        r#"<elevation s="0" a="1e300""#,
+        1,
+    );
+    let msg = refused(&text, "elevation reaches 1e300 m");
+    assert!(msg.contains("line 27: <elevation> of road \"0\""), "{msg}");
+    let text = GOOD.replacen(
+        r#"<elevation s="0" a="0.0000000000000000e+00" b="0""#,
+        r#"<elevation s="0" a="0.0000000000000000e+00" b="3""#,
+        1,
+    );
+    refused(&text, "elevation changes by 3e0 m per m");
+}
+
+/// Issue 21, item 8: a link to a missing road is an error even where the loop does not walk
+/// it (a predecessor, on a loop driven forward).
+#[test]
+fn a_predecessor_link_to_a_missing_road_is_refused() {
+    let text = GOOD.replacen(
+        r#"<predecessor elementType="road" elementId="2" contactPoint="end"/>"#,
+        r#"<predecessor elementType="road" elementId="77" contactPoint="end"/>"#,
+        1,
+    );
+    let msg = refused(&text, "predecessor link points to road \"77\"");
+    assert!(msg.contains("line 6: <predecessor> of road \"0\""), "{msg}");
+}

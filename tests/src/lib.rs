@@ -72,7 +72,20 @@ pub struct Up {
 
 impl Up {
     pub fn start(out: &Path, session: &str, participant: &str, extra: &[&str]) -> Result<Self> {
+        Self::start_with_env(out, session, participant, extra, &[])
+    }
+
+    /// [`Up::start`] with variables added to the environment the process set inherits (the
+    /// fault injections of the tests).
+    pub fn start_with_env(
+        out: &Path,
+        session: &str,
+        participant: &str,
+        extra: &[&str],
+        env: &[(&str, &str)],
+    ) -> Result<Self> {
         let mut child = Command::new(bin("zcoach"))
+            .envs(env.iter().copied())
             .arg("up")
             .args(["--session", session, "--participant", participant])
             .arg("--out")
@@ -229,4 +242,13 @@ pub fn help_and_bad_study(bin: &str, extra: &[&str]) -> PathBuf {
         "{stderr}"
     );
     dir
+}
+
+/// Whether this machine lets a test mount a small tmpfs in a namespace of its own
+/// (`unshare -Urm`, part of every Linux base system; some kernels do not allow it).
+pub fn can_mount_tmpfs() -> bool {
+    Command::new("unshare")
+        .args(["-Urm", "sh", "-c", "mount -t tmpfs -o size=64k none /mnt"])
+        .output()
+        .is_ok_and(|o| o.status.success())
 }

@@ -96,7 +96,13 @@ impl LearningModel {
             if v.is_finite() && (0.0..=max).contains(&v) {
                 Ok(())
             } else {
-                Err((name, format!("must be a number from 0 to {max}, got {v}")))
+                Err((
+                    name,
+                    format!(
+                        "must be a number from 0 to {max}, got {}",
+                        crate::protocol::shown(v)
+                    ),
+                ))
             }
         };
         match *self {

@@ -138,7 +138,10 @@ impl StudyConfig {
             } else {
                 Err(ConfigError {
                     field,
-                    problem: format!("must be a positive number of {unit} up to {max}, got {v}"),
+                    problem: format!(
+                        "must be a positive number of {unit} up to {max}, got {}",
+                        shown(v)
+                    ),
                 })
             }
         };
@@ -196,9 +199,33 @@ impl StudyConfig {
     }
 }
 
+/// A number as a person reads it in an error: 1e308 as `1e308`, not its 309 digits.
+pub fn shown(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e9).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn huge_and_tiny_numbers_are_shown_short_in_errors() {
+        let c = StudyConfig {
+            time_limit: 1e308,
+            ..StudyConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.ends_with("got 1e308"), "{e}");
+        assert!(e.len() < 100, "{e}");
+        assert_eq!(shown(180.0), "180");
+        assert_eq!(shown(-0.5), "-0.5");
+        assert_eq!(shown(1e-300), "1e-300");
+        assert_eq!(shown(f64::NAN), "NaN");
+    }
 
     #[test]
     fn validation_names_the_field() {

@@ -12,7 +12,7 @@ mod skill;
 mod zpd;
 
 pub use clock::{EndReason, TickOutcome, TrialClock};
-pub use config::{ConfigError, Stage2Mode, Stage4Mode, StageTrials, StudyConfig};
+pub use config::{ConfigError, Stage2Mode, Stage4Mode, StageTrials, StudyConfig, shown};
 pub use default_skills::{DEFAULT_SKILLS_JSON, default_skills, default_skills_for};
 pub use skill::{DisagreementTally, SkillChoice};
 pub use zpd::{

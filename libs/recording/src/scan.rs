@@ -24,10 +24,13 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::io::Read;
 
-/// The largest chunk (uncompressed) this reader opens: far above what any writer cuts
-/// (Z-COACH's logger: about 200 kB; the mcap crate's default: 8 MB), far below an
-/// allocation that fails.
-pub const MAX_CHUNK_BYTES: u64 = 1 << 31;
+/// The largest chunk (uncompressed) this reader opens, 256 MiB: far above what writers cut
+/// (Z-COACH's logger: about 200 kB; the mcap crate's default: 8 MB; rosbag2's: 768 KiB), and
+/// small enough that a 65 kB file declaring gigabytes of zeros costs a reader a fraction of
+/// a second. A chunk that claims more is refused before it is decompressed; one within it
+/// is decompressed into a buffer of exactly its declared size (never grown by doubling), so
+/// the memory a chunk takes is at most this cap.
+pub const MAX_CHUNK_BYTES: u64 = 1 << 28;
 
 /// Opcode and length in front of every record.
 const FRAME: u64 = 9;
@@ -422,7 +425,9 @@ thread_local! {
 /// At most `size + 1` bytes out of a decoder, grown as they come (so a lying size costs
 /// nothing), errors as text.
 fn read_bounded(decoder: impl Read, size: u64, name: &str) -> Result<Vec<u8>, String> {
-    let mut out = Vec::new();
+    // The declared size (at most MAX_CHUNK_BYTES) and the one byte that shows it is too
+    // small: a vector grown by doubling would reach twice the cap.
+    let mut out = Vec::with_capacity(size as usize + 1);
     decoder
         .take(size + 1)
         .read_to_end(&mut out)
@@ -653,6 +658,27 @@ mod tests {
         // Every other chunk is read, the file still ends as a finalised one.
         assert!(n > 800 && n < 1000, "{n}");
         assert!(finalised);
+    }
+
+    /// Issue 21, item 5: a chunk declaring more than the cap (a 65 kB file of 2 GB of zeros
+    /// made every reader take 20-38 s and 4.2 GB) is refused before it is decompressed.
+    #[test]
+    fn a_chunk_declaring_more_than_the_cap_is_refused_unopened() {
+        let f = file(1000, 4096);
+        let at = chunk_offsets(&f)[1] as usize;
+        for declared in [MAX_CHUNK_BYTES + 1, 2_000_000_000, u64::MAX] {
+            let mut bad = f.clone();
+            let size_at = at + 9 + 16;
+            bad[size_at..size_at + 8].copy_from_slice(&declared.to_le_bytes());
+            let (n, errors, _) = scan(&bad);
+            assert_eq!(errors.len(), 1, "{errors:?}");
+            assert!(
+                errors[0].what.contains("more than this reader opens (268435456)"),
+                "{}",
+                errors[0]
+            );
+            assert!(n > 800, "the other chunks are read: {n}");
+        }
     }
 
     #[test]

@@ -365,6 +365,9 @@ impl Recorder {
             self.w(|w| w.write_metadata(&metadata))?;
         }
         self.w(|w| w.finish())?;
+        if self.channels.get(topics::SIM_STATE).is_none_or(|c| c.messages == 0) {
+            return self.discard_empty();
+        }
         let partial = self.partial.display().to_string();
         let storage =
             |what: &str, e: std::io::Error| StorageError(format!("cannot {what} {partial}: {e}"));
@@ -374,7 +377,12 @@ impl Recorder {
             .into_inner()
             .map_err(|e| storage("write", e.into_error()))?;
         file.sync_all().map_err(|e| storage("write", e))?;
+        let bytes = file.metadata().map(|m| m.len()).unwrap_or(0);
         drop(file);
+        // The partial file is a finished recording from here on: the supervisor, told so,
+        // gives the rewrite time by its size, and publishes the partial if it cannot finish.
+        zcoach_runtime::ready::announce_finishing("logger", bytes);
+        fault_delay();
         let ordered = self.write_ordered()?;
         // Never over a file that took the final name meanwhile.
         zcoach_runtime::publish::publish(&ordered, &self.output).map_err(|e| {
@@ -403,7 +411,34 @@ impl Recorder {
     }
 }
 
+/// Fault injection for the tests of a slow end (`tests/faults.rs`): with
+/// `ZCOACH_FAULT_FINISH_DELAY_MS` set, the rewrite in order starts that much later, as a
+/// large recording on a slow disk would. Unset (every real run), nothing happens.
+fn fault_delay() {
+    if let Some(ms) = std::env::var("ZCOACH_FAULT_FINISH_DELAY_MS")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+    }
+}
+
 impl Recorder {
+    /// A session that never ran its first tick (a missing game pad, a bad mapping, a ready
+    /// timeout) has nothing to analyse: its file (this logger's own, never published) goes,
+    /// so the same command can be run again once the cause is fixed.
+    fn discard_empty(mut self) -> Result<String> {
+        drop(self.writer.take());
+        std::fs::remove_file(&self.partial).map_err(|e| {
+            StorageError(format!("cannot remove {}: {e}", self.partial.display()))
+        })?;
+        Ok(format!(
+            "no tick was recorded (the session never ran its first tick): no recording kept \
+             at {}",
+            self.output.display()
+        ))
+    }
+
     /// The finished partial file written again in the canonical order
     /// (`zcoach_recording::order`): the same messages make the same bytes, whatever the
     /// arrival timing. Written as `NAME.ordering` next to the partial file, which stays until

@@ -32,6 +32,32 @@ pub fn report_fatal(process: &str, error: &str) {
     let _ = out.flush();
 }
 
+/// The prefix of the logger's word that it has written a finished recording and is writing
+/// it again in canonical order: `FINISHING logger <bytes>`. The supervisor gives the rewrite
+/// [`finish_budget`] from then on instead of its usual stop time.
+pub const FINISHING_PREFIX: &str = "FINISHING";
+
+/// Prints `FINISHING <process> <bytes>` on stdout (one line).
+pub fn announce_finishing(process: &str, bytes: u64) {
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{FINISHING_PREFIX} {process} {bytes}");
+    let _ = out.flush();
+}
+
+/// The size in a `FINISHING` line.
+pub fn finishing_bytes(line: &str) -> Option<u64> {
+    let mut words = line.strip_prefix(FINISHING_PREFIX)?.split_whitespace();
+    words.next()?;
+    words.next()?.parse().ok()
+}
+
+/// How long a rewrite of `bytes` may take: 10 s, plus a second for every 2 MB (the rewrite
+/// reads, re-sorts and compresses the file: about 20 MB/s on a loaded 2-core machine, so this
+/// is ten times that, and a 100 MB recording gets 60 s).
+pub fn finish_budget(bytes: u64) -> std::time::Duration {
+    std::time::Duration::from_secs(10 + bytes / 2_000_000)
+}
+
 /// `eprintln!` that cannot panic: a process's stderr is its log file, which may be on a disk
 /// that is full, and a failed log line must not turn an error being reported into a panic.
 #[macro_export]
@@ -40,4 +66,19 @@ macro_rules! elog {
         use std::io::Write as _;
         let _ = writeln!(std::io::stderr(), $($arg)*);
     }};
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_finishing_line_is_read_back_and_its_budget_grows_with_the_size() {
+        assert_eq!(finishing_bytes("FINISHING logger 99000000"), Some(99_000_000));
+        assert_eq!(finishing_bytes("FINISHING logger"), None);
+        assert_eq!(finishing_bytes("READY logger"), None);
+        assert_eq!(finish_budget(0).as_secs(), 10);
+        assert_eq!(finish_budget(99_000_000).as_secs(), 59);
+        assert!(finish_budget(59_000_000) < finish_budget(99_000_000));
+    }
 }

@@ -8,8 +8,6 @@
 //! leaves a stale lock behind.
 
 use anyhow::{Context, Result, bail};
-use std::fs::{File, OpenOptions, TryLockError};
-use std::io::{Read, Seek, Write};
 use std::path::PathBuf;
 
 /// The longest session name.
@@ -33,53 +31,37 @@ pub fn check_name(name: &str) -> Result<()> {
 }
 
 /// Held while a session runs; dropping it (or dying) releases it.
-pub struct SessionLock {
-    _file: File,
-    pub path: PathBuf,
-}
+pub type SessionLock = crate::lock::FileLock;
 
 /// Where the locks live: one directory for the machine, beside iceoryx2's own files.
 fn lock_dir() -> PathBuf {
     std::env::temp_dir().join("zcoach-sessions")
 }
 
+fn lock_path(name: &str) -> Result<PathBuf> {
+    check_name(name)?;
+    let dir = lock_dir();
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    Ok(dir.join(format!("{name}.lock")))
+}
+
 impl SessionLock {
     /// Takes the lock of session `name`, or says who holds it.
     pub fn acquire(name: &str) -> Result<Self> {
-        check_name(name)?;
-        let dir = lock_dir();
-        std::fs::create_dir_all(&dir)
-            .with_context(|| format!("cannot create {}", dir.display()))?;
-        let path = dir.join(format!("{name}.lock"));
-        let mut file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path)
-            .with_context(|| format!("cannot open the session lock {}", path.display()))?;
-        match file.try_lock() {
-            Ok(()) => {}
-            Err(TryLockError::WouldBlock) => {
-                let mut holder = String::new();
-                let _ = file.read_to_string(&mut holder);
-                bail!(
-                    "session {name:?} is running already (supervisor pid {}, lock {}): choose \
-                     another --session, or stop that one first",
-                    holder.trim(),
-                    path.display()
-                );
-            }
-            Err(TryLockError::Error(e)) => {
-                return Err(e)
-                    .with_context(|| format!("cannot lock the session lock {}", path.display()));
-            }
-        }
-        file.set_len(0)?;
-        file.rewind()?;
-        write!(file, "{}", std::process::id())?;
-        Ok(Self { _file: file, path })
+        let path = lock_path(name)?;
+        Self::acquire_at(path.clone(), |holder| {
+            format!(
+                "session {name:?} is running already (supervisor pid {holder}, lock {}): \
+                 choose another --session, or stop that one first",
+                path.display()
+            )
+        })
     }
+}
+
+/// The pid of the supervisor running session `name`, if one runs (the lock is only looked at).
+pub fn running(name: &str) -> Result<Option<String>> {
+    crate::lock::holder(&lock_path(name)?)
 }
 
 #[cfg(test)]

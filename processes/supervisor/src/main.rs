@@ -9,6 +9,7 @@
 
 mod children;
 mod launch;
+mod stop;
 mod summary;
 
 use zcoach_recording::trials::TrialLog;
@@ -24,6 +25,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::mpsc::{Receiver, channel};
 use std::time::Instant;
+use zcoach_runtime::view_sink::ViewSink;
 use zcoach_runtime::{Bus, CommonArgs, Publisher, Subscriber};
 use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SimEventKind, SystemEventKind};
 use zcoach_schemas::{CoachCommand, CoachEvent, SimEvent, SimState, SystemEvent};
@@ -75,6 +77,10 @@ pub struct Cli {
     /// lag with.
     #[arg(long)]
     tick_times: bool,
+    /// When the live views draw the expert's line: `always` (every trial, as in the paper) or
+    /// `assisted` (assisted trials only).
+    #[arg(long, default_value = "always", value_parser = ["always", "assisted"])]
+    expert_line: String,
     /// Restarts allowed per process before the session fails.
     #[arg(long, default_value_t = 3)]
     max_restarts: u32,
@@ -418,49 +424,6 @@ impl Supervisor {
         }
     }
 
-    /// Stops the producers, then the logger; kills what does not stop.
-    fn shutdown(&mut self) {
-        let order = [
-            [
-                ProcessCode::Coach,
-                ProcessCode::Input,
-                ProcessCode::Sa,
-                ProcessCode::Sim,
-                ProcessCode::Viewer,
-            ]
-            .as_slice(),
-            [ProcessCode::Logger].as_slice(),
-        ];
-        for group in order {
-            for p in self.procs.iter().filter(|p| group.contains(&p.code)) {
-                p.signal(Signal::SIGTERM);
-            }
-            let deadline = Instant::now() + Duration::from_secs(5);
-            while Instant::now() < deadline
-                && self
-                    .procs
-                    .iter()
-                    .any(|p| group.contains(&p.code) && p.running())
-            {
-                for p in self.procs.iter_mut() {
-                    let _ = p.poll();
-                }
-                std::thread::sleep(Duration::from_millis(20));
-            }
-            for p in self
-                .procs
-                .iter_mut()
-                .filter(|p| group.contains(&p.code) && p.running())
-            {
-                zcoach_runtime::elog!("zcoach-supervisor: {} did not stop, killing it", p.name());
-                p.signal(Signal::SIGKILL);
-                std::thread::sleep(Duration::from_millis(50));
-                let _ = p.poll();
-            }
-        }
-        self.bus.clean_dead_nodes();
-    }
-
     /// The file to open first: the first recording file, finalised or not.
     fn first_file(&self) -> PathBuf {
         let first = &self.outputs[0];
@@ -487,7 +450,7 @@ impl Supervisor {
             }
         }
         if out.is_empty() {
-            return "no recording was written".to_string();
+            return "no recording was written (the session never ran its first tick)".to_string();
         }
         out.join(", ")
     }
@@ -512,6 +475,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
     let input_source = input_source_args(&cli.input)?;
     if let Some(path) = &cli.skills {
         zcoach_runtime::args::load_skills(path, &track)?;
+    }
+    for (flag, view) in [
+        ("--view", &cli.view),
+        ("--experimenter-view", &cli.experimenter_view),
+    ] {
+        if let Some(view) = view {
+            ViewSink::parse(flag, view)?.check_before_start(flag)?;
+        }
     }
     let human = cli.input == "keyboard" || cli.input.starts_with("gamepad:");
     let keyboard = cli.input == "keyboard";
@@ -656,6 +627,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         if cli.tick_times {
             viewer_args.push("--tick-times".to_string());
         }
+        viewer_args.extend(["--expert-line".to_string(), cli.expert_line.clone()]);
         if realtime {
             // A quarter of a 60 Hz frame: the lag it adds stays well inside a frame.
             viewer_args.extend(["--poll-ms".to_string(), VIEWER_POLL_MS.to_string()]);

@@ -19,6 +19,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 use zcoach_core::expert::splits::ExpertSplits;
+use zcoach_runtime::view_sink::ViewSink;
 use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::geom::Vec2;
 use zcoach_recording::trials::TrialLog;
@@ -60,6 +61,18 @@ struct Cli {
     /// sim's publish, in `zcoach-bench live`).
     #[arg(long, requires = "stats")]
     tick_times: bool,
+    /// When the expert's line is drawn: in every trial (the paper: "throughout the study,
+    /// subjects were presented with a visual guide showing the optimal path of an expert
+    /// driver"), or in assisted trials only.
+    #[arg(long, value_enum, default_value = "always")]
+    expert_line: ExpertLine,
+}
+
+/// When the expert's line is shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum ExpertLine {
+    Always,
+    Assisted,
 }
 
 /// What one view did, for `--stats`.
@@ -82,11 +95,12 @@ struct Stats {
     wall_s: f64,
 }
 
-/// The sink a `--view` names.
-enum Sink {
-    Spawn,
-    Connect(String),
-    File(PathBuf),
+/// The option that names a layout's sink.
+fn flag(layout: Layout) -> &'static str {
+    match layout {
+        Layout::Driver => "--view",
+        Layout::Experimenter => "--experimenter-view",
+    }
 }
 
 /// A restarted viewer writes `NAME-2.rrd`, `NAME-3.rrd`, ...: the file its predecessor was
@@ -101,29 +115,17 @@ fn successor_file(path: &std::path::Path) -> PathBuf {
         .expect("a free name")
 }
 
-fn sink(view: &str) -> Result<Sink> {
-    if view == "spawn" {
-        Ok(Sink::Spawn)
-    } else if view.starts_with("rerun+http://") || view.starts_with("rerun+https://") {
-        Ok(Sink::Connect(view.to_string()))
-    } else if view.ends_with(".rrd") {
-        Ok(Sink::File(PathBuf::from(view)))
-    } else {
-        bail!("--view {view:?}: give spawn, a rerun+http:// URL or a FILE.rrd")
-    }
-}
-
-fn open(sink: &Sink, layout: Layout, session: &str) -> Result<rerun::RecordingStream> {
+fn open(sink: &ViewSink, layout: Layout, session: &str) -> Result<rerun::RecordingStream> {
     let app = layout.application();
     let builder = rerun::RecordingStreamBuilder::new(app).recording_id(format!("{app}:{session}"));
     Ok(match sink {
-        Sink::Spawn => builder.spawn().context(
+        ViewSink::Spawn => builder.spawn().context(
             "cannot start the rerun viewer (is `rerun` on the PATH? pip install rerun-sdk)",
         )?,
-        Sink::Connect(url) => builder
+        ViewSink::Connect(url) => builder
             .connect_grpc_opts(url.clone())
             .with_context(|| format!("cannot connect to {url}"))?,
-        Sink::File(path) => {
+        ViewSink::File(path) => {
             if path.exists() {
                 bail!(
                     "{} exists already: refusing to overwrite it",
@@ -140,7 +142,7 @@ fn open(sink: &Sink, layout: Layout, session: &str) -> Result<rerun::RecordingSt
 /// What the logging threads are told besides the car's frames (never dropped).
 #[derive(Debug, Clone)]
 enum Note {
-    /// A trial's command, its label and whether it is assisted.
+    /// A trial's command, its label and whether the expert's line is shown in it.
     Trial(CoachCommand, String, bool),
     Said(u64, String),
     Event(u64, Level, String),
@@ -222,12 +224,12 @@ fn start_output(
     scene: Arc<Scene>,
     tick_times: bool,
 ) -> Result<Output> {
-    let sink = match sink(view)? {
-        Sink::File(p) if resume && p.exists() => Sink::File(successor_file(&p)),
+    let sink = match ViewSink::parse(flag(layout), view)? {
+        ViewSink::File(p) if resume && p.exists() => ViewSink::File(successor_file(&p)),
         other => other,
     };
     let rec = open(&sink, layout, session)?;
-    let keep_all = matches!(sink, Sink::File(_));
+    let keep_all = matches!(sink, ViewSink::File(_));
     let mailbox: Arc<Mailbox<LiveFrame, Note>> = Arc::new(Mailbox::new(keep_all));
     let thread = {
         let mailbox = mailbox.clone();
@@ -353,7 +355,8 @@ fn run(cli: Cli) -> Result<()> {
             trials.command(&c);
             if let (0, Some(t)) = (c.finished, trials.trials.get(&c.trial)) {
                 let label = trials.label(c.trial);
-                put(Item::Note(Note::Trial(c, label, t.assisted())));
+                let line = cli.expert_line == ExpertLine::Always || t.assisted();
+                put(Item::Note(Note::Trial(c, label, line)));
                 let line = events::trial_start(&trials, c.trial);
                 put(Item::Note(Note::Event(c.tick, Level::Info, line)));
             }

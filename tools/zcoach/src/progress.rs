@@ -19,3 +19,13 @@ pub fn spinner(message: &'static str) -> ProgressBar {
     bar.enable_steady_tick(std::time::Duration::from_millis(100));
     bar
 }
+
+/// A line above the bar; on stderr as it is when the bar is hidden (not a terminal), where
+/// indicatif's own `println` would drop it.
+pub fn say(bar: &ProgressBar, line: String) {
+    if bar.is_hidden() {
+        eprintln!("{line}");
+    } else {
+        bar.println(line);
+    }
+}

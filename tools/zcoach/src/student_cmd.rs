@@ -72,6 +72,9 @@ fn show(args: ShowArgs) -> Result<()> {
 }
 
 fn from_study(id: &str, args: &ShowArgs) -> Result<()> {
+    // The id the process set would accept (it names files and folders): `../x` is not one.
+    zcoach_schemas::text::pack::<{ zcoach_schemas::text::PARTICIPANT_LEN }>(id)
+        .map_err(|e| anyhow::anyhow!("--participant {id:?}: {e}"))?;
     let config = match &args.study {
         Some(path) => zcoach_runtime::args::load_study(path)?,
         None => StudyConfig::default(),

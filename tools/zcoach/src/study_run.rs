@@ -17,7 +17,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 use zcoach_core::protocol::{Stage2Mode, StudyConfig};
 use zcoach_recording::Recording;
 use zcoach_schemas::codes::CoachEventKind;
@@ -94,6 +94,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     std::fs::create_dir_all(&args.dir)
         .with_context(|| format!("cannot create {}", args.dir.display()))?;
+    let _lock = lock_study(&args.dir)?;
     let groups = write_study_files(&args.dir, &base, args.assignment)?;
     let prefix = session_prefix(&args.dir);
     let ids: Vec<usize> = (1..=args.participants).collect();
@@ -103,7 +104,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         let group = &groups[group_of(args.assignment, i)];
         let done = participant(&args, &supervisor, &prefix, i, group);
         if let Done::Failed(why) = &done {
-            bar.println(format!("P-{i:02}: {why}"));
+            crate::progress::say(&bar, format!("P-{i:02}: {why}"));
         }
         bar.inc(1);
         (i, done)
@@ -214,6 +215,52 @@ fn write_study_files(
     Ok(paths)
 }
 
+/// One runner per study folder: a second `zcoach study run` (or a resume) of a folder that is
+/// being run would move the first one's live recordings aside. Held until the runner exits;
+/// the kernel lets go of it however the runner dies.
+fn lock_study(dir: &Path) -> Result<zcoach_runtime::lock::FileLock> {
+    let path = dir.join(".zcoach-study.lock");
+    zcoach_runtime::lock::FileLock::acquire_at(path, |pid| {
+        format!(
+            "study {} is being run already (zcoach study run, pid {pid}): wait for it to end \
+             or stop it, then run this again to resume",
+            dir.display()
+        )
+    })
+}
+
+/// How long a resume waits for a session of an earlier, killed runner to finish its stop.
+const LIVE_SESSION_WAIT: Duration = Duration::from_secs(120);
+
+/// Waits until nobody runs `session` (a supervisor of a runner that was killed ends with it,
+/// but its logger may still be finalising the file a resume would otherwise move away).
+fn wait_until_stopped(session: &str) -> Result<(), String> {
+    let started = Instant::now();
+    let mut said = false;
+    loop {
+        match zcoach_runtime::session::running(session) {
+            Ok(None) => return Ok(()),
+            Ok(Some(pid)) if started.elapsed() >= LIVE_SESSION_WAIT => {
+                return Err(format!(
+                    "its session {session} is still running (supervisor pid {pid}) after {} s: \
+                     its files were left alone; stop it and run again",
+                    LIVE_SESSION_WAIT.as_secs()
+                ));
+            }
+            Ok(Some(pid)) => {
+                if !said {
+                    eprintln!(
+                        "{session}: an earlier run of it is stopping (supervisor pid {pid}): waiting"
+                    );
+                    said = true;
+                }
+                std::thread::sleep(Duration::from_millis(200));
+            }
+            Err(e) => return Err(format!("{e:#}")),
+        }
+    }
+}
+
 /// Session names are unique on the machine while they run: the directory's name, sanitised.
 fn session_prefix(dir: &Path) -> String {
     let name = std::fs::canonicalize(dir)
@@ -280,6 +327,10 @@ fn participant(args: &RunArgs, supervisor: &Path, prefix: &str, i: usize, study:
     let id = format!("P-{i:02}");
     let session = format!("{prefix}-{i:02}");
     let file = args.dir.join(format!("{id}-{session}.mcap"));
+    // Nothing of a session that still runs is touched.
+    if let Err(why) = wait_until_stopped(&session) {
+        return Done::Failed(why);
+    }
     let mut notes = Vec::new();
     if file.exists() {
         match complete(&file, &id) {
@@ -338,15 +389,46 @@ fn participant(args: &RunArgs, supervisor: &Path, prefix: &str, i: usize, study:
     if let Some(s) = &args.skills {
         cmd.arg("--skills").arg(s);
     }
+    // The session ends with the runner, however the runner ends (SIGKILL too): the kernel
+    // sends the supervisor SIGTERM, its ordered stop, when this thread's process dies.
+    // SAFETY: only async-signal-safe work between fork and exec (one prctl call).
+    unsafe {
+        std::os::unix::process::CommandExt::pre_exec(&mut cmd, || {
+            nix::sys::prctl::set_pdeathsig(nix::sys::signal::Signal::SIGTERM)
+                .map_err(std::io::Error::from)
+        });
+    }
     match cmd.status() {
         Ok(status) if status.success() => match complete(&file, &id) {
             Ok(()) => Done::Ran,
             Err(why) => Done::Failed(format!("{} is not whole: {why}", file.display())),
         },
         Ok(status) => Done::Failed(format!(
-            "the session failed ({status}); see {}",
+            "the session failed ({status}): {} (log: {})",
+            last_words(&log_path),
             log_path.display()
         )),
         Err(e) => Done::Failed(format!("cannot run {}: {e}", supervisor.display())),
     }
+}
+
+/// The supervisor's last line in its log (its reason for failing), read from the file's end.
+fn last_words(log: &Path) -> String {
+    use std::io::{Read, Seek, SeekFrom};
+    let tail = (|| -> std::io::Result<String> {
+        let mut f = std::fs::File::open(log)?;
+        let len = f.seek(SeekFrom::End(0))?;
+        f.seek(SeekFrom::Start(len.saturating_sub(4096)))?;
+        let mut bytes = Vec::new();
+        f.read_to_end(&mut bytes)?;
+        Ok(String::from_utf8_lossy(&bytes).into_owned())
+    })();
+    tail.ok()
+        .and_then(|t| {
+            t.lines()
+                .map(|l| l.trim_matches(|c: char| c.is_whitespace() || c == '\0'))
+                .rfind(|l| !l.is_empty())
+                .map(str::to_string)
+        })
+        .unwrap_or_else(|| "it said nothing".into())
 }

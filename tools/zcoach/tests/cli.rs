@@ -477,3 +477,15 @@ fn population_calibrate_drives_each_participant_alone_and_with_one_channel_assis
     assert_eq!(v["participants"][1][1]["profile"], shown["profile"]);
     assert!(s["expert_lap_time"].as_f64().unwrap() > 90.0);
 }
+
+/// Issue 21, item 9: a participant id that is a path is refused, as the process set does.
+#[test]
+fn student_show_refuses_a_participant_id_that_is_a_path() {
+    for bad in ["../x", "a/b", ""] {
+        let o = zcoach(&["student", "show", "--participant", bad]);
+        assert_eq!(o.status.code(), Some(1), "{bad:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--participant"), "{}", stderr(&o));
+    }
+    let o = zcoach(&["student", "show", "--participant", "P-07"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

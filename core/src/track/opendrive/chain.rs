@@ -22,6 +22,25 @@ pub fn closed_loop(source: &str, doc: &OpenDrive) -> Result<Vec<LoopStep>, Track
         .map(|(i, r)| (r.id.as_str(), i))
         .collect();
     let index_of = |id: &str| by_id.get(id).copied();
+    // Every link names a road of the file, the ones the loop does not walk too: a link to a
+    // missing road is a broken file, wherever it is.
+    for road in &doc.roads {
+        for (link, which) in [
+            (&road.predecessor, "predecessor"),
+            (&road.successor, "successor"),
+        ] {
+            if let Some(link) = link.as_ref().filter(|l| index_of(&l.road_id).is_none()) {
+                return Err(TrackError::new(
+                    source,
+                    link.location.clone(),
+                    format!(
+                        "{which} link points to road \"{}\", which is not in the file",
+                        link.road_id
+                    ),
+                ));
+            }
+        }
+    }
     let mut visited = vec![false; doc.roads.len()];
     visited[0] = true;
     let mut steps = vec![LoopStep {

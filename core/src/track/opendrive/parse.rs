@@ -164,19 +164,28 @@ impl Ctx<'_> {
         })
     }
 
+    /// The `tag` records under `parent`, in order, each checked against `bound` over the
+    /// stretch it is valid for (to the next record's start, the last one to `end`).
     fn series(
         &self,
         parent: Option<Node>,
         tag: &str,
         road: &str,
         s_attr: &str,
+        (end, bound): (f64, &Bound),
     ) -> Result<Poly3Series, TrackError> {
         let Some(parent) = parent else {
             return Ok(Poly3Series::default());
         };
-        let mut records = Vec::new();
-        for node in children(parent, tag) {
+        let nodes: Vec<Node> = children(parent, tag).collect();
+        let mut records: Vec<Poly3> = Vec::new();
+        for (i, &node) in nodes.iter().enumerate() {
             let p = self.poly3(node, road, s_attr, ["a", "b", "c", "d"])?;
+            let next = nodes
+                .get(i + 1)
+                .and_then(|n| n.attribute(s_attr)?.trim().parse::<f64>().ok());
+            let len = next.unwrap_or(end).min(end) - p.s0;
+            bound.check(&p, len).map_err(|e| self.err(node, Some(road), e))?;
             if let Some(last) = records.last() {
                 let last: &Poly3 = last;
                 if p.s0 < last.s0 {
@@ -193,6 +202,68 @@ impl Ctx<'_> {
             records.push(p);
         }
         Ok(Poly3Series(records))
+    }
+}
+
+/// How large a record's value and slope may be: beyond these a file is not a circuit a car
+/// can drive (a lane 1e100 m wide took seconds and half a gigabyte to sample before the loop
+/// check blamed the wrong thing; an elevation of 1e300 kept the car from moving).
+pub struct Bound {
+    what: &'static str,
+    unit: &'static str,
+    max_value: f64,
+    max_slope: f64,
+}
+
+/// A lane at most 50 m wide (the widest paved circuits are about 25 m).
+pub const LANE_WIDTH: Bound = Bound {
+    what: "lane width",
+    unit: "m",
+    max_value: 50.0,
+    max_slope: 10.0,
+};
+/// The lane centre at most 100 m from the reference line.
+pub const LANE_OFFSET: Bound = Bound {
+    what: "lane offset",
+    unit: "m",
+    max_value: 100.0,
+    max_slope: 10.0,
+};
+/// Elevation within 10 km of the datum and grades of at most 100 % (45 degrees; the steepest
+/// circuits climb about 20 %).
+pub const ELEVATION: Bound = Bound {
+    what: "elevation",
+    unit: "m",
+    max_value: 10_000.0,
+    max_slope: 1.0,
+};
+
+impl Bound {
+    fn check(&self, p: &Poly3, len: f64) -> Result<(), String> {
+        let value = p.max_abs_value(len);
+        if value > self.max_value {
+            return Err(format!(
+                "{} reaches {value:e} {} within s={}..{} (at most {} {})",
+                self.what,
+                self.unit,
+                p.s0,
+                p.s0 + len.max(0.0),
+                self.max_value,
+                self.unit
+            ));
+        }
+        let slope = p.max_abs_slope(len);
+        if slope > self.max_slope {
+            return Err(format!(
+                "{} changes by {slope:e} {} per m within s={}..{} (at most {})",
+                self.what,
+                self.unit,
+                p.s0,
+                p.s0 + len.max(0.0),
+                self.max_slope
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -321,12 +392,23 @@ fn parse_road(ctx: &Ctx, node: Node) -> Result<Road, TrackError> {
     if geometries.is_empty() {
         return Err(ctx.err(plan_view, rid, "has no <geometry>"));
     }
-    let elevation = ctx.series(child(node, "elevationProfile"), "elevation", &id, "s")?;
+    let elevation = ctx.series(
+        child(node, "elevationProfile"),
+        "elevation",
+        &id,
+        "s",
+        (length, &ELEVATION),
+    )?;
     let lanes = child(node, "lanes").ok_or_else(|| ctx.err(node, rid, "has no <lanes>"))?;
-    let lane_offset = ctx.series(Some(lanes), "laneOffset", &id, "s")?;
+    let lane_offset = ctx.series(Some(lanes), "laneOffset", &id, "s", (length, &LANE_OFFSET))?;
     let mut lane_sections = Vec::new();
-    for section in children(lanes, "laneSection") {
-        lane_sections.push(parse_lane_section(ctx, section, &id)?);
+    let sections: Vec<Node> = children(lanes, "laneSection").collect();
+    for (i, &section) in sections.iter().enumerate() {
+        // A section runs to the next one's start (widths are offsets from its own start).
+        let start = |n: Node| n.attribute("s").and_then(|t| t.trim().parse::<f64>().ok());
+        let end = sections.get(i + 1).and_then(|&n| start(n)).unwrap_or(length);
+        let span = end - start(section).unwrap_or(0.0);
+        lane_sections.push(parse_lane_section(ctx, section, &id, span)?);
     }
     if lane_sections.is_empty() {
         return Err(ctx.err(lanes, rid, "has no <laneSection>"));
@@ -439,7 +521,12 @@ fn parse_geometry(ctx: &Ctx, node: Node, road: &str) -> Result<PlanGeometry, Tra
     })
 }
 
-fn parse_lane_section(ctx: &Ctx, node: Node, road: &str) -> Result<LaneSection, TrackError> {
+fn parse_lane_section(
+    ctx: &Ctx,
+    node: Node,
+    road: &str,
+    span: f64,
+) -> Result<LaneSection, TrackError> {
     let rid = Some(road);
     let s0 = ctx.number(node, rid, "s")?;
     let side = |tag: &str, sign: i32| -> Result<Vec<Lane>, TrackError> {
@@ -461,7 +548,7 @@ fn parse_lane_section(ctx: &Ctx, node: Node, road: &str) -> Result<LaneSection, 
                     format!("lane id {id} does not belong in <{tag}>"),
                 ));
             }
-            let width = ctx.series(Some(lane), "width", road, "sOffset")?;
+            let width = ctx.series(Some(lane), "width", road, "sOffset", (span, &LANE_WIDTH))?;
             if width.0.is_empty() {
                 return Err(ctx.err(lane, rid, format!("lane {id} has no <width>")));
             }

@@ -127,7 +127,13 @@ fn experimenter() -> rerun::blueprint::Blueprint {
     ])
     .with_column_shares([0.3, 0.5, 0.2]);
     let left = Vertical::new([
-        Spatial2DView::new(v[0]).with_origin("/live/map").into(),
+        // The origin is the map's parent: a view ignores its origin's own transform, so with
+        // the origin at `/live/map` the y-up mirror logged there was lost and the map showed
+        // upside down (issue 21, item 10).
+        Spatial2DView::new(v[0])
+            .with_origin("/live")
+            .with_contents(["+ /live/map/**"])
+            .into(),
         below.into(),
     ])
     .with_row_shares([0.65, 0.35]);

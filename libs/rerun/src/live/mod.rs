@@ -1,7 +1,7 @@
 //! What the live viewer process logs while a session runs (issue 15), on `sim_time`, under
 //! `live/`: the driver's 3-D scene (`live/world`, see [`world`]), the track from above with the
-//! car, the trial's path so far and, in assisted trials, the expert's line (`live/map`,
-//! mirrored to y up like the offline views'); the dashboard (`live/dashboard`: lap timer,
+//! car, the trial's path so far and the expert's line (every trial, or assisted ones only:
+//! the viewer's `--expert-line`) (`live/map`, mirrored to y up like the offline views'); the dashboard (`live/dashboard`: lap timer,
 //! speed, time to the expert at the same point of the lap), the coach's words
 //! (`live/coach`), the trial being driven (`live/trial`), the event log (`live/events`),
 //! the zpd scores (`live/zpd`) and the time series (`live/series`). A recording holds all of
@@ -184,16 +184,16 @@ impl<'r> LiveView<'r> {
         ))
     }
 
-    /// A trial starts (its command, its label and whether it is assisted, as the session's
-    /// `TrialLog` tells them): the expert's line is drawn in assisted trials only (as the
-    /// paper's participants saw it), the path starts again, the trial is named in the coach's
-    /// log and the experimenter's trial panel.
-    pub fn trial(&mut self, c: &CoachCommand, label: &str, assisted: bool) -> Result<()> {
+    /// A trial starts (its command, its label as the session's `TrialLog` tells it, and
+    /// whether the expert's line is shown in it: the viewer's `--expert-line`, every trial
+    /// by default as in the paper): the line is drawn or cleared, the path starts again, the
+    /// trial is named in the coach's log and the experimenter's trial panel.
+    pub fn trial(&mut self, c: &CoachCommand, label: &str, expert_line: bool) -> Result<()> {
         if !self.path.is_empty() {
             self.draw_path()?;
         }
         self.at(c.tick);
-        if assisted {
+        if expert_line {
             self.rec
                 .log(MAP_EXPERT_LINE, &self.scenery.expert_strip())?;
             self.rec

@@ -1,6 +1,6 @@
 //! The driver's 3-D scene under `live/world` (z up, the track's own x and y, the OpenDRIVE
 //! elevation as z): the lane and its paved verges as meshes, the grass under them, the lane
-//! edges, the expert's line (in assisted trials), the car as a box moved every tick, and a
+//! edges, the expert's line (when the trial shows it), the car as a box moved every tick, and a
 //! camera fixed behind and above the car that the driver's view looks through.
 
 use crate::scenery::Scenery;

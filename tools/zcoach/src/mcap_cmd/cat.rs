@@ -37,7 +37,9 @@ pub fn run(file: &Path, topic: Option<&str>, limit: Option<usize>) -> Result<()>
     let mut n = 0;
     let mut channels = Channels::default();
     let name = file.display();
-    for item in Scanner::new(&bytes).with_context(|| name.to_string())? {
+    let mut scanner = Scanner::new(&bytes).with_context(|| name.to_string())?;
+    let mut stopped_at_limit = false;
+    for item in &mut scanner {
         let item = item.with_context(|| format!("{name}: reading messages"))?;
         channels.observe(&item.record);
         let Record::Message { header, data } = item.record else {
@@ -55,6 +57,7 @@ pub fn run(file: &Path, topic: Option<&str>, limit: Option<usize>) -> Result<()>
             continue;
         }
         if limit.is_some_and(|l| n >= l) {
+            stopped_at_limit = true;
             break;
         }
         let message = decode(&c.topic, &data)
@@ -69,5 +72,14 @@ pub fn run(file: &Path, topic: Option<&str>, limit: Option<usize>) -> Result<()>
         n += 1;
     }
     out.flush()?;
+    // A file cut short reads as far as it goes, but it is not a whole recording: said, and
+    // the exit status says it too (a magic-only file printed nothing and exited 0).
+    if !stopped_at_limit && !scanner.finalised() {
+        bail!(
+            "{name}: the file ends at byte {} without its summary and footer (cut short): {n} \
+             messages printed; zcoach mcap recover {name} makes a whole file of it",
+            scanner.offset()
+        );
+    }
     Ok(())
 }

@@ -85,11 +85,16 @@ fn copy_readable(bytes: &[u8], out: std::fs::File) -> Result<Report> {
     let Some(profile) = profile else {
         bail!("no readable header record: nothing to recover");
     };
-    let mut w = WriteOptions::new()
-        .compression(Some(Compression::Zstd))
-        .profile(profile)
-        .library(concat!("zcoach mcap recover ", env!("CARGO_PKG_VERSION")))
-        .create(BufWriter::new(out))?;
+    // Never dropped: mcap's writer finishes itself on drop and, after a failed write (a full
+    // disk), panics there ("self.writer should never be None"). On an error the writer is
+    // left as it is and the caller removes its file; on success it is taken apart below.
+    let mut w = std::mem::ManuallyDrop::new(
+        WriteOptions::new()
+            .compression(Some(Compression::Zstd))
+            .profile(profile)
+            .library(concat!("zcoach mcap recover ", env!("CARGO_PKG_VERSION")))
+            .create(BufWriter::new(out))?,
+    );
     let mut topics: BTreeMap<u16, String> = BTreeMap::new();
     // Schemas before channels: a channel names its schema.
     definitions.sort_by_key(|r| matches!(r, Record::Channel(_)));
@@ -136,7 +141,7 @@ fn copy_readable(bytes: &[u8], out: std::fs::File) -> Result<Report> {
         *report.per_topic.entry(topics[&id].clone()).or_default() += n;
     }
     w.finish().context("writing the recovered file")?;
-    let buf = w.into_inner();
+    let buf = std::mem::ManuallyDrop::into_inner(w).into_inner();
     let file = buf
         .into_inner()
         .map_err(|e| e.into_error())
