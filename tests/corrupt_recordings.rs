@@ -379,3 +379,30 @@ fn recover_never_writes_over_its_input_and_keeps_every_whole_chunk() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+/// Issue 21, item 9: a chunk the file holds twice made `export parquet` fail with "File
+/// exists" about its own temporary file; it names what comes twice, and leaves nothing.
+#[test]
+fn a_duplicated_chunk_is_named_by_export_parquet_and_nothing_is_left() {
+    let (dir, good) = fresh();
+    let all = chunks(good);
+    let (at, next) = (all[1] as usize, all[2] as usize);
+    let mut twice = good[..next].to_vec();
+    twice.extend_from_slice(&good[at..next]);
+    twice.extend_from_slice(&good[next..]);
+    let file = dir.join("chunk-twice.mcap");
+    std::fs::write(&file, &twice).unwrap();
+    let out = dir.join("twice-parquet");
+    let o = bounded(&[
+        "export",
+        "parquet",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_clean("export parquet", &o, &file);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("comes twice") && !err.contains("File exists"), "{err}");
+    assert!(!out.join("sim_state").exists(), "a partition was left");
+}

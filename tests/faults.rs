@@ -596,3 +596,30 @@ fn a_process_killed_in_one_session_is_left_for_that_session_to_clean() {
     assert_eq!((cleaned, failed), (1, 0));
     assert_eq!(probe.node_counts(), (1, 0));
 }
+
+/// Issue 21, item 9: a second `zcoach up` of a running session whose lock it cannot see (it
+/// runs with another TMPDIR) is refused by the live processes it finds, and the message does
+/// not call the live session a killed one.
+#[test]
+fn a_session_running_under_another_tmpdir_is_named_as_running_not_killed() {
+    let (mut up, dir) = start_long("other-tmpdir");
+    let elsewhere = dir.join("tmp");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let mut second = Up::start_with_env(
+        &dir.join("second"),
+        &up.session,
+        "P-03",
+        &[],
+        &[("TMPDIR", elsewhere.to_str().unwrap())],
+    )
+    .unwrap();
+    let status = second.wait(Duration::from_secs(60)).unwrap();
+    let lines = second.lines().join("\n");
+    assert_eq!(status.code(), Some(1), "{lines}");
+    assert!(
+        lines.contains("processes still running: another `zcoach up` of this session"),
+        "{lines}"
+    );
+    kill(Pid::from_raw(up.child.id() as i32), Signal::SIGTERM).unwrap();
+    assert_eq!(up.wait(Duration::from_secs(60)).unwrap().code(), Some(130));
+}

@@ -406,4 +406,20 @@ fn a_death_is_stamped_with_the_tick_it_happened_at() {
         died.tick,
         rec.states.len()
     );
+    // Issue 21, item 7, what the README says is kept: every tick's state; the commands of
+    // the ticks the SA was down for are not recorded (nobody computed them), and each such
+    // tick's next state says the sim held the last command.
+    let (first, last) = contiguous(rec.states.iter().map(|s| s.tick)).expect("every state");
+    let applied: std::collections::BTreeSet<u64> = rec.applied.iter().map(|a| a.tick).collect();
+    let held: std::collections::BTreeSet<u64> = rec
+        .states
+        .iter()
+        .filter(|s| s.held == 1)
+        .map(|s| s.tick)
+        .collect();
+    let missing: Vec<u64> = (first..last).filter(|t| !applied.contains(t)).collect();
+    assert!(!missing.is_empty(), "the SA was down for no tick");
+    for t in &missing {
+        assert!(held.contains(&(t + 1)), "tick {t} has no command and {} is not held", t + 1);
+    }
 }

@@ -269,6 +269,13 @@ fn the_demo_runs_a_small_study_and_reports_it() {
         })
         .count();
     assert_eq!(recordings, 2);
+    // Issue 21, item 16: the last lines name a file that exists, not FILE.
+    let named = out
+        .lines()
+        .find_map(|l| l.strip_prefix("Their session in rerun: zcoach rerun "))
+        .and_then(|l| l.strip_suffix(" --spawn"))
+        .unwrap_or_else(|| panic!("no rerun line: {out}"));
+    assert!(Path::new(named).is_file(), "{named}: {out}");
 }
 
 #[test]
@@ -329,6 +336,14 @@ fn study_power_repeats_studies_reproducibly_and_refuses_bad_arguments() {
     ] {
         assert!(out.contains(row), "no row {row:?}: {out}");
     }
+    // Issue 21, item 16: a size too small for any test says n/a, not "0 % (0) t0".
+    let tiny = zcoach(&[
+        "study", "power", "--studies", "1", "--sizes", "2", "--models", "none", "--study",
+        s(&study),
+    ]);
+    let out = text(&tiny);
+    assert!(tiny.status.success(), "{out}");
+    assert!(out.contains("n/a") && !out.contains("t0"), "{out}");
     for bad in [
         vec!["--models", "osmosis"],
         vec!["--sizes", "1"],

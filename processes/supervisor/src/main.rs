@@ -540,8 +540,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
     let (alive, _) = bus.node_counts();
     if alive > 1 {
         bail!(
-            "session {:?} has {} processes still running (from a supervisor that was killed?): \
-             stop them or choose another --session",
+            "session {:?} has {} processes still running: another `zcoach up` of this session \
+             (started with another TMPDIR, so its lock is elsewhere) or what a killed supervisor \
+             left: stop them or choose another --session",
             cli.common.session,
             alive - 1
         );

@@ -199,6 +199,15 @@ impl Job {
             .with_context(|| format!("cannot create {}", dir.display()))?;
         self.created_dirs.extend(missing.into_iter().rev());
         let path = dir.join(format!("{}.parquet.partial", self.stem));
+        if self.partial.contains(&path) {
+            // A trial's messages that come again after the trial was written: a chunk the
+            // file holds twice (its messages out of order), not a file of someone else's.
+            anyhow::bail!(
+                "{dataset} of {} comes twice in the recording (a duplicated or out-of-order \
+                 chunk?): zcoach mcap recover writes it afresh in order",
+                trial.map_or_else(|| "the session".to_string(), |t| format!("trial {t}"))
+            );
+        }
         if path.with_extension("").exists() {
             anyhow::bail!(
                 "{} exists already (export into an empty directory, or remove it)",

@@ -13,6 +13,7 @@ use zcoach_core::analysis::stats::{mean_interval, paired_t, welch};
 pub struct WelchArgs {
     /// One value per line (first column).
     a: PathBuf,
+    /// The second sample, in the same form.
     b: PathBuf,
     /// Student's paired t-test instead (line k of A paired with line k of B; equal lengths).
     #[arg(long)]
@@ -20,6 +21,7 @@ pub struct WelchArgs {
     /// Level of the confidence intervals of the two means.
     #[arg(long, default_value_t = 0.95)]
     level: f64,
+    /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }
@@ -85,6 +87,7 @@ pub struct SpectrumArgs {
     /// Sample period (s): 0.05 for the study's 20 Hz ticks.
     #[arg(long, default_value_t = 0.05)]
     dt: f64,
+    /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }

@@ -53,10 +53,12 @@ pub fn run(args: DemoArgs) -> Result<()> {
         rrd: None,
     }))?;
     println!();
+    let first = crate::study_run::recording_of(&args.dir, 1);
     println!(
-        "Each participant's hidden profile: zcoach student show {}/P-01-*.mcap; the whole study: \
-         zcoach study run DIR --participants 50; a session in rerun: zcoach rerun FILE --spawn",
-        args.dir.display()
+        "The first participant's hidden profile: zcoach student show {first}\n\
+         Their session in rerun: zcoach rerun {first} --spawn\n\
+         The whole study (50 participants): zcoach study run DIR --participants 50",
+        first = first.display()
     );
     Ok(())
 }

@@ -11,7 +11,9 @@ use zcoach_core::geom::Vec2;
 
 #[derive(Args)]
 pub struct DtwArgs {
+    /// The first series: a CSV file of x,y points (or one value per line).
     a: PathBuf,
+    /// The second series, in the same form.
     b: PathBuf,
     /// Sakoe-Chiba band half-width (|i - j| <= W).
     #[arg(long)]
@@ -20,6 +22,7 @@ pub struct DtwArgs {
     /// other implementations on the same files, `scripts/bench_dtw_python.py`).
     #[arg(long, default_value_t = 1)]
     repeat: usize,
+    /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }

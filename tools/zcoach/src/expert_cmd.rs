@@ -34,6 +34,7 @@ pub struct SweepArgs {
     /// Distances the racing line keeps from the lane edges (m, comma-separated).
     #[arg(long, value_delimiter = ',', default_value = "1.6")]
     edge_margin: Vec<f64>,
+    /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }

@@ -15,11 +15,13 @@ pub enum ExportCommand {
 
 #[derive(Args)]
 pub struct ParquetArgs {
+    /// Session recordings (.mcap) to export.
     #[arg(required = true)]
     files: Vec<PathBuf>,
     /// Output directory (created; datasets `sim_state/`, `ticks/`, ... inside).
     #[arg(long)]
     out: PathBuf,
+    /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }

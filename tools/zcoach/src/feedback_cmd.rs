@@ -30,6 +30,7 @@ pub enum FeedbackCommand {
 
 #[derive(Args)]
 pub struct PromptArgs {
+    /// Session recordings (.mcap) whose coach feedback is read.
     #[arg(required = true)]
     files: Vec<PathBuf>,
     #[arg(long, default_value_t = 8)]
@@ -38,6 +39,7 @@ pub struct PromptArgs {
 
 #[derive(Args)]
 pub struct ClusterArgs {
+    /// Session recordings (.mcap) whose coach feedback is read.
     #[arg(required = true)]
     files: Vec<PathBuf>,
     /// Number of clusters N.
@@ -59,6 +61,7 @@ pub struct ClusterArgs {
     /// Where to write the feedback file.
     #[arg(long)]
     out: PathBuf,
+    /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }

@@ -16,6 +16,7 @@ use zcoach_recording::Recording;
 
 #[derive(Args)]
 pub struct FftArgs {
+    /// Session recordings (.mcap) to read.
     #[arg(required = true)]
     files: Vec<PathBuf>,
     /// Highest frequency of the common grid (Hz).

@@ -22,6 +22,7 @@ use zcoach_schemas::{SimState, text};
 
 #[derive(Args)]
 pub struct MetricsArgs {
+    /// Session recordings (.mcap) to read.
     #[arg(required = true)]
     files: Vec<PathBuf>,
     /// Resampling period before DTW (s); the paper used 1.
@@ -294,7 +295,9 @@ pub fn run(args: MetricsArgs) -> Result<()> {
                 let m = &t.metrics;
                 println!(
                     "  {:>5} {:>5} {:<14} {:<7} {:>7.1}%  {:>8}  {:>9.2} m  {:>6.2}  {:>9}",
-                    t.trial,
+                    // Counted from 1, as the session summary, `student show` and the views
+                    // do; JSON and CSV keep the recorded index (from 0) in `trial`.
+                    t.trial + 1,
                     t.stage,
                     t.mode,
                     if m.success { "yes" } else { "no" },

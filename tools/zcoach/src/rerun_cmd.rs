@@ -17,6 +17,7 @@ use zcoach_rerun::{Scenery, SessionExtras, SpectrumPlot, style};
 #[derive(Args)]
 #[command(group(clap::ArgGroup::new("sink").required(true).args(["save", "connect", "spawn"])))]
 pub struct RerunArgs {
+    /// Session recordings (.mcap) to show.
     #[arg(required = true)]
     files: Vec<PathBuf>,
     /// Write an .rrd file.

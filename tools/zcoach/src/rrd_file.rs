@@ -64,11 +64,12 @@ pub fn save(
     let file = NewRrd::reserve(path)?;
     let rec = file.stream(rerun::RecordingStreamBuilder::new("zcoach").recording_id(id))?;
     let logged = log(&rec);
-    rec.flush_blocking().context("flushing the rerun stream")?;
+    let flushed = rec.flush_blocking().context("flushing the rerun stream");
     drop(rec);
-    match logged {
+    match logged.and(flushed) {
         Ok(()) => file.commit(),
         Err(e) => {
+            // Whatever went wrong (a full disk too), the half-written file goes.
             file.discard();
             Err(e)
         }

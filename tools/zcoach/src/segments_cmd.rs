@@ -146,6 +146,7 @@ pub struct TrainArgs {
     /// The model file to write (default: the skills file's name with `.model.json`).
     #[arg(long)]
     model: Option<PathBuf>,
+    /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }
@@ -157,13 +158,16 @@ pub struct CompareArgs {
     /// Seeds, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
     seeds: Vec<u64>,
+    /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }
 
 #[derive(Args)]
 pub struct ShowArgs {
+    /// A skills file (JSON) written by `zcoach segments train`.
     file: PathBuf,
+    /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }
@@ -181,6 +185,7 @@ pub struct ToyArgs {
     /// Worker threads (default: all cores); the result does not depend on it.
     #[arg(long)]
     threads: Option<usize>,
+    /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }

@@ -23,6 +23,7 @@ pub enum StudyCommand {
 
 #[derive(Args)]
 pub struct ReportArgs {
+    /// A study directory (of `zcoach study run`), or session recordings (.mcap).
     #[arg(required = true)]
     pub(crate) paths: Vec<PathBuf>,
     /// Resampling period before DTW (s).

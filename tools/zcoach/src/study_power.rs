@@ -392,7 +392,10 @@ fn print(rows: &[PowerRow], args: &PowerArgs, first_seed: u64) -> Result<()> {
                 100.0 * r.significant[m] as f64 / r.studies as f64,
                 r.zcoach_better[m]
             );
-            let cell = if r.tested[m] < r.studies {
+            let cell = if r.tested[m] == 0 {
+                // Not "0 %": nothing was tested, so nothing can be said.
+                "n/a".to_string()
+            } else if r.tested[m] < r.studies {
                 format!("{cell} t{}", r.tested[m])
             } else {
                 cell
@@ -409,14 +412,16 @@ fn print(rows: &[PowerRow], args: &PowerArgs, first_seed: u64) -> Result<()> {
                 r.skill_n
             )
         };
-        println!(
-            " {:>12} {:>26}",
-            format!("{:.0} %", 100.0 * r.any as f64 / r.studies as f64),
-            agreement
-        );
+        let any = if r.tested.values().all(|&t| t == 0) {
+            "n/a".to_string()
+        } else {
+            format!("{:.0} %", 100.0 * r.any as f64 / r.studies as f64)
+        };
+        println!(" {any:>12} {agreement:>26}");
     }
     println!(
-        "  tN: the test was possible in only N studies (a group with fewer than two values). \
+        "  tN: the test was possible in only N studies (a group with fewer than two values); \
+         n/a: in none, so the share says nothing (give more participants). \
          A study of N participants is the first N of the largest. The last column: the \
          StrongSA participants whose coach chose the model's best skill, the weakest channel."
     );

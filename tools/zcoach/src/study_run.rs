@@ -323,10 +323,16 @@ fn reject(dir: &Path, file: &Path) -> Result<PathBuf> {
     Ok(target)
 }
 
+/// The recording of participant `i` (1-based) of the study in `dir`.
+pub fn recording_of(dir: &Path, i: usize) -> PathBuf {
+    dir.join(format!("P-{i:02}-{}-{i:02}.mcap", session_prefix(dir)))
+}
+
 fn participant(args: &RunArgs, supervisor: &Path, prefix: &str, i: usize, study: &Path) -> Done {
     let id = format!("P-{i:02}");
     let session = format!("{prefix}-{i:02}");
     let file = args.dir.join(format!("{id}-{session}.mcap"));
+    debug_assert_eq!(file, recording_of(&args.dir, i));
     // Nothing of a session that still runs is touched.
     if let Err(why) = wait_until_stopped(&session) {
         return Done::Failed(why);

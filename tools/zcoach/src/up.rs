@@ -17,6 +17,11 @@ pub fn run(args: &[String]) -> Result<()> {
             bin.display()
         );
     }
-    let err = std::process::Command::new(&bin).args(args).exec();
+    // argv[0] "zcoach up": the supervisor's help and errors then name the command the user
+    // typed (clap takes the program's name from it), not "zcoach-supervisor".
+    let err = std::process::Command::new(&bin)
+        .arg0("zcoach up")
+        .args(args)
+        .exec();
     Err(err).with_context(|| format!("cannot run {}", bin.display()))
 }

@@ -22,6 +22,7 @@ pub struct ZpdArgs {
     /// CompILE skills file (JSON, format zcoach-skills/1).
     #[arg(long)]
     skills: PathBuf,
+    /// Session recordings (.mcap) to rank.
     #[arg(required = true)]
     files: Vec<PathBuf>,
     /// The constant that replaces the assisted score in the ablation.

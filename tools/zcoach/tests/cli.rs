@@ -232,6 +232,19 @@ fn metrics_of_the_sample_and_a_bad_file_beside_it() {
     let o = zcoach(&["metrics", SAMPLE]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("stage 1: n/a (one trial)"), "{text}");
+    // Issue 21, item 16: the table counts trials from 1, as the session summary does.
+    let first_row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with(char::is_numeric))
+        .unwrap_or_default();
+    assert!(
+        first_row.split_whitespace().take(2).eq(["1", "1"]),
+        "trial 1 of stage 1 first: {text}"
+    );
+    assert!(
+        !text.lines().any(|l| l.split_whitespace().next() == Some("0")),
+        "{text}"
+    );
     for t in trials {
         assert!(t["expert_distance"].as_f64().unwrap() > 0.0);
         assert!(t["jerk"].as_f64().unwrap() > 0.0);
@@ -488,4 +501,14 @@ fn student_show_refuses_a_participant_id_that_is_a_path() {
     }
     let o = zcoach(&["student", "show", "--participant", "P-07"]);
     assert!(o.status.success(), "{}", stderr(&o));
+}
+
+/// Issue 21, item 16: `zcoach up --help` names `zcoach up`, the command the user typed.
+#[test]
+fn up_help_names_the_command_the_user_typed() {
+    let o = zcoach(&["up", "--help"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(text.contains("Usage: zcoach up"), "{text}");
+    assert!(!text.contains("zcoach-supervisor"), "{text}");
 }

@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 pub enum McapCommand {
     /// Channels, message counts, time range, metadata and attachments of a recording.
     Info {
+        /// The recording (.mcap).
         file: PathBuf,
         /// Machine-readable output.
         #[arg(long)]
@@ -21,6 +22,7 @@ pub enum McapCommand {
     },
     /// Print every message decoded, one JSON object per line.
     Cat {
+        /// The recording (.mcap).
         file: PathBuf,
         /// Only this topic (e.g. sim/state).
         #[arg(long)]
@@ -31,13 +33,16 @@ pub enum McapCommand {
     },
     /// Stream recordings into their Arrow tables: rows and columns per topic, read rate.
     Tables {
+        /// Recordings (.mcap) to read.
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
     },
     /// Rebuild a complete, indexed file from one cut short: every whole chunk is kept.
     Recover {
+        /// The recording (.mcap) to repair; it is only read.
         file: PathBuf,
         /// Output file (default: the input without `.partial`, or `NAME.recovered.mcap`).
         #[arg(long, short)]
