@@ -117,6 +117,35 @@ def mirror_y_entities(reader):
     return out
 
 
+def time_panel_of(reader):
+    """(timeline, play state) the first blueprint's time panel asks for."""
+    timeline = play = None
+    blueprints = reader.blueprints()
+    if not blueprints:
+        return timeline, play
+    for chunk in reader.store(store=blueprints[0]).stream():
+        if chunk.entity_path != "/time_panel":
+            continue
+        batch = chunk.to_record_batch()
+        for name in batch.schema.names:
+            values = [v for v in batch.column(name).to_pylist() if v is not None]
+            values = [v[0] if isinstance(v, list) and v else v for v in values]
+            if name.endswith(":timeline") and values:
+                timeline = values[-1]
+            if name.endswith(":play_state") and values:
+                play = values[-1]
+    return timeline, play
+
+
+def check_follows_newest_time(rrd, bad):
+    """The view follows the newest sim_time (a spawned viewer sat paused at +0 s: issue 21,
+    item 11). PlayState: Paused 1, Playing 2, Following 3."""
+    timeline, play = time_panel_of(rrx.RrdReader(rrd))
+    if timeline != "sim_time" or play not in (3, "Following"):
+        bad.append(f"{rrd}: the time panel is on {timeline!r} with play state {play!r}, "
+                   "expected sim_time, following")
+
+
 def check_map_is_y_up(rrd, bad):
     """The track view draws y up: a y-mirror lies strictly between its origin and the map's
     entities (a view ignores its own origin's transform: issue 21, item 10)."""
@@ -214,6 +243,8 @@ def main():
         bad.append(f"{driver}: the 3-D eye tracks {tracking}, expected [{EYE!r}]")
     experimenter_views, _ = check(experimenter, n, trials, 9, bad, only_assisted)
     map_origin = check_map_is_y_up(experimenter, bad)
+    for rrd in (driver, experimenter):
+        check_follows_newest_time(rrd, bad)
     if bad:
         print(f"{len(bad)} problems in the live .rrd files (rerun-sdk {rr.__version__}):")
         for b in bad:
@@ -225,7 +256,8 @@ def main():
           f"{'each assisted one and cleared at the others' if only_assisted else 'every one'}), "
           f"{n['coach/feedback']} things the coach said, {n['zpd']} zpd scores; the driver's "
           f"{driver_views} views with the eye behind the car, the experimenter's {experimenter_views} "
-          f"(its track view from {map_origin}, the map below it mirrored to y up)")
+          f"(its track view from {map_origin}, the map below it mirrored to y up); both follow the "
+          f"newest sim_time")
     return 0
 
 

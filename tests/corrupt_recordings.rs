@@ -403,6 +403,9 @@ fn a_duplicated_chunk_is_named_by_export_parquet_and_nothing_is_left() {
     assert_clean("export parquet", &o, &file);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("comes twice") && !err.contains("File exists"), "{err}");
+    assert!(
+        err.contains("comes twice") && !err.contains("File exists"),
+        "{err}"
+    );
     assert!(!out.join("sim_state").exists(), "a partition was left");
 }

@@ -420,6 +420,10 @@ fn a_death_is_stamped_with_the_tick_it_happened_at() {
     let missing: Vec<u64> = (first..last).filter(|t| !applied.contains(t)).collect();
     assert!(!missing.is_empty(), "the SA was down for no tick");
     for t in &missing {
-        assert!(held.contains(&(t + 1)), "tick {t} has no command and {} is not held", t + 1);
+        assert!(
+            held.contains(&(t + 1)),
+            "tick {t} has no command and {} is not held",
+            t + 1
+        );
     }
 }

@@ -1,6 +1,7 @@
 //! Keyboard input for real: `zcoach up --input keyboard` runs in a terminal (a pty), keys are
-//! typed into it, and the recording shows them on the student channel; `q` ends the session
-//! like Ctrl-C, with the recording finalised. A person drives, so the driver's view is
+//! typed into it, and the recording shows them on the student channel; the terminal shows the
+//! keys, a status line and lines that start at the left edge; `q` ends the session as a normal
+//! stop (exit 0, the summary, the recording finalised). A person drives, so the driver's view is
 //! started by default (`--view spawn`); here no `rerun` is on the PATH, and the session runs
 //! on without it.
 
@@ -26,6 +27,7 @@ fn key(name: &str) -> &'static [u8] {
 
 #[test]
 fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
+    use std::sync::{Arc, Mutex};
     let dir = scratch("keyboard");
     let study = short_study(&dir, 30.0, 30.0, "self-practice");
     let session = unique_session("kbd");
@@ -38,7 +40,6 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
         ws_ypixel: 0,
     };
     let pty = nix::pty::openpty(Some(&size), None).expect("a pseudo-terminal");
-    let log = dir.join("supervisor.log");
     // No rerun viewer to spawn (the processes are found next to zcoach, not on the PATH).
     let empty = dir.join("empty-path");
     std::fs::create_dir_all(&empty).unwrap();
@@ -51,7 +52,7 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
         .env("PATH", &empty)
         .stdin(Stdio::from(pty.slave.try_clone().unwrap()))
         .stdout(Stdio::from(pty.slave.try_clone().unwrap()))
-        .stderr(std::fs::File::create(&log).unwrap());
+        .stderr(Stdio::from(pty.slave.try_clone().unwrap()));
     // SAFETY: only async-signal-safe calls between fork and exec.
     unsafe {
         command.pre_exec(|| {
@@ -64,18 +65,19 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
     let mut child = command.spawn().expect("zcoach up starts");
     drop(pty.slave);
     let mut terminal = std::fs::File::from(pty.master);
-    // What the session prints to its terminal is read and dropped, so that it never blocks.
-    let mut screen = terminal.try_clone().unwrap();
+    // What the session prints to its terminal, as the terminal receives it.
+    let mut reader = terminal.try_clone().unwrap();
+    let screen = Arc::new(Mutex::new(Vec::new()));
+    let sink = screen.clone();
     std::thread::spawn(move || {
         let mut buf = [0u8; 4096];
-        while matches!(screen.read(&mut buf), Ok(n) if n > 0) {}
+        while let Ok(n @ 1..) = reader.read(&mut buf) {
+            sink.lock().unwrap().extend_from_slice(&buf[..n]);
+        }
     });
-    let log = dir.join("supervisor.log");
+    let shown = || String::from_utf8_lossy(&screen.lock().unwrap()).into_owned();
     let deadline = Instant::now() + Duration::from_secs(120);
-    while !std::fs::read_to_string(&log)
-        .unwrap_or_default()
-        .contains("running")
-    {
+    while !shown().contains("running") {
         assert!(Instant::now() < deadline, "the session did not start");
         std::thread::sleep(Duration::from_millis(50));
     }
@@ -96,8 +98,24 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
         }
         std::thread::sleep(Duration::from_millis(50));
     };
-    let log_text = std::fs::read_to_string(&log).unwrap_or_default();
-    assert_eq!(status.code(), Some(130), "{log_text}");
+    std::thread::sleep(Duration::from_millis(200));
+    let log_text = shown();
+    // Issue 21, item 15: q is a normal stop, with the summary.
+    assert_eq!(status.code(), Some(0), "{log_text}");
+    assert!(
+        log_text.contains("the driver ended the session") && log_text.contains("session summary"),
+        "{log_text}"
+    );
+    // The keys on the terminal, not only in input.log; a status line with the speed.
+    assert!(log_text.contains("keys: arrows steer"), "{log_text}");
+    assert!(log_text.contains("km/h"), "no status line: {log_text}");
+    // Every line starts at the left edge: raw mode left output processing on.
+    let bytes = screen.lock().unwrap().clone();
+    let bare = bytes
+        .windows(2)
+        .filter(|w| w[1] == b'\n' && w[0] != b'\r')
+        .count();
+    assert_eq!(bare, 0, "line feeds without a carriage return: {log_text}");
     assert!(
         log_text.contains("real time"),
         "keyboard implies the real-time clock: {log_text}"

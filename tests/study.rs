@@ -338,7 +338,15 @@ fn study_power_repeats_studies_reproducibly_and_refuses_bad_arguments() {
     }
     // Issue 21, item 16: a size too small for any test says n/a, not "0 % (0) t0".
     let tiny = zcoach(&[
-        "study", "power", "--studies", "1", "--sizes", "2", "--models", "none", "--study",
+        "study",
+        "power",
+        "--studies",
+        "1",
+        "--sizes",
+        "2",
+        "--models",
+        "none",
+        "--study",
         s(&study),
     ]);
     let out = text(&tiny);
@@ -405,7 +413,10 @@ fn one_runner_per_study_folder_and_its_sessions_end_with_it() {
     let started = std::time::Instant::now();
     while !(dir.exists() && partial(1) && partial(2)) {
         assert!(started.elapsed().as_secs() < 60, "no session started");
-        assert!(first.try_wait().unwrap().is_none(), "the runner ended early");
+        assert!(
+            first.try_wait().unwrap().is_none(),
+            "the runner ended early"
+        );
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
     let second = zcoach(&args);
@@ -416,7 +427,10 @@ fn one_runner_per_study_folder_and_its_sessions_end_with_it() {
         "{}",
         text(&second)
     );
-    assert!(partial(1) && partial(2), "the second runner moved a live file");
+    assert!(
+        partial(1) && partial(2),
+        "the second runner moved a live file"
+    );
     assert!(!dir.join("rejected").exists());
     // The first runner's supervisors, by the session locks they hold.
     let supervisors: Vec<i32> = (1..=2)
@@ -446,7 +460,11 @@ fn one_runner_per_study_folder_and_its_sessions_end_with_it() {
     }
     let resumed = resume.wait_with_output().unwrap();
     assert!(resumed.status.success(), "{}", text(&resumed));
-    assert!(text(&resumed).contains("2 run, 0 kept"), "{}", text(&resumed));
+    assert!(
+        text(&resumed).contains("2 run, 0 kept"),
+        "{}",
+        text(&resumed)
+    );
     for i in 1..=2 {
         let f = dir.join(format!("P-0{i}-{}.mcap", study_session(&dir, i)));
         Recording::read(&f).unwrap_or_else(|e| panic!("{}: {e:#}", f.display()));

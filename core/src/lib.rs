@@ -25,6 +25,7 @@ pub mod events;
 pub mod expert;
 pub mod feedback;
 pub mod geom;
+pub mod lap_clock;
 pub mod protocol;
 pub mod runner;
 pub mod session;

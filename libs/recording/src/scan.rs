@@ -673,7 +673,9 @@ mod tests {
             let (n, errors, _) = scan(&bad);
             assert_eq!(errors.len(), 1, "{errors:?}");
             assert!(
-                errors[0].what.contains("more than this reader opens (268435456)"),
+                errors[0]
+                    .what
+                    .contains("more than this reader opens (268435456)"),
                 "{}",
                 errors[0]
             );

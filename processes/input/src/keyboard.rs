@@ -8,10 +8,13 @@
 //! | Down | brake +0.25 (and throttle off) |
 //! | Space | both pedals off |
 //! | r | ask to be put back at the start (practice) |
-//! | q, Esc, Ctrl-C | end the session (the supervisor stops the set and finalises the file) |
+//! | q, Esc | end the session: a normal stop (the supervisor gets SIGUSR1, stops the set, the file is finalised, exit 0) |
+//! | Ctrl-C | interrupt, as Ctrl-C anywhere (SIGINT to the supervisor, exit 130) |
 //!
-//! The input process reads `/dev/tty` in raw mode; the supervisor keeps it in the terminal's
-//! foreground process group and switches to the real-time clock for it.
+//! The input process reads `/dev/tty` in raw mode with output processing left on (so the
+//! supervisor's lines, printed to the same terminal, still start at the left edge); the
+//! supervisor keeps it in the terminal's foreground process group, switches to the real-time
+//! clock for it, and shows the keys and a status line.
 
 use anyhow::{Context, Result};
 use core::time::Duration;
@@ -34,7 +37,10 @@ pub enum Key {
     Down,
     Release,
     Reset,
+    /// q or Esc: the driver ends the session.
     Quit,
+    /// Ctrl-C (raw mode turns it into a key).
+    Interrupt,
 }
 
 /// The keys' effect on the command: pure, one press at a time, one tick at a time.
@@ -44,7 +50,7 @@ pub struct KeyState {
     throttle: f64,
     brake: f64,
     reset: bool,
-    quit: bool,
+    quit: Option<Key>,
 }
 
 impl KeyState {
@@ -65,7 +71,7 @@ impl KeyState {
                 self.brake = 0.0;
             }
             Key::Reset => self.reset = true,
-            Key::Quit => self.quit = true,
+            Key::Quit | Key::Interrupt => self.quit = self.quit.or(Some(key)),
         }
     }
 
@@ -84,7 +90,8 @@ impl KeyState {
         std::mem::take(&mut self.reset)
     }
 
-    pub fn quit(&self) -> bool {
+    /// How the driver asked to end, if they did (the first request counts).
+    pub fn quit(&self) -> Option<Key> {
         self.quit
     }
 }
@@ -101,10 +108,27 @@ pub fn key_of(ev: &KeyEvent) -> Option<Key> {
         KeyCode::Down => Key::Down,
         KeyCode::Char(' ') => Key::Release,
         KeyCode::Char('r') | KeyCode::Char('R') => Key::Reset,
-        KeyCode::Char('c') if ev.modifiers.contains(KeyModifiers::CONTROL) => Key::Quit,
+        KeyCode::Char('c') if ev.modifiers.contains(KeyModifiers::CONTROL) => Key::Interrupt,
         KeyCode::Char('q') | KeyCode::Esc => Key::Quit,
         _ => return None,
     })
+}
+
+/// Raw mode switches output processing off, so a line feed stops moving to the left edge and
+/// every line the supervisor prints starts where the last one ended; it is switched back on.
+fn keep_output_processing() {
+    use nix::sys::termios::{OutputFlags, SetArg, tcgetattr, tcsetattr};
+    let Ok(tty) = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open("/dev/tty")
+    else {
+        return;
+    };
+    if let Ok(mut t) = tcgetattr(&tty) {
+        t.output_flags |= OutputFlags::OPOST | OutputFlags::ONLCR;
+        let _ = tcsetattr(&tty, SetArg::TCSANOW, &t);
+    }
 }
 
 /// The terminal in raw mode, restored when dropped.
@@ -117,9 +141,8 @@ impl Keyboard {
     pub fn open() -> Result<Self> {
         crossterm::terminal::enable_raw_mode()
             .context("keyboard input needs a terminal (/dev/tty) to read from")?;
-        eprint!(
-            "keyboard: arrows steer and drive, space releases the pedals, r resets, q quits\r\n"
-        );
+        keep_output_processing();
+        zcoach_runtime::elog!("keyboard: {}", zcoach_runtime::args::KEYBOARD_KEYS);
         Ok(Self {
             state: KeyState::default(),
             quit_sent: false,
@@ -134,10 +157,15 @@ impl Keyboard {
                 self.state.press(key);
             }
         }
-        if self.state.quit() && !self.quit_sent {
-            // Raw mode turns Ctrl-C into a key: hand it to the supervisor as the signal.
-            let _ =
-                nix::sys::signal::kill(nix::unistd::getppid(), nix::sys::signal::Signal::SIGINT);
+        if let Some(key) = self.state.quit().filter(|_| !self.quit_sent) {
+            // q asks the supervisor for a normal stop; Ctrl-C (a key in raw mode) is handed on
+            // as the signal it would have been.
+            let signal = if key == Key::Interrupt {
+                nix::sys::signal::Signal::SIGINT
+            } else {
+                nix::sys::signal::Signal::SIGUSR1
+            };
+            let _ = nix::sys::signal::kill(nix::unistd::getppid(), signal);
             self.quit_sent = true;
         }
     }
@@ -202,7 +230,13 @@ mod tests {
     #[test]
     fn terminal_keys_map_and_releases_are_ignored() {
         let ctrl_c = KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL);
-        assert_eq!(key_of(&ctrl_c), Some(Key::Quit));
+        assert_eq!(key_of(&ctrl_c), Some(Key::Interrupt));
+        let q = KeyEvent::new(KeyCode::Char('q'), KeyModifiers::NONE);
+        assert_eq!(key_of(&q), Some(Key::Quit));
+        let mut k = KeyState::default();
+        k.press(Key::Quit);
+        k.press(Key::Interrupt);
+        assert_eq!(k.quit(), Some(Key::Quit), "the first request counts");
         assert_eq!(
             key_of(&KeyEvent::new(KeyCode::Char('c'), KeyModifiers::NONE)),
             None

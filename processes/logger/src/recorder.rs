@@ -365,7 +365,11 @@ impl Recorder {
             self.w(|w| w.write_metadata(&metadata))?;
         }
         self.w(|w| w.finish())?;
-        if self.channels.get(topics::SIM_STATE).is_none_or(|c| c.messages == 0) {
+        if self
+            .channels
+            .get(topics::SIM_STATE)
+            .is_none_or(|c| c.messages == 0)
+        {
             return self.discard_empty();
         }
         let partial = self.partial.display().to_string();
@@ -429,9 +433,8 @@ impl Recorder {
     /// so the same command can be run again once the cause is fixed.
     fn discard_empty(mut self) -> Result<String> {
         drop(self.writer.take());
-        std::fs::remove_file(&self.partial).map_err(|e| {
-            StorageError(format!("cannot remove {}: {e}", self.partial.display()))
-        })?;
+        std::fs::remove_file(&self.partial)
+            .map_err(|e| StorageError(format!("cannot remove {}: {e}", self.partial.display())))?;
         Ok(format!(
             "no tick was recorded (the session never ran its first tick): no recording kept \
              at {}",

@@ -64,6 +64,11 @@ impl CommonArgs {
     }
 }
 
+/// What the keyboard's keys do, in one line: the input process logs it, the supervisor shows
+/// it on the driver's terminal.
+pub const KEYBOARD_KEYS: &str = "arrows steer and drive, space releases the pedals, r resets, \
+                                 q ends the session, Ctrl-C interrupts";
+
 /// Reads and checks a study config; errors name the file, and the line or field.
 pub fn load_study(path: &Path) -> Result<StudyConfig> {
     let text = std::fs::read_to_string(path)

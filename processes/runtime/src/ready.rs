@@ -74,7 +74,10 @@ mod tests {
 
     #[test]
     fn the_finishing_line_is_read_back_and_its_budget_grows_with_the_size() {
-        assert_eq!(finishing_bytes("FINISHING logger 99000000"), Some(99_000_000));
+        assert_eq!(
+            finishing_bytes("FINISHING logger 99000000"),
+            Some(99_000_000)
+        );
         assert_eq!(finishing_bytes("FINISHING logger"), None);
         assert_eq!(finishing_bytes("READY logger"), None);
         assert_eq!(finish_budget(0).as_secs(), 10);

@@ -96,7 +96,29 @@ pub struct Cli {
 enum Outcome {
     Complete,
     Interrupted(&'static str),
+    /// The driver ended it (`q` at the keyboard: SIGUSR1 from the input process).
+    EndedByDriver,
     Failed(String),
+}
+
+/// Set by SIGUSR1: the driver asked for a normal end.
+static DRIVER_ENDED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+extern "C" fn on_driver_end(_: nix::libc::c_int) {
+    DRIVER_ENDED.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// SIGUSR1 ends the session as a normal stop (the keyboard's `q`).
+fn listen_for_driver_end() -> Result<()> {
+    use nix::sys::signal::{SaFlags, SigAction, SigHandler, SigSet, sigaction};
+    let action = SigAction::new(
+        SigHandler::Handler(on_driver_end),
+        SaFlags::SA_RESTART,
+        SigSet::empty(),
+    );
+    // SAFETY: the handler only stores to an atomic.
+    unsafe { sigaction(Signal::SIGUSR1, &action) }.context("cannot handle SIGUSR1")?;
+    Ok(())
 }
 
 struct Supervisor {
@@ -114,6 +136,9 @@ struct Supervisor {
     /// Each trial as the coach ran it, for the summary at the end.
     trials: TrialLog,
     last_tick: u64,
+    /// The newest state's speed (m/s) and run time (s), for the status line.
+    car: Option<(f64, f64)>,
+    period: f64,
     status: String,
     output: PathBuf,
     /// Every recording file of the session: the first, then one per logger restart.
@@ -273,9 +298,12 @@ impl Supervisor {
     fn update_status(&mut self) {
         // The newest tick, so that system events carry the tick they happened at.
         let mut newest = None;
-        let _ = self.states.drain(|s| newest = Some(s.tick));
-        if let Some(t) = newest {
+        let _ = self
+            .states
+            .drain(|s| newest = Some((s.tick, s.speed, s.run_tick)));
+        if let Some((t, speed, run_tick)) = newest {
             self.last_tick = self.last_tick.max(t);
+            self.car = Some((speed, run_tick as f64 * self.period));
         }
         let mut events = Vec::new();
         let _ = self.sim_events.drain(|e| events.push(e));
@@ -318,12 +346,22 @@ impl Supervisor {
             {
                 return Ok(Outcome::Interrupted("SIGINT or SIGTERM"));
             }
+            if DRIVER_ENDED.load(std::sync::atomic::Ordering::Relaxed) {
+                return Ok(Outcome::EndedByDriver);
+            }
             self.take_lines();
             let _ = self.system.update_connections();
             self.update_status();
             let restarts: u32 = self.procs.iter().map(|p| p.restarts).sum();
+            let car = self.car.map_or_else(String::new, |(speed, t)| {
+                format!(
+                    " · {:.0} km/h · {}",
+                    speed * 3.6,
+                    zcoach_core::lap_clock::lap_clock(t)
+                )
+            });
             bar.set_message(format!(
-                "{} · tick {} · restarts {restarts}",
+                "{}{car} · tick {} · restarts {restarts}",
                 self.status, self.last_tick
             ));
             bar.tick();
@@ -466,6 +504,8 @@ fn say(bar: &ProgressBar, line: String) {
 }
 
 fn run(cli: Cli) -> Result<ExitCode> {
+    // Before any child could send it (its default action would end this process).
+    listen_for_driver_end()?;
     // Everything that can be checked is checked before anything starts.
     zcoach_runtime::session::check_name(&cli.common.session)?;
     cli.common.study()?;
@@ -601,6 +641,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
         trials: TrialLog::default(),
         bus,
         last_tick: 0,
+        car: None,
+        period: cli.common.control_period()?,
         status: "starting".into(),
         output: output.clone(),
         outputs: vec![output.clone()],
@@ -646,8 +688,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
         // It reads the terminal, so it stays in the terminal's foreground process group.
         sup.proc_mut(ProcessCode::Input).own_group = false;
     }
-    // The status line would garble a terminal in raw mode (keyboard input).
-    let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) && !keyboard {
+    // On a terminal a status line (the keyboard's input keeps the terminal's output
+    // processing on in raw mode, so it draws there too).
+    let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         ProgressBar::new_spinner()
     } else {
         ProgressBar::hidden()
@@ -655,6 +698,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
     bar.set_style(
         ProgressStyle::with_template("{spinner} {elapsed} {msg}").expect("valid template"),
     );
+    if keyboard {
+        say(
+            &bar,
+            format!(
+                "zcoach-supervisor: keys: {}",
+                zcoach_runtime::args::KEYBOARD_KEYS
+            ),
+        );
+    }
     let timeout = Duration::from_secs(cli.ready_timeout);
     let started = (|| -> Result<()> {
         sup.start(ProcessCode::Logger)?;
@@ -688,8 +740,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Err(e) => Outcome::Failed(format!("{e:#}")),
     };
     bar.finish_and_clear();
+    let completed = matches!(outcome, Outcome::Complete);
     let code = match outcome {
         Outcome::Complete => ExitCode::SUCCESS,
+        Outcome::EndedByDriver => {
+            sup.shutdown();
+            zcoach_runtime::elog!("zcoach-supervisor: the driver ended the session");
+            ExitCode::SUCCESS
+        }
         Outcome::Interrupted(why) => {
             sup.shutdown();
             zcoach_runtime::elog!("zcoach-supervisor: stopped on {why}");
@@ -705,7 +763,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
     sup.update_status();
     let first = sup.first_file().display().to_string();
     zcoach_runtime::elog!("{}", summary::render(&sup.trials, &sup.files(), &first));
-    if code == ExitCode::SUCCESS {
+    if code == ExitCode::SUCCESS && completed {
         zcoach_runtime::elog!("zcoach-supervisor: session complete: {}", sup.files());
     } else {
         zcoach_runtime::elog!("zcoach-supervisor: recording: {}", sup.files());

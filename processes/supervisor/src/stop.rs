@@ -86,29 +86,28 @@ impl Supervisor {
         }
         finishing.filter(|_| killed)
     }
-
 }
 
 /// The logger was killed in its rewrite: its `.partial` is a finished recording (summary and
 /// index written, `bytes` long); the half-written `.ordering` is the logger's own scratch file
 /// and goes, the partial takes the final name (never over a file).
 fn publish_unordered(output: &std::path::Path, bytes: u64) {
-        let (partial, ordering) = (partial_of(output), ordering_of(output));
-        let whole = std::fs::metadata(&partial).is_ok_and(|m| m.len() == bytes);
-        if !whole {
-            return;
-        }
-        let _ = std::fs::remove_file(&ordering);
-        match zcoach_runtime::publish::publish(&partial, output) {
-            Ok(()) => zcoach_runtime::elog!(
-                "zcoach-supervisor: the rewrite in canonical order did not finish: the finished \
+    let (partial, ordering) = (partial_of(output), ordering_of(output));
+    let whole = std::fs::metadata(&partial).is_ok_and(|m| m.len() == bytes);
+    if !whole {
+        return;
+    }
+    let _ = std::fs::remove_file(&ordering);
+    match zcoach_runtime::publish::publish(&partial, output) {
+        Ok(()) => zcoach_runtime::elog!(
+            "zcoach-supervisor: the rewrite in canonical order did not finish: the finished \
                  recording is published as written (complete, in arrival order): {}",
-                output.display()
-            ),
-            Err(e) => zcoach_runtime::elog!(
-                "zcoach-supervisor: cannot give {} its final name {}: {e}",
-                partial.display(),
-                output.display()
-            ),
-        }
+            output.display()
+        ),
+        Err(e) => zcoach_runtime::elog!(
+            "zcoach-supervisor: cannot give {} its final name {}: {e}",
+            partial.display(),
+            output.display()
+        ),
+    }
 }

@@ -18,7 +18,11 @@ fn a_view_that_can_never_work_is_refused_before_the_session_starts() {
     for (flag, value, says) in [
         ("--view", "foo.txt", "give spawn"),
         ("--view", "rerun+http://", "no host"),
-        ("--experimenter-view", "rerun+http://lab:port/proxy", "not 1 to 65535"),
+        (
+            "--experimenter-view",
+            "rerun+http://lab:port/proxy",
+            "not 1 to 65535",
+        ),
         ("--view", taken.as_str(), "exists already"),
         ("--view", "/nowhere/at/all/x.rrd", "no folder"),
     ] {
@@ -31,8 +35,14 @@ fn a_view_that_can_never_work_is_refused_before_the_session_starts() {
             .expect("supervisor runs");
         let err = String::from_utf8_lossy(&run.stderr);
         assert_eq!(run.status.code(), Some(1), "{flag} {value}: {err}");
-        assert!(err.contains(flag) && err.contains(says), "{flag} {value}: {err}");
-        assert!(!out.join("logs").exists(), "{flag} {value}: a session started");
+        assert!(
+            err.contains(flag) && err.contains(says),
+            "{flag} {value}: {err}"
+        );
+        assert!(
+            !out.join("logs").exists(),
+            "{flag} {value}: a session started"
+        );
     }
     assert_eq!(std::fs::read(out.join("taken.rrd")).unwrap(), b"mine");
     std::fs::remove_dir_all(&out).unwrap();

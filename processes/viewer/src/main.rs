@@ -8,24 +8,27 @@
 //! (`--experimenter-view`), each a recording with its own layout. Ends with the session (the
 //! coach's last command) or on SIGTERM, after flushing the sinks.
 
+mod lag;
 mod mailbox;
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 use core::time::Duration;
+use lag::LagMeter;
 use mailbox::{Item, Mailbox};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
+use std::time::Instant;
 use zcoach_core::expert::splits::ExpertSplits;
-use zcoach_runtime::view_sink::ViewSink;
 use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::geom::Vec2;
 use zcoach_recording::trials::TrialLog;
 use zcoach_rerun::events::{self, Level};
 use zcoach_rerun::live::{Layout, LiveFrame, LiveView};
 use zcoach_runtime::timing::{TickTime, cpu_seconds, monotonic_ns};
+use zcoach_runtime::view_sink::ViewSink;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Subscriber, ready, run_event_loop};
 use zcoach_schemas::codes::CoachEventKind;
 use zcoach_schemas::{
@@ -175,9 +178,13 @@ fn stream(
     scene: &Scene,
     mailbox: &Mailbox<LiveFrame, Note>,
     keep_all: bool,
-    tick_times: bool,
+    (tick_times, mut lag): (bool, Option<LagMeter>),
 ) -> Result<(u64, Vec<TickTime>)> {
     let s = scene;
+    let name = match layout {
+        Layout::Driver => "driver's view",
+        Layout::Experimenter => "experimenter's view",
+    };
     let mut view = LiveView::start(rec, layout, &s.track, &s.expert, s.splits.clone(), s.period)?;
     let mut sent = 0u64;
     let mut logged = Vec::new();
@@ -189,6 +196,14 @@ fn stream(
                 }
                 view.frame(&f)?;
                 sent += 1;
+                let tick = f.state.tick;
+                if let Some(said) = lag
+                    .as_mut()
+                    .and_then(|m| m.observe(tick, Instant::now(), name))
+                {
+                    zcoach_runtime::elog!("zcoach-viewer: {said}");
+                    view.event(tick, Level::Warn, &said)?;
+                }
             }
             Item::Note(Note::Trial(c, label, assisted)) => view.trial(&c, &label, assisted)?,
             Item::Note(Note::Said(tick, t)) => {
@@ -222,7 +237,7 @@ fn start_output(
     resume: bool,
     session: &str,
     scene: Arc<Scene>,
-    tick_times: bool,
+    (tick_times, realtime): (bool, bool),
 ) -> Result<Output> {
     let sink = match ViewSink::parse(flag(layout), view)? {
         ViewSink::File(p) if resume && p.exists() => ViewSink::File(successor_file(&p)),
@@ -236,7 +251,9 @@ fn start_output(
         std::thread::Builder::new()
             .name(format!("rerun-{layout:?}").to_lowercase())
             .spawn(move || {
-                let streamed = stream(&rec, layout, &scene, &mailbox, keep_all, tick_times);
+                // A live sink in real time is watched for falling behind the session.
+                let lag = (realtime && !keep_all).then(|| LagMeter::new(scene.period));
+                let streamed = stream(&rec, layout, &scene, &mailbox, keep_all, (tick_times, lag));
                 if streamed.is_err() {
                     // Nothing takes from the mailbox any more: it must not keep filling; and
                     // the broken stream is not flushed again on its way out.
@@ -296,7 +313,7 @@ fn run(cli: Cli) -> Result<()> {
                 cli.resume,
                 &cli.common.session,
                 scene.clone(),
-                cli.tick_times,
+                (cli.tick_times, cli.poll_ms.is_some()),
             )
         })
         .collect::<Result<Vec<_>>>()?;

@@ -242,7 +242,9 @@ fn metrics_of_the_sample_and_a_bad_file_beside_it() {
         "trial 1 of stage 1 first: {text}"
     );
     assert!(
-        !text.lines().any(|l| l.split_whitespace().next() == Some("0")),
+        !text
+            .lines()
+            .any(|l| l.split_whitespace().next() == Some("0")),
         "{text}"
     );
     for t in trials {

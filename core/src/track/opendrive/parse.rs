@@ -185,7 +185,9 @@ impl Ctx<'_> {
                 .get(i + 1)
                 .and_then(|n| n.attribute(s_attr)?.trim().parse::<f64>().ok());
             let len = next.unwrap_or(end).min(end) - p.s0;
-            bound.check(&p, len).map_err(|e| self.err(node, Some(road), e))?;
+            bound
+                .check(&p, len)
+                .map_err(|e| self.err(node, Some(road), e))?;
             if let Some(last) = records.last() {
                 let last: &Poly3 = last;
                 if p.s0 < last.s0 {
@@ -406,7 +408,10 @@ fn parse_road(ctx: &Ctx, node: Node) -> Result<Road, TrackError> {
     for (i, &section) in sections.iter().enumerate() {
         // A section runs to the next one's start (widths are offsets from its own start).
         let start = |n: Node| n.attribute("s").and_then(|t| t.trim().parse::<f64>().ok());
-        let end = sections.get(i + 1).and_then(|&n| start(n)).unwrap_or(length);
+        let end = sections
+            .get(i + 1)
+            .and_then(|&n| start(n))
+            .unwrap_or(length);
         let span = end - start(section).unwrap_or(0.0);
         lane_sections.push(parse_lane_section(ctx, section, &id, span)?);
     }

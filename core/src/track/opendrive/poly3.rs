@@ -46,7 +46,10 @@ impl Poly3 {
             .chain(inner.filter(|ds| (0.0..=len).contains(ds)))
             .map(|ds| f(self, self.s0 + ds).abs())
             // A NaN (an overflow) is the worst value, not one that max() skips.
-            .fold(0.0, |m, v| if v.is_nan() { f64::INFINITY } else { m.max(v) })
+            .fold(
+                0.0,
+                |m, v| if v.is_nan() { f64::INFINITY } else { m.max(v) },
+            )
     }
 }
 
@@ -106,7 +109,10 @@ mod tests {
         };
         let (value, slope) = (grid(&|s| p.value(s)), grid(&|s| p.slope(s)));
         assert!((p.max_abs_value(6.0) - value).abs() < 1e-6);
-        assert!(p.max_abs_value(6.0) > p.value(16.0).abs(), "an inner extreme");
+        assert!(
+            p.max_abs_value(6.0) > p.value(16.0).abs(),
+            "an inner extreme"
+        );
         assert!((p.max_abs_slope(6.0) - slope).abs() < 1e-6);
         assert!((p.max_abs_slope(6.0) - 6.0).abs() < 1e-12);
         let wide = Poly3 {
@@ -117,10 +123,7 @@ mod tests {
             d: 0.0,
         };
         assert_eq!(wide.max_abs_value(5.0), 1e100);
-        let overflow = Poly3 {
-            d: 1e300,
-            ..wide
-        };
+        let overflow = Poly3 { d: 1e300, ..wide };
         assert_eq!(overflow.max_abs_value(1e10), f64::INFINITY);
     }
 

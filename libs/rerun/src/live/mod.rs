@@ -38,12 +38,7 @@ const PATH_EVERY: u64 = 10;
 const PATH: &str = "live/map/path";
 const MAP_EXPERT_LINE: &str = "live/map/track/expert_line";
 
-/// `m:ss.s`, as lap timers show it.
-pub fn lap_clock(seconds: f64) -> String {
-    // Rounded to the tenth first, so that 119.96 s reads 2:00.0, not 1:60.0.
-    let tenths = (seconds.max(0.0) * 10.0).round() as u64;
-    format!("{}:{:02}.{}", tenths / 600, tenths % 600 / 10, tenths % 10)
-}
+pub use zcoach_core::lap_clock::lap_clock;
 
 /// A live view being fed.
 pub struct LiveView<'r> {
@@ -251,18 +246,5 @@ impl<'r> LiveView<'r> {
             )?;
         }
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_lap_clock_reads_like_a_timer() {
-        assert_eq!(lap_clock(0.0), "0:00.0");
-        assert_eq!(lap_clock(83.44), "1:23.4");
-        assert_eq!(lap_clock(119.96), "2:00.0");
-        assert_eq!(lap_clock(-1.0), "0:00.0");
     }
 }
