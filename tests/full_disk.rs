@@ -19,7 +19,7 @@ fn on_a_full_disk(args: &str) -> (i32, String, String) {
     std::fs::create_dir_all(&disk).unwrap();
     let script = format!(
         "mount -t tmpfs -o size=64k none {disk} || exit 99; \
-         {zcoach} {args} 2>{err}; echo $? > {code}; ls -A1R {disk} | grep -v '^$' | grep -v ':$' > {left}",
+         {zcoach} {args} 2>{err}; echo $? > {code}; ls -A1R {disk} | grep -v '^$' | grep -v ':$' > {left}; true",
         disk = disk.display(),
         zcoach = bin("zcoach").display(),
         args = args.replace("{disk}", &disk.display().to_string()),

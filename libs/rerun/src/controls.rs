@@ -21,6 +21,9 @@ fn group(channel: usize) -> &'static str {
     if channel == 0 { "steer" } else { "pedals" }
 }
 
+/// Line widths of the steer, throttle and brake alphas (px).
+pub const ALPHA_WIDTHS: [f32; 3] = [6.0, 3.5, 1.5];
+
 impl ControlSeries {
     /// Series under `root` (`series`, `live/series`), for session `key` (`""` for one session).
     pub fn new(root: &str, key: &str) -> Self {
@@ -59,11 +62,14 @@ impl ControlSeries {
                         .with_widths([if r == 2 { 2.0 } else { 1.0 }]),
                 )?;
             }
+            // Widest first: alphas are often equal (all 0 in baseline, 0.8 twice in SkillSA),
+            // and equal lines of one width read as one; stacked widths show all three.
             rec.log_static(
                 self.alphas[c].clone(),
                 &rerun::SeriesLines::new()
                     .with_colors([style::channel_colour(c)])
-                    .with_names([format!("alpha {channel}")]),
+                    .with_names([format!("alpha {channel}")])
+                    .with_widths([ALPHA_WIDTHS[c]]),
             )?;
         }
         Ok(())

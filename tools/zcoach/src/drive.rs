@@ -25,6 +25,7 @@ pub enum DriverKind {
 
 #[derive(Args)]
 pub struct DriveArgs {
+    /// Who drives: the expert (no errors) or a simulated student.
     #[arg(long, value_enum, default_value = "expert")]
     driver: DriverKind,
     /// Seed of the student population (and of the expert demonstrations the agent uses).

@@ -1,6 +1,7 @@
 //! The way every multi-file command treats its files: one at a time under a progress bar; a
 //! file that fails is reported (`error: FILE: what is wrong`) and the others go on; after the
-//! command's output, the exit status says how many failed.
+//! command's output, the exit status says how many failed. A command given one file ends with
+//! that file's error alone (one line, not the error and a count of one).
 
 use anyhow::{Result, bail};
 use std::path::{Path, PathBuf};
@@ -11,6 +12,8 @@ pub struct Processed<T> {
     pub done: Vec<T>,
     failed: Vec<String>,
     total: usize,
+    /// The error of the only file, when there is one.
+    only_error: Option<String>,
 }
 
 /// Runs `each` over `files` (`message` labels the bar).
@@ -24,13 +27,26 @@ pub fn each_file<T>(
         done: Vec::new(),
         failed: Vec::new(),
         total: files.len(),
+        only_error: None,
     };
     for f in files {
         match each(f) {
             Ok(v) => out.done.push(v),
             Err(e) => {
-                bar.suspend(|| eprintln!("error: {e:#}"));
-                out.failed.push(f.display().to_string());
+                let name = f.display().to_string();
+                let text = one_line(&e);
+                // Every line names its file (an error about a file it writes may not).
+                let text = if text.contains(&name) {
+                    text
+                } else {
+                    format!("{name}: {text}")
+                };
+                if files.len() == 1 {
+                    out.only_error = Some(text);
+                } else {
+                    bar.suspend(|| eprintln!("error: {text}"));
+                }
+                out.failed.push(name);
             }
         }
         bar.inc(1);
@@ -47,6 +63,9 @@ impl<T> Processed<T> {
 
     /// The command's exit: an error naming the failed files ("could not be `verb`").
     pub fn outcome(&self, verb: &str) -> Result<()> {
+        if let Some(only) = &self.only_error {
+            bail!("{only}");
+        }
         if !self.failed.is_empty() {
             bail!(
                 "{} of {} files could not be {verb}: {}",
@@ -56,5 +75,37 @@ impl<T> Processed<T> {
             );
         }
         Ok(())
+    }
+}
+
+/// An error and its causes on one line, a cause left out when the text before already ends
+/// with it (a library error that repeats its source: "...: No space left on device: No space
+/// left on device").
+pub fn one_line(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if out.ends_with(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out.replace('\n', " / ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cause_the_text_already_ends_with_is_said_once() {
+        let io = std::io::Error::other("No space left on device");
+        let e = anyhow::Error::new(io)
+            .context("External: No space left on device")
+            .context("writing x.parquet");
+        assert_eq!(one_line(&e), "writing x.parquet: External: No space left on device");
     }
 }

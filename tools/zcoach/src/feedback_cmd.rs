@@ -33,6 +33,7 @@ pub struct PromptArgs {
     /// Session recordings (.mcap) whose coach feedback is read.
     #[arg(required = true)]
     files: Vec<PathBuf>,
+    /// Number of clusters the prompt asks the language model for.
     #[arg(long, default_value_t = 8)]
     clusters: usize,
 }
@@ -53,6 +54,7 @@ pub struct ClusterArgs {
     /// Weight of where a text was said against its words (built-in clustering).
     #[arg(long, default_value_t = 1.0)]
     position_weight: f64,
+    /// Seed of the built-in clustering (k-means starts).
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// The OpenDRIVE track the recordings were made on, if not the one they name.

@@ -5,7 +5,7 @@
 //! `--save` the .rrd is written under a `.partial` name and linked to its name when
 //! complete; an existing file is never overwritten.
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use std::path::PathBuf;
 use zcoach_core::analysis::spectrum::amplitude_spectrum;
@@ -128,8 +128,16 @@ pub fn run(args: RerunArgs) -> Result<()> {
         }
         zcoach_rerun::log_session(&rec, &recording, &extras, plot)
     });
-    rec.flush_blocking().context("flushing the rerun stream")?;
+    let flushed = rec.flush_blocking();
     drop(rec);
+    if let Err(e) = flushed {
+        // Nothing half-written is left (a full disk stops rerun's file writer).
+        let why = file.as_ref().map(|f| f.why_not()).unwrap_or_default();
+        if let Some(f) = file {
+            f.discard();
+        }
+        bail!("sending the recording to rerun: {e}{why}");
+    }
     if let (Some(f), Some(done)) = (file, &args.save) {
         if processed.none_done() {
             f.discard();

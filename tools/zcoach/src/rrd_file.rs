@@ -49,6 +49,28 @@ impl NewRrd {
             .with_context(|| format!("cannot remove {}", self.partial.display()))
     }
 
+    /// rerun's file writer stops without saying why (its own log is not shown): the cause
+    /// is looked for by writing a probe of 1 MiB beside the file, removed at once. A full disk
+    /// reads `: No space left on device`; nothing when the probe is written.
+    pub fn why_not(&self) -> String {
+        let mut probe = self.partial.as_os_str().to_owned();
+        probe.push(".probe");
+        let probe = PathBuf::from(probe);
+        let written = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&probe)
+            .and_then(|mut f| {
+                std::io::Write::write_all(&mut f, &vec![0u8; 1 << 20])?;
+                f.sync_all()
+            });
+        let _ = std::fs::remove_file(&probe);
+        match written {
+            Err(e) => format!(" ({e})"),
+            Ok(()) => String::new(),
+        }
+    }
+
     /// Removes the `.partial` file of a stream that logged nothing worth keeping.
     pub fn discard(self) {
         let _ = std::fs::remove_file(&self.partial);
@@ -64,7 +86,9 @@ pub fn save(
     let file = NewRrd::reserve(path)?;
     let rec = file.stream(rerun::RecordingStreamBuilder::new("zcoach").recording_id(id))?;
     let logged = log(&rec);
-    let flushed = rec.flush_blocking().context("flushing the rerun stream");
+    let flushed = rec
+        .flush_blocking()
+        .map_err(|e| anyhow::anyhow!("writing {}: {e}{}", path.display(), file.why_not()));
     drop(rec);
     match logged.and(flushed) {
         Ok(()) => file.commit(),

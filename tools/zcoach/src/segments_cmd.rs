@@ -61,8 +61,10 @@ pub struct DiscoveryArgs {
     /// Resampling rate of the laps (Hz; the paper: 1).
     #[arg(long, default_value_t = 1.0)]
     resample: f64,
+    /// Hidden units of the model's LSTMs and layers.
     #[arg(long, default_value_t = 64)]
     hidden: usize,
+    /// Adam's learning rate.
     #[arg(long, default_value_t = 1e-3)]
     learning_rate: f64,
     /// Weight of the language term.
@@ -100,6 +102,7 @@ pub struct DiscoveryArgs {
     /// Poisson rate of segment lengths in steps (default: steps per lap over segments).
     #[arg(long)]
     prior_rate: Option<f64>,
+    /// Most training iterations.
     #[arg(long, default_value_t = 4000)]
     max_iterations: usize,
     /// Stop when the smoothed loss has not improved by 0.5 % for this many iterations.
@@ -138,6 +141,7 @@ pub struct TrainArgs {
     /// Train without the language term even with --feedback (labels unused).
     #[arg(long)]
     no_language: bool,
+    /// Seed of the model's initialisation and sampling.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// The skills file to write.
@@ -174,12 +178,16 @@ pub struct ShowArgs {
 
 #[derive(Args)]
 pub struct ToyArgs {
+    /// Training iterations.
     #[arg(long, default_value_t = 100)]
     iterations: usize,
+    /// Sequences per batch.
     #[arg(long, default_value_t = 512)]
     batch: usize,
+    /// Adam's learning rate.
     #[arg(long, default_value_t = 1e-2)]
     learning_rate: f64,
+    /// Seed of the model's initialisation and sampling.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Worker threads (default: all cores); the result does not depend on it.

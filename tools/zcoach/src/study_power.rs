@@ -47,6 +47,7 @@ pub struct PowerArgs {
     /// Participants simulated at once.
     #[arg(long, default_value_t = 2)]
     pub(crate) jobs: usize,
+    /// How participants are assigned to conditions: the paper's groups, or the study file's lists.
     #[arg(long, value_enum, default_value = "paper")]
     pub(crate) assignment: Assignment,
     /// OpenDRIVE file of the circuit (default: the embedded Z-Park circuit).

@@ -47,6 +47,7 @@ pub struct RunArgs {
     /// The study seed, instead of the study file's.
     #[arg(long)]
     pub(crate) seed: Option<u64>,
+    /// How participants are assigned to conditions: the paper's groups, or the study file's lists.
     #[arg(long, value_enum, default_value = "paper")]
     pub(crate) assignment: Assignment,
     /// OpenDRIVE file of the circuit (default: the embedded Z-Park circuit).

@@ -40,6 +40,26 @@ const MAP_EXPERT_LINE: &str = "live/map/track/expert_line";
 
 pub use zcoach_core::lap_clock::lap_clock;
 
+/// The dashboard's text: lap timer, speed, time to the expert, gear, lap fraction, last lap,
+/// the trial. The recorded gear is an index from 0; a gear lever reads from 1.
+pub fn dashboard_text(
+    s: &SimState,
+    run_time: f64,
+    behind: Option<f64>,
+    last_lap: Option<f64>,
+    trial: &str,
+) -> String {
+    let delta = behind.map_or("–".to_string(), |d| format!("{d:+.2} s"));
+    let last = last_lap.map_or(String::new(), |t| format!(" · last lap {}", lap_clock(t)));
+    format!(
+        "# {}\n\n## {:.0} km/h · {delta} to the expert\n\ngear {} · {:.0} % of the lap{last}\n\n{trial}",
+        lap_clock(run_time),
+        s.speed * 3.6,
+        s.gear + 1,
+        100.0 * s.progress,
+    )
+}
+
 /// A live view being fed.
 pub struct LiveView<'r> {
     rec: &'r RecordingStream,
@@ -165,17 +185,12 @@ impl<'r> LiveView<'r> {
     }
 
     fn dashboard(&self, s: &SimState, run_time: f64, behind: Option<f64>) -> rerun::TextDocument {
-        let delta = behind.map_or("–".to_string(), |d| format!("{d:+.2} s"));
-        let last = self
-            .last_lap
-            .map_or(String::new(), |t| format!(" · last lap {}", lap_clock(t)));
-        rerun::TextDocument::from_markdown(format!(
-            "# {}\n\n## {:.0} km/h · {delta} to the expert\n\ngear {} · {:.0} % of the lap{last}\n\n{}",
-            lap_clock(run_time),
-            s.speed * 3.6,
-            s.gear,
-            100.0 * s.progress,
-            self.trial
+        rerun::TextDocument::from_markdown(dashboard_text(
+            s,
+            run_time,
+            behind,
+            self.last_lap,
+            &self.trial,
         ))
     }
 
@@ -246,5 +261,26 @@ impl<'r> LiveView<'r> {
             )?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 21, item 13: "gear 0" showed at 46-123 km/h (the recorded index, from 0).
+    #[test]
+    fn the_dashboard_counts_gears_from_one() {
+        let s = SimState {
+            gear: 0,
+            speed: 20.0,
+            progress: 0.25,
+            ..bytemuck::Zeroable::zeroed()
+        };
+        let text = dashboard_text(&s, 83.44, Some(1.5), None, "trial 2");
+        assert!(text.contains("gear 1 ·"), "{text}");
+        assert!(text.contains("# 1:23.4") && text.contains("72 km/h · +1.50 s"), "{text}");
+        let top = SimState { gear: 5, ..s };
+        assert!(dashboard_text(&top, 0.0, None, Some(90.0), "").contains("gear 6"));
     }
 }
