@@ -486,7 +486,12 @@ fn stale_resources_of_a_killed_set_are_cleaned_on_the_next_start() {
     let status = again.wait(Duration::from_secs(120)).unwrap();
     let lines = again.lines().join("\n");
     assert!(status.success(), "{lines}");
-    assert!(lines.contains("removed stale resources of"), "{lines}");
+    // Nothing of the session is alive: its domain is reset (the dead nodes' files with it).
+    assert!(
+        lines.contains("left in its iceoryx2 domain")
+            || lines.contains("removed stale resources of"),
+        "{lines}"
+    );
     assert!(Recording::read(&again.recording()).is_ok());
 }
 

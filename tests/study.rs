@@ -410,8 +410,17 @@ fn one_runner_per_study_folder_and_its_sessions_end_with_it() {
         dir.join(format!("P-0{i}-{}.mcap.partial", study_session(&dir, i)))
             .exists()
     };
+    // Killed mid-study, not mid-start: each session is running (a set stopped while its
+    // processes are still opening their topics can leave a topic half made: see the README).
+    let running = |i| {
+        std::fs::read_to_string(
+            dir.join("logs")
+                .join(format!("{}.supervisor.log", study_session(&dir, i))),
+        )
+        .is_ok_and(|t| t.contains(" running ("))
+    };
     let started = std::time::Instant::now();
-    while !(dir.exists() && partial(1) && partial(2)) {
+    while !(dir.exists() && partial(1) && partial(2) && running(1) && running(2)) {
         assert!(started.elapsed().as_secs() < 60, "no session started");
         assert!(
             first.try_wait().unwrap().is_none(),

@@ -8,7 +8,7 @@
 //! | Down | brake +0.25 (and throttle off) |
 //! | Space | both pedals off |
 //! | r | ask to be put back at the start (practice) |
-//! | q, Esc | end the session: a normal stop (the supervisor gets SIGUSR1, stops the set, the file is finalised, exit 0) |
+//! | q, Esc | end the session: a normal stop (the supervisor is told on the input's stdout, stops the set, the file is finalised, exit 0) |
 //! | Ctrl-C | interrupt, as Ctrl-C anywhere (SIGINT to the supervisor, exit 130) |
 //!
 //! The input process reads `/dev/tty` in raw mode with output processing left on (so the
@@ -158,14 +158,16 @@ impl Keyboard {
             }
         }
         if let Some(key) = self.state.quit().filter(|_| !self.quit_sent) {
-            // q asks the supervisor for a normal stop; Ctrl-C (a key in raw mode) is handed on
-            // as the signal it would have been.
-            let signal = if key == Key::Interrupt {
-                nix::sys::signal::Signal::SIGINT
+            // q asks the supervisor for a normal stop (a line on stdout); Ctrl-C (a key in raw
+            // mode) is handed on as the signal it would have been.
+            if key == Key::Interrupt {
+                let _ = nix::sys::signal::kill(
+                    nix::unistd::getppid(),
+                    nix::sys::signal::Signal::SIGINT,
+                );
             } else {
-                nix::sys::signal::Signal::SIGUSR1
-            };
-            let _ = nix::sys::signal::kill(nix::unistd::getppid(), signal);
+                zcoach_runtime::ready::announce_driver_end();
+            }
             self.quit_sent = true;
         }
     }

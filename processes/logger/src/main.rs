@@ -74,7 +74,28 @@ fn run(cli: Cli) -> Result<()> {
     };
     let mut rec =
         recorder::Recorder::create(&cli.output, cli.common.control_period()?, !cli.resume)?;
-    rec.write_start(&cli.common, &cli.input, &cli.clock, &study_text)?;
+    match record(&cli, &mut rec, &study_text) {
+        Ok(end) => {
+            let report = rec.finish()?;
+            zcoach_runtime::elog!("zcoach-logger: {report} (ended by {end:?})");
+            Ok(())
+        }
+        Err(e) => {
+            // A logger that fails before the first tick (its topics cannot be opened, say)
+            // leaves no file the next start would refuse; one with ticks keeps its partial.
+            rec.abandon_if_empty();
+            Err(e)
+        }
+    }
+}
+
+/// Subscribes and writes until the session's end.
+fn record(
+    cli: &Cli,
+    rec: &mut recorder::Recorder,
+    study_text: &str,
+) -> Result<zcoach_runtime::LoopEnd> {
+    rec.write_start(&cli.common, &cli.input, &cli.clock, study_text)?;
     let bus = Bus::with_cleanup(&cli.common.session, "logger", !cli.resume)?;
     let buffer = if cli.resume {
         zcoach_runtime::bus::BUFFER
@@ -131,7 +152,7 @@ fn run(cli: Cli) -> Result<()> {
         Ok(finished)
     };
     let end = run_event_loop(&listeners, None, flush_every, |wake| {
-        let finished = drain_all(&mut rec)?;
+        let finished = drain_all(rec)?;
         let ticks = rec.last_tick().saturating_sub(flushed_through);
         if ticks >= FLUSH_TICKS
             || (ticks > 0 && (wake == Wake::Idle || last_flush.elapsed() >= flush_every))
@@ -143,10 +164,8 @@ fn run(cli: Cli) -> Result<()> {
         Ok(if finished { Flow::Stop } else { Flow::Continue })
     })?;
     // Whatever arrived between the last wake-up and the stop.
-    drain_all(&mut rec)?;
-    let report = rec.finish()?;
-    zcoach_runtime::elog!("zcoach-logger: {report} (ended by {end:?})");
-    Ok(())
+    drain_all(rec)?;
+    Ok(end)
 }
 
 fn main() -> ExitCode {

@@ -428,6 +428,22 @@ fn fault_delay() {
 }
 
 impl Recorder {
+    /// Whether no tick was written.
+    fn is_empty(&self) -> bool {
+        self.channels
+            .get(topics::SIM_STATE)
+            .is_none_or(|c| c.messages == 0)
+    }
+
+    /// After a failure: the file goes if no tick reached it (see [`Self::discard_empty`]),
+    /// otherwise it stays as the `.partial` to recover.
+    pub fn abandon_if_empty(mut self) {
+        if self.is_empty() {
+            std::mem::forget(self.writer.take());
+            let _ = std::fs::remove_file(&self.partial);
+        }
+    }
+
     /// A session that never ran its first tick (a missing game pad, a bad mapping, a ready
     /// timeout) has nothing to analyse: its file (this logger's own, never published) goes,
     /// so the same command can be run again once the cause is fixed.
@@ -577,14 +593,17 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
     }
 
+    /// Issue 21, item 6: a session that never ran its first tick leaves no file (it used to
+    /// leave an empty "complete" one that the same command then refused to write over).
     #[test]
-    fn a_session_that_never_ran_still_ends_in_a_whole_file() {
+    fn a_session_that_never_ran_leaves_no_file() {
         let dir = scratch("empty");
         let out = dir.join("empty.mcap");
         let rec = Recorder::create(&out, 0.05, true).unwrap();
-        rec.finish()
-            .expect("nothing to put in order, nothing derived");
-        assert!(out.is_file() && !dir.join("empty.mcap.partial").exists());
+        let said = rec.finish().expect("an empty session ends cleanly");
+        assert!(said.contains("no recording kept"), "{said}");
+        assert!(!out.exists() && !dir.join("empty.mcap.partial").exists());
+        Recorder::create(&out, 0.05, true).expect("the same file can be made again");
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -41,6 +41,58 @@ pub fn domain_prefix(session: &str) -> String {
     format!("zc{hash:016x}_")
 }
 
+/// The session's domain with every file of its prefix removed, when none of its processes
+/// is alive: what a set stopped while its processes were still opening their topics leaves
+/// behind (a topic half made, `HangsInCreation` for every later opener, which no dead-node
+/// clean-up removes) goes with it. The caller holds the session's lock, so nothing else of the
+/// session can be starting; other sessions' files have other prefixes. Returns the files
+/// removed, or `None` when a process of the session is alive (nothing is touched).
+pub fn reset_idle_domain(session: &str) -> Result<Option<usize>> {
+    crate::session::check_name(session)?;
+    let prefix = domain_prefix(session);
+    let mut config = Config::global_config().clone();
+    config.global.prefix = FileName::new(prefix.as_bytes())
+        .map_err(|e| anyhow::anyhow!("iceoryx2 file prefix for session {session}: {e:?}"))?;
+    let mut alive = 0;
+    Node::<Ipc>::list(&config, |state| {
+        if matches!(state, NodeState::Alive(_)) {
+            alive += 1;
+        }
+        CallbackProgression::Continue
+    })
+    .map_err(|e| anyhow::anyhow!("cannot list the nodes of session {session}: {e:?}"))?;
+    if alive > 0 {
+        return Ok(None);
+    }
+    let root = std::path::PathBuf::from(config.global.root_path().to_string());
+    let mut removed = 0;
+    for dir in [root.as_path(), std::path::Path::new("/dev/shm")] {
+        removed += remove_prefixed(dir, &prefix, 2);
+    }
+    Ok(Some(removed))
+}
+
+/// Removes the files under `dir` (to `depth` levels) whose names start with `prefix`.
+fn remove_prefixed(dir: &std::path::Path, prefix: &str, depth: u32) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut removed = 0;
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
+        if is_dir && depth > 0 {
+            removed += remove_prefixed(&path, prefix, depth - 1);
+        } else if !is_dir
+            && entry.file_name().to_string_lossy().starts_with(prefix)
+            && std::fs::remove_file(&path).is_ok()
+        {
+            removed += 1;
+        }
+    }
+    removed
+}
+
 /// One process's handle on a session's topics.
 pub struct Bus {
     node: Node<Ipc>,

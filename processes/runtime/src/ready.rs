@@ -58,6 +58,18 @@ pub fn finish_budget(bytes: u64) -> std::time::Duration {
     std::time::Duration::from_secs(10 + bytes / 2_000_000)
 }
 
+/// The input process's word that the driver ended the session (the keyboard's `q`): the
+/// supervisor stops the set as a normal end. A line on stdout, not a signal: iceoryx2's own
+/// signal handling takes every catchable signal, SIGUSR1 included.
+pub const DRIVER_END: &str = "DRIVER-END";
+
+/// Prints [`DRIVER_END`] on stdout.
+pub fn announce_driver_end() {
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{DRIVER_END}");
+    let _ = out.flush();
+}
+
 /// `eprintln!` that cannot panic: a process's stderr is its log file, which may be on a disk
 /// that is full, and a failed log line must not turn an error being reported into a panic.
 #[macro_export]

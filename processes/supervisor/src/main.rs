@@ -96,30 +96,13 @@ pub struct Cli {
 enum Outcome {
     Complete,
     Interrupted(&'static str),
-    /// The driver ended it (`q` at the keyboard: SIGUSR1 from the input process).
+    /// The driver ended it (`q` at the keyboard: the input process's `DRIVER_END` line).
     EndedByDriver,
     Failed(String),
 }
 
-/// Set by SIGUSR1: the driver asked for a normal end.
+/// The input process said the driver ended the session (`DRIVER_END` on its stdout).
 static DRIVER_ENDED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
-
-extern "C" fn on_driver_end(_: nix::libc::c_int) {
-    DRIVER_ENDED.store(true, std::sync::atomic::Ordering::Relaxed);
-}
-
-/// SIGUSR1 ends the session as a normal stop (the keyboard's `q`).
-fn listen_for_driver_end() -> Result<()> {
-    use nix::sys::signal::{SaFlags, SigAction, SigHandler, SigSet, sigaction};
-    let action = SigAction::new(
-        SigHandler::Handler(on_driver_end),
-        SaFlags::SA_RESTART,
-        SigSet::empty(),
-    );
-    // SAFETY: the handler only stores to an atomic.
-    unsafe { sigaction(Signal::SIGUSR1, &action) }.context("cannot handle SIGUSR1")?;
-    Ok(())
-}
 
 struct Supervisor {
     procs: Vec<Proc>,
@@ -194,6 +177,10 @@ impl Supervisor {
                 self.proc_mut(line.process).ready = true;
             } else if let Some(e) = fatal_text(&line.text) {
                 self.proc_mut(line.process).fatal = Some(e.to_string());
+            } else if line.process == ProcessCode::Input
+                && line.text == zcoach_runtime::ready::DRIVER_END
+            {
+                DRIVER_ENDED.store(true, std::sync::atomic::Ordering::Relaxed);
             }
         }
     }
@@ -504,8 +491,6 @@ fn say(bar: &ProgressBar, line: String) {
 }
 
 fn run(cli: Cli) -> Result<ExitCode> {
-    // Before any child could send it (its default action would end this process).
-    listen_for_driver_end()?;
     // Everything that can be checked is checked before anything starts.
     zcoach_runtime::session::check_name(&cli.common.session)?;
     cli.common.study()?;
@@ -574,6 +559,16 @@ fn run(cli: Cli) -> Result<ExitCode> {
     std::fs::create_dir_all(&log_dir)
         .with_context(|| format!("cannot create {}", log_dir.display()))?;
 
+    // Nothing of this session runs (the lock is ours): what an interrupted start left in its
+    // domain goes, so that a half-made topic cannot fail this start.
+    if let Some(n) = zcoach_runtime::bus::reset_idle_domain(&cli.common.session)?
+        && n > 0
+    {
+        zcoach_runtime::elog!(
+            "zcoach-supervisor: removed {n} files an earlier run of this session left in its \
+             iceoryx2 domain"
+        );
+    }
     // Joined without iceoryx2's clean-up on creation, so that the clean-up of what a killed
     // set of this session left is the one here, and reported.
     let bus = Bus::with_cleanup(&cli.common.session, "supervisor", false)?;

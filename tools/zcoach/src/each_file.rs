@@ -106,6 +106,9 @@ mod tests {
         let e = anyhow::Error::new(io)
             .context("External: No space left on device")
             .context("writing x.parquet");
-        assert_eq!(one_line(&e), "writing x.parquet: External: No space left on device");
+        assert_eq!(
+            one_line(&e),
+            "writing x.parquet: External: No space left on device"
+        );
     }
 }

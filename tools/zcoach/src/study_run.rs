@@ -377,7 +377,12 @@ fn participant(args: &RunArgs, supervisor: &Path, prefix: &str, i: usize, study:
         return Done::Failed(format!("cannot create {}: {e}", logs.display()));
     }
     let log_path = logs.join(format!("{session}.supervisor.log"));
-    let log = match std::fs::File::create(&log_path) {
+    // Appended to: an interrupted earlier run's log is kept above this one's.
+    let log = match std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&log_path)
+    {
         Ok(f) => f,
         Err(e) => return Done::Failed(format!("cannot create {}: {e}", log_path.display())),
     };
@@ -430,12 +435,22 @@ fn last_words(log: &Path) -> String {
         f.read_to_end(&mut bytes)?;
         Ok(String::from_utf8_lossy(&bytes).into_owned())
     })();
+    // The last error line (the summary that follows it says less), else the last line.
     tail.ok()
         .and_then(|t| {
-            t.lines()
+            let lines: Vec<&str> = t
+                .lines()
                 .map(|l| l.trim_matches(|c: char| c.is_whitespace() || c == '\0'))
-                .rfind(|l| !l.is_empty())
-                .map(str::to_string)
+                .filter(|l| !l.is_empty())
+                .collect();
+            let error = lines.iter().rposition(|l| l.contains("error:"));
+            // An error line ending in ':' goes on with its cause on the next line.
+            error
+                .map(|i| {
+                    let more = usize::from(lines[i].ends_with(':'));
+                    lines[i..=(i + more).min(lines.len() - 1)].join(" ")
+                })
+                .or_else(|| lines.last().map(|l| l.to_string()))
         })
         .unwrap_or_else(|| "it said nothing".into())
 }

@@ -279,7 +279,10 @@ mod tests {
         };
         let text = dashboard_text(&s, 83.44, Some(1.5), None, "trial 2");
         assert!(text.contains("gear 1 ·"), "{text}");
-        assert!(text.contains("# 1:23.4") && text.contains("72 km/h · +1.50 s"), "{text}");
+        assert!(
+            text.contains("# 1:23.4") && text.contains("72 km/h · +1.50 s"),
+            "{text}"
+        );
         let top = SimState { gear: 5, ..s };
         assert!(dashboard_text(&top, 0.0, None, Some(90.0), "").contains("gear 6"));
     }
