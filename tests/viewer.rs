@@ -67,13 +67,22 @@ fn view_files_get_every_tick_and_the_session_is_the_same_as_without_them() {
     let written = std::fs::read(&rrd).unwrap();
     assert!(written.len() > 100_000, "{} bytes", written.len());
     assert!(std::fs::metadata(&experimenter).unwrap().len() > 100_000);
-    // A second session asked to write the same file: the viewer refuses, the file stays, the
-    // session runs without it.
+    // A second session asked to write the same file is refused before it starts (issue 21,
+    // item 9: a view that can never work), and the file stays as it was.
     let again = unique_session("again");
-    let (up, _) = run(&dir, &again, &["--view", rrd.to_str().unwrap()]);
+    let study = study_file(&dir);
+    let mut up = Up::start(
+        &dir,
+        &again,
+        "P-03",
+        &["--study", study.to_str().unwrap(), "--view", rrd.to_str().unwrap()],
+    )
+    .unwrap();
+    let status = up.wait(Duration::from_secs(60)).unwrap();
     let lines = up.lines().join("\n");
-    assert!(lines.contains("goes on without it"), "{lines}");
-    assert!(lines.contains("refusing to overwrite"), "{lines}");
+    assert_eq!(status.code(), Some(1), "{lines}");
+    assert!(lines.contains("--view") && lines.contains("exists already"), "{lines}");
+    assert!(!up.recording().exists() && !up.partial().exists(), "{lines}");
     assert_eq!(std::fs::read(&rrd).unwrap(), written);
 }
 
