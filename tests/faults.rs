@@ -245,27 +245,29 @@ fn ordering(output: &std::path::Path) -> std::path::PathBuf {
 /// given the time its size needs. The delay stands for the large file.
 #[test]
 fn a_stop_gives_the_logger_the_time_its_rewrite_needs() {
-    let env = [("ZCOACH_FAULT_FINISH_DELAY_MS", "7000")];
-    let (mut up, _dir) = start_long_with_env("slow-finish", &env);
-    kill(Pid::from_raw(up.child.id() as i32), Signal::SIGTERM).unwrap();
-    let status = up.wait(Duration::from_secs(60)).unwrap();
-    assert_eq!(status.code(), Some(130), "{}", up.lines().join("\n"));
-    let said = up.lines().join("\n");
+    let (up, said) = stopped_with_a_slow_rewrite("slow-finish", "7000");
     assert!(said.contains("in canonical order: waiting up to"), "{said}");
     assert!(!said.contains("killing it"), "{said}");
     finished_alone(&up);
+}
+
+/// A long session stopped with SIGTERM, its logger's rewrite delayed by `delay_ms`: exit 130;
+/// the session and what the supervisor said.
+fn stopped_with_a_slow_rewrite(tag: &str, delay_ms: &str) -> (Up, String) {
+    let env = [("ZCOACH_FAULT_FINISH_DELAY_MS", delay_ms)];
+    let (mut up, _dir) = start_long_with_env(tag, &env);
+    kill(Pid::from_raw(up.child.id() as i32), Signal::SIGTERM).unwrap();
+    let status = up.wait(Duration::from_secs(60)).unwrap();
+    let said = up.lines().join("\n");
+    assert_eq!(status.code(), Some(130), "{said}");
+    (up, said)
 }
 
 /// Issue 21, item 3: a rewrite that does not finish in its time is killed, and the finished
 /// `.partial` becomes the recording as it is: the next start is not refused over it.
 #[test]
 fn a_rewrite_that_cannot_finish_publishes_the_finished_recording_as_written() {
-    let env = [("ZCOACH_FAULT_FINISH_DELAY_MS", "600000")];
-    let (mut up, _dir) = start_long_with_env("stuck-finish", &env);
-    kill(Pid::from_raw(up.child.id() as i32), Signal::SIGTERM).unwrap();
-    let status = up.wait(Duration::from_secs(60)).unwrap();
-    assert_eq!(status.code(), Some(130), "{}", up.lines().join("\n"));
-    let said = up.lines().join("\n");
+    let (up, said) = stopped_with_a_slow_rewrite("stuck-finish", "600000");
     assert!(said.contains("published as written"), "{said}");
     let rec = finished_alone(&up);
     let (first, last) = contiguous(rec.states.iter().map(|s| s.tick)).unwrap();

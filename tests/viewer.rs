@@ -75,14 +75,25 @@ fn view_files_get_every_tick_and_the_session_is_the_same_as_without_them() {
         &dir,
         &again,
         "P-03",
-        &["--study", study.to_str().unwrap(), "--view", rrd.to_str().unwrap()],
+        &[
+            "--study",
+            study.to_str().unwrap(),
+            "--view",
+            rrd.to_str().unwrap(),
+        ],
     )
     .unwrap();
     let status = up.wait(Duration::from_secs(60)).unwrap();
     let lines = up.lines().join("\n");
     assert_eq!(status.code(), Some(1), "{lines}");
-    assert!(lines.contains("--view") && lines.contains("exists already"), "{lines}");
-    assert!(!up.recording().exists() && !up.partial().exists(), "{lines}");
+    assert!(
+        lines.contains("--view") && lines.contains("exists already"),
+        "{lines}"
+    );
+    assert!(
+        !up.recording().exists() && !up.partial().exists(),
+        "{lines}"
+    );
     assert_eq!(std::fs::read(&rrd).unwrap(), written);
 }
 
