@@ -1,4 +1,4 @@
-//! `zcoach demo`: the paper's question asked of the product in a few minutes on a fresh
+//! `zcoach demo`: the paper's question asked of the product in under a minute on a fresh
 //! checkout: a small study of simulated participants through the whole protocol (the process
 //! set, one session each, two at a time), then its report (Table II beside the paper's, the
 //! coach's skill against the students' truth) and the first participant's hidden profile.

@@ -90,7 +90,8 @@ enum Command {
         #[command(subcommand)]
         command: student_cmd::StudentCommand,
     },
-    /// A small simulated study end to end with its report, in a few minutes.
+    /// A small simulated study end to end with its report (8 participants: under a minute
+    /// after the build on a 2-core machine; the README has the measured time).
     Demo(demo_cmd::DemoArgs),
     /// Study-level results (Table II) from many recordings.
     Study {
