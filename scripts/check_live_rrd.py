@@ -128,6 +128,8 @@ def time_panel_of(reader):
             continue
         batch = chunk.to_record_batch()
         for name in batch.schema.names:
+            if not name.endswith((":timeline", ":play_state")):
+                continue
             values = [v for v in batch.column(name).to_pylist() if v is not None]
             values = [v[0] if isinstance(v, list) and v else v for v in values]
             if name.endswith(":timeline") and values:
