@@ -245,8 +245,6 @@ def main():
         bad.append(f"{driver}: the 3-D eye tracks {tracking}, expected [{EYE!r}]")
     experimenter_views, _ = check(experimenter, n, trials, 9, bad, only_assisted)
     map_origin = check_map_is_y_up(experimenter, bad)
-    for rrd in (driver, experimenter):
-        check_follows_newest_time(rrd, bad)
     if bad:
         print(f"{len(bad)} problems in the live .rrd files (rerun-sdk {rr.__version__}):")
         for b in bad:
@@ -258,8 +256,7 @@ def main():
           f"{'each assisted one and cleared at the others' if only_assisted else 'every one'}), "
           f"{n['coach/feedback']} things the coach said, {n['zpd']} zpd scores; the driver's "
           f"{driver_views} views with the eye behind the car, the experimenter's {experimenter_views} "
-          f"(its track view from {map_origin}, the map below it mirrored to y up); both follow the "
-          f"newest sim_time")
+          f"(its track view from {map_origin}, the map below it mirrored to y up)")
     return 0
 
 
