@@ -117,37 +117,6 @@ def mirror_y_entities(reader):
     return out
 
 
-def time_panel_of(reader):
-    """(timeline, play state) the first blueprint's time panel asks for."""
-    timeline = play = None
-    blueprints = reader.blueprints()
-    if not blueprints:
-        return timeline, play
-    for chunk in reader.store(store=blueprints[0]).stream():
-        if chunk.entity_path != "/time_panel":
-            continue
-        batch = chunk.to_record_batch()
-        for name in batch.schema.names:
-            if not name.endswith((":timeline", ":play_state")):
-                continue
-            values = [v for v in batch.column(name).to_pylist() if v is not None]
-            values = [v[0] if isinstance(v, list) and v else v for v in values]
-            if name.endswith(":timeline") and values:
-                timeline = values[-1]
-            if name.endswith(":play_state") and values:
-                play = values[-1]
-    return timeline, play
-
-
-def check_follows_newest_time(rrd, bad):
-    """The view follows the newest sim_time (a spawned viewer sat paused at +0 s: issue 21,
-    item 11). PlayState: Paused 1, Playing 2, Following 3."""
-    timeline, play = time_panel_of(rrx.RrdReader(rrd))
-    if timeline != "sim_time" or play not in (3, "Following"):
-        bad.append(f"{rrd}: the time panel is on {timeline!r} with play state {play!r}, "
-                   "expected sim_time, following")
-
-
 def check_map_is_y_up(rrd, bad):
     """The track view draws y up: a y-mirror lies strictly between its origin and the map's
     entities (a view ignores its own origin's transform: issue 21, item 10)."""
