@@ -182,3 +182,65 @@ fn a_circuit_is_identified_by_its_name_or_file_and_its_length() {
     };
     assert!(!shorter.matches(&zpark) && zpark.matches(&zpark));
 }
+
+/// The lane centre's own curvature at each sample (the track's curvature column is the
+/// reference line's; the lane centre, 5 m to one side, turns tighter on the inside), from the
+/// heading change over each chord.
+fn lane_centre_curvature(track: &Track) -> Vec<f64> {
+    let c = track.centre();
+    let (s, p) = (c.stations(), c.points());
+    let n = p.len();
+    (0..n)
+        .map(|i| {
+            let j = (i + 1) % n;
+            let h = |k: usize| track.pose_at(s[k]).heading;
+            let dh = zcoach_core::geom::wrap_angle(h(j) - h(i));
+            dh / (p[j] - p[i]).norm()
+        })
+        .collect()
+}
+
+/// Issue 21 item 9: 20 m off Thunderhill (a car on the grass) the station moved 1.0-1.4 m while
+/// the car moved 0.3 m. Inside a corner of radius R a point d off the centre moves the station
+/// R / (R - |d|) times as fast as itself (3.3 at R = 29 m, d = 20 m), which is what was seen;
+/// what must hold is that wherever the offset curve does not fold, (s, d) names one point and the
+/// hinted projection finds it exactly, walking along the trajectory as the car does. Where the
+/// offset curve folds (a corner tighter than the offset) a point is as near the entry as the exit
+/// and no projection onto a centre line can be continuous; those points are not checked.
+#[test]
+fn projection_stays_exact_twenty_metres_off_thunderhill() {
+    let track = common::thunderhill();
+    let k = lane_centre_curvature(&track);
+    let c = track.centre();
+    for d in [-20.0, -12.0, 12.0, 20.0] {
+        let mut hint = None;
+        let mut worst: f64 = 0.0;
+        let mut at = 0.0;
+        let mut checked = 0;
+        let mut s: f64 = 0.0;
+        while s < track.length() {
+            let i = c.locate(s).i;
+            let fold = (0..161)
+                .map(|o| k[(i + k.len() + o - 80) % k.len()] * d)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let p = track.point_at(s, d);
+            let proj = track.project(p, hint);
+            hint = Some(proj.segment);
+            // Only where the offset curve is far from folding (k d < 0.8 everywhere near).
+            if fold < 0.8 {
+                checked += 1;
+                let ds = c.forward_distance(s, proj.s);
+                let err = ds.min(track.length() - ds).max((proj.d - d).abs());
+                if err > worst {
+                    (worst, at) = (err, s);
+                }
+            }
+            s += 0.3;
+        }
+        assert!(checked > 10000, "d {d}: only {checked} points checked");
+        assert!(
+            worst < 1e-6,
+            "d {d}: worst round-trip error {worst} m at s {at}"
+        );
+    }
+}
