@@ -10,7 +10,8 @@ the coach sent them, the expert's line (2-D and 3-D) drawn at the start of every
 (`--expert-line always`, the default and the paper's) or of every assisted trial and cleared
 at the others' (`assisted`). The driver's blueprint: six views, the 3-D eye following the
 camera behind the car (EyeControls3D's tracking entity); the experimenter's: nine views, the
-track view drawing y up (a y-mirror between its origin and the map). Exits non-zero on any
+track view drawing y up (a y-mirror between its origin and the map); the driver's coach panel
+starting with the newest line of the coach's log. Exits non-zero on any
 difference.
 
 usage: check_live_rrd.py DRIVER.rrd EXPERIMENTER.rrd SESSION.mcap [always|assisted]
@@ -149,6 +150,36 @@ def line_per_trial(reader, entity, strips):
     return out
 
 
+def last_text(reader, entity, column):
+    """The text `entity` shows at the recording's end: its row of the latest time."""
+    rows = []
+    for chunk in reader.stream():
+        if chunk.entity_path != entity:
+            continue
+        batch = chunk.to_record_batch()
+        if column not in batch.schema.names:
+            continue
+        times = batch.column("sim_time").cast("int64").to_pylist()
+        for k, (t, v) in enumerate(zip(times, batch.column(column).to_pylist())):
+            if v is not None:
+                rows.append((t, k, v[0] if isinstance(v, list) else v))
+    return max(rows)[2] if rows else None
+
+
+def check_newest_coach_line_on_top(rrd, bad):
+    """The driver's coach panel starts with the newest line of the coach's log (a log view
+    scrolled it off its panel: issue 21, item 13)."""
+    reader = rrx.RrdReader(rrd)
+    newest = last_text(reader, "/live/coach", "TextLog:text")
+    panel = last_text(reader, "/live/coach_words", "TextDocument:text")
+    if newest is None or panel is None or not panel.startswith(f"## {newest}\n"):
+        bad.append(f"{rrd}: the coach panel does not start with the newest line {newest!r}: "
+                   f"{panel!r}")
+    if view_origins(reader).get("Coach") != "/live/coach_words":
+        bad.append(f"{rrd}: the driver's Coach view is not the panel /live/coach_words")
+    return newest
+
+
 def check(rrd, n, trials, want_views, bad, only_assisted):
     states, feedback = n["sim/state"], n["coach/feedback"]
     shown = {t: (a or not only_assisted) for t, (_, a) in trials.items()}
@@ -177,6 +208,7 @@ def check(rrd, n, trials, want_views, bad, only_assisted):
     expect("/live/series/speed", states + 1, "Scalars")
     expect("/live/dashboard", states, "TextDocument")
     expect("/live/coach", len(trials) + feedback, "TextLog")
+    expect("/live/coach_words", len(trials) + feedback, "TextDocument")
     # A trial's start is told once, from its command.
     expect("/live/events", len(trials) + n["decisions"] + feedback + n["sim events"]
            + n["system/event"], "TextLog")
@@ -191,7 +223,7 @@ def check(rrd, n, trials, want_views, bad, only_assisted):
         got = line_per_trial(reader, entity, strips)
         if got != want:
             bad.append(f"{rrd}: {entity} per trial start (ns: drawn) {got}, expected {want}")
-    for mesh in ["lane", "verges"]:
+    for mesh in ["lane", "verges", "embankments"]:
         expect(f"/live/world/road/{mesh}", 1, "Mesh3D")
     views, tracking = blueprint_of(reader)
     if len(views) != want_views:
@@ -214,6 +246,7 @@ def main():
         bad.append(f"{driver}: the 3-D eye tracks {tracking}, expected [{EYE!r}]")
     experimenter_views, _ = check(experimenter, n, trials, 9, bad, only_assisted)
     map_origin = check_map_is_y_up(experimenter, bad)
+    newest = check_newest_coach_line_on_top(driver, bad)
     if bad:
         print(f"{len(bad)} problems in the live .rrd files (rerun-sdk {rr.__version__}):")
         for b in bad:
@@ -225,7 +258,8 @@ def main():
           f"{'each assisted one and cleared at the others' if only_assisted else 'every one'}), "
           f"{n['coach/feedback']} things the coach said, {n['zpd']} zpd scores; the driver's "
           f"{driver_views} views with the eye behind the car, the experimenter's {experimenter_views} "
-          f"(its track view from {map_origin}, the map below it mirrored to y up)")
+          f"(its track view from {map_origin}, the map below it mirrored to y up); the driver's "
+          f"coach panel ends with the newest line on top ({newest!r})")
     return 0
 
 

@@ -1,5 +1,10 @@
 //! The road surface as triangles, for a 3-D view: the driving lane and its paved verges as
-//! two meshes that follow the track's elevation. Pure geometry; the viewer only copies it.
+//! two meshes that follow the track's elevation, and the grass embankments that join them to
+//! the flat ground under the circuit. Pure geometry; the viewer only copies it.
+//!
+//! Without the embankments a hilly circuit's road hangs in the air over a ground laid at its
+//! lowest point: the driver saw the verges and edges of the far side of Z-Park as floating
+//! pink and red segments (issue 21, item 13).
 //!
 //! Each mesh is a strip of quads between cross-sections taken every `step` metres along the
 //! loop (the last one joins the first, so the surface is closed); a cross-section's points lie
@@ -62,22 +67,35 @@ impl Mesh {
     }
 }
 
-/// The lane and the verges of a circuit.
+/// How far the grass embankment reaches beyond each verge (m, in plan).
+pub const EMBANKMENT_WIDTH: f64 = 30.0;
+
+/// The lane, the verges and the embankments of a circuit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoadSurface {
     pub lane: Mesh,
     pub verges: Mesh,
+    /// From each verge's outer edge (at the road's elevation) down to the ground's elevation
+    /// `EMBANKMENT_WIDTH` further out.
+    pub embankments: Mesh,
+    /// The ground's elevation: just under the circuit's lowest point.
+    pub ground: f64,
 }
 
 impl RoadSurface {
     /// Cross-sections every `step` metres (at least 3 of them).
     pub fn new(track: &Track, step: f64) -> Self {
         let n = ((track.length() / step.max(0.1)).ceil() as usize).max(3);
+        let station = |i: usize| track.length() * i as f64 / n as f64;
+        let ground = (0..n)
+            .map(|i| track.elevation_at(station(i)))
+            .fold(f64::INFINITY, f64::min)
+            - 0.05;
         // Per section, from left to right: outer left verge, left edge, right edge, outer
         // right verge.
         let sections: Vec<Vec<[f64; 3]>> = (0..n)
             .map(|i| {
-                let s = track.length() * i as f64 / n as f64;
+                let s = station(i);
                 let w = track.half_width_at(s);
                 let (vl, vr) = track.verges_at(s);
                 let z = track.elevation_at(s);
@@ -89,9 +107,32 @@ impl RoadSurface {
                     .to_vec()
             })
             .collect();
+        // Per section: the left embankment's foot, the outer left verge, the outer right
+        // verge, the right embankment's foot.
+        let banks: Vec<Vec<[f64; 3]>> = sections
+            .iter()
+            .enumerate()
+            .map(|(i, section)| {
+                let s = station(i);
+                let w = track.half_width_at(s);
+                let (vl, vr) = track.verges_at(s);
+                let foot = |d: f64| {
+                    let p = track.point_at(s, d);
+                    [p.x, p.y, ground]
+                };
+                vec![
+                    foot(w + vl + EMBANKMENT_WIDTH),
+                    section[0],
+                    section[3],
+                    foot(-w - vr - EMBANKMENT_WIDTH),
+                ]
+            })
+            .collect();
         RoadSurface {
             lane: Mesh::strip(&sections, |k| k != 1),
             verges: Mesh::strip(&sections, |k| k == 1),
+            embankments: Mesh::strip(&banks, |k| k == 1),
+            ground,
         }
     }
 }
@@ -169,5 +210,49 @@ mod tests {
         assert!((lo - summary.elevation_min_m).abs() < 0.5, "{lo}");
         assert!((hi - summary.elevation_max_m).abs() < 0.5, "{hi}");
         assert!(hi - lo > 1.0, "Z-Park is hilly: {lo}..{hi} m");
+    }
+
+    #[test]
+    fn embankments_join_every_verge_to_the_ground() {
+        // Issue 21 item 13: the road of a hilly circuit floated over a ground at its lowest
+        // point. Every verge's outer edge is the top of an embankment whose foot is on the
+        // ground, so no part of the road is over empty space at its edge.
+        let track = Track::default_circuit();
+        let surface = RoadSurface::new(&track, 2.0);
+        let n = surface.verges.vertices.len() / 4;
+        let banks = &surface.embankments;
+        assert_eq!(banks.vertices.len(), 4 * n);
+        assert_eq!(banks.triangles.len(), 4 * n, "two quads per section");
+        let summary = track.summary();
+        assert!(surface.ground < summary.elevation_min_m);
+        for i in 0..n {
+            let (verge, bank) = (
+                &surface.verges.vertices[4 * i..4 * i + 4],
+                &banks.vertices[4 * i..4 * i + 4],
+            );
+            assert_eq!(
+                bank[1], verge[0],
+                "section {i}: left top is the verge's edge"
+            );
+            assert_eq!(
+                bank[2], verge[3],
+                "section {i}: right top is the verge's edge"
+            );
+            for (foot, top) in [(bank[0], bank[1]), (bank[3], bank[2])] {
+                assert_eq!(foot[2], surface.ground);
+                let plan = (foot[0] - top[0]).hypot(foot[1] - top[1]);
+                assert!(
+                    (plan - EMBANKMENT_WIDTH).abs() < 1e-6,
+                    "section {i}: {plan} m"
+                );
+            }
+        }
+        // Z-Park's high ground is 6 m over its low ground: the embankments there are slopes.
+        let highest = banks.vertices.iter().map(|v| v[2]).fold(f64::MIN, f64::max);
+        assert!(
+            highest - surface.ground > 5.0,
+            "{highest} over {}",
+            surface.ground
+        );
     }
 }

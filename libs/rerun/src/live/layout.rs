@@ -98,8 +98,9 @@ fn send_driver(rec: &RecordingStream) -> Result<()> {
         TextDocumentView::new(DRIVER_VIEWS[1])
             .with_origin("/live/dashboard")
             .into(),
-        TextLogView::new(DRIVER_VIEWS[2])
-            .with_origin("/live/coach")
+        // The newest line on top (a log view scrolled it off its panel: issue 21, item 13).
+        TextDocumentView::new(DRIVER_VIEWS[2])
+            .with_origin("/live/coach_words")
             .into(),
     ])
     .with_column_shares([0.4, 0.6]);

@@ -2,8 +2,9 @@
 //! `live/`: the driver's 3-D scene (`live/world`, see [`world`]), the track from above with the
 //! car, the trial's path so far and the expert's line (every trial, or assisted ones only:
 //! the viewer's `--expert-line`) (`live/map`, mirrored to y up like the offline views'); the dashboard (`live/dashboard`: lap timer,
-//! speed, time to the expert at the same point of the lap), the coach's words
-//! (`live/coach`), the trial being driven (`live/trial`), the event log (`live/events`),
+//! speed, time to the expert at the same point of the lap), the coach's words (`live/coach`
+//! as a log, and `live/coach_words`, the newest line on top, for the driver: a log view
+//! scrolled the newest line off its panel), the trial being driven (`live/trial`), the event log (`live/events`),
 //! the zpd scores (`live/zpd`) and the time series (`live/series`). A recording holds all of
 //! it; its [`Layout`] picks what is on screen.
 
@@ -60,6 +61,24 @@ pub fn dashboard_text(
     )
 }
 
+/// How many of the coach's lines the driver's panel keeps (the newest first).
+pub const COACH_LINES: usize = 3;
+
+/// The driver's coach panel: the newest line as a heading, the ones before it under it, each
+/// with the session time it was said at, so that the newest is always the first thing on the
+/// panel however many came before.
+pub fn coach_words(recent: &[(f64, String)]) -> String {
+    let mut out = String::new();
+    for (k, (t, text)) in recent.iter().rev().enumerate() {
+        if k == 0 {
+            out += &format!("## {text}\n\n");
+        } else {
+            out += &format!("{} · {text}\n\n", lap_clock(*t));
+        }
+    }
+    out.trim_end().to_string()
+}
+
 /// A live view being fed.
 pub struct LiveView<'r> {
     rec: &'r RecordingStream,
@@ -74,6 +93,8 @@ pub struct LiveView<'r> {
     path: Vec<[f32; 2]>,
     since_drawn: u64,
     last_lap: Option<f64>,
+    /// The coach's last lines (session time, text), oldest first.
+    said: Vec<(f64, String)>,
 }
 
 impl<'r> LiveView<'r> {
@@ -116,6 +137,7 @@ impl<'r> LiveView<'r> {
             path: Vec::new(),
             since_drawn: 0,
             last_lap: None,
+            said: Vec::new(),
         })
     }
 
@@ -232,10 +254,20 @@ impl<'r> LiveView<'r> {
         self.coach(c.tick, label)
     }
 
-    /// A line of the coach's log (what it said, a trial's start) at `tick`.
-    pub fn coach(&self, tick: u64, text: &str) -> Result<()> {
+    /// A line of the coach's log (what it said, a trial's start) at `tick`, and the driver's
+    /// panel with it on top.
+    pub fn coach(&mut self, tick: u64, text: &str) -> Result<()> {
         self.at(tick);
         self.rec.log("live/coach", &rerun::TextLog::new(text))?;
+        if self.said.len() == COACH_LINES {
+            self.said.remove(0);
+        }
+        self.said
+            .push((tick as f64 * self.period, text.to_string()));
+        self.rec.log(
+            "live/coach_words",
+            &rerun::TextDocument::from_markdown(coach_words(&self.said)),
+        )?;
         Ok(())
     }
 
@@ -267,6 +299,25 @@ impl<'r> LiveView<'r> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 21, item 13: the driver's coach panel scrolled the newest line off; the panel now
+    /// starts with it.
+    #[test]
+    fn the_coach_panel_starts_with_the_newest_line() {
+        let said = vec![
+            (12.0, "trial 2".to_string()),
+            (30.5, "brake later".to_string()),
+            (61.0, "smoother hands".to_string()),
+        ];
+        let text = coach_words(&said);
+        assert!(text.starts_with("## smoother hands\n"), "{text}");
+        let (a, b) = (
+            text.find("0:30.5 · brake later"),
+            text.find("0:12.0 · trial 2"),
+        );
+        assert!(a.is_some() && b.is_some() && a < b, "{text}");
+        assert_eq!(coach_words(&[]), "");
+    }
 
     /// Issue 21, item 13: "gear 0" showed at 46-123 km/h (the recorded index, from 0).
     #[test]

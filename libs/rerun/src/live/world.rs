@@ -1,5 +1,6 @@
 //! The driver's 3-D scene under `live/world` (z up, the track's own x and y, the OpenDRIVE
-//! elevation as z): the lane and its paved verges as meshes, the grass under them, the lane
+//! elevation as z): the lane and its paved verges as meshes, grass embankments from them down
+//! to the flat grass under the circuit, the lane
 //! edges, the expert's line (when the trial shows it), the car as a box moved every tick, and a
 //! camera fixed behind and above the car that the driver's view looks through.
 
@@ -84,13 +85,8 @@ impl World {
         rec.log_static("live/world/road/verges", &mesh(&surface.verges, VERGE))?;
         let [x0, y0, x1, y1] = scenery.bounds().map(|v| v as f32);
         let margin = 400.0;
-        let low = surface
-            .lane
-            .vertices
-            .iter()
-            .map(|v| v[2])
-            .fold(f64::INFINITY, f64::min) as f32
-            - 0.05;
+        // A hair under the embankments' feet, so that the two greens do not fight.
+        let low = surface.ground - 0.02;
         let ground = Mesh {
             vertices: [
                 [x0 - margin, y0 - margin],
@@ -99,11 +95,15 @@ impl World {
                 [x0 - margin, y1 + margin],
             ]
             .iter()
-            .map(|p| [p[0] as f64, p[1] as f64, low as f64])
+            .map(|p| [p[0] as f64, p[1] as f64, low])
             .collect(),
             triangles: vec![[0, 1, 2], [0, 2, 3]],
         };
         rec.log_static("live/world/ground", &mesh(&ground, GRASS))?;
+        rec.log_static(
+            "live/world/road/embankments",
+            &mesh(&surface.embankments, GRASS),
+        )?;
         // The scenery's edges are taken at evenly spaced stations, the first at 0 and the
         // last at the lap's end.
         let steps = scenery.left_edge.len().saturating_sub(1).max(1);
