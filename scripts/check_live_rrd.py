@@ -11,7 +11,8 @@ the coach sent them, the expert's line (2-D and 3-D) drawn at the start of every
 at the others' (`assisted`). The driver's blueprint: six views, the 3-D eye following the
 camera behind the car (EyeControls3D's tracking entity); the experimenter's: nine views, the
 track view drawing y up (a y-mirror between its origin and the map); the driver's coach panel
-starting with the newest line of the coach's log. Exits non-zero on any
+starting with the newest line of the coach's log; both time panels following the newest
+sim_time. Exits non-zero on any
 difference.
 
 usage: check_live_rrd.py DRIVER.rrd EXPERIMENTER.rrd SESSION.mcap [always|assisted]
@@ -116,6 +117,37 @@ def mirror_y_entities(reader):
             if v and len(v) == 3 and v[1] < 0:
                 out.add(chunk.entity_path)
     return out
+
+
+def time_panel_of(reader):
+    """(timeline, play state) the first blueprint's time panel asks for."""
+    timeline = play = None
+    blueprints = reader.blueprints()
+    if not blueprints:
+        return timeline, play
+    for chunk in reader.store(store=blueprints[0]).stream():
+        if chunk.entity_path != "/time_panel":
+            continue
+        batch = chunk.to_record_batch()
+        for name in batch.schema.names:
+            if not name.endswith((":timeline", ":play_state")):
+                continue
+            values = [v for v in batch.column(name).to_pylist() if v is not None]
+            values = [v[0] if isinstance(v, list) and v else v for v in values]
+            if name.endswith(":timeline") and values:
+                timeline = values[-1]
+            if name.endswith(":play_state") and values:
+                play = values[-1]
+    return timeline, play
+
+
+def check_follows_newest_time(rrd, bad):
+    """The view follows the newest sim_time (a spawned viewer sat paused at +0 s: issue 21,
+    item 11). PlayState: Paused 1, Playing 2, Following 3."""
+    timeline, play = time_panel_of(rrx.RrdReader(rrd))
+    if timeline != "sim_time" or play not in (3, "Following"):
+        bad.append(f"{rrd}: the time panel is on {timeline!r} with play state {play!r}, "
+                   "expected sim_time, following")
 
 
 def check_map_is_y_up(rrd, bad):
@@ -247,6 +279,8 @@ def main():
     experimenter_views, _ = check(experimenter, n, trials, 9, bad, only_assisted)
     map_origin = check_map_is_y_up(experimenter, bad)
     newest = check_newest_coach_line_on_top(driver, bad)
+    for rrd in (driver, experimenter):
+        check_follows_newest_time(rrd, bad)
     if bad:
         print(f"{len(bad)} problems in the live .rrd files (rerun-sdk {rr.__version__}):")
         for b in bad:

@@ -5,7 +5,8 @@ of the blueprint draws data.
 The viewer of rerun-sdk (the crate's version) runs under Xvfb with Mesa's Vulkan driver
 (lavapipe): `rerun --headless --renderer vulkan`. Two .rrd files are shown in turn with the
 same blueprint: the session's, and the same file with every data entity filtered out
-(`rerun rrd filter --drop-entity`), so an empty recording with identical views. Each view is
+(`rerun rrd filter --drop-entity`) and one entity no view draws kept at the first and last time
+of each timeline, so an empty recording with identical views and time panel. Each view is
 photographed by its id (`rerun.experimental.ViewerClient.save_screenshot`) once the viewer
 has settled (two screenshots in a row alike); a view draws data when at least MIN_SHARE of
 its pixels differ from the same view of the empty recording. The MCAP itself is then opened
@@ -85,10 +86,52 @@ def data_entities(rrd):
     return sorted({c.entity_path for c in reader.store().schema().component_columns()})
 
 
+def time_ranges(rrd):
+    """{timeline: (first, last)} of the recording's data, as the raw integers (ns for
+    durations and timestamps, the number for sequences)."""
+    reader = rrx.RrdReader(rrd)
+    names = [c.name for c in reader.store().schema().index_columns()]
+    out = {}
+    for chunk in reader.stream():
+        batch = chunk.to_record_batch()
+        for name in names:
+            if name in batch.schema.names:
+                col = batch.column(name)
+                kind = str(col.type)
+                values = [v for v in col.cast("int64").to_pylist() if v is not None]
+                if values:
+                    lo, hi, _ = out.get(name, (min(values), max(values), kind))
+                    out[name] = (min(lo, min(values)), max(hi, max(values)), kind)
+    return out
+
+
+def write_clock(full, path):
+    """An .rrd of the same recording with one entity no view draws (an AnyValues component) at
+    the first and last time of every timeline, so that the empty recording has the same
+    timelines and range as the full one, and its time panel (following the newest time, on
+    `sim_time`) lays out the views at the same sizes."""
+    entry = rrx.RrdReader(full).recordings()[0]
+    rec = rr.RecordingStream(entry.application_id, recording_id=entry.recording_id)
+    rec.save(path)
+    for name, (lo, hi, kind) in time_ranges(full).items():
+        for t in (lo, hi):
+            if "duration" in kind:
+                rec.set_time(name, duration=np.timedelta64(t, "ns"))
+            elif "timestamp" in kind:
+                rec.set_time(name, timestamp=np.datetime64(t, "ns"))
+            else:
+                rec.set_time(name, sequence=t)
+            rec.log("check_views_clock", rr.AnyValues(check_views_clock=[0]))
+            rec.reset_time()
+    rec.flush()
+    rec.disconnect()
+
+
 class Viewer:
-    """A headless viewer on its own X display, showing one .rrd."""
+    """A headless viewer on its own X display, showing .rrd files (one recording)."""
 
     def __init__(self, rrd, workdir):
+        rrds = rrd if isinstance(rrd, list) else [rrd]
         self.display = free_display()
         self.xvfb = subprocess.Popen(
             ["Xvfb", f":{self.display}", "-screen", "0", f"{WIDTH}x{HEIGHT}x24", "-nolisten", "tcp"],
@@ -101,7 +144,7 @@ class Viewer:
         time.sleep(1.0)
         self.proc = subprocess.Popen(
             ["rerun", "--headless", "--renderer", "vulkan", "--bind", "127.0.0.1",
-             "--port", str(self.port), rrd],
+             "--port", str(self.port), *rrds],
             env=env,
             stdout=self.log,
             stderr=subprocess.STDOUT,
@@ -258,12 +301,14 @@ def main():
         if left:
             print(f"check_views: the empty recording still holds {left}", file=sys.stderr)
             return 1
+        clock = os.path.join(d, "clock.rrd")
+        write_clock(full, clock)
         views = views_of(full)
         if len(views) < args.min_views:
             print(f"check_views: {len(views)} views found in the blueprint: {views}", file=sys.stderr)
             return 1
         with_data = photograph(full, views, d, "full")
-        without = photograph(empty, views, d, "empty")
+        without = photograph([empty, clock], views, d, "empty")
         bad = []
         for name, _ in [("viewer", None)] + views:
             a, b = with_data[name], without[name]

@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
     BarChartView, Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal,
-    SelectionPanel, Spatial2DView, TextLogView, TimeSeriesView, Vertical,
+    SelectionPanel, Spatial2DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::external::re_log_types::{LogMsg, StoreKind};
 use rerun::{
@@ -57,6 +57,7 @@ pub fn blueprint() -> Blueprint {
         series("Speed", "/series/speed"),
     ]);
     full_window(Horizontal::new([left.into(), right.into()]).with_column_shares([0.6, 0.4]))
+        .with_time_panel(time_following())
 }
 
 /// A layout of exactly these views, the blueprint and selection panels collapsed so that the
@@ -66,6 +67,15 @@ pub(crate) fn full_window(root: impl Into<ContainerLike>) -> Blueprint {
         .with_auto_views(false)
         .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
         .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+}
+
+/// The time panel on `sim_time`, following the newest time: a live view shows the newest
+/// tick (a spawned viewer used to sit paused at +0 s: issue 21, item 11), and a finished
+/// recording opens at its end with the whole session behind it, not playing from +0 s.
+pub(crate) fn time_following() -> TimePanel {
+    TimePanel::new()
+        .with_timeline(crate::SIM_TIME)
+        .with_play_state(rerun::blueprint::components::PlayState::Following)
 }
 
 /// Sends the blueprint, made active.

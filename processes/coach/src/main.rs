@@ -208,14 +208,15 @@ fn run(cli: Cli) -> Result<()> {
                 coach.last_state = Some(s);
                 voice.state(s);
             })?;
-            students.drain(|s| pairs.push_student(s))?;
-            agents.drain(|a| pairs.push_agent(a))?;
+            students.drain(|s| pairs.push_left(s))?;
+            agents.drain(|a| pairs.push_right(a))?;
             for (s, a) in pairs.take() {
-                voice.student(&s)?;
+                voice.student(&s);
                 if coach.protocol.informs_skill(s.trial) {
                     coach.tally.add(student_controls(&s), agent_controls(&a));
                 }
             }
+            voice.flush()?;
             while let Some(e) = pending.front().copied() {
                 if SimEventKind::from_code(e.kind) == Some(SimEventKind::TrialOver)
                     && !pairs.complete_through(e.tick)

@@ -1,47 +1,89 @@
-//! Matching the student's and the agent's command of each tick. They come from two processes,
-//! so their arrival order is not the tick order: the SA can answer a student command (and the
-//! sim can even end the trial) before the input process has finished handing that same
-//! command to the coach. Both streams are queued and matched by tick; `resolved_through` says
-//! how far the matching is complete, so the coach handles the end of a trial only once every
-//! tick of it has been paired.
+//! Matching two streams of a tick each, by tick: the student's and the agent's command (for
+//! the skill tally), and the sim's state and the student's command (for the coach's voice).
+//! They come from different processes, so their arrival order is not the tick order: the SA
+//! can answer a student command (and the sim can even end the trial) before the input process
+//! has finished handing that same command to the coach, and the input can answer a state
+//! between the coach's read of the states and its read of the commands. Both streams are
+//! queued and matched by tick; `complete_through` says how far the matching is complete, so
+//! the coach handles the end of a trial only once every tick of it has been paired.
+//!
+//! The voice once took each command with whatever state had arrived: a state published in
+//! that gap was missed, the coach watched a different set of ticks and said different things
+//! in one lockstep session of about ten with the same seed (issue 21: same seed, same bytes).
 
 use std::collections::VecDeque;
-use zcoach_schemas::{AgentCommand, StudentInput};
+use zcoach_schemas::{AgentCommand, SimState, StudentInput};
 
-#[derive(Default)]
-pub struct Pairs {
-    students: VecDeque<StudentInput>,
-    agents: VecDeque<AgentCommand>,
+/// A message of one tick.
+pub trait Ticked: Copy {
+    fn tick(&self) -> u64;
+}
+
+impl Ticked for StudentInput {
+    fn tick(&self) -> u64 {
+        self.tick
+    }
+}
+
+impl Ticked for AgentCommand {
+    fn tick(&self) -> u64 {
+        self.tick
+    }
+}
+
+impl Ticked for SimState {
+    fn tick(&self) -> u64 {
+        self.tick
+    }
+}
+
+/// Two streams, each in tick order, matched by tick.
+pub struct Join<A, B> {
+    left: VecDeque<A>,
+    right: VecDeque<B>,
     resolved_through: Option<u64>,
 }
 
-impl Pairs {
-    pub fn push_student(&mut self, s: StudentInput) {
-        self.students.push_back(s);
+impl<A, B> Default for Join<A, B> {
+    fn default() -> Self {
+        Self {
+            left: VecDeque::new(),
+            right: VecDeque::new(),
+            resolved_through: None,
+        }
+    }
+}
+
+/// The student's and the agent's command of each tick.
+pub type Pairs = Join<StudentInput, AgentCommand>;
+
+impl<A: Ticked, B: Ticked> Join<A, B> {
+    pub fn push_left(&mut self, a: A) {
+        self.left.push_back(a);
     }
 
-    pub fn push_agent(&mut self, a: AgentCommand) {
-        self.agents.push_back(a);
+    pub fn push_right(&mut self, b: B) {
+        self.right.push_back(b);
     }
 
     /// The pairs that can be matched now, in tick order. Each stream arrives in tick order, so
-    /// a command whose counterpart's stream has moved past its tick never gets one (a tick a
+    /// a message whose counterpart's stream has moved past its tick never gets one (a tick a
     /// restarted process skipped) and is dropped.
-    pub fn take(&mut self) -> Vec<(StudentInput, AgentCommand)> {
+    pub fn take(&mut self) -> Vec<(A, B)> {
         let mut out = Vec::new();
-        while let (Some(s), Some(a)) = (self.students.front(), self.agents.front()) {
-            let (st, at) = (s.tick, a.tick);
-            if st == at {
-                out.push((*s, *a));
-                self.students.pop_front();
-                self.agents.pop_front();
-                self.resolved_through = Some(st);
-            } else if st < at {
-                self.students.pop_front();
-                self.resolved_through = Some(st);
-            } else {
-                self.agents.pop_front();
+        while let (Some(a), Some(b)) = (self.left.front(), self.right.front()) {
+            let (at, bt) = (a.tick(), b.tick());
+            if at == bt {
+                out.push((*a, *b));
+                self.left.pop_front();
+                self.right.pop_front();
                 self.resolved_through = Some(at);
+            } else if at < bt {
+                self.left.pop_front();
+                self.resolved_through = Some(at);
+            } else {
+                self.right.pop_front();
+                self.resolved_through = Some(bt);
             }
         }
         out
@@ -74,13 +116,13 @@ mod tests {
     #[test]
     fn an_agent_command_ahead_of_its_student_command_waits_for_it() {
         let mut p = Pairs::default();
-        p.push_student(s(0));
-        p.push_agent(a(0));
-        p.push_agent(a(1)); // the student command of tick 1 is still on its way
+        p.push_left(s(0));
+        p.push_right(a(0));
+        p.push_right(a(1)); // the student command of tick 1 is still on its way
         let got: Vec<u64> = p.take().iter().map(|(s, _)| s.tick).collect();
         assert_eq!(got, [0]);
         assert!(p.complete_through(0) && !p.complete_through(1));
-        p.push_student(s(1));
+        p.push_left(s(1));
         let got: Vec<u64> = p.take().iter().map(|(s, a)| s.tick.min(a.tick)).collect();
         assert_eq!(got, [1]);
         assert!(p.complete_through(1));
@@ -89,11 +131,30 @@ mod tests {
     #[test]
     fn a_command_without_counterpart_is_dropped_once_the_other_stream_passes_it() {
         let mut p = Pairs::default();
-        p.push_student(s(4));
-        p.push_student(s(5));
-        p.push_agent(a(5)); // tick 4 was never answered (a restarted SA)
+        p.push_left(s(4));
+        p.push_left(s(5));
+        p.push_right(a(5)); // tick 4 was never answered (a restarted SA)
         let got: Vec<u64> = p.take().iter().map(|(s, _)| s.tick).collect();
         assert_eq!(got, [5]);
         assert!(p.complete_through(5));
+    }
+
+    #[test]
+    fn a_student_command_read_before_its_state_waits_for_it() {
+        // The coach drains the states, then the commands: a state published in between is
+        // read at the next wake, after its command.
+        let mut v: Join<SimState, StudentInput> = Join::default();
+        let state = |tick| SimState {
+            tick,
+            ..bytemuck::Zeroable::zeroed()
+        };
+        v.push_left(state(7));
+        v.push_right(s(7));
+        v.push_right(s(8));
+        let got: Vec<u64> = v.take().iter().map(|(st, _)| st.tick).collect();
+        assert_eq!(got, [7]);
+        v.push_left(state(8));
+        let got: Vec<u64> = v.take().iter().map(|(st, u)| st.tick.min(u.tick)).collect();
+        assert_eq!(got, [8], "tick 8 is watched, not skipped");
     }
 }

@@ -1,9 +1,9 @@
 //! The virtual coach's voice: every paired tick (the sim's state and the student's own
-//! command at it) goes to core's virtual coach, and what it says is published on
-//! `coach/feedback` for the logger.
+//! command at it, matched by tick in [`Join`]) goes to core's virtual coach, and what it says
+//! is published on `coach/feedback` for the logger.
 
+use crate::pairs::Join;
 use anyhow::Result;
-use std::collections::BTreeMap;
 use zcoach_core::feedback::virtual_coach::{Observed, VirtualCoach};
 use zcoach_runtime::Publisher;
 use zcoach_runtime::convert::student_controls;
@@ -12,7 +12,7 @@ use zcoach_schemas::{CoachFeedback, SimState, StudentInput};
 
 pub struct Voice {
     coach: VirtualCoach,
-    states: BTreeMap<u64, SimState>,
+    ticks: Join<SimState, StudentInput>,
     publisher: Publisher<CoachFeedback>,
 }
 
@@ -20,29 +20,29 @@ impl Voice {
     pub fn new(coach: VirtualCoach, publisher: Publisher<CoachFeedback>) -> Self {
         Self {
             coach,
-            states: BTreeMap::new(),
+            ticks: Join::default(),
             publisher,
         }
     }
 
     pub fn state(&mut self, s: SimState) {
-        self.states.insert(s.tick, s);
+        self.ticks.push_left(s);
     }
 
-    /// The student's command of a tick: the coach watches that tick.
-    pub fn student(&mut self, u: &StudentInput) -> Result<()> {
-        // Commands come in tick order: a state older than this one never gets its command (a
-        // tick a restarted process skipped), so it goes.
-        while self
-            .states
-            .first_key_value()
-            .is_some_and(|(&t, _)| t < u.tick)
-        {
-            self.states.pop_first();
+    /// The student's command of a tick: the coach watches that tick once its state is in.
+    pub fn student(&mut self, u: &StudentInput) {
+        self.ticks.push_right(*u);
+    }
+
+    /// Watches every tick whose state and command are both in, in tick order.
+    pub fn flush(&mut self) -> Result<()> {
+        for (s, u) in self.ticks.take() {
+            self.watch(&s, &u)?;
         }
-        let Some(s) = self.states.remove(&u.tick) else {
-            return Ok(());
-        };
+        Ok(())
+    }
+
+    fn watch(&mut self, s: &SimState, u: &StudentInput) -> Result<()> {
         let observed = Observed {
             tick: s.tick,
             trial: s.trial,

@@ -6,13 +6,14 @@
 //! recording's blueprint of its own (`zcoach-viewer --view` and `--experimenter-view`), so
 //! that the two people can watch on two screens, and every view is on screen at once.
 
-use crate::blueprint::{ViewProperty, full_window, send_active_with, series, view_path};
+use crate::blueprint::{
+    ViewProperty, full_window, send_active_with, series, time_following, view_path,
+};
 use anyhow::{Context, Result};
 use rerun::RecordingStream;
 use rerun::blueprint::components::{Eye3DKind, PanelState};
 use rerun::blueprint::{
-    BarChartView, Horizontal, Spatial2DView, Spatial3DView, TextDocumentView, TextLogView,
-    TimePanel, Vertical,
+    BarChartView, Horizontal, Spatial2DView, Spatial3DView, TextDocumentView, TextLogView, Vertical,
 };
 use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, LineGrid3D};
 
@@ -113,7 +114,7 @@ fn send_driver(rec: &RecordingStream) -> Result<()> {
     // The driver has no use for the timeline: the time panel is folded away.
     let blueprint =
         full_window(Horizontal::new([left.into(), sidebar.into()]).with_column_shares([0.7, 0.3]))
-            .with_time_panel(TimePanel::new().with_state(PanelState::Collapsed));
+            .with_time_panel(time_following().with_state(PanelState::Collapsed));
     send_active_with(rec, blueprint, &properties)
 }
 
@@ -146,4 +147,5 @@ fn experimenter() -> rerun::blueprint::Blueprint {
         series(v[8], "/live/series/alpha"),
     ]);
     full_window(Horizontal::new([left.into(), right.into()]).with_column_shares([0.58, 0.42]))
+        .with_time_panel(time_following())
 }
