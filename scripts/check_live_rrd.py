@@ -245,7 +245,9 @@ def check(rrd, n, trials, want_views, bad, only_assisted):
     expect("/live/events", len(trials) + n["decisions"] + feedback + n["sim events"]
            + n["system/event"], "TextLog")
     expect("/live/trial", len(trials), "TextDocument")
-    expect("/live/zpd/steer", n["zpd"], "BarChart")
+    expect("/live/zpd/bars", n["zpd"], "Boxes2D")
+    # Before the first scores, a note saying when they come; then a label per score.
+    expect("/live/zpd/labels", n["zpd"] + 1, "Points2D")
     expect("/live/map/track/expert_line", len(trials), "LineStrips2D", *line_kinds)
     expect("/live/world/expert_line", len(trials), "LineStrips3D", *line_kinds)
     # Trial by trial: drawn at each trial's start that shows it, cleared at every other's.

@@ -74,7 +74,7 @@ def main():
             expect(f"/series/pedals/{k}/{ch}/{who}", "Scalars", counts[topic] + 1)
     for ch in ["steer", "throttle", "brake"]:
         expect(f"/series/alpha/{k}/{ch}", "Scalars", counts["sa/applied"] + 1)
-        expect(f"/zpd/{k}/{ch}", "BarChart")
+    expect(f"/zpd/{k}/labels", "Points2D")
     expect(f"/series/speed/{k}", "Scalars", counts["sim/state"] + 1)
     expect(f"/map/sessions/{k}/car", "Arrows2D", counts["sim/state"])
     expect(f"/events/{k}", "TextLog")

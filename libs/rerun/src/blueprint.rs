@@ -7,8 +7,8 @@
 use anyhow::{Context, Result};
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
-    BarChartView, Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal,
-    SelectionPanel, Spatial2DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel,
+    Spatial2DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::external::re_log_types::{LogMsg, StoreKind};
 use rerun::{
@@ -45,7 +45,9 @@ pub fn blueprint() -> Blueprint {
         .with_contents(["+ /spectra/**"]);
     let below_map = Horizontal::new([
         TextLogView::new("Events").with_origin("/events").into(),
-        BarChartView::new("zpd scores").with_origin("/zpd").into(),
+        // Bars named by channel on a 2-D canvas (`zpd`): a bar chart named them by entity
+        // path in a legend over the bars.
+        Spatial2DView::new("zpd scores").with_origin("/zpd").into(),
         spectra.into(),
     ])
     .with_column_shares([0.45, 0.2, 0.35]);

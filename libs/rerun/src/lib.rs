@@ -21,7 +21,7 @@
 //! | `series/alpha/K/{steer,throttle,brake}` | Scalars | the blend's alpha per channel |
 //! | `series/speed/K` | Scalars | m/s |
 //! | `events/K` | TextLog | trials with mode, result and reason; zpd; the skill chosen; what the coach said; lane invasions, off track, resets, laps; process events; each with its level |
-//! | `zpd/K/{steer,throttle,brake}` | BarChart (static) | the coach's last zpd scores |
+//! | `zpd/K/{bars,labels,zero}` | Boxes2D, Points2D, LineStrips2D (static) | the coach's last zpd scores, a bar per channel named on it (`zpd`), or why there are none |
 //! | `spectra/axes`, `spectra/expert`, `spectra/K/trial_NN` | LineStrips2D (static) | steering amplitude spectra, 0-2 Hz, with axes |
 //!
 //! The live viewer process (`zcoach up --view`, `--experimenter-view`) logs [`live`], with a
@@ -41,7 +41,7 @@
 //! | `live/coach` | TextLog | trial starts and what the coach said |
 //! | `live/trial` | TextDocument | the trial being driven: stage, mode, skill, alphas, limit |
 //! | `live/events` | TextLog | the event log with levels |
-//! | `live/zpd/{steer,throttle,brake}` | BarChart | the coach's zpd scores when it sends them |
+//! | `live/zpd/{bars,labels,zero}` | Boxes2D, Points2D, LineStrips2D | the coach's zpd scores when it sends them (before: a note saying when they come) |
 //! | `live/series/{speed,delta,steer,pedals,alpha}/...` | Scalars | the time series |
 //!
 //! `zcoach study report --rrd` writes a recording of its own ([`study`]): `learning/{progress,
@@ -60,6 +60,7 @@ pub mod session;
 pub mod spectra;
 pub mod study;
 pub mod style;
+pub mod zpd;
 
 pub use blueprint::{VIEWS, blueprint, send_blueprint};
 pub use scenery::{Scenery, log_expert_skills};

@@ -161,7 +161,9 @@ fn log_map(
 fn log_speed_scale(rec: &RecordingStream, bounds: [f64; 4], key: &str, top: f64) -> Result<()> {
     let [x0, y0, x1, y1] = bounds;
     let width = (x1 - x0).max(50.0) * 0.3;
-    let y = (y0 - 0.06 * (y1 - y0).max(50.0)) as f32;
+    // Far enough below the lowest point that the bar and its labels (drawn in UI points) clear
+    // a main straight along the bottom (at 6 % they lay on it: issue 21, item 14).
+    let y = (y0 - 0.15 * (y1 - y0).max(50.0)) as f32;
     let n = 20;
     let at = |i: usize| (x0 + width * i as f64 / n as f64) as f32;
     let segments: Vec<[[f32; 2]; 2]> = (0..n).map(|i| [[at(i), y], [at(i + 1), y]]).collect();
@@ -249,16 +251,12 @@ pub fn log_session(
             &rerun::TextLog::new(line.text).with_level(line.level.name()),
         )?;
     }
-    if let Some(z) = trials.zpd {
-        for (c, name) in style::CHANNEL_NAMES.iter().enumerate() {
-            rec.log_static(
-                format!("zpd/{key}/{name}"),
-                &rerun::BarChart::new(vec![z.scores[c]])
-                    .with_abscissa(vec![c as f64])
-                    .with_color(style::channel_colour(c)),
-            )?;
-        }
-    }
+    crate::zpd::log(
+        rec,
+        &format!("zpd/{key}"),
+        trials.zpd.map(|z| z.scores),
+        crate::zpd::When::Static,
+    )?;
     if let Some(plot) = plot {
         for (row, (trial, s)) in extras.spectra.iter().enumerate() {
             let entity = format!("spectra/{key}/trial_{:02}", trial + 1);

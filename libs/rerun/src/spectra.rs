@@ -84,7 +84,8 @@ impl SpectrumPlot {
         }
         at.push([w * 0.5, -5.0 * tick]);
         labels.push("frequency".into());
-        at.push([-4.0 * tick, h * 1.08]);
+        // Clear of the top tick's label (at 1.08 it was drawn over it: issue 21, item 14).
+        at.push([-4.0 * tick, h * 1.2]);
         labels.push("steering amplitude".into());
         let grey = Color::from_rgb(170, 170, 170);
         rec.log_static(

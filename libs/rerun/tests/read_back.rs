@@ -122,11 +122,14 @@ fn the_sample_session_reads_back_with_every_entity() {
                 n(&format!("/series/alpha/{key}/{ch}")),
                 recording.applied.len() + 1
             );
-            assert_eq!(
-                n(&format!("/zpd/{key}/{ch}")),
-                usize::from(trials.zpd.is_some())
-            );
         }
+        // The zpd bars (one row of three boxes) when the coach ranked the skills, the labels
+        // either way (the scores, or why there are none).
+        assert_eq!(
+            n(&format!("/zpd/{key}/bars")),
+            usize::from(trials.zpd.is_some())
+        );
+        assert_eq!(n(&format!("/zpd/{key}/labels")), 1);
         assert_eq!(
             n(&format!("/series/speed/{key}")),
             recording.states.len() + 1

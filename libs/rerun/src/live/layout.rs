@@ -13,7 +13,7 @@ use anyhow::{Context, Result};
 use rerun::RecordingStream;
 use rerun::blueprint::components::{Eye3DKind, PanelState};
 use rerun::blueprint::{
-    BarChartView, Horizontal, Spatial2DView, Spatial3DView, TextDocumentView, TextLogView, Vertical,
+    Horizontal, Spatial2DView, Spatial3DView, TextDocumentView, TextLogView, Vertical,
 };
 use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, LineGrid3D};
 
@@ -125,7 +125,7 @@ fn experimenter() -> rerun::blueprint::Blueprint {
             .with_origin("/live/trial")
             .into(),
         TextLogView::new(v[2]).with_origin("/live/events").into(),
-        BarChartView::new(v[3]).with_origin("/live/zpd").into(),
+        Spatial2DView::new(v[3]).with_origin("/live/zpd").into(),
     ])
     .with_column_shares([0.3, 0.5, 0.2]);
     let left = Vertical::new([

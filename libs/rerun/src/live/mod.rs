@@ -124,6 +124,8 @@ impl<'r> LiveView<'r> {
                 .with_colors([style::EXPERT])
                 .with_names(["behind the expert at this point of the lap (s)"]),
         )?;
+        rec.set_duration_secs(SIM_TIME, 0.0);
+        crate::zpd::log_note(rec, "live/zpd", crate::zpd::NOT_YET, crate::zpd::When::Now)?;
         let controls = ControlSeries::new("live/series", "");
         controls.log_styles(rec)?;
         Ok(Self {
@@ -281,18 +283,10 @@ impl<'r> LiveView<'r> {
         Ok(())
     }
 
-    /// The coach's zpd scores (steer, throttle, brake), as bars.
+    /// The coach's zpd scores (steer, throttle, brake), as bars named by channel.
     pub fn zpd(&self, tick: u64, scores: [f64; 3]) -> Result<()> {
         self.at(tick);
-        for (c, name) in style::CHANNEL_NAMES.iter().enumerate() {
-            self.rec.log(
-                format!("live/zpd/{name}"),
-                &rerun::BarChart::new(vec![scores[c]])
-                    .with_abscissa(vec![c as f64])
-                    .with_color(style::channel_colour(c)),
-            )?;
-        }
-        Ok(())
+        crate::zpd::log(self.rec, "live/zpd", Some(scores), crate::zpd::When::Now)
     }
 }
 
