@@ -6,15 +6,18 @@ the session spawns show the session's time, or does it sit paused at +0 s or fal
 Xvfb and Mesa's software Vulkan driver give the spawned `rerun` viewer a screen (a `rerun` on
 a private PATH adds `--renderer vulkan` and runs the rerun-sdk one). The session runs in real
 time with the simulated student and `--tick-times`, so the sim notes the monotonic time of
-every state it publishes. Every few seconds the whole viewer is photographed (rerun-sdk's
-`ViewerClient.save_screenshot`, through the viewer's own port) and the moment asked is noted
-on the same clock. After the session, each screenshot's time panel is read (RapidOCR: the
-collapsed time panel of the driver's layout still shows the current time, "+12.350s") and
-compared with the session's time: the newest tick the sim had published, times the control
-period. The viewer draws the picture some time after it is asked (seconds, on a software
-renderer), so a screenshot's session time is a bracket, from the moment it was asked to the
-moment the file was complete. Passes when at about 10 s and 30 s the viewer's time is at most
-TOLERANCE_S before the bracket and not after it; prints every reading either way.
+every state it publishes. The whole viewer is photographed (rerun-sdk's
+`ViewerClient.save_screenshot`, through the viewer's own port) on a schedule counted from the
+moment the viewer listens, and the moment asked is noted on the same clock. After the session,
+each screenshot's time panel is read (RapidOCR: the collapsed time panel of the driver's layout
+still shows the current time, "+12.350s") and compared with the session's time: the newest tick
+the sim had published, times its control period. The viewer draws the picture some time after it
+is asked (seconds to tens of seconds on a software renderer sharing two cores with the session),
+so a screenshot's session time is a bracket, from the moment it was asked to the moment the file
+was complete. The two screenshots that count are asked at 10 s and 30 s (or as soon after as the
+one before allows; the others are taken only when the schedule has room): each passes when the
+viewer's time is at most TOLERANCE_S before its bracket and not after it. Every reading is
+printed either way.
 
 usage: check_spawned_viewer.py ZCOACH_BINARY [--keep DIR] [--seconds S]
 """
@@ -36,22 +39,18 @@ import numpy as np
 import rerun as rr
 import rerun.experimental as rrx
 from PIL import Image
+from xdisplay import free_display, start_xvfb
 
 TOLERANCE_S = 1.0
-WIDTH, HEIGHT = 1920, 1080
+# Seconds after the viewer listens when a screenshot is asked, and whether it is one that counts.
+SCHEDULE = [(2.5, False), (5.0, False), (10.0, True), (15.0, False), (20.0, False),
+            (25.0, False), (30.0, True)]
 # The spawned viewer's port (rerun's default, what `spawn` connects to).
 PORT = 9876
 # Where the time panel's current time is drawn (rows, columns from the bottom right corner:
 # the spawned window is not the screen's size): the bottom bar, right of the slider.
 TIME_TEXT = (slice(-40, None), slice(-340, None))
 TIME_RE = re.compile(r"\+?(?:(\d+)m\s*)?(\d+(?:[.,]\d+)?)s")
-
-
-def free_display():
-    for n in range(90, 200):
-        if not os.path.exists(f"/tmp/.X11-unix/X{n}") and not os.path.exists(f"/tmp/.X{n}-lock"):
-            return n
-    raise SystemExit("check_spawned_viewer: no free X display number in 90..199")
 
 
 def port_is_free(port):
@@ -76,7 +75,7 @@ def vulkan_rerun(bindir):
     os.chmod(path, 0o755)
 
 
-def screenshot(client, path, timeout=30):
+def screenshot(client, path, timeout=150):
     """The whole viewer, or None when it does not answer in time."""
     done, errors = threading.Event(), []
 
@@ -121,7 +120,6 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("zcoach")
     ap.add_argument("--keep", help="write the screenshots nearest 10 s and 30 s here")
-    ap.add_argument("--seconds", type=float, default=34.0, help="how long the session runs")
     args = ap.parse_args()
     from rapidocr_onnxruntime import RapidOCR  # imported late: it is slow to load
 
@@ -138,10 +136,7 @@ def main():
         os.makedirs(bindir)
         vulkan_rerun(bindir)
         display = free_display()
-        xvfb = subprocess.Popen(["Xvfb", f":{display}", "-screen", "0", f"{WIDTH}x{HEIGHT}x24",
-                                 "-nolisten", "tcp"], stdout=subprocess.DEVNULL,
-                                stderr=subprocess.DEVNULL)
-        time.sleep(1.0)
+        xvfb = start_xvfb(display)
         env = dict(os.environ, DISPLAY=f":{display}", PATH=bindir + os.pathsep + os.environ["PATH"])
         out = os.path.join(d, "rec")
         session = f"spawn-{os.getpid()}"
@@ -165,15 +160,17 @@ def main():
                 return 1
             client = rrx.ViewerClient(f"rerun+http://127.0.0.1:{PORT}/proxy")
             started = time.monotonic()
-            k = 0
-            while time.monotonic() - started < args.seconds and up.poll() is None:
+            for k, (when, counts) in enumerate(SCHEDULE):
+                late = time.monotonic() - started - when
+                if late > 1.0 and not counts:
+                    continue  # the screenshot before took the room this one had
+                time.sleep(max(0.0, -late))
+                if up.poll() is not None:
+                    break
                 path = os.path.join(d, f"shot-{k:02}.png")
                 at = time.monotonic_ns()
                 img = screenshot(client, path)
-                if img is not None:
-                    shots.append(((at, time.monotonic_ns()), path, img))
-                k += 1
-                time.sleep(max(0.0, 2.5 - (time.monotonic_ns() - at) / 1e9))
+                shots.append(((at, time.monotonic_ns()), path, img, when if counts else None))
         finally:
             if up.poll() is None:
                 os.killpg(up.pid, signal.SIGINT)
@@ -188,42 +185,42 @@ def main():
             xvfb.wait(timeout=30)
             log.close()
         stats_path = os.path.join(out, "logs", session, "sim-stats.json")
-        candidates = [os.path.join(root, f) for root, _, files in os.walk(out) for f in files
-                      if f == "sim-stats.json"]
-        if not os.path.exists(stats_path) and candidates:
-            stats_path = candidates[0]
         if not os.path.exists(stats_path):
             print(open(log.name).read(), file=sys.stderr)
-            print(f"check_spawned_viewer: no sim-stats.json under {out}", file=sys.stderr)
+            print(f"check_spawned_viewer: no {stats_path}", file=sys.stderr)
             return 1
         stats = json.load(open(stats_path))
         published = [(int(t[0]), int(t[1])) if isinstance(t, list) else (int(t["tick"]), int(t["ns"]))
                      for t in stats["state_published_ns"]]
-        period = 1.0 / 20.0
+        period = float(stats["control_period_s"])
         ocr = RapidOCR()
-        readings = []
-        for (asked, done), path, img in shots:
-            shown = viewer_time(ocr, img)
+        bad = []
+        for (asked, done), path, img, counts in shots:
+            shown = None if img is None else viewer_time(ocr, img)
             lo, hi = session_time(published, asked, period), session_time(published, done, period)
-            readings.append((lo, hi, shown, path))
-            where = "unreadable" if shown is None else f"{shown:8.3f} s"
+            where = ("no picture" if img is None else "unreadable" if shown is None
+                     else f"{shown:8.3f} s")
             behind = "" if shown is None or lo is None else f"  behind by {lo - shown:+.3f} s"
             print(f"  session {lo if lo is not None else float('nan'):8.3f}"
-                  f"..{hi if hi is not None else float('nan'):8.3f} s  viewer {where}{behind}")
-        bad = []
-        for want in (10.0, 30.0):
-            near = [r for r in readings if r[0] is not None and abs(r[0] - want) <= 3.0]
-            if not near:
-                bad.append(f"no screenshot near session time {want:.0f} s")
+                  f"..{hi if hi is not None else float('nan'):8.3f} s  viewer {where}{behind}"
+                  f"{'  (counts)' if counts is not None else ''}")
+            if counts is None:
                 continue
-            lo, hi, shown, path = min(near, key=lambda r: abs(r[0] - want))
-            if args.keep:
+            if args.keep and img is not None:
                 os.makedirs(args.keep, exist_ok=True)
-                shutil.copy(path, os.path.join(args.keep, f"spawned-viewer-{want:.0f}s.png"))
-            if shown is None:
+                shutil.copy(path, os.path.join(args.keep, f"spawned-viewer-{counts:.0f}s.png"))
+            if lo is None or hi is None:
+                bad.append(f"the screenshot asked at {counts:.0f} s came before the first tick")
+            elif img is None:
+                bad.append(f"the viewer gave no screenshot asked at session time {lo:.2f} s")
+            elif shown is None:
                 bad.append(f"at session time {lo:.2f} s the viewer's time could not be read")
             elif shown < lo - TOLERANCE_S or shown > hi + 0.1:
                 bad.append(f"at session time {lo:.2f}..{hi:.2f} s the viewer showed {shown:.2f} s")
+        taken = {counts for *_, counts in shots if counts is not None}
+        for when, counts in SCHEDULE:
+            if counts and when not in taken:
+                bad.append(f"the session ended before the screenshot at {when:.0f} s")
         if bad:
             print(f"the spawned viewer did not keep up (rerun {rr.__version__}, Xvfb, lavapipe):")
             for b in bad:

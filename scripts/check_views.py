@@ -37,25 +37,18 @@ import numpy as np
 import rerun as rr
 import rerun.experimental as rrx
 from PIL import Image
+from xdisplay import free_display, start_xvfb
 
 # Share of a view's pixels that must differ from the empty recording's view.
 MIN_SHARE = 0.002
 # A pixel differs when one of its channels differs by more than this.
 MIN_DIFF = 40
-WIDTH, HEIGHT = 1920, 1080
 
 
 def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
-
-
-def free_display():
-    for n in range(90, 200):
-        if not os.path.exists(f"/tmp/.X11-unix/X{n}") and not os.path.exists(f"/tmp/.X{n}-lock"):
-            return n
-    raise SystemExit("check_views: no free X display number in 90..199")
 
 
 def views_of(rrd):
@@ -133,15 +126,10 @@ class Viewer:
     def __init__(self, rrd, workdir):
         rrds = rrd if isinstance(rrd, list) else [rrd]
         self.display = free_display()
-        self.xvfb = subprocess.Popen(
-            ["Xvfb", f":{self.display}", "-screen", "0", f"{WIDTH}x{HEIGHT}x24", "-nolisten", "tcp"],
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
+        self.xvfb = start_xvfb(self.display)
         self.port = free_port()
         env = dict(os.environ, DISPLAY=f":{self.display}")
         self.log = open(os.path.join(workdir, f"viewer-{self.port}.log"), "w")
-        time.sleep(1.0)
         self.proc = subprocess.Popen(
             ["rerun", "--headless", "--renderer", "vulkan", "--bind", "127.0.0.1",
              "--port", str(self.port), *rrds],

@@ -50,6 +50,8 @@ struct TrialTiming {
 #[derive(serde::Serialize)]
 struct Stats {
     clock: &'static str,
+    /// Seconds of simulated time per tick: a tick number times this is the session's time.
+    control_period_s: f64,
     ticks: u64,
     late_commands: u64,
     /// Real time: times the loop could not run for more than two periods, and the longest.
@@ -426,6 +428,7 @@ fn run(cli: Cli) -> Result<()> {
             latency_samples_ns,
             jitter_samples_ns,
             clock: if cli.realtime { "realtime" } else { "lockstep" },
+            control_period_s: p.car.control_period,
             ticks: p.tick,
             late_commands: p.late,
             stalls: p.stalls,
