@@ -6,6 +6,7 @@
 //! - [`track`]: the circuit from OpenDRIVE, projection and lane queries.
 //! - [`vehicle`]: the dynamic single-track car with the paper's parameters.
 //! - [`control`]: the three command channels and the guard against bad input.
+//! - [`corners`]: the corners of a circuit and a lap against the expert, corner by corner.
 //! - [`expert`]: racing line, speed profile and the expert demonstrations.
 //! - [`drivers`]: the path-tracking pilot (expert) and the simulated students.
 //! - [`agent`]: pi_agent, driving toward the expert's line.
@@ -20,6 +21,7 @@ pub mod agent;
 pub mod analysis;
 pub mod blend;
 pub mod control;
+pub mod corners;
 pub mod drivers;
 pub mod events;
 pub mod expert;
