@@ -8,6 +8,8 @@ usage: check_parquet_python.py ZCOACH_BINARY RECORDING.mcap...
 """
 
 import collections
+import csv
+import io
 import struct
 import subprocess
 import sys
@@ -63,13 +65,34 @@ def main():
         joined = {(p, t): s for p, t, s in rows}
         if joined != steer:
             bad.append(f"ticks (DuckDB): {len(joined)} joined rows differ from {len(steer)} sa/applied messages")
+        # The corners: one DuckDB query gives what `zcoach corners --csv` prints, per trial.
+        printed = subprocess.run([zcoach, "corners", *files, "--csv"], check=True, capture_output=True,
+                                 text=True).stdout
+        want = collections.defaultdict(lambda: [0, 0.0])
+        for r in csv.DictReader(io.StringIO(printed)):
+            key = (r["participant"], int(r["trial"]))
+            want[key][0] += 1
+            want[key][1] += float(r["time_lost_s"])
+        corner_rows = 0
+        if want:
+            got = duckdb.sql(
+                f"select participant, trial, count(*), sum(time_lost_s) from read_parquet("
+                f"'{out}/corners/*/*/*.parquet', hive_partitioning = true) group by all"
+            ).fetchall()
+            got = {(p, int(t)): [n, lost] for p, t, n, lost in got}
+            corner_rows = sum(n for n, _ in got.values())
+            if set(got) != set(want) or any(
+                got[k][0] != want[k][0] or abs(got[k][1] - want[k][1]) > 1e-9 for k in want
+            ):
+                bad.append(f"corners (DuckDB) {got} differ from zcoach corners --csv {dict(want)}")
     if bad:
         print(f"{len(bad)} differences:")
         for b in bad:
             print("  " + b)
         return 1
     print(f"Parquet datasets of {len(files)} recording(s) read back by pyarrow and DuckDB: "
-          f"{sum(counts.values())} rows in {len(counts)} tables, joined ticks, partitions as expected")
+          f"{sum(counts.values())} rows in {len(counts)} tables, joined ticks, partitions as expected; "
+          f"{corner_rows} corner rows equal to zcoach corners --csv")
     return 0
 
 

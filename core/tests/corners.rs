@@ -79,7 +79,7 @@ fn thunderhill_has_fifteen_corners() {
             (Left, 254, 640),
             (Right, 701, 954),
             (Left, 954, 1077),
-            (Right, 1182, 1379),
+            (Right, 1164, 1379),
             (Left, 1412, 1591),
             (Left, 1653, 1840),
             (Left, 1889, 2073),
@@ -150,8 +150,8 @@ fn a_lap_slower_in_one_corner_loses_its_time_there_only_and_is_told_the_speed() 
         let lap = slowed_in(&expert, &map, k);
         let cmp = LapComparison::of(&lap, &expert, &map, &p);
         let c = &map.corners[k];
-        let expected = (expert.time_at(c.end).unwrap() - expert.time_at(c.start).unwrap())
-            * (1.0 / 0.9 - 1.0);
+        let expected =
+            (expert.time_at(c.end).unwrap() - expert.time_at(c.start).unwrap()) * (1.0 / 0.9 - 1.0);
         for s in &cmp.sections {
             let want = if s.corner == Some(k) { expected } else { 0.0 };
             assert!(
@@ -165,7 +165,10 @@ fn a_lap_slower_in_one_corner_loses_its_time_there_only_and_is_told_the_speed() 
         assert_eq!(lost.len(), 1);
         assert_eq!(lost[0].corner.number, k as u32 + 1);
         let said = advice::sentence(lost[0]);
-        assert!(said.starts_with(&c.name()) && said.contains("km/h less"), "{said}");
+        assert!(
+            said.starts_with(&c.name()) && said.contains("km/h less"),
+            "{said}"
+        );
         assert!((cmp.sum_of_sections() - cmp.lap_delta.unwrap()).abs() < 1e-9);
     }
 }

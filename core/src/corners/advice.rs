@@ -25,7 +25,17 @@ pub fn faults(c: &CornerComparison) -> Vec<(f64, String)> {
     }
     if let Some(m) = c.braking_vs_expert() {
         let word = if m < 0.0 { "early" } else { "late" };
-        out.push((m.abs() / BRAKING_M, format!("brakes {:.0} m {word}", m.abs())));
+        out.push((
+            m.abs() / BRAKING_M,
+            format!("brakes {:.0} m {word}", m.abs()),
+        ));
+    }
+    let entry = kmh(c.driver.entry_speed - c.expert.entry_speed);
+    if entry < 0.0 {
+        out.push((
+            -entry / SPEED_KMH / 1.5,
+            format!("turns in {:.0} km/h slower", -entry),
+        ));
     }
     let apex = kmh(c.driver.min_speed - c.expert.min_speed);
     let words = if apex < 0.0 {
@@ -36,19 +46,25 @@ pub fn faults(c: &CornerComparison) -> Vec<(f64, String)> {
     out.push((apex.abs() / SPEED_KMH, words));
     if let Some(m) = c.pickup_vs_expert() {
         let word = if m > 0.0 { "late" } else { "early" };
-        out.push((m.abs() / PICKUP_M, format!("picks up the throttle {:.0} m {word}", m.abs())));
+        out.push((
+            m.abs() / PICKUP_M,
+            format!("picks up the throttle {:.0} m {word}", m.abs()),
+        ));
     }
-    if let (Some(d), Some(e)) = (c.driver.to_full_throttle, c.expert.to_full_throttle) {
-        if d > e {
-            out.push((
-                (d - e) / FULL_THROTTLE_S,
-                format!("takes {:.1} s longer to full throttle", d - e),
-            ));
-        }
+    if let (Some(d), Some(e)) = (c.driver.to_full_throttle, c.expert.to_full_throttle)
+        && d > e
+    {
+        out.push((
+            (d - e) / FULL_THROTTLE_S,
+            format!("takes {:.1} s longer to full throttle", d - e),
+        ));
     }
     let line = c.line_vs_expert()[1];
     let side = if line > 0.0 { "wide of" } else { "inside" };
-    out.push((line.abs() / LINE_M, format!("is {:.1} m {side} the expert's apex", line.abs())));
+    out.push((
+        line.abs() / LINE_M,
+        format!("is {:.1} m {side} the expert's apex", line.abs()),
+    ));
     let exit = kmh(c.driver.exit_speed - c.expert.exit_speed);
     if exit < 0.0 {
         out.push((-exit / SPEED_KMH, format!("exits {:.0} km/h slower", -exit)));

@@ -6,6 +6,9 @@ use super::finder::{Corner, CornerMap, FinderParams, braking_point};
 use super::trace::{LapTrace, first_reaching};
 use serde::Serialize;
 
+/// Time lost (s) below which a corner is not among the worst: noise of the lap, not a fault.
+pub const WORTH_SAYING: f64 = 0.05;
+
 /// Throttle (0..1) that counts as picking it up after the apex.
 pub const PICKUP_LEVEL: f64 = 0.2;
 
@@ -189,8 +192,11 @@ impl LapComparison {
 
     /// The corners where most time was lost, the worst first (only those that lost time).
     pub fn worst(&self, n: usize) -> Vec<&CornerComparison> {
-        let mut lost: Vec<&CornerComparison> =
-            self.corners.iter().filter(|c| c.time_lost() > 0.0).collect();
+        let mut lost: Vec<&CornerComparison> = self
+            .corners
+            .iter()
+            .filter(|c| c.time_lost() > WORTH_SAYING)
+            .collect();
         lost.sort_by(|a, b| b.time_lost().total_cmp(&a.time_lost()));
         lost.truncate(n);
         lost

@@ -185,9 +185,7 @@ fn bends(kappa: &[f64], raw: &[f64], p: &FinderParams) -> Vec<Bend> {
             _ => merged.push(b),
         }
     }
-    merged.retain(|b| {
-        angle_deg(raw, b) >= p.min_angle_deg
-    });
+    merged.retain(|b| angle_deg(raw, b) >= p.min_angle_deg);
     merged
 }
 
@@ -196,20 +194,30 @@ fn angle_deg(raw: &[f64], b: &Bend) -> f64 {
     raw[b.from..=b.to].iter().sum::<f64>().abs().to_degrees()
 }
 
-/// Where the expert's last braking before `apex` begins, looking back no further than `from`.
-pub(super) fn braking_point(expert: &LapTrace, from: f64, apex: f64, p: &FinderParams) -> Option<f64> {
-    let w = expert.window(from, apex);
+/// Where a lap's braking for a corner begins, looking from `from` to `apex`: the start of the
+/// first brake application that reaches half the stretch's peak brake (a dab of the brake
+/// before the real braking is not the braking point).
+pub(super) fn braking_point(lap: &LapTrace, from: f64, apex: f64, p: &FinderParams) -> Option<f64> {
+    let w = lap.window(from, apex);
+    let peak = w.iter().map(|s| s.brake).fold(0.0, f64::max);
+    if peak < p.brake_level {
+        return None;
+    }
     let mut start = None;
-    let mut braking = false;
     for (i, s) in w.iter().enumerate() {
-        let on = s.brake >= p.brake_level;
-        if on && !braking {
+        if s.brake < p.brake_level {
+            start = None;
+            continue;
+        }
+        if start.is_none() {
             let before = if i > 0 { w[i - 1].dist } else { s.dist };
             start = first_reaching(&w, before, p.brake_level, |x| x.brake);
         }
-        braking = on;
+        if s.brake >= 0.5 * peak {
+            return start;
+        }
     }
-    start
+    None
 }
 
 impl CornerMap {
@@ -227,7 +235,11 @@ impl CornerMap {
                     .expect("a bend has a metre");
                 Corner {
                     number: k as u32 + 1,
-                    turn: if b.sign > 0.0 { Turn::Left } else { Turn::Right },
+                    turn: if b.sign > 0.0 {
+                        Turn::Left
+                    } else {
+                        Turn::Right
+                    },
                     start: b.from as f64,
                     turn_in: b.from as f64,
                     apex: tightest as f64,
@@ -365,7 +377,11 @@ mod tests {
     #[test]
     fn a_hairpin_is_one_left_corner_of_180_degrees_where_the_road_bends() {
         let r = 20.0;
-        let path = road(&[(300.0, 0.0), (std::f64::consts::PI * r, 1.0 / r), (300.0, 0.0)]);
+        let path = road(&[
+            (300.0, 0.0),
+            (std::f64::consts::PI * r, 1.0 / r),
+            (300.0, 0.0),
+        ]);
         let map = find(&path);
         assert_eq!(map.corners.len(), 1, "{map:?}");
         let c = &map.corners[0];
@@ -413,7 +429,11 @@ mod tests {
     fn a_straight_and_a_gentle_kink_have_no_corner() {
         assert!(find(&road(&[(800.0, 0.0)])).corners.is_empty());
         // 10 degrees over 100 m at R 573 m: below both thresholds.
-        let kink = road(&[(300.0, 0.0), (100.0, 10f64.to_radians() / 100.0), (300.0, 0.0)]);
+        let kink = road(&[
+            (300.0, 0.0),
+            (100.0, 10f64.to_radians() / 100.0),
+            (300.0, 0.0),
+        ]);
         assert!(find(&kink).corners.is_empty());
         let map = find(&road(&[(800.0, 0.0)]));
         assert_eq!(map.sections().len(), 1);
@@ -424,9 +444,21 @@ mod tests {
     fn a_double_apex_is_one_corner_and_two_bends_apart_are_two() {
         let r = 40.0;
         let bend = std::f64::consts::FRAC_PI_4 * r;
-        let double = road(&[(200.0, 0.0), (bend, 1.0 / r), (20.0, 0.0), (bend, 1.0 / r), (200.0, 0.0)]);
+        let double = road(&[
+            (200.0, 0.0),
+            (bend, 1.0 / r),
+            (20.0, 0.0),
+            (bend, 1.0 / r),
+            (200.0, 0.0),
+        ]);
         assert_eq!(find(&double).corners.len(), 1);
-        let apart = road(&[(200.0, 0.0), (bend, 1.0 / r), (150.0, 0.0), (bend, 1.0 / r), (200.0, 0.0)]);
+        let apart = road(&[
+            (200.0, 0.0),
+            (bend, 1.0 / r),
+            (150.0, 0.0),
+            (bend, 1.0 / r),
+            (200.0, 0.0),
+        ]);
         assert_eq!(find(&apart).corners.len(), 2);
     }
 }

@@ -42,9 +42,7 @@ impl LapTrace {
                 kept.push(s);
             }
         }
-        let completed = kept
-            .last()
-            .is_some_and(|s| s.dist >= lap_length - 1e-9);
+        let completed = kept.last().is_some_and(|s| s.dist >= lap_length - 1e-9);
         Self {
             samples: kept,
             lap_length,
@@ -93,7 +91,8 @@ impl LapTrace {
 
     /// The lap time, when finished.
     pub fn lap_time(&self) -> Option<f64> {
-        self.completed.then(|| self.samples.last().map(|s| s.time))?
+        self.completed
+            .then(|| self.samples.last().map(|s| s.time))?
     }
 
     /// The lap at distance `x`, linear between samples; `None` outside what was covered.
@@ -199,7 +198,10 @@ mod tests {
         assert_eq!(t.time_at(20.0), Some(2.0));
         assert_eq!(t.time_at(31.0), None);
         let w = t.window(5.0, 25.0);
-        assert_eq!(w.iter().map(|s| s.dist).collect::<Vec<_>>(), [5.0, 10.0, 25.0]);
+        assert_eq!(
+            w.iter().map(|s| s.dist).collect::<Vec<_>>(),
+            [5.0, 10.0, 25.0]
+        );
         let unfinished = LapTrace::new([sample(0.0, 0.0), sample(10.0, 1.0)], 30.0);
         assert!(!unfinished.completed());
         assert_eq!(unfinished.lap_time(), None);

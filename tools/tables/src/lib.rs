@@ -4,7 +4,8 @@
 //! ros2msg schema (read from the file itself), streamed in batches so memory stays flat
 //! ([`reader`]); a whole session's tables, the per-tick topics joined on tick and the trials
 //! cut by the coach's events ([`session`]); and Parquet datasets partitioned by participant
-//! and trial for pandas, polars, DuckDB or DataFusion ([`parquet_export`]).
+//! and trial for pandas, polars, DuckDB or DataFusion ([`parquet_export`]), with an analysis's
+//! rows as derived tables beside them ([`rows`]).
 //!
 //! ```no_run
 //! let tables = zcoach_tables::Tables::read("P-05-sample.mcap".as_ref())?;
@@ -19,6 +20,7 @@
 pub mod layout;
 pub mod parquet_export;
 pub mod reader;
+pub mod rows;
 pub mod session;
 
 pub use arrow;

@@ -42,8 +42,21 @@ pub struct Exported {
     pub bytes_read: u64,
 }
 
+/// A table an analysis derived from the recording, written with the recording's topics (and
+/// removed with them when the export fails): `dataset/participant=P/[trial=T/]STEM.parquet`.
+pub struct Derived {
+    pub dataset: String,
+    pub trial: Option<u32>,
+    pub table: RecordBatch,
+}
+
 /// Exports one recording into `out`.
 pub fn export(recording: &Path, out: &Path) -> Result<Exported> {
+    export_with(recording, out, Vec::new())
+}
+
+/// Exports one recording into `out`, with tables derived from it.
+pub fn export_with(recording: &Path, out: &Path, derived: Vec<Derived>) -> Result<Exported> {
     let stem = recording
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -54,10 +67,17 @@ pub fn export(recording: &Path, out: &Path) -> Result<Exported> {
         partial: Vec::new(),
         created_dirs: Vec::new(),
         rows: 0,
+        participant: String::new(),
         pending: BTreeMap::new(),
         per_tick: BTreeMap::new(),
     };
-    let result = job.run(recording);
+    let result = job.run(recording).and_then(|bytes| {
+        let participant = job.participant.clone();
+        for d in &derived {
+            job.write(&d.dataset, &participant, d.trial, &d.table)?;
+        }
+        Ok(bytes)
+    });
     match result {
         Ok(bytes_read) => {
             let mut files = Vec::new();
@@ -95,6 +115,8 @@ struct Job {
     /// Directories this export created, in the order it created them.
     created_dirs: Vec<PathBuf>,
     rows: usize,
+    /// The recording's participant, once read.
+    participant: String,
     /// Per topic: the trial being gathered and its batches.
     pending: BTreeMap<String, (Option<u32>, Vec<RecordBatch>)>,
     /// Per trial: the finished per-tick topics' tables, joined once all four are there.
@@ -110,6 +132,7 @@ impl Job {
             self.take(b, &participant)?;
         }
         let participant = participant(reader.metadata())?;
+        self.participant = participant.clone();
         let topics: Vec<String> = self.pending.keys().cloned().collect();
         for t in topics {
             self.finish_topic(&t, &participant)?;

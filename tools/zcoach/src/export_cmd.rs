@@ -1,11 +1,15 @@
 //! `zcoach export parquet FILE... --out DIR`: recordings as Parquet datasets (one directory
 //! per table, Hive-partitioned by participant and trial; see `zcoach_tables::parquet_export`).
 //! A file that cannot be read is reported, leaves nothing behind, and the others are still
-//! exported; the exit status is then non-zero.
+//! exported; the exit status is then non-zero. Beside the topics, the `corners` dataset holds
+//! `zcoach corners`'s rows (one per trial and corner driven, by participant and trial) for
+//! recordings whose expert reference can be rebuilt (a recording without one is exported
+//! without it, said on stderr).
 
 use anyhow::Result;
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
+use zcoach_tables::parquet_export::Derived;
 
 #[derive(Subcommand)]
 pub enum ExportCommand {
@@ -24,12 +28,48 @@ pub struct ParquetArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Track to use instead of the one the recording names (for the corners).
+    #[arg(long)]
+    track: Option<PathBuf>,
+}
+
+/// The `corners` dataset's tables of a recording, a table per trial.
+fn corner_tables(f: &std::path::Path, track: Option<&std::path::Path>) -> Result<Vec<Derived>> {
+    let mut same = crate::recording::SameTrack::default();
+    let corners = crate::corners_cmd::file_corners(f, track, None, &mut same)?;
+    let rows = crate::corners_cmd::rows_of_file(&corners);
+    let mut by_trial: std::collections::BTreeMap<u32, Vec<_>> = Default::default();
+    for r in rows {
+        by_trial.entry(r.trial).or_default().push(r);
+    }
+    by_trial
+        .into_iter()
+        .map(|(trial, rows)| {
+            let mut table = zcoach_tables::rows::batch_of(&rows)?;
+            // The partition folders carry the participant (and the trial).
+            if let Ok(i) = table.schema().index_of("participant") {
+                table.remove_column(i);
+            }
+            Ok(Derived {
+                dataset: "corners".into(),
+                trial: Some(trial),
+                table,
+            })
+        })
+        .collect()
 }
 
 pub fn run(command: ExportCommand) -> Result<()> {
     let ExportCommand::Parquet(args) = command;
     let processed = crate::each_file::each_file(&args.files, "exporting", |f| {
-        let e = zcoach_tables::parquet_export::export(f, &args.out)?;
+        let derived = match corner_tables(f, args.track.as_deref()) {
+            Ok(d) => d,
+            Err(e) => {
+                eprintln!("{}: exported without corners: {e:#}", f.display());
+                Vec::new()
+            }
+        };
+        let e = zcoach_tables::parquet_export::export_with(f, &args.out, derived)?;
         Ok((f.display().to_string(), e))
     });
     let done = &processed.done;

@@ -2,6 +2,7 @@
 //! prints tables or JSON.
 
 mod calc_cmd;
+mod corners_cmd;
 mod csv_input;
 mod demo_cmd;
 mod drive;
@@ -76,6 +77,8 @@ enum Command {
     },
     /// Table II's per-trial metrics and stage consistency from session recordings.
     Metrics(metrics_cmd::MetricsArgs),
+    /// Where each trial lost time against the expert, corner by corner, and doing what.
+    Corners(corners_cmd::CornersArgs),
     /// Steering spectra per condition and stage, and their RMSE to the expert's.
     Fft(fft_cmd::FftArgs),
     /// zpd(z) per participant from a skills file, the ranking, and the ablation.
@@ -143,6 +146,7 @@ fn main() -> ExitCode {
         Command::Up { args } => up::run(&args),
         Command::Mcap { command } => mcap_cmd::run(command),
         Command::Metrics(args) => metrics_cmd::run(args),
+        Command::Corners(args) => corners_cmd::run(args),
         Command::Fft(args) => fft_cmd::run(args),
         Command::Zpd(args) => zpd_cmd::run(args),
         Command::Population { command } => population_cmd::run(command),

@@ -8,6 +8,7 @@ use std::path::Path;
 use std::rc::Rc;
 use std::sync::Arc;
 use zcoach_core::agent::Demonstration;
+use zcoach_core::corners::{CornerMap, FinderParams, LapTrace};
 use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::protocol::StudyConfig;
 use zcoach_core::track::Track;
@@ -23,6 +24,24 @@ pub struct World {
     pub demonstrations: Vec<Demonstration>,
     /// The demonstrations' applied steering, one value per 0.05 s tick.
     pub expert_steer: Vec<Vec<f64>>,
+    /// The reference lap the corners and the time delta are measured against: the first
+    /// demonstration (the lap the live viewer's delta uses), by distance; `None` when the
+    /// expert did not finish a lap on this track.
+    pub expert_lap: Option<LapTrace>,
+    /// The track's corners, fitted to that lap (geometry only without one).
+    pub corners: CornerMap,
+}
+
+impl World {
+    /// The reference lap, or an error naming the track when there is none.
+    pub fn reference_lap(&self) -> Result<&LapTrace> {
+        self.expert_lap.as_ref().ok_or_else(|| {
+            anyhow::anyhow!(
+                "no expert reference on {}: the expert's lap did not finish there",
+                self.track.id()
+            )
+        })
+    }
 }
 
 thread_local! {
@@ -41,6 +60,9 @@ pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Res
         None => StudyConfig::default(),
     };
     let named = rec.metadata.get("run").and_then(|m| m.get("track"));
+    if let (Some(p), Some(t)) = (track_override, named) {
+        check_same_track(file, p, t)?;
+    }
     let track = match (track_override, named) {
         (Some(p), _) => Track::from_xodr(
             &p.display().to_string(),
@@ -78,9 +100,18 @@ pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Res
         demonstrations::DEMONSTRATIONS,
         config.seed,
     );
+    let reference = LapTrace::from_trajectory(&laps[0].trajectory, track.length());
+    let expert_lap = reference.completed().then_some(reference);
+    let corners = CornerMap::find(
+        track.centre(),
+        expert_lap.as_ref(),
+        &FinderParams::default(),
+    );
     let world = Rc::new(World {
         track,
         period,
+        expert_lap,
+        corners,
         demonstrations: laps.iter().map(demonstrations::to_demonstration).collect(),
         expert_steer: laps
             .iter()
@@ -89,6 +120,30 @@ pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Res
     });
     WORLDS.with(|c| c.borrow_mut().insert(key, world.clone()));
     Ok(world)
+}
+
+/// `--track` replaces the recording's path to its track (a file that moved), never the
+/// circuit: the file names must agree (`embedded Z-Park` is `zpark`).
+fn check_same_track(file: &Path, given: &Path, named: &str) -> Result<()> {
+    let stem = |p: &Path| {
+        p.file_stem()
+            .map(|s| s.to_string_lossy().to_lowercase())
+            .unwrap_or_default()
+    };
+    let recorded = if named.starts_with("embedded") {
+        "zpark".to_string()
+    } else {
+        stem(Path::new(named))
+    };
+    if stem(given) != recorded {
+        anyhow::bail!(
+            "{}: recorded on {named}, not on {} (--track gives the same circuit's file where \
+             it moved, not another circuit)",
+            file.display(),
+            given.display()
+        );
+    }
+    Ok(())
 }
 
 /// The track of the first recording of a command, and the check that every later one was made
