@@ -9,7 +9,7 @@ thing the coach said, sim event (but trial-over) and process event, the zpd scor
 the coach sent them, the expert's line (2-D and 3-D) drawn at the start of every trial
 (`--expert-line always`, the default and the paper's) or of every assisted trial and cleared
 at the others' (`assisted`). The driver's blueprint: six views, the 3-D eye following the
-camera behind the car (EyeControls3D's tracking entity); the experimenter's: nine views, the
+camera behind the car (EyeControls3D's tracking entity); the experimenter's: ten views, the
 track view drawing y up (a y-mirror between its origin and the map); the driver's coach panel
 starting with the newest line of the coach's log; both time panels following the newest
 sim_time. Exits non-zero on any
@@ -198,6 +198,40 @@ def last_text(reader, entity, column):
     return max(rows)[2] if rows else None
 
 
+def all_texts(reader, entity, column):
+    """Every text `entity` showed, in file order."""
+    out = []
+    for chunk in reader.stream():
+        if chunk.entity_path != entity:
+            continue
+        batch = chunk.to_record_batch()
+        if column in batch.schema.names:
+            out += [v[0] if isinstance(v, list) else v for v in batch.column(column).to_pylist()
+                    if v is not None]
+    return out
+
+
+def check_corners(driver, experimenter, bad):
+    """Issue 22: the experimenter's Corners panel gets each corner's numbers at its end, the
+    driver's dashboard the corner and what it cost ("T1 +0.7 s"), both maps the corners' names.
+    The session's strong-SA trial drives past T1's end (821 m; T1 ends at 810 m)."""
+    exp, drv = rrx.RrdReader(experimenter), rrx.RrdReader(driver)
+    panels = all_texts(exp, "/live/corners", "TextDocument:text")
+    finished = [p for p in panels if p.startswith("## T1: ") and "in the 1 corners so far" in p]
+    if not finished:
+        bad.append(f"{experimenter}: the Corners panel never showed T1's numbers: {panels[:3]}")
+    if view_origins(exp).get("Corners") != "/live/corners":
+        bad.append(f"{experimenter}: no Corners view on /live/corners")
+    dash = [t for t in all_texts(drv, "/live/dashboard", "TextDocument:text") if "\n### T1 " in t]
+    if not dash:
+        bad.append(f"{driver}: the dashboard never said what T1 cost")
+    for rrd, reader in ((driver, drv), (experimenter, exp)):
+        names = all_texts(reader, "/live/map/corners", "Points2D:labels")
+        if not names:
+            bad.append(f"{rrd}: no corner names on the live map")
+    return len(finished), dash[0].split("### ")[1].split("\n")[0] if dash else None
+
+
 def check_newest_coach_line_on_top(rrd, bad):
     """The driver's coach panel starts with the newest line of the coach's log (a log view
     scrolled it off its panel: issue 21, item 13)."""
@@ -278,9 +312,10 @@ def main():
     driver_views, tracking = check(driver, n, trials, 6, bad, only_assisted)
     if tracking != [EYE]:
         bad.append(f"{driver}: the 3-D eye tracks {tracking}, expected [{EYE!r}]")
-    experimenter_views, _ = check(experimenter, n, trials, 9, bad, only_assisted)
+    experimenter_views, _ = check(experimenter, n, trials, 10, bad, only_assisted)
     map_origin = check_map_is_y_up(experimenter, bad)
     newest = check_newest_coach_line_on_top(driver, bad)
+    corner_panels, corner_line = check_corners(driver, experimenter, bad)
     for rrd in (driver, experimenter):
         check_follows_newest_time(rrd, bad)
     if bad:
@@ -295,7 +330,8 @@ def main():
           f"{n['coach/feedback']} things the coach said, {n['zpd']} zpd scores; the driver's "
           f"{driver_views} views with the eye behind the car, the experimenter's {experimenter_views} "
           f"(its track view from {map_origin}, the map below it mirrored to y up); the driver's "
-          f"coach panel ends with the newest line on top ({newest!r})")
+          f"coach panel ends with the newest line on top ({newest!r}); T1's numbers on the Corners "
+          f"panel {corner_panels} time(s), on the dashboard {corner_line!r}")
     return 0
 
 

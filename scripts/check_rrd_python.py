@@ -78,13 +78,21 @@ def main():
     expect(f"/series/speed/{k}", "Scalars", counts["sim/state"] + 1)
     expect(f"/map/sessions/{k}/car", "Arrows2D", counts["sim/state"])
     expect(f"/events/{k}", "TextLog")
+    # By distance: the static panels, the expert's lap, the corners (also on the map), and a
+    # row per trial of each of the trial's lines.
+    for e in ["/distance/frame", "/distance/corners", "/distance/expert/speed", "/distance/expert/brake"]:
+        expect(e, "LineStrips2D", 1)
+    expect("/distance/corners/names", "Points2D", 1)
+    expect("/map/corners", "Points2D", 1)
+    for what in ["speed", "throttle", "brake", "steer", "delta"]:
+        expect(f"/distance/sessions/{k}/lap/{what}", "LineStrips2D", len(trials))
     p = k
     if blueprint is None:
         bad.append("no blueprint in the .rrd")
     else:
         entities = {c.entity_path for c in blueprint.component_columns()}
         views = {e for e in entities if e.startswith("/view/") and e.count("/") == 2}
-        if "/viewport" not in entities or len(views) < 8:
+        if "/viewport" not in entities or len(views) < 9:
             bad.append(f"blueprint has {len(views)} views, viewport: {'/viewport' in entities}")
     if bad:
         print(f"{len(bad)} problems in the .rrd (rerun-sdk {rr.__version__}):")

@@ -19,7 +19,7 @@ usage: check_views.py ZCOACH_BINARY RECORDING.mcap [--keep DIR] [--rrd FILE.rrd]
   --keep DIR  also write the screenshots (viewer.png and one PNG per view) to DIR
   --rrd FILE  check an .rrd made before (by an older zcoach, or `zcoach study report --rrd`)
               instead; the MCAP is then not opened directly
-  --min-views N  the blueprint must have N views (8, zcoach rerun's; 4 for a study report; 6 and 9 live)
+  --min-views N  the blueprint must have N views (9, zcoach rerun's; 4 for a study report; 6 and 9 live)
 """
 
 import argparse
@@ -256,8 +256,8 @@ def main():
     ap.add_argument("recording")
     ap.add_argument("--keep")
     ap.add_argument("--rrd", help="check this .rrd instead of one made from the recording")
-    ap.add_argument("--min-views", type=int, default=8,
-                    help="views the blueprint must have (zcoach rerun's: 8; study report's: 4)")
+    ap.add_argument("--min-views", type=int, default=9,
+                    help="views the blueprint must have (zcoach rerun's: 9; study report's: 4)")
     args = ap.parse_args()
     for tool in ["Xvfb", "rerun"]:
         if shutil.which(tool) is None:

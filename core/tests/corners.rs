@@ -189,3 +189,25 @@ fn an_unfinished_lap_is_compared_on_the_corners_it_drove() {
     let last = cmp.sections.last().unwrap();
     assert!(last.to <= cut && last.name == "T3-T4", "{:?}", cmp.sections);
 }
+
+#[test]
+fn corners_watched_as_the_lap_is_driven_equal_the_comparison_afterwards() {
+    let track = common::thunderhill();
+    let (map, expert) = corners_of(&track);
+    let p = FinderParams::default();
+    let lap = slowed_in(&expert, &map, 4);
+    let after = LapComparison::of(&lap, &expert, &map, &p);
+    let mut watch = zcoach_core::corners::CornerWatch::new(map.clone(), expert.clone(), p);
+    let mut live = Vec::new();
+    for s in lap.samples() {
+        live.extend(watch.push(*s));
+    }
+    assert_eq!(live, after.corners);
+    assert_eq!(watch.done().len(), 15);
+    assert!((watch.delta().unwrap() - after.lap_delta.unwrap()).abs() < 1e-9);
+    // A new run starts from nothing.
+    watch.restart();
+    assert!(watch.done().is_empty() && watch.delta().is_none());
+    let first = watch.push(expert.samples()[0]);
+    assert!(first.is_empty());
+}

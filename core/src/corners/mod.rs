@@ -8,8 +8,10 @@
 pub mod advice;
 pub mod compare;
 pub mod finder;
+pub mod live;
 pub mod trace;
 
 pub use compare::{CornerComparison, CornerDrive, LapComparison, SectionDelta};
 pub use finder::{Corner, CornerMap, FinderParams, Section, Turn};
+pub use live::CornerWatch;
 pub use trace::{LapSample, LapTrace};

@@ -1,5 +1,5 @@
-//! The layout of `zcoach rerun`: the map with every path on the left, the event log, the
-//! zpd bars and the steering spectra under it; on the right the control time series
+//! The layout of `zcoach rerun`: the map with every path on the left, the trial against the
+//! expert by distance under it, then the event log, the zpd bars and the steering spectra; on the right the control time series
 //! (steering; throttle and brake; the alphas; the speed). No tabs: every view is on screen at
 //! once, so that each can be looked at (and photographed) as it opens. Queries end in `/**`,
 //! the only wildcard rerun's entity-path filters have.
@@ -11,13 +11,16 @@ use rerun::blueprint::{
     Spatial2DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::external::re_log_types::{LogMsg, StoreKind};
+use rerun::external::re_sdk_types::blueprint::archetypes::VisualBounds2D;
+use rerun::external::re_sdk_types::datatypes::{Range1D, Range2D};
 use rerun::{
     AsComponents, EntityPath, RecordingStream, RecordingStreamBuilder, SerializedComponentBatch,
 };
 
 /// The views' names, as the viewer shows them (the view check finds them by name).
-pub const VIEWS: [&str; 8] = [
+pub const VIEWS: [&str; 9] = [
     "Track",
+    "By distance",
     "Events",
     "zpd scores",
     "Steering",
@@ -37,6 +40,12 @@ pub(crate) fn series(name: &str, root: &str) -> ContainerLike {
 
 /// The layout.
 pub fn blueprint() -> Blueprint {
+    layout().0
+}
+
+/// The layout, and the properties of its views that the Rust blueprint API cannot set: the
+/// by-distance view's bounds.
+fn layout() -> (Blueprint, Vec<ViewProperty>) {
     let map = Spatial2DView::new("Track")
         .with_origin("/")
         .with_contents(["+ /map/**"]);
@@ -51,15 +60,30 @@ pub fn blueprint() -> Blueprint {
         spectra.into(),
     ])
     .with_column_shares([0.45, 0.2, 0.35]);
-    let left = Vertical::new([map.into(), below_map.into()]).with_row_shares([0.62, 0.38]);
+    // A trial against the expert by distance (`by_distance`): the trial under the time cursor.
+    let distance: ContainerLike = Spatial2DView::new("By distance")
+        .with_origin("/distance")
+        .into();
+    let [x, y] = crate::by_distance::SCENE;
+    let bounds = VisualBounds2D::new(Range2D {
+        x_range: Range1D(x),
+        y_range: Range1D(y),
+    });
+    let properties = view_path(&distance)
+        .map(|p| vec![ViewProperty::new(p, "VisualBounds2D", &bounds)])
+        .unwrap_or_default();
+    let left =
+        Vertical::new([map.into(), distance, below_map.into()]).with_row_shares([0.42, 0.33, 0.25]);
     let right = Vertical::new([
         series("Steering", "/series/steer"),
         series("Throttle and brake", "/series/pedals"),
         series("Alpha", "/series/alpha"),
         series("Speed", "/series/speed"),
     ]);
-    full_window(Horizontal::new([left.into(), right.into()]).with_column_shares([0.6, 0.4]))
-        .with_time_panel(time_following())
+    let blueprint =
+        full_window(Horizontal::new([left.into(), right.into()]).with_column_shares([0.6, 0.4]))
+            .with_time_panel(time_following());
+    (blueprint, properties)
 }
 
 /// A layout of exactly these views, the blueprint and selection panels collapsed so that the
@@ -82,7 +106,8 @@ pub(crate) fn time_following() -> TimePanel {
 
 /// Sends the blueprint, made active.
 pub fn send_blueprint(rec: &RecordingStream) -> Result<()> {
-    send_active(rec, blueprint())
+    let (blueprint, properties) = layout();
+    send_active_with(rec, blueprint, &properties)
 }
 
 /// Sends `blueprint` as the recording's active and default layout.

@@ -23,6 +23,9 @@
 //! | `events/K` | TextLog | trials with mode, result and reason; zpd; the skill chosen; what the coach said; lane invasions, off track, resets, laps; process events; each with its level |
 //! | `zpd/K/{bars,labels,zero}` | Boxes2D, Points2D, LineStrips2D (static) | the coach's last zpd scores, a bar per channel named on it (`zpd`), or why there are none |
 //! | `spectra/axes`, `spectra/expert`, `spectra/K/trial_NN` | LineStrips2D (static) | steering amplitude spectra, 0-2 Hz, with axes |
+//! | `map/corners` | Points2D (static) | the corners named at their apexes |
+//! | `distance/{frame,ticks,corners}`, `distance/expert/{speed,throttle,brake,steer}` | LineStrips2D, Points2D (static) | the by-distance panels, the metres, the corners' stretches and names, the expert's lap |
+//! | `distance/sessions/K/lap/{speed,throttle,brake,steer,delta,delta_span}` | LineStrips2D, Points2D | each trial's lap by distance and its running delta to the expert, at the trial's first tick |
 //!
 //! The live viewer process (`zcoach up --view`, `--experimenter-view`) logs [`live`], with a
 //! layout per viewer ([`live::Layout`]):
@@ -52,6 +55,7 @@
 //! and colour (`SeriesLines`).
 
 pub mod blueprint;
+pub mod by_distance;
 pub mod controls;
 pub mod events;
 pub mod live;
@@ -63,8 +67,9 @@ pub mod style;
 pub mod zpd;
 
 pub use blueprint::{VIEWS, blueprint, send_blueprint};
+pub use by_distance::DistanceCharts;
 pub use scenery::{Scenery, log_expert_skills};
-pub use session::{SessionExtras, log_session, session_key};
+pub use session::{SessionExtras, SessionLaps, log_session, session_key};
 pub use spectra::SpectrumPlot;
 pub use study::{STUDY_VIEWS, StudyReport, log_study_report};
 

@@ -3,9 +3,11 @@
 //! segment with a skills file), labelled where it ended with its stage, mode and result;
 //! lane invasions, off-track spells and what the coach said where it was said; the car with
 //! its heading; a speed scale. Beside it the control time series per channel and role, the
-//! alphas, the speed, the zpd bars and the event log, all on the `sim_time` timeline.
+//! alphas, the speed, the zpd bars and the event log, all on the `sim_time` timeline; and each
+//! trial against the expert by distance ([`crate::by_distance`]).
 
 use crate::SIM_TIME;
+use crate::by_distance::DistanceCharts;
 use crate::controls::{ControlSeries, car_arrow};
 use crate::events;
 use crate::spectra::SpectrumPlot;
@@ -13,6 +15,7 @@ use crate::style;
 use anyhow::Result;
 use rerun::RecordingStream;
 use zcoach_core::analysis::spectrum::Spectrum;
+use zcoach_core::corners::LapTrace;
 use zcoach_core::protocol::SkillsFile;
 use zcoach_recording::Recording;
 use zcoach_recording::trials::TrialLog;
@@ -28,6 +31,14 @@ pub struct SessionExtras<'a> {
     pub skills: Option<&'a SkillsFile>,
     /// The map's extent, `[x_min, y_min, x_max, y_max]` (m): the speed scale goes under it.
     pub bounds: [f64; 4],
+    /// Each trial's lap by distance against the expert's (`None`: no reference lap).
+    pub laps: Option<SessionLaps<'a>>,
+}
+
+/// The trials' laps for the by-distance overlays: (trial, its first tick, its lap).
+pub struct SessionLaps<'a> {
+    pub charts: &'a DistanceCharts<'a>,
+    pub trials: Vec<(u32, u64, LapTrace)>,
 }
 
 /// A recording's key: `PARTICIPANT/SESSION` from its metadata (`unknown` where missing).
@@ -250,6 +261,13 @@ pub fn log_session(
             format!("events/{key}"),
             &rerun::TextLog::new(line.text).with_level(line.level.name()),
         )?;
+    }
+    if let Some(laps) = &extras.laps {
+        for (trial, tick, lap) in &laps.trials {
+            rec.set_duration_secs(SIM_TIME, *tick as f64 * extras.period);
+            laps.charts
+                .log_lap(rec, &key, lap, style::palette(*trial as usize))?;
+        }
     }
     crate::zpd::log(
         rec,

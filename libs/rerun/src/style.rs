@@ -36,6 +36,8 @@ const fn rgb(r: u8, g: u8, b: u8) -> Color {
 
 /// The expert's line and spectrum.
 pub const EXPERT: Color = rgb(60, 200, 90);
+/// The expert's lap where a trial is drawn over it in the channels' colours (by distance).
+pub const REFERENCE: Color = rgb(170, 170, 170);
 /// The lane edges.
 pub const EDGES: Color = rgb(200, 200, 200);
 /// Lane invasions.

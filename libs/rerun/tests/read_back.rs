@@ -5,11 +5,43 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 use zcoach_core::analysis::spectrum::amplitude_spectrum;
+use zcoach_core::corners::{CornerMap, FinderParams, LapSample, LapTrace};
 use zcoach_core::geom::Vec2;
 use zcoach_core::track::Track;
 use zcoach_recording::Recording;
 use zcoach_recording::trials::TrialLog;
-use zcoach_rerun::{Scenery, SessionExtras, SpectrumPlot, log_session, send_blueprint};
+use zcoach_rerun::{
+    DistanceCharts, Scenery, SessionExtras, SessionLaps, SpectrumPlot, log_session, send_blueprint,
+};
+
+/// Each trial's first run by distance: (trial, first tick, lap).
+fn trial_laps(recording: &Recording, lap_length: f64) -> Vec<(u32, u64, LapTrace)> {
+    let mut out = Vec::new();
+    for run in recording
+        .states
+        .chunk_by(|a, b| a.trial == b.trial && a.run == b.run)
+        .filter(|r| r[0].run == 0)
+    {
+        let samples = run.iter().map(|s| {
+            let a = recording.applied.iter().find(|a| a.tick == s.tick);
+            LapSample {
+                dist: s.progress * lap_length,
+                time: s.run_tick as f64 * 0.05,
+                speed: s.speed,
+                throttle: a.map_or(0.0, |a| a.throttle),
+                brake: a.map_or(0.0, |a| a.brake),
+                steer: a.map_or(0.0, |a| a.steer),
+                offset: s.d,
+            }
+        });
+        out.push((
+            run[0].trial,
+            run[0].tick,
+            LapTrace::new(samples, lap_length),
+        ));
+    }
+    out
+}
 
 #[test]
 fn the_sample_session_reads_back_with_every_entity() {
@@ -43,11 +75,23 @@ fn the_sample_session_reads_back_with_every_entity() {
         )
         .unwrap();
         zcoach_rerun::log_expert_skills(&rec, &skills).unwrap();
+        // Each trial by distance; the first trial stands in for the expert's lap.
+        let laps = trial_laps(&recording, track.length());
+        let corners = CornerMap::find(track.centre(), None, &FinderParams::default());
+        let charts = DistanceCharts {
+            corners: &corners,
+            expert: &laps[0].2,
+        };
+        charts.log_static(&rec).unwrap();
         let extras = SessionExtras {
             period: 0.05,
             spectra: vec![(0, amplitude_spectrum(&steer, 0.05))],
             skills: Some(&skills),
             bounds: scenery.bounds(),
+            laps: Some(SessionLaps {
+                charts: &charts,
+                trials: laps.clone(),
+            }),
         };
         log_session(&rec, &recording, &extras, Some(plot)).unwrap();
         // The same participant's second session stays apart from the first.
@@ -77,6 +121,12 @@ fn the_sample_session_reads_back_with_every_entity() {
     );
     let n = |e: &str| rows.get(e).copied().unwrap_or(0);
     for e in [
+        "/distance/frame",
+        "/distance/ticks",
+        "/distance/corners",
+        "/distance/corners/names",
+        "/distance/expert/speed",
+        "/distance/expert/brake",
         "/map",
         "/map/track/edges",
         "/map/track/expert_line",
@@ -130,6 +180,15 @@ fn the_sample_session_reads_back_with_every_entity() {
             usize::from(trials.zpd.is_some())
         );
         assert_eq!(n(&format!("/zpd/{key}/labels")), 1);
+        // A row per trial of each by-distance line, logged at the trial's first tick.
+        let n_trials = trials.trials.len();
+        for what in ["speed", "throttle", "brake", "steer", "delta", "delta_span"] {
+            assert_eq!(
+                n(&format!("/distance/sessions/{key}/lap/{what}")),
+                n_trials,
+                "{what}"
+            );
+        }
         assert_eq!(
             n(&format!("/series/speed/{key}")),
             recording.states.len() + 1

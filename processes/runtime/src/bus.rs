@@ -152,6 +152,11 @@ impl Bus {
         (alive, dead)
     }
 
+    /// The session this bus belongs to.
+    pub fn session(&self) -> &str {
+        &self.session
+    }
+
     /// Removes what dead processes left in shared memory (their ports, nodes, locks).
     pub fn clean_dead_nodes(&self) -> (u64, u64) {
         let state = self.node.try_cleanup_dead_nodes();

@@ -36,7 +36,7 @@ impl Supervisor {
         if let Some(bytes) = finishing.filter(|_| !output.exists()) {
             publish_unordered(&output, bytes);
         }
-        self.bus.clean_dead_nodes();
+        clean_up_bounded(self.bus.session());
     }
 
     /// SIGTERM to `group`, then waits; returns the size the logger said it finished, if it was
@@ -85,6 +85,37 @@ impl Supervisor {
             killed = true;
         }
         finishing.filter(|_| killed)
+    }
+}
+
+/// What iceoryx2's clean-up of the stopped processes' resources gets before the supervisor
+/// goes on without it.
+const CLEANUP_TIME: Duration = Duration::from_secs(5);
+
+/// iceoryx2's clean-up of what the stopped (or killed) processes left in the session's domain,
+/// on a thread of its own with a node of its own, given `CLEANUP_TIME`: once, after a logger
+/// that did not stop on SIGTERM was killed, the supervisor's own clean-up call never returned
+/// and `zcoach up` hung (a `.ci/run` of the no-device test). A clean-up that does not finish
+/// is left to the next start of the session, which clears an idle domain before anything runs.
+fn clean_up_bounded(session: &str) {
+    let (done, finished) = std::sync::mpsc::channel();
+    let session = session.to_string();
+    let spawned = std::thread::Builder::new()
+        .name("iceoryx2-cleanup".into())
+        .spawn(move || {
+            let counts = zcoach_runtime::Bus::with_cleanup(&session, "supervisor-cleanup", false)
+                .map(|bus| bus.clean_dead_nodes());
+            let _ = done.send(counts);
+        });
+    if spawned.is_err() {
+        return;
+    }
+    if finished.recv_timeout(CLEANUP_TIME).is_err() {
+        zcoach_runtime::elog!(
+            "zcoach-supervisor: the clean-up of the stopped processes' shared memory did not \
+             finish in {} s: the next start of this session removes what is left",
+            CLEANUP_TIME.as_secs()
+        );
     }
 }
 

@@ -21,6 +21,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::time::Instant;
+use zcoach_core::corners::{CornerMap, CornerWatch, FinderParams, LapTrace};
 use zcoach_core::expert::splits::ExpertSplits;
 use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::geom::Vec2;
@@ -165,6 +166,8 @@ struct Output {
 /// What every output draws from: the track, the expert's lap, the clock.
 struct Scene {
     track: zcoach_core::track::Track,
+    /// The corners and the expert's lap by distance, for the live corner numbers.
+    corners: Option<CornerWatch>,
     expert: Vec<Vec2>,
     splits: ExpertSplits,
     period: f64,
@@ -185,7 +188,15 @@ fn stream(
         Layout::Driver => "driver's view",
         Layout::Experimenter => "experimenter's view",
     };
-    let mut view = LiveView::start(rec, layout, &s.track, &s.expert, s.splits.clone(), s.period)?;
+    let mut view = LiveView::start(
+        rec,
+        layout,
+        &s.track,
+        &s.expert,
+        s.splits.clone(),
+        s.period,
+        s.corners.clone(),
+    )?;
     let mut sent = 0u64;
     let mut logged = Vec::new();
     loop {
@@ -288,7 +299,17 @@ fn run(cli: Cli) -> Result<()> {
         .zip(&lap.y)
         .map(|(&x, &y)| Vec2::new(x, y))
         .collect();
+    let reference = LapTrace::from_trajectory(&lap, track.length());
+    let corners = reference.completed().then(|| {
+        let params = FinderParams::default();
+        CornerWatch::new(
+            CornerMap::find(track.centre(), Some(&reference), &params),
+            reference,
+            params,
+        )
+    });
     let scene = Arc::new(Scene {
+        corners,
         splits: ExpertSplits::from_lap(&lap),
         track,
         expert,

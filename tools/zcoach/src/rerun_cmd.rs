@@ -12,7 +12,7 @@ use zcoach_core::analysis::spectrum::amplitude_spectrum;
 use zcoach_core::protocol::SkillsFile;
 use zcoach_core::vehicle::CONTROL_PERIOD;
 use zcoach_recording::Recording;
-use zcoach_rerun::{Scenery, SessionExtras, SpectrumPlot, style};
+use zcoach_rerun::{DistanceCharts, Scenery, SessionExtras, SessionLaps, SpectrumPlot, style};
 
 #[derive(Args)]
 #[command(group(clap::ArgGroup::new("sink").required(true).args(["save", "connect", "spawn"])))]
@@ -93,6 +93,30 @@ pub fn run(args: RerunArgs) -> Result<()> {
                 .expert_steer
                 .first()
                 .map(|s| amplitude_spectrum(s, CONTROL_PERIOD));
+            match &world.expert_lap {
+                Some(expert) => {
+                    let charts = DistanceCharts {
+                        corners: &world.corners,
+                        expert,
+                    };
+                    charts.log_static(&rec)?;
+                }
+                None => zcoach_rerun::zpd::log_note(
+                    &rec,
+                    "distance/note",
+                    &format!(
+                        "no expert reference lap on {}: no overlay by distance",
+                        world.track.id()
+                    ),
+                    zcoach_rerun::zpd::When::Static,
+                )?,
+            }
+            zcoach_rerun::by_distance::log_corners_on_map(
+                &rec,
+                "map/corners",
+                &world.track,
+                &world.corners,
+            )?;
             if let (Some(s), Some(p)) = (&skills, &args.skills) {
                 s.check_track(&p.display().to_string(), &world.track.id())?;
                 zcoach_rerun::log_expert_skills(&rec, s)?;
@@ -108,11 +132,23 @@ pub fn run(args: RerunArgs) -> Result<()> {
                 (run[0].trial, amplitude_spectrum(&steer, world.period))
             })
             .collect();
+        let charts = world.expert_lap.as_ref().map(|expert| DistanceCharts {
+            corners: &world.corners,
+            expert,
+        });
+        let laps = charts.as_ref().map(|charts| SessionLaps {
+            charts,
+            trials: crate::corners_cmd::trial_laps(&recording, world.period, world.track.length())
+                .into_iter()
+                .map(|l| (l.trial, l.first_tick, l.trace))
+                .collect(),
+        });
         let extras = SessionExtras {
             period: world.period,
             spectra,
             skills: skills.as_ref(),
             bounds,
+            laps,
         };
         if plot.is_none() {
             let all = expert_spectrum

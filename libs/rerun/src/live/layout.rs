@@ -35,9 +35,10 @@ pub const DRIVER_VIEWS: [&str; 6] = [
 ];
 
 /// The experimenter's views, by name.
-pub const EXPERIMENTER_VIEWS: [&str; 9] = [
+pub const EXPERIMENTER_VIEWS: [&str; 10] = [
     "Track",
     "Trial",
+    "Corners",
     "Events",
     "zpd scores",
     "Speed",
@@ -124,10 +125,14 @@ fn experimenter() -> rerun::blueprint::Blueprint {
         TextDocumentView::new(v[1])
             .with_origin("/live/trial")
             .into(),
-        TextLogView::new(v[2]).with_origin("/live/events").into(),
-        Spatial2DView::new(v[3]).with_origin("/live/zpd").into(),
+        // The last corner against the expert and the time lost per corner so far (`corners`).
+        TextDocumentView::new(v[2])
+            .with_origin("/live/corners")
+            .into(),
+        TextLogView::new(v[3]).with_origin("/live/events").into(),
+        Spatial2DView::new(v[4]).with_origin("/live/zpd").into(),
     ])
-    .with_column_shares([0.3, 0.5, 0.2]);
+    .with_column_shares([0.18, 0.3, 0.3, 0.22]);
     let left = Vertical::new([
         // The origin is the map's parent: a view ignores its origin's own transform, so with
         // the origin at `/live/map` the y-up mirror logged there was lost and the map showed
@@ -140,11 +145,11 @@ fn experimenter() -> rerun::blueprint::Blueprint {
     ])
     .with_row_shares([0.65, 0.35]);
     let right = Vertical::new([
-        series(v[4], "/live/series/speed"),
-        series(v[5], "/live/series/delta"),
-        series(v[6], "/live/series/steer"),
-        series(v[7], "/live/series/pedals"),
-        series(v[8], "/live/series/alpha"),
+        series(v[5], "/live/series/speed"),
+        series(v[6], "/live/series/delta"),
+        series(v[7], "/live/series/steer"),
+        series(v[8], "/live/series/pedals"),
+        series(v[9], "/live/series/alpha"),
     ]);
     full_window(Horizontal::new([left.into(), right.into()]).with_column_shares([0.58, 0.42]))
         .with_time_panel(time_following())

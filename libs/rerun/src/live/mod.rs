@@ -8,6 +8,7 @@
 //! the zpd scores (`live/zpd`) and the time series (`live/series`). A recording holds all of
 //! it; its [`Layout`] picks what is on screen.
 
+pub mod corners;
 pub mod layout;
 pub mod world;
 
@@ -16,9 +17,11 @@ use crate::events::Level;
 use crate::scenery::Scenery;
 use crate::{SIM_TIME, style};
 use anyhow::Result;
+pub use corners::LiveCorners;
 pub use layout::{DRIVER_VIEWS, EXPERIMENTER_VIEWS, Layout};
 use rerun::RecordingStream;
 use world::World;
+use zcoach_core::corners::CornerWatch;
 use zcoach_core::expert::splits::ExpertSplits;
 use zcoach_core::geom::Vec2;
 use zcoach_schemas::{AgentCommand, AppliedCommand, CoachCommand, SimState, StudentInput};
@@ -43,17 +46,20 @@ pub use zcoach_core::lap_clock::lap_clock;
 
 /// The dashboard's text: lap timer, speed, time to the expert, gear, lap fraction, last lap,
 /// the trial. The recorded gear is an index from 0; a gear lever reads from 1.
+/// `corner` is the last corner's line ("T4 +0.3 s": what it cost against the expert).
 pub fn dashboard_text(
     s: &SimState,
     run_time: f64,
     behind: Option<f64>,
     last_lap: Option<f64>,
     trial: &str,
+    corner: Option<&str>,
 ) -> String {
     let delta = behind.map_or("–".to_string(), |d| format!("{d:+.2} s"));
     let last = last_lap.map_or(String::new(), |t| format!(" · last lap {}", lap_clock(t)));
+    let corner = corner.map_or(String::new(), |c| format!("### {c}\n\n"));
     format!(
-        "# {}\n\n## {:.0} km/h · {delta} to the expert\n\ngear {} · {:.0} % of the lap{last}\n\n{trial}",
+        "# {}\n\n## {:.0} km/h · {delta} to the expert\n\n{corner}gear {} · {:.0} % of the lap{last}\n\n{trial}",
         lap_clock(run_time),
         s.speed * 3.6,
         s.gear + 1,
@@ -95,6 +101,8 @@ pub struct LiveView<'r> {
     last_lap: Option<f64>,
     /// The coach's last lines (session time, text), oldest first.
     said: Vec<(f64, String)>,
+    /// The corners as they are driven (with an expert reference lap).
+    corners: Option<LiveCorners>,
 }
 
 impl<'r> LiveView<'r> {
@@ -106,6 +114,7 @@ impl<'r> LiveView<'r> {
         expert_line: &[Vec2],
         splits: ExpertSplits,
         period: f64,
+        corners: Option<CornerWatch>,
     ) -> Result<Self> {
         layout.send(rec)?;
         let scenery = Scenery::new(track, expert_line);
@@ -126,6 +135,9 @@ impl<'r> LiveView<'r> {
         )?;
         rec.set_duration_secs(SIM_TIME, 0.0);
         crate::zpd::log_note(rec, "live/zpd", crate::zpd::NOT_YET, crate::zpd::When::Now)?;
+        let corners = corners
+            .map(|w| LiveCorners::start(rec, track, w))
+            .transpose()?;
         let controls = ControlSeries::new("live/series", "");
         controls.log_styles(rec)?;
         Ok(Self {
@@ -140,6 +152,7 @@ impl<'r> LiveView<'r> {
             since_drawn: 0,
             last_lap: None,
             said: Vec::new(),
+            corners,
         })
     }
 
@@ -176,6 +189,9 @@ impl<'r> LiveView<'r> {
                 .with_draw_order(30.0),
         )?;
         self.world.car(self.rec, s.x, s.y, s.yaw, s.s)?;
+        if let Some(c) = &mut self.corners {
+            c.frame(self.rec, s, f.applied.as_ref(), self.period)?;
+        }
         self.rec
             .log("live/series/speed", &rerun::Scalars::single(s.speed))?;
         let run_time = s.run_tick as f64 * self.period;
@@ -215,6 +231,7 @@ impl<'r> LiveView<'r> {
             behind,
             self.last_lap,
             &self.trial,
+            self.corners.as_ref().and_then(|c| c.dashboard_line()),
         ))
     }
 
@@ -322,13 +339,15 @@ mod tests {
             progress: 0.25,
             ..bytemuck::Zeroable::zeroed()
         };
-        let text = dashboard_text(&s, 83.44, Some(1.5), None, "trial 2");
+        let text = dashboard_text(&s, 83.44, Some(1.5), None, "trial 2", Some("T4 +0.3 s"));
         assert!(text.contains("gear 1 ·"), "{text}");
         assert!(
-            text.contains("# 1:23.4") && text.contains("72 km/h · +1.50 s"),
+            text.contains("# 1:23.4")
+                && text.contains("72 km/h · +1.50 s")
+                && text.contains("### T4 +0.3 s"),
             "{text}"
         );
         let top = SimState { gear: 5, ..s };
-        assert!(dashboard_text(&top, 0.0, None, Some(90.0), "").contains("gear 6"));
+        assert!(dashboard_text(&top, 0.0, None, Some(90.0), "", None).contains("gear 6"));
     }
 }

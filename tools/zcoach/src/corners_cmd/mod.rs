@@ -70,6 +70,8 @@ pub struct FileCorners {
 pub struct TrialLap {
     pub trial: u32,
     pub run: u32,
+    /// The session tick the run started at.
+    pub first_tick: u64,
     pub trace: LapTrace,
 }
 
@@ -99,7 +101,16 @@ pub fn trial_laps(rec: &Recording, period: f64, lap_length: f64) -> Vec<TrialLap
             Some(b) => !b.trace.completed() && trace.covered() > b.trace.covered(),
         };
         if better {
-            best.insert(trial, TrialLap { trial, run, trace });
+            let first_tick = states[0].tick;
+            best.insert(
+                trial,
+                TrialLap {
+                    trial,
+                    run,
+                    first_tick,
+                    trace,
+                },
+            );
         }
     }
     best.into_values().collect()
