@@ -192,3 +192,36 @@ fn ring_xodr(radius: f64) -> String {
         1.0 / radius
     )
 }
+
+/// Issue 22, item 6: after a corner where the student lost time doing something a coach can
+/// measure, the coach says so on `coach/feedback`, naming the corner (category 7, a corner
+/// debrief), beside the passenger-seat phrases, which `zcoach feedback` still clusters alone.
+#[test]
+fn the_coach_speaks_about_the_corner_just_driven() {
+    let dir = scratch("corners-coach");
+    let study = short_study(&dir, 60.0, 10.0, "skill-sa");
+    let rec = session(&dir, "P-03", &["--study", s(&study)]);
+    let recording = zcoach_recording::Recording::read(&rec).unwrap();
+    let debriefs: Vec<String> = recording
+        .feedback
+        .iter()
+        .filter(|f| f.category == 7)
+        .map(|f| zcoach_schemas::text::unpack(&f.text))
+        .collect();
+    assert!(
+        !debriefs.is_empty(),
+        "no corner debrief in {:?}",
+        recording.feedback.len()
+    );
+    for d in &debriefs {
+        let named = d
+            .strip_prefix('T')
+            .and_then(|r| r.split_once(": "))
+            .is_some_and(|(n, _)| n.parse::<u32>().is_ok());
+        assert!(named && d.ends_with(" s"), "{d}");
+    }
+    assert!(
+        recording.feedback.iter().any(|f| f.category < 7),
+        "the passenger seat still speaks"
+    );
+}

@@ -68,22 +68,34 @@ pub fn expert_demonstrations(
         .collect()
 }
 
-/// The virtual coach of a participant: it keeps the study's first expert demonstration lap in
-/// mind (recorded at 20 Hz like the agent's) and speaks at the session's control period,
-/// seeded by the study seed and the participant id.
-pub fn virtual_coach(
+/// The expert lap the coaches keep in mind: the study's first demonstration, recorded at
+/// 20 Hz like the agent's.
+pub fn coach_reference_lap(
     track: &Track,
     car: &VehicleParams,
     plan: Arc<RacePlan>,
     config: &StudyConfig,
-    participant: &str,
-) -> VirtualCoach {
+) -> crate::runner::Trajectory {
     let demo_car = VehicleParams {
         control_period: crate::vehicle::CONTROL_PERIOD,
         ..car.clone()
     };
-    let lap = demonstrations::record(track, &demo_car, plan, 1, config.seed);
-    let reference = ExpertReference::from_lap(&lap[0].trajectory, track.length());
+    demonstrations::record(track, &demo_car, plan, 1, config.seed)
+        .swap_remove(0)
+        .trajectory
+}
+
+/// The virtual coach of a participant: it keeps the study's first expert demonstration lap in
+/// mind ([`coach_reference_lap`]) and speaks at the session's control period, seeded by the
+/// study seed and the participant id.
+pub fn virtual_coach(
+    track: &Track,
+    car: &VehicleParams,
+    lap: &crate::runner::Trajectory,
+    config: &StudyConfig,
+    participant: &str,
+) -> VirtualCoach {
+    let reference = ExpertReference::from_lap(lap, track.length());
     let params = CoachParams {
         period: car.control_period,
         ..CoachParams::default()
@@ -93,6 +105,17 @@ pub fn virtual_coach(
         params,
         participant_seed(config.seed, participant) ^ 0xC0AC_4FEE_DBAC_0001,
     )
+}
+
+/// The corner coach of a session, against the same lap by distance; `None` where that lap did
+/// not finish. Its lines are at most `max_len` bytes (the feedback message's text).
+pub fn corner_coach(
+    track: &Track,
+    lap: &crate::runner::Trajectory,
+    max_len: usize,
+) -> Option<crate::feedback::corner_coach::CornerCoach> {
+    let expert = crate::corners::LapTrace::from_trajectory(lap, track.length());
+    crate::feedback::corner_coach::CornerCoach::new(track.centre(), expert, max_len)
 }
 
 /// A fresh agent over the demonstrations, commanding every `control_period` seconds.

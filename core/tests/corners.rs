@@ -211,3 +211,60 @@ fn corners_watched_as_the_lap_is_driven_equal_the_comparison_afterwards() {
     let first = watch.push(expert.samples()[0]);
     assert!(first.is_empty());
 }
+
+/// Issue 22, item 6: the coach's words come from the corners. The virtual coach spoke only its
+/// passenger-seat phrases ("too much steering"), never a corner or a measured number.
+#[test]
+fn the_corner_coach_names_the_corner_and_the_measured_fault_after_it() {
+    use zcoach_core::control::Controls;
+    use zcoach_core::feedback::Category;
+    use zcoach_core::feedback::corner_coach::{CornerCoach, CornerTick};
+    let track = common::thunderhill();
+    let (map, expert) = corners_of(&track);
+    let ticks = |lap: &LapTrace| -> Vec<CornerTick> {
+        lap.samples()
+            .iter()
+            .enumerate()
+            .map(|(k, s)| CornerTick {
+                tick: k as u64,
+                trial: 0,
+                run: 0,
+                progress: s.dist / lap.lap_length(),
+                run_time: s.time,
+                s: s.dist,
+                d: s.offset,
+                x: 0.0,
+                y: 0.0,
+                speed: s.speed,
+                controls: Controls {
+                    steer: s.steer,
+                    throttle: s.throttle,
+                    brake: s.brake,
+                },
+            })
+            .collect()
+    };
+    let said = |lap: &LapTrace| {
+        let mut coach = CornerCoach::new(track.centre(), expert.clone(), 64).unwrap();
+        ticks(lap)
+            .iter()
+            .filter_map(|t| coach.observe(t))
+            .collect::<Vec<_>>()
+    };
+    assert!(
+        said(&expert).is_empty(),
+        "the expert's own lap: nothing to say"
+    );
+    let slowed = slowed_in(&expert, &map, 4);
+    let words = said(&slowed);
+    assert_eq!(words.len(), 1, "{words:?}");
+    let w = &words[0];
+    assert!(
+        w.text.starts_with("T5: ") && w.text.contains("km/h less") && w.text.len() <= 64,
+        "{w:?}"
+    );
+    assert_eq!(w.said, Category::BrakingEarly);
+    // Said where the corner ends.
+    let end = map.corners[4].end;
+    assert!(w.s >= end && w.s < end + 5.0, "{w:?}");
+}

@@ -132,7 +132,8 @@ pub struct CoachFeedback {
     pub x: f64,
     pub y: f64,
     pub trial: u32,
-    /// What the coach saw (core `feedback::Category` code).
+    /// What the coach saw (core `feedback::Category` code), or 7 for a corner debrief (core
+    /// `feedback::corner_coach`: said after a corner from its numbers against the expert).
     pub category: u8,
     /// The category of what it said (another one when it misattributed the mistake).
     pub said: u8,
@@ -147,7 +148,7 @@ message!(
     topics::COACH_FEEDBACK,
     "CoachFeedback",
     "# What the coach said, where the car was (Z-COACH coach/feedback)
-# category: 0 braking-late, 1 braking-early, 2 off-the-line, 3 too-much-steering, 4 too-little-steering, 5 hesitant-throttle, 6 encouragement
+# category: 0 braking-late, 1 braking-early, 2 off-the-line, 3 too-much-steering, 4 too-little-steering, 5 hesitant-throttle, 6 encouragement, 7 corner (a debrief at a corner's end from its numbers against the expert; said: its biggest fault's category)
 # said: 0 braking-late, 1 braking-early, 2 off-the-line, 3 too-much-steering, 4 too-little-steering, 5 hesitant-throttle, 6 encouragement
 uint64 tick
 float64 s

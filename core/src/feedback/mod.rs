@@ -6,6 +6,7 @@
 //! feedback nearest by position, psi(s).
 
 pub mod cluster;
+pub mod corner_coach;
 pub mod file;
 pub mod labels;
 pub mod phrases;

@@ -22,6 +22,7 @@ use zcoach_runtime::convert::{
     agent_controls, channel_code, condition_code, mode_code, student_controls,
 };
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
+use zcoach_schemas::coach::FEEDBACK_TEXT_LEN;
 use zcoach_schemas::codes::{CoachEventKind, ConditionCode, NO_CHANNEL, SimEventKind};
 use zcoach_schemas::{AgentCommand, CoachCommand, CoachEvent, SimEvent, SimState, StudentInput};
 
@@ -167,8 +168,11 @@ fn run(cli: Cli) -> Result<()> {
     }
     let car = cli.common.car()?;
     let plan = std::sync::Arc::new(zcoach_core::expert::RacePlan::compute(&track, &car));
+    let lap = zcoach_core::session::coach_reference_lap(&track, &car, plan, &config);
     let mut voice = voice::Voice::new(
-        zcoach_core::session::virtual_coach(&track, &car, plan, &config, &cli.common.participant),
+        zcoach_core::session::virtual_coach(&track, &car, &lap, &config, &cli.common.participant),
+        zcoach_core::session::corner_coach(&track, &lap, FEEDBACK_TEXT_LEN),
+        car.control_period,
         bus.publisher()?,
     );
     let mut pairs = pairs::Pairs::default();

@@ -1,5 +1,6 @@
 //! Rows of a derived table (one serde struct per row, as a command prints them in CSV) made an
-//! Arrow table: a column per field, its type from the values (a number column is Float64, or
+//! Arrow table: a column per field, in the struct's order (the CSV header's), its type from the
+//! values (a number column is Float64, or
 //! Int64 when every value is an integer; text is Utf8, true/false Boolean; null where absent).
 //! So that an analysis's rows reach Parquet with the names and values its CSV has.
 
@@ -19,12 +20,13 @@ pub fn batch_of<T: Serialize>(rows: &[T]) -> Result<RecordBatch> {
             other => bail!("a row must be a struct, got {other}"),
         })
         .collect::<Result<_>>()?;
-    let Some(first) = values.first() else {
+    if values.is_empty() {
         bail!("no rows");
-    };
+    }
     let mut fields = Vec::new();
     let mut columns: Vec<ArrayRef> = Vec::new();
-    for name in first.keys() {
+    for name in field_order(&rows[0])? {
+        let name = name.as_str();
         let column: Vec<&Value> = values
             .iter()
             .map(|r| r.get(name).unwrap_or(&Value::Null))
@@ -61,6 +63,16 @@ pub fn batch_of<T: Serialize>(rows: &[T]) -> Result<RecordBatch> {
         Arc::new(Schema::new(fields)),
         columns,
     )?)
+}
+
+/// The row's field names in the struct's order: the header the csv crate writes for it (a
+/// JSON object keeps its keys sorted).
+fn field_order<T: Serialize>(row: &T) -> Result<Vec<String>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.serialize(row)?;
+    let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut r = csv::Reader::from_reader(bytes.as_slice());
+    Ok(r.headers()?.iter().map(str::to_string).collect())
 }
 
 #[cfg(test)]

@@ -14,6 +14,7 @@ use zcoach_core::feedback::Category;
 use zcoach_core::feedback::cluster::{
     Clustering, Said, adjusted_rand_index, cluster_texts, purity,
 };
+use zcoach_core::feedback::corner_coach::CORNER_DEBRIEF;
 use zcoach_core::feedback::file::{ClusterInfo, ClusteredUtterance, FEEDBACK_FORMAT, FeedbackFile};
 use zcoach_core::track::TrackId;
 use zcoach_recording::Recording;
@@ -91,7 +92,9 @@ fn collect(files: &[PathBuf], track: Option<&Path>) -> Result<Collected> {
         let world = crate::recording::world(&rec, f, track)?;
         same_track.check(f, &world.track)?;
         let participant = rec.meta("session", "participant").unwrap_or_default();
-        for m in &rec.feedback {
+        // The corner debriefs are the coach's measurements, not the passenger-seat language
+        // the skill discovery learns from.
+        for m in rec.feedback.iter().filter(|m| m.category != CORNER_DEBRIEF) {
             utterances.push(ClusteredUtterance {
                 participant: participant.to_string(),
                 trial: m.trial,
