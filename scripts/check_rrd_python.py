@@ -63,7 +63,7 @@ def main():
     expect("/spectra/axes", "LineStrips2D")
     expect("/map", "Transform3D")
     for t in sorted(trials):
-        for what, arch in [("path", "LineStrips2D"), ("label", "Points2D"), ("lane_invasions", "Points2D"),
+        for what, arch in [("path", "LineStrips2D"), ("label", "Points2D"), ("end", "Points2D"), ("lane_invasions", "Points2D"),
                            ("off_track", "Points2D"), ("feedback", "Points2D")]:
             expect(f"/map/sessions/{k}/trial_{t + 1:02}/{what}", arch)
         expect(f"/spectra/{k}/trial_{t + 1:02}", "LineStrips2D")
@@ -77,6 +77,7 @@ def main():
     expect(f"/zpd/{k}/labels", "Points2D")
     expect(f"/series/speed/{k}", "Scalars", counts["sim/state"] + 1)
     expect(f"/map/sessions/{k}/car", "Arrows2D", counts["sim/state"])
+    expect(f"/map/sessions/{k}/car_dot", "Points2D", counts["sim/state"])
     expect(f"/events/{k}", "TextLog")
     # By distance: the static panels, the expert's lap, the corners (also on the map), and a
     # row per trial of each of the trial's lines.

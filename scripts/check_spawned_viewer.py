@@ -43,8 +43,10 @@ from xdisplay import free_display, start_xvfb
 
 TOLERANCE_S = 1.0
 # Seconds after the viewer listens when a screenshot is asked, and whether it is one that counts.
-SCHEDULE = [(2.5, False), (5.0, False), (10.0, True), (15.0, False), (20.0, False),
-            (25.0, False), (30.0, True)]
+# Only the two that count: on a software renderer a picture takes longer the longer the session
+# has run (8-40 s by 25 s), and one asked in between pushed the one at 30 s to 65 s, where it
+# did not come within the timeout (a `.ci/run`).
+SCHEDULE = [(10.0, True), (30.0, True)]
 # The spawned viewer's port (rerun's default, what `spawn` connects to).
 PORT = 9876
 # Where the time panel's current time is drawn (rows, columns from the bottom right corner:
@@ -75,7 +77,7 @@ def vulkan_rerun(bindir):
     os.chmod(path, 0o755)
 
 
-def screenshot(client, path, timeout=150):
+def screenshot(client, path, timeout=240):
     """The whole viewer, or None when it does not answer in time."""
     done, errors = threading.Event(), []
 

@@ -10,6 +10,9 @@ use crate::style;
 use anyhow::Result;
 use rerun::{EntityPath, RecordingStream};
 
+/// The commands' units, by channel: steering is a share of full lock, left positive.
+const UNITS: [&str; 3] = ["(-1..1, left +)", "(0-1)", "(0-1)"];
+
 /// Where one session's control series go; the entity paths are made once, not per tick.
 pub struct ControlSeries {
     /// Per channel, per role (student, agent, applied).
@@ -50,7 +53,8 @@ impl ControlSeries {
             .expect("student, agent or applied")
     }
 
-    /// Each series' name, colour and width (static).
+    /// Each series' name (with its unit: a time-series view has no axis title), colour and
+    /// width (static).
     pub fn log_styles(&self, rec: &RecordingStream) -> Result<()> {
         for (c, channel) in style::CHANNEL_NAMES.iter().enumerate() {
             for (r, role) in style::ROLES.iter().enumerate() {
@@ -58,7 +62,7 @@ impl ControlSeries {
                     self.commands[c][r].clone(),
                     &rerun::SeriesLines::new()
                         .with_colors([style::role_colour(c, r)])
-                        .with_names([format!("{channel} {role}")])
+                        .with_names([format!("{channel} {role} {}", UNITS[c])])
                         .with_widths([if r == 2 { 2.0 } else { 1.0 }]),
                 )?;
             }
@@ -68,7 +72,7 @@ impl ControlSeries {
                 self.alphas[c].clone(),
                 &rerun::SeriesLines::new()
                     .with_colors([style::channel_colour(c)])
-                    .with_names([format!("alpha {channel}")])
+                    .with_names([format!("alpha {channel} (0-1)")])
                     .with_widths([ALPHA_WIDTHS[c]]),
             )?;
         }

@@ -11,11 +11,12 @@
 //! | `map/track/expert_line` | LineStrips2D (static) | the first expert demonstration |
 //! | `map/track/expert_skills` | LineStrips2D (static) | the skills file's expert lap, a strip per segment coloured and labelled by its skill |
 //! | `map/sessions/K/trial_NN/path` | LineStrips2D (static) | the car's path, a segment per tick coloured by speed |
-//! | `map/sessions/K/trial_NN/label` | Points2D (static) | where the trial ended: stage, mode and result |
+//! | `map/sessions/K/trial_NN/end` | Points2D (static) | where the trial ended, in its colour |
+//! | `map/sessions/K/trial_NN/label` | Points2D (static) | the trial's stage, mode and result, in a column right of the map, a row per trial |
 //! | `map/sessions/K/trial_NN/skill_segments` | LineStrips2D (static) | the path coloured by skill segment (with a skills file) |
 //! | `map/sessions/K/trial_NN/{lane_invasions,off_track,feedback}` | Points2D (static) | where a wheel crossed the lane edge, where the car left the track, what the coach said (labels) |
 //! | `map/sessions/K/speed_scale` | LineStrips2D + labelled Points2D (static) | the speed colours in m/s |
-//! | `map/sessions/K/car` | Arrows2D | the car along its heading, on `sim_time` |
+//! | `map/sessions/K/car`, `map/sessions/K/car_dot` | Arrows2D, Points2D | the car along its heading, and a dot that finds it on the whole circuit, on `sim_time` |
 //! | `series/steer/K/steer/{student,agent,applied}` | Scalars | the steering commands |
 //! | `series/pedals/K/{throttle,brake}/{student,agent,applied}` | Scalars | the pedal commands |
 //! | `series/alpha/K/{steer,throttle,brake}` | Scalars | the blend's alpha per channel |
@@ -48,8 +49,9 @@
 //! | `live/series/{speed,delta,steer,pedals,alpha}/...` | Scalars | the time series |
 //!
 //! `zcoach study report --rrd` writes a recording of its own ([`study`]): `learning/{progress,
-//! lap_time}/CONDITION` (Scalars on the `stage` timeline), `agreement/CHOOSER` (BarChart,
-//! static: the share of participants whose truth the chooser matched), `table` (TextDocument).
+//! lap_time}/CONDITION` (Scalars on the `stage` timeline), `agreement/{bars,labels,grid}` (Boxes2D,
+//! Points2D, LineStrips2D, static: a bar per chooser, the share of participants whose truth it
+//! matched, named under it), `table` (TextDocument).
 //!
 //! Time series are on `sim_time` (the session clock, seconds); every series has its name
 //! and colour (`SeriesLines`).

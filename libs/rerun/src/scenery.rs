@@ -63,8 +63,8 @@ impl Scenery {
         rec.log_static(
             format!("{root}/track/edges"),
             &rerun::LineStrips2D::new([self.left_edge.clone(), self.right_edge.clone()])
-                .with_colors([style::EDGES])
-                .with_radii([style::ui_width(0.75)])
+                .with_colors([style::LANE_EDGES])
+                .with_radii([style::ui_width(0.5)])
                 .with_draw_order(10.0),
         )?;
         Ok(())

@@ -62,6 +62,29 @@ fn xy(s: &SimState) -> [f32; 2] {
     [s.x as f32, s.y as f32]
 }
 
+/// Where trial `trial`'s label goes: a column right of the map, a row per trial from the top
+/// (track coordinates, y up).
+fn label_row(bounds: [f64; 4], trial: u32) -> [f32; 2] {
+    let [x0, y0, x1, y1] = bounds;
+    let (w, h) = ((x1 - x0).max(50.0), (y1 - y0).max(50.0));
+    [
+        (x1 + 0.1 * w) as f32,
+        (y1 - 0.1 * h * trial as f64) as f32,
+    ]
+}
+
+/// A trial's result, short: `lap 104.2 s`, `17 %`, `practice`.
+fn trial_result(trials: &TrialLog, trial: u32) -> String {
+    match trials.trials.get(&trial) {
+        Some(t) if t.lap_time.is_some() => format!("lap {:.1} s", t.lap_time.unwrap_or(0.0)),
+        Some(t) if t.practice => "practice".to_string(),
+        Some(t) => t
+            .progress
+            .map_or_else(String::new, |p| format!("{:.0} % of the lap", 100.0 * p)),
+        None => String::new(),
+    }
+}
+
 /// The session's map entities.
 fn log_map(
     rec: &RecordingStream,
@@ -88,13 +111,28 @@ fn log_map(
                 .with_radii([style::ui_width(1.5)])
                 .with_draw_order(30.0),
         )?;
+        // Where the trial ended, a dot in its colour; its label in a column right of the
+        // map, a row per trial (at the end point, the labels of laps that finished stacked
+        // on one another at the line: issue 21, item 14).
         let last = states[states.len() - 1];
         rec.log_static(
-            format!("{base}/label"),
+            format!("{base}/end"),
             &rerun::Points2D::new([xy(&last)])
-                .with_labels([trials.short_label(trial)])
                 .with_colors([style::palette(trial as usize)])
                 .with_radii([style::ui_width(4.0)])
+                .with_draw_order(50.0),
+        )?;
+        rec.log_static(
+            format!("{base}/label"),
+            &rerun::Points2D::new([label_row(extras.bounds, trial)])
+                .with_labels([format!(
+                    "{}: {}",
+                    trials.short_label(trial),
+                    trial_result(trials, trial)
+                )])
+                .with_colors([style::palette(trial as usize)])
+                // The label alone, in the trial's colour (a dot would sit on its text).
+                .with_radii([style::ui_width(0.1)])
                 .with_show_labels(true)
                 .with_draw_order(50.0),
         )?;
@@ -165,6 +203,15 @@ fn log_map(
                 .with_draw_order(42.0),
         )?;
     }
+    // The view fits its points, not their labels: an invisible point right of the label
+    // column keeps the labels on screen.
+    let [x0, _, x1, y1] = extras.bounds;
+    rec.log_static(
+        format!("map/sessions/{key}/label_room"),
+        &rerun::Points2D::new([[(x1 + 0.3 * (x1 - x0).max(50.0)) as f32, y1 as f32]])
+            .with_colors([rerun::Color::from_unmultiplied_rgba(0, 0, 0, 0)])
+            .with_radii([style::ui_width(0.1)]),
+    )?;
     log_speed_scale(rec, extras.bounds, key, top)
 }
 
@@ -221,6 +268,14 @@ fn log_series(rec: &RecordingStream, recording: &Recording, period: f64, key: &s
         rec.log(
             format!("map/sessions/{key}/car"),
             &car_arrow(s.x, s.y, s.yaw),
+        )?;
+        // The arrow is a car's length, a few pixels on a whole circuit: a dot finds it.
+        rec.log(
+            format!("map/sessions/{key}/car_dot"),
+            &rerun::Points2D::new([xy(s)])
+                .with_colors([style::CAR])
+                .with_radii([style::ui_width(5.0)])
+                .with_draw_order(59.0),
         )?;
     }
     for s in &recording.students {

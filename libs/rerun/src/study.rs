@@ -8,7 +8,7 @@ use crate::blueprint::{full_window, series};
 use crate::style;
 use anyhow::Result;
 use rerun::RecordingStream;
-use rerun::blueprint::{BarChartView, Blueprint, Horizontal, TextDocumentView, Vertical};
+use rerun::blueprint::{Blueprint, Horizontal, Spatial2DView, TextDocumentView, Vertical};
 
 /// The timeline of the learning curves: the protocol's stage number (1 to 5).
 pub const STAGE: &str = "stage";
@@ -51,7 +51,9 @@ fn blueprint() -> Blueprint {
         series(STUDY_VIEWS[1], "/learning/lap_time"),
     ]);
     let right = Vertical::new([
-        BarChartView::new(STUDY_VIEWS[2])
+        // Labelled bars on a 2-D canvas: rerun's bar chart put them on an unlabelled index, in
+        // colours that repeat (issue 21, item 14).
+        Spatial2DView::new(STUDY_VIEWS[2])
             .with_origin("/agreement")
             .into(),
         TextDocumentView::new(STUDY_VIEWS[3])
@@ -68,6 +70,74 @@ fn part(name: &str) -> String {
         .filter(|w| !w.is_empty())
         .collect::<Vec<_>>()
         .join("_")
+}
+
+/// A bar's width, the gap between bars and the height of 100 % (scene units; y points down).
+const BAR: f32 = 60.0;
+const BAR_GAP: f32 = 40.0;
+const FULL: f32 = 200.0;
+
+/// The skill-choice bars: one per chooser, its height the share of participants whose truth
+/// it matched, named under it with the share and the count; lines at 0, 50 and 100 %.
+fn log_agreement(rec: &RecordingStream, agreement: &[ChooserShare]) -> Result<()> {
+    let (mut centres, mut halves, mut colours) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut at, mut labels) = (Vec::new(), Vec::new());
+    for (k, a) in agreement.iter().enumerate() {
+        let share = if a.n == 0 {
+            0.0
+        } else {
+            a.agreed as f64 / a.n as f64
+        };
+        let x = k as f32 * (BAR + BAR_GAP);
+        let h = (share as f32 * FULL).max(1.0);
+        centres.push([x, -h / 2.0]);
+        halves.push([BAR / 2.0, h / 2.0]);
+        colours.push(style::palette(k));
+        // Alternate rows under the bars, so that long names side by side do not overlap.
+        at.push([x, 18.0 + 22.0 * (k % 2) as f32]);
+        labels.push(format!(
+            "{} {:.0} % ({}/{})",
+            a.chooser,
+            100.0 * share,
+            a.agreed,
+            a.n
+        ));
+    }
+    rec.log_static(
+        "agreement/bars",
+        &rerun::Boxes2D::from_centers_and_half_sizes(centres, halves).with_colors(colours.clone()),
+    )?;
+    rec.log_static(
+        "agreement/labels",
+        &rerun::Points2D::new(at)
+            .with_labels(labels)
+            .with_colors(colours)
+            .with_radii([style::ui_width(0.1)])
+            .with_show_labels(true),
+    )?;
+    let right = agreement.len().max(1) as f32 * (BAR + BAR_GAP) - BAR_GAP;
+    let grid: Vec<Vec<[f32; 2]>> = [0.0, 0.5, 1.0]
+        .iter()
+        .map(|f| vec![[-BAR, -FULL * f], [right, -FULL * f]])
+        .collect();
+    rec.log_static(
+        "agreement/grid",
+        &rerun::LineStrips2D::new(grid)
+            .with_colors([rerun::Color::from_rgb(90, 90, 90)])
+            .with_radii([style::ui_width(0.5)]),
+    )?;
+    rec.log_static(
+        "agreement/grid/labels",
+        &rerun::Points2D::new([
+            [-BAR * 1.4, 0.0],
+            [-BAR * 1.4, -FULL * 0.5],
+            [-BAR * 1.4, -FULL],
+        ])
+        .with_labels(["0 %", "50 %", "100 % agree with the truth"])
+        .with_radii([style::ui_width(0.1)])
+        .with_show_labels(true),
+    )?;
+    Ok(())
 }
 
 /// Logs the report with its blueprint.
@@ -105,19 +175,7 @@ pub fn log_study_report(rec: &RecordingStream, report: &StudyReport) -> Result<(
             rec.log(format!("learning/lap_time/{c}"), &rerun::Scalars::single(t))?;
         }
     }
-    for (k, a) in report.agreement.iter().enumerate() {
-        let share = if a.n == 0 {
-            0.0
-        } else {
-            100.0 * a.agreed as f64 / a.n as f64
-        };
-        rec.log_static(
-            format!("agreement/{}", part(a.chooser)),
-            &rerun::BarChart::new(vec![share])
-                .with_abscissa(vec![k as f64])
-                .with_color(style::palette(k)),
-        )?;
-    }
+    log_agreement(rec, &report.agreement)?;
     // Drawn by no view: what the file is (and the one entity an empty copy keeps, so that
     // the view check can lay out the blueprint without data).
     rec.log_static(

@@ -38,8 +38,11 @@ const fn rgb(r: u8, g: u8, b: u8) -> Color {
 pub const EXPERT: Color = rgb(60, 200, 90);
 /// The expert's lap where a trial is drawn over it in the channels' colours (by distance).
 pub const REFERENCE: Color = rgb(170, 170, 170);
-/// The lane edges.
+/// The lane edges in 3-D, labels and marks.
 pub const EDGES: Color = rgb(200, 200, 200);
+/// The lane's edges on the maps: darker and thinner than the paths over them, so that a path
+/// is not taken for an edge (issue 21, item 14).
+pub const LANE_EDGES: Color = rgb(105, 105, 105);
 /// Lane invasions.
 pub const INVASION: Color = rgb(255, 40, 40);
 /// Where the car left the track.

@@ -149,6 +149,7 @@ fn the_sample_session_reads_back_with_every_entity() {
             for what in [
                 "path",
                 "label",
+                "end",
                 "lane_invasions",
                 "off_track",
                 "feedback",
@@ -195,6 +196,10 @@ fn the_sample_session_reads_back_with_every_entity() {
         );
         assert_eq!(
             n(&format!("/map/sessions/{key}/car")),
+            recording.states.len()
+        );
+        assert_eq!(
+            n(&format!("/map/sessions/{key}/car_dot")),
             recording.states.len()
         );
         assert_eq!(
