@@ -67,10 +67,7 @@ fn xy(s: &SimState) -> [f32; 2] {
 fn label_row(bounds: [f64; 4], trial: u32) -> [f32; 2] {
     let [x0, y0, x1, y1] = bounds;
     let (w, h) = ((x1 - x0).max(50.0), (y1 - y0).max(50.0));
-    [
-        (x1 + 0.1 * w) as f32,
-        (y1 - 0.1 * h * trial as f64) as f32,
-    ]
+    [(x1 + 0.1 * w) as f32, (y1 - 0.1 * h * trial as f64) as f32]
 }
 
 /// A trial's result, short: `lap 104.2 s`, `17 %`, `practice`.
