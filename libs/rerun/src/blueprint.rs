@@ -49,17 +49,20 @@ fn layout() -> (Blueprint, Vec<ViewProperty>) {
     let map = Spatial2DView::new("Track")
         .with_origin("/")
         .with_contents(["+ /map/**"]);
-    let spectra = Spatial2DView::new("Steering spectra")
+    let spectra: ContainerLike = Spatial2DView::new("Steering spectra")
         .with_origin("/")
-        .with_contents(["+ /spectra/**"]);
+        .with_contents(["+ /spectra/**"])
+        .into();
+    let spectra_bounds = view_path(&spectra)
+        .map(|p| ViewProperty::new(p, "VisualBounds2D", &crate::spectra::SpectrumPlot::bounds()));
     let below_map = Horizontal::new([
         TextLogView::new("Events").with_origin("/events").into(),
         // Bars named by channel on a 2-D canvas (`zpd`): a bar chart named them by entity
         // path in a legend over the bars.
         Spatial2DView::new("zpd scores").with_origin("/zpd").into(),
-        spectra.into(),
+        spectra,
     ])
-    .with_column_shares([0.45, 0.2, 0.35]);
+    .with_column_shares([0.4, 0.18, 0.42]);
     // A trial against the expert by distance (`by_distance`): the trial under the time cursor.
     let distance: ContainerLike = Spatial2DView::new("By distance")
         .with_origin("/distance")
@@ -70,10 +73,12 @@ fn layout() -> (Blueprint, Vec<ViewProperty>) {
         y_range: Range1D(y),
     });
     let properties = view_path(&distance)
-        .map(|p| vec![ViewProperty::new(p, "VisualBounds2D", &bounds)])
-        .unwrap_or_default();
+        .map(|p| ViewProperty::new(p, "VisualBounds2D", &bounds))
+        .into_iter()
+        .chain(spectra_bounds)
+        .collect();
     let left =
-        Vertical::new([map.into(), distance, below_map.into()]).with_row_shares([0.42, 0.33, 0.25]);
+        Vertical::new([map.into(), distance, below_map.into()]).with_row_shares([0.4, 0.31, 0.29]);
     let right = Vertical::new([
         series("Steering", "/series/steer"),
         series("Throttle and brake", "/series/pedals"),

@@ -49,7 +49,8 @@
 //! | `live/series/{speed,delta,steer,pedals,alpha}/...` | Scalars | the time series |
 //!
 //! `zcoach study report --rrd` writes a recording of its own ([`study`]): `learning/{progress,
-//! lap_time}/CONDITION` (Scalars on the `stage` timeline), `agreement/{bars,labels,grid}` (Boxes2D,
+//! lap_time}/{axes,CONDITION/{points,line,legend}}` (Points2D, LineStrips2D, static: a plot per
+//! measure with the stage on x), `agreement/{bars,labels,grid}` (Boxes2D,
 //! Points2D, LineStrips2D, static: a bar per chooser, the share of participants whose truth it
 //! matched, named under it), `table` (TextDocument).
 //!
@@ -61,6 +62,7 @@ pub mod by_distance;
 pub mod controls;
 pub mod events;
 pub mod live;
+pub mod plot;
 pub mod scenery;
 pub mod session;
 pub mod spectra;

@@ -4,9 +4,10 @@
 //! here. The amplitude is scaled so that the plot is half as tall as it is wide; the tick
 //! labels give the true values. Under `spectra/`, mirrored to y up like the map.
 
-use crate::scenery::log_y_up;
+use crate::plot::{Frame, nice_ceiling};
 use crate::style;
 use anyhow::Result;
+use rerun::external::re_sdk_types::blueprint::archetypes::VisualBounds2D;
 use rerun::{Color, RecordingStream};
 use zcoach_core::analysis::spectrum::Spectrum;
 
@@ -20,19 +21,6 @@ pub const TOP_HZ: f64 = 2.0;
 pub struct SpectrumPlot {
     /// The amplitude at the top of the y axis.
     pub top: f64,
-}
-
-/// A "nice" number at or above `x`: 1, 2 or 5 times a power of ten.
-fn nice_ceiling(x: f64) -> f64 {
-    if !(x > 0.0 && x.is_finite()) {
-        return 1.0;
-    }
-    let p = 10f64.powf(x.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * p)
-        .find(|v| *v >= x * (1.0 - 1e-12))
-        .unwrap_or(10.0 * p)
 }
 
 fn shown(s: &Spectrum) -> impl Iterator<Item = (f64, f64)> + '_ {
@@ -62,47 +50,39 @@ impl SpectrumPlot {
         0.5 * TOP_HZ / self.top
     }
 
-    /// The axes with ticks every 0.5 Hz and every fifth of the amplitude range.
-    pub fn log_axes(&self, rec: &RecordingStream) -> Result<()> {
-        log_y_up(rec, "spectra")?;
-        let h = (self.top * self.y_scale()) as f32;
+    /// The frame: ticks every 0.5 Hz and every fifth of the amplitude range, the legend's
+    /// room on the right (a trial's name is up to about 26 characters).
+    pub fn frame(&self) -> Frame {
         let w = TOP_HZ as f32;
-        let tick = 0.03 * w;
-        let mut strips = vec![vec![[0.0, 0.0], [w, 0.0]], vec![[0.0, 0.0], [0.0, h]]];
-        let (mut at, mut labels) = (Vec::new(), Vec::new());
-        for i in 0..=4 {
-            let x = w * i as f32 / 4.0;
-            strips.push(vec![[x, 0.0], [x, -tick]]);
-            at.push([x, -2.5 * tick]);
-            labels.push(format!("{:.1} Hz", TOP_HZ * i as f64 / 4.0));
+        let h = (self.top * self.y_scale()) as f32;
+        Frame {
+            width: w,
+            height: h,
+            x_ticks: (0..=4)
+                .map(|i| (w * i as f32 / 4.0, format!("{}", TOP_HZ * i as f64 / 4.0)))
+                .collect(),
+            y_ticks: (1..=5)
+                .map(|i| {
+                    let label = format!("{:.3}", self.top * i as f64 / 5.0);
+                    (h * i as f32 / 5.0, label)
+                })
+                .collect(),
+            x_title: "frequency (Hz)".into(),
+            y_title: "steering amplitude".into(),
+            legend_room: 1.15 * w,
         }
-        for i in 1..=5 {
-            let y = h * i as f32 / 5.0;
-            strips.push(vec![[0.0, y], [-tick, y]]);
-            at.push([-4.0 * tick, y]);
-            labels.push(format!("{:.3}", self.top * i as f64 / 5.0));
-        }
-        at.push([w * 0.5, -5.0 * tick]);
-        labels.push("frequency".into());
-        // Clear of the top tick's label (at 1.08 it was drawn over it: issue 21, item 14).
-        at.push([-4.0 * tick, h * 1.2]);
-        labels.push("steering amplitude".into());
-        let grey = Color::from_rgb(170, 170, 170);
-        rec.log_static(
-            "spectra/axes",
-            &rerun::LineStrips2D::new(strips)
-                .with_colors([grey])
-                .with_radii([style::ui_width(0.5)]),
-        )?;
-        rec.log_static(
-            "spectra/axes/labels",
-            &rerun::Points2D::new(at)
-                .with_labels(labels)
-                .with_colors([grey])
-                .with_radii([style::ui_width(0.1)])
-                .with_show_labels(true),
-        )?;
-        Ok(())
+    }
+
+    /// What the spectra's view shows: the plot, its labels and the legend (the view's own fit
+    /// took the points and cut the legend off: issue 21, item 14). The y axis is always half
+    /// the x axis, so the bounds do not depend on the spectra.
+    pub fn bounds() -> VisualBounds2D {
+        SpectrumPlot { top: 1.0 }.frame().bounds()
+    }
+
+    /// The axes, under `spectra/`.
+    pub fn log_axes(&self, rec: &RecordingStream) -> Result<()> {
+        self.frame().log(rec, "spectra")
     }
 
     /// A legend right of the plot: a coloured, labelled point per curve, `row` from the top.
@@ -114,20 +94,8 @@ impl SpectrumPlot {
         colour: Color,
         label: &str,
     ) -> Result<()> {
-        let h = self.top * self.y_scale();
-        let at = [
-            (TOP_HZ * 1.06) as f32,
-            (h * (1.0 - 0.1 * row as f64)) as f32,
-        ];
-        rec.log_static(
-            entity,
-            &rerun::Points2D::new([at])
-                .with_colors([colour])
-                .with_labels([label])
-                .with_radii([style::ui_width(3.0)])
-                .with_show_labels(true),
-        )?;
-        Ok(())
+        self.frame()
+            .log_legend_entry(rec, entity, row, colour, label)
     }
 
     /// One spectrum as a curve (its label shows on hover; the legend names it).
@@ -159,9 +127,6 @@ mod tests {
 
     #[test]
     fn the_y_axis_tops_a_nice_number_above_the_peak_without_the_dc_term() {
-        assert_eq!(nice_ceiling(0.0123), 0.02);
-        assert_eq!(nice_ceiling(0.05), 0.05);
-        assert_eq!(nice_ceiling(3.1), 5.0);
         let s = Spectrum {
             frequency: vec![0.0, 0.5, 1.0, 3.0],
             amplitude: vec![9.0, 0.01, 0.03, 7.0],
