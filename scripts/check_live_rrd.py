@@ -81,6 +81,29 @@ def blueprint_of(reader):
     return views, tracking
 
 
+def still_entities(reader):
+    """Entities a view of the first blueprint makes non-interactive (an EntityBehavior
+    override with interactive false: no hover tooltip)."""
+    out = set()
+    blueprints = reader.blueprints()
+    if not blueprints:
+        return out
+    marker = "/ViewContents/overrides/"
+    for chunk in reader.store(store=blueprints[0]).stream():
+        path = chunk.entity_path
+        if marker not in path or not path.endswith("/visualizers"):
+            continue
+        batch = chunk.to_record_batch()
+        if "EntityBehavior:interactive" not in batch.schema.names:
+            continue
+        values = batch.column("EntityBehavior:interactive").to_pylist()
+        values = [v[0] if isinstance(v, list) and v else v for v in values]
+        if values and values[-1] is False:
+            entity = path.split(marker, 1)[1][: -len("/visualizers")]
+            out.add("/" + entity)
+    return out
+
+
 def view_origins(reader):
     """{view name: its space origin} of the first blueprint."""
     out = {}
@@ -312,6 +335,9 @@ def main():
     driver_views, tracking = check(driver, n, trials, 6, bad, only_assisted)
     if tracking != [EYE]:
         bad.append(f"{driver}: the 3-D eye tracks {tracking}, expected [{EYE!r}]")
+    # A pointer resting on the road showed a tooltip with axis lines across it (issue 21, 13).
+    if "/live/world" not in still_entities(rrx.RrdReader(driver)):
+        bad.append(f"{driver}: the road (/live/world) still answers the mouse (hover tooltips)")
     experimenter_views, _ = check(experimenter, n, trials, 10, bad, only_assisted)
     map_origin = check_map_is_y_up(experimenter, bad)
     newest = check_newest_coach_line_on_top(driver, bad)

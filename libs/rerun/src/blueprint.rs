@@ -11,7 +11,7 @@ use rerun::blueprint::{
     Spatial2DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::external::re_log_types::{LogMsg, StoreKind};
-use rerun::external::re_sdk_types::blueprint::archetypes::VisualBounds2D;
+use rerun::external::re_sdk_types::blueprint::archetypes::{EntityBehavior, VisualBounds2D};
 use rerun::external::re_sdk_types::datatypes::{Range1D, Range2D};
 use rerun::{
     AsComponents, EntityPath, RecordingStream, RecordingStreamBuilder, SerializedComponentBatch,
@@ -133,18 +133,30 @@ pub fn send_active(rec: &RecordingStream, blueprint: Blueprint) -> Result<()> {
 pub struct ViewProperty {
     /// The view's blueprint path (`view/<id>`), from [`view_path`].
     pub view: EntityPath,
-    /// The archetype's name (`EyeControls3D`).
-    pub name: &'static str,
+    /// The archetype's name (`EyeControls3D`), or the path under the view of an entity's
+    /// override (`ViewContents/overrides/<entity>/visualizers`).
+    pub name: String,
     pub batches: Vec<SerializedComponentBatch>,
 }
 
 impl ViewProperty {
-    pub fn new(view: EntityPath, name: &'static str, archetype: &dyn AsComponents) -> Self {
+    pub fn new(view: EntityPath, name: &str, archetype: &dyn AsComponents) -> Self {
         Self {
             view,
-            name,
+            name: name.to_owned(),
             batches: archetype.as_serialized_batches(),
         }
+    }
+
+    /// `behaviour` (visible, interactive) for `entity` and what is under it in the view,
+    /// where rerun's Python API logs an `EntityBehavior` override (the Rust API cannot).
+    pub fn entity_behaviour(view: EntityPath, entity: &str, behaviour: &EntityBehavior) -> Self {
+        let entity = entity.trim_start_matches('/');
+        Self::new(
+            view,
+            &format!("ViewContents/overrides/{entity}/visualizers"),
+            behaviour,
+        )
     }
 }
 

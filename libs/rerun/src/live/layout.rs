@@ -15,7 +15,9 @@ use rerun::blueprint::components::{Eye3DKind, PanelState};
 use rerun::blueprint::{
     Horizontal, Spatial2DView, Spatial3DView, TextDocumentView, TextLogView, Vertical,
 };
-use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, LineGrid3D};
+use rerun::external::re_sdk_types::blueprint::archetypes::{
+    EntityBehavior, EyeControls3D, LineGrid3D,
+};
 
 /// Who the layout is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -92,9 +94,13 @@ fn send_driver(rec: &RecordingStream) -> Result<()> {
     let road_path = view_path(&road).context("the road is a view")?;
     // The grid lies at z = 0, over a circuit below sea level it would hang in the sky.
     let grid = LineGrid3D::new().with_visible(false);
+    // Nothing in the road answers the mouse: a pointer resting on the view showed a tooltip
+    // with axis lines across the road (issue 21, item 13).
+    let still = EntityBehavior::new().with_interactive(false);
     let properties = [
         ViewProperty::new(road_path.clone(), "EyeControls3D", &eye),
-        ViewProperty::new(road_path, "LineGrid3D", &grid),
+        ViewProperty::new(road_path.clone(), "LineGrid3D", &grid),
+        ViewProperty::entity_behaviour(road_path, "/live/world", &still),
     ];
     let below = Horizontal::new([
         TextDocumentView::new(DRIVER_VIEWS[1])
