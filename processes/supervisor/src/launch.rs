@@ -1,9 +1,13 @@
 //! Each process's command line, built from the supervisor's own arguments, and the checks
 //! that can refuse a session before anything starts.
 
+use crate::children::Proc;
+use crate::cli::Cli;
+use crate::preflight::Plan;
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 use zcoach_runtime::CommonArgs;
+use zcoach_schemas::codes::ProcessCode;
 
 /// Input sources the set can run with, as `--input` spells them.
 pub const INPUT_SOURCES: [&str; 4] = [
@@ -153,4 +157,94 @@ mod leftover_tests {
         assert_eq!(std::fs::read(ordering_of(&out)).unwrap(), b"half");
         std::fs::remove_dir_all(&dir).unwrap();
     }
+}
+
+/// How often a real-time session's viewer drains the bus (ms): a quarter of a 60 Hz frame,
+/// so the lag it adds stays well inside a frame.
+const VIEWER_POLL_MS: u64 = 4;
+
+/// The session's processes with their command lines, in start order's list (logger, sim,
+/// SA, input, coach), and the viewer when someone watches.
+pub fn process_set(cli: &Cli, plan: &Plan, log_dir: &Path) -> Vec<Proc> {
+    let common = common_args(&cli.common);
+    let clock = if plan.realtime {
+        "realtime"
+    } else {
+        "lockstep"
+    };
+    let mut sim_args = common.clone();
+    sim_args.extend([
+        "--stats".to_string(),
+        log_dir.join("sim-stats.json").display().to_string(),
+    ]);
+    if plan.realtime {
+        sim_args.push("--realtime".to_string());
+    }
+    if cli.tick_times {
+        sim_args.push("--tick-times".to_string());
+    }
+    let mut logger_args = common.clone();
+    logger_args.extend([
+        "--output".to_string(),
+        plan.output.display().to_string(),
+        "--input".to_string(),
+        cli.input.clone(),
+        "--clock".to_string(),
+        clock.to_string(),
+    ]);
+    let mut input_args = common.clone();
+    input_args.extend(plan.input_source.iter().cloned());
+    let mut coach_args = common.clone();
+    if let Some(path) = &cli.skills {
+        coach_args.extend(["--skills".to_string(), path.display().to_string()]);
+    }
+    let mut set = vec![
+        Proc::new(ProcessCode::Logger, logger_args, log_dir),
+        Proc::new(ProcessCode::Sim, sim_args, log_dir),
+        Proc::new(ProcessCode::Sa, common.clone(), log_dir),
+        Proc::new(ProcessCode::Input, input_args, log_dir),
+        Proc::new(ProcessCode::Coach, coach_args, log_dir),
+    ];
+    if let Some(args) = viewer_args(cli, plan, log_dir, common) {
+        set.push(Proc::new(ProcessCode::Viewer, args, log_dir));
+    }
+    set
+}
+
+/// The viewer's command line, when there is a view to draw. A person at the controls sees
+/// the car: the driver's view opens unless told otherwise.
+fn viewer_args(cli: &Cli, plan: &Plan, log_dir: &Path, common: Vec<String>) -> Option<Vec<String>> {
+    let driver_view = match (&cli.view, plan.human && !cli.no_view) {
+        (Some(v), _) => Some(v.clone()),
+        (None, true) => {
+            zcoach_runtime::elog!(
+                "zcoach-supervisor: a person drives: the driver's view opens in rerun \
+                 (--view spawn; --no-view to go without)"
+            );
+            Some("spawn".to_string())
+        }
+        (None, false) => None,
+    };
+    if driver_view.is_none() && cli.experimenter_view.is_none() {
+        return None;
+    }
+    let mut args = common;
+    args.extend([
+        "--stats".to_string(),
+        log_dir.join("viewer-stats.json").display().to_string(),
+    ]);
+    if cli.tick_times {
+        args.push("--tick-times".to_string());
+    }
+    args.extend(["--expert-line".to_string(), cli.expert_line.clone()]);
+    if plan.realtime {
+        args.extend(["--poll-ms".to_string(), VIEWER_POLL_MS.to_string()]);
+    }
+    if let Some(view) = &driver_view {
+        args.extend(["--view".to_string(), view.clone()]);
+    }
+    if let Some(view) = &cli.experimenter_view {
+        args.extend(["--experimenter-view".to_string(), view.clone()]);
+    }
+    Some(args)
 }

@@ -8,7 +8,9 @@
 //! producers first, the logger last, so it drains and finalises everything that was sent.
 
 mod children;
+mod cli;
 mod launch;
+mod preflight;
 mod stop;
 mod summary;
 mod watch;
@@ -20,78 +22,16 @@ use children::{Line, Proc, describe, fatal_text, is_ready, optional};
 use clap::Parser;
 use core::time::Duration;
 use indicatif::{ProgressBar, ProgressStyle};
-use launch::{common_args, input_source_args};
 use nix::sys::signal::Signal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::mpsc::{Receiver, channel};
 use std::time::Instant;
-use zcoach_runtime::view_sink::ViewSink;
-use zcoach_runtime::{Bus, CommonArgs, Publisher, Subscriber};
+use zcoach_runtime::{Bus, Publisher, Subscriber};
 use zcoach_schemas::codes::{ProcessCode, SystemEventKind};
 use zcoach_schemas::{CoachCommand, CoachEvent, SimEvent, SimState, SystemEvent};
 
-/// How often a real-time session's viewer drains the bus (ms).
-const VIEWER_POLL_MS: u64 = 4;
-
-#[derive(Parser, Debug)]
-#[command(
-    name = "zcoach-supervisor",
-    about = "Z-COACH supervisor: runs one session's process set"
-)]
-pub struct Cli {
-    #[command(flatten)]
-    common: CommonArgs,
-    /// Student input: `simulated` (core's novice for the participant), `expert` (the expert
-    /// pilot, trial k driven as expert demonstration k: laps for `zcoach segments train`),
-    /// `replay:FILE.mcap`
-    /// (the student channel of a recording) or `gamepad:MAPPING.toml` (a game controller or a
-    /// wheel with pedals; mappings in config/input/) or `keyboard`. A person at the controls
-    /// implies the real-time clock.
-    #[arg(long, default_value = "simulated")]
-    input: String,
-    /// Real-time clock (at --rate, 20 Hz by default) instead of lockstep.
-    #[arg(long)]
-    realtime: bool,
-    /// Directory for the recording and the process logs.
-    #[arg(long, default_value = "sessions")]
-    out: PathBuf,
-    /// CompILE skills file (JSON) for the coach's zpd ranking of the SkillSA skill; without it
-    /// the one shipped with the embedded circuit, and on another track the documented fallback.
-    #[arg(long)]
-    skills: Option<PathBuf>,
-    /// The driver's live view of the session in rerun: `spawn` (the `rerun` viewer on the
-    /// PATH), a `rerun+http://HOST:PORT/proxy` URL, or FILE.rrd. The viewer process only
-    /// listens; if it cannot start or dies too often, the session goes on without it. When a
-    /// person drives (keyboard, gamepad) it is `spawn` unless --no-view.
-    #[arg(long)]
-    view: Option<String>,
-    /// The experimenter's live view (the whole track, the trial, the event log, the zpd
-    /// scores, the time series): the same forms as --view, shown by the same viewer process.
-    #[arg(long)]
-    experimenter_view: Option<String>,
-    /// No driver's view by default when a person drives.
-    #[arg(long, conflicts_with = "view")]
-    no_view: bool,
-    /// The sim and the viewer note each tick's publish and log times (monotonic clock) in
-    /// their stats files in the log directory: what `zcoach-bench live` measures the viewer's
-    /// lag with.
-    #[arg(long)]
-    tick_times: bool,
-    /// When the live views draw the expert's line: `always` (every trial, as in the paper) or
-    /// `assisted` (assisted trials only).
-    #[arg(long, default_value = "always", value_parser = ["always", "assisted"])]
-    expert_line: String,
-    /// Restarts allowed per process before the session fails.
-    #[arg(long, default_value_t = 3)]
-    max_restarts: u32,
-    /// Seconds to wait for every process to say it is ready.
-    #[arg(long, default_value_t = 120)]
-    ready_timeout: u64,
-    /// Where the process binaries are (default: next to this one).
-    #[arg(long)]
-    bin_dir: Option<PathBuf>,
-}
+use cli::Cli;
 
 /// How the session ended.
 enum Outcome {
@@ -325,66 +265,8 @@ fn say(bar: &ProgressBar, line: String) {
 }
 
 fn run(cli: Cli) -> Result<ExitCode> {
-    // Everything that can be checked is checked before anything starts.
-    zcoach_runtime::session::check_name(&cli.common.session)?;
-    cli.common.study()?;
-    let track = cli.common.track()?;
-    cli.common.participant_field()?;
-    cli.common.control_period()?;
-    let input_source = input_source_args(&cli.input)?;
-    if let Some(path) = &cli.skills {
-        zcoach_runtime::args::load_skills(path, &track)?;
-    }
-    for (flag, view) in [
-        ("--view", &cli.view),
-        ("--experimenter-view", &cli.experimenter_view),
-    ] {
-        if let Some(view) = view {
-            ViewSink::parse(flag, view)?.check_before_start(flag)?;
-        }
-    }
-    let human = cli.input == "keyboard" || cli.input.starts_with("gamepad:");
-    let keyboard = cli.input == "keyboard";
-    let realtime = cli.realtime || human;
-    if human && !cli.realtime {
-        zcoach_runtime::elog!(
-            "zcoach-supervisor: {} input drives in real time ({} Hz)",
-            cli.input,
-            cli.common.rate
-        );
-    }
-    let bin_dir = match &cli.bin_dir {
-        Some(d) => d.clone(),
-        None => std::env::current_exe()?
-            .parent()
-            .context("binary directory")?
-            .to_path_buf(),
-    };
-    for code in [
-        ProcessCode::Sim,
-        ProcessCode::Input,
-        ProcessCode::Sa,
-        ProcessCode::Coach,
-        ProcessCode::Logger,
-    ] {
-        let bin = bin_dir.join(children::binary_name(code));
-        if !bin.exists() {
-            bail!(
-                "{} not found (build the workspace binaries: cargo build --workspace --bins)",
-                bin.display()
-            );
-        }
-    }
-    let output = cli.out.join(format!(
-        "{}-{}.mcap",
-        cli.common.participant, cli.common.session
-    ));
-    if output.exists() {
-        bail!(
-            "{} exists already: choose another --session or --out",
-            output.display()
-        );
-    }
+    let plan = preflight::Plan::check(&cli)?;
+    let output = plan.output.clone();
     // One session of a name at a time on this machine (the name keys its iceoryx2 domain);
     // held until this process exits.
     let _lock = zcoach_runtime::session::SessionLock::acquire(&cli.common.session)?;
@@ -392,76 +274,20 @@ fn run(cli: Cli) -> Result<ExitCode> {
     let log_dir = cli.out.join("logs").join(&cli.common.session);
     std::fs::create_dir_all(&log_dir)
         .with_context(|| format!("cannot create {}", log_dir.display()))?;
-
-    // Nothing of this session runs (the lock is ours): what an interrupted start left in its
-    // domain goes, so that a half-made topic cannot fail this start.
-    if let Some(n) = zcoach_runtime::bus::reset_idle_domain(&cli.common.session)?
-        && n > 0
-    {
-        zcoach_runtime::elog!(
-            "zcoach-supervisor: removed {n} files an earlier run of this session left in its \
-             iceoryx2 domain"
-        );
-    }
-    // Joined without iceoryx2's clean-up on creation, so that the clean-up of what a killed
-    // set of this session left is the one here, and reported.
-    let bus = Bus::with_cleanup(&cli.common.session, "supervisor", false)?;
-    let (alive, _) = bus.node_counts();
-    if alive > 1 {
-        bail!(
-            "session {:?} has {} processes still running: another `zcoach up` of this session \
-             (started with another TMPDIR, so its lock is elsewhere) or what a killed supervisor \
-             left: stop them or choose another --session",
-            cli.common.session,
-            alive - 1
-        );
-    }
-    let (cleaned, failed) = bus.clean_dead_nodes();
-    if cleaned + failed > 0 {
-        zcoach_runtime::elog!(
-            "zcoach-supervisor: removed stale resources of {cleaned} dead processes ({failed} could not be removed)"
-        );
-    }
-    let common = common_args(&cli.common);
-    let clock = if realtime { "realtime" } else { "lockstep" };
-    let mut sim_args = common.clone();
-    sim_args.extend([
-        "--stats".to_string(),
-        log_dir.join("sim-stats.json").display().to_string(),
-    ]);
-    if realtime {
-        sim_args.push("--realtime".to_string());
-    }
-    if cli.tick_times {
-        sim_args.push("--tick-times".to_string());
-    }
-    let mut logger_args = common.clone();
-    logger_args.extend([
-        "--output".to_string(),
-        output.display().to_string(),
-        "--input".to_string(),
-        cli.input.clone(),
-        "--clock".to_string(),
-        clock.to_string(),
-    ]);
-    let mut input_args = common.clone();
-    input_args.extend(input_source);
-    let mut coach_args = common.clone();
-    if let Some(path) = &cli.skills {
-        coach_args.extend(["--skills".to_string(), path.display().to_string()]);
-    }
+    let bus = preflight::join_bus(&cli.common.session)?;
+    let clock = if plan.realtime {
+        "realtime"
+    } else {
+        "lockstep"
+    };
+    let set = launch::process_set(&cli, &plan, &log_dir);
+    let viewing = set.iter().any(|p| p.code == ProcessCode::Viewer);
     let (line_tx, lines) = channel();
     let mut sup = Supervisor {
-        procs: vec![
-            Proc::new(ProcessCode::Logger, logger_args, &log_dir),
-            Proc::new(ProcessCode::Sim, sim_args, &log_dir),
-            Proc::new(ProcessCode::Sa, common.clone(), &log_dir),
-            Proc::new(ProcessCode::Input, input_args, &log_dir),
-            Proc::new(ProcessCode::Coach, coach_args, &log_dir),
-        ],
+        procs: set,
         lines,
         line_tx,
-        bin_dir,
+        bin_dir: plan.bin_dir.clone(),
         system: bus.publisher()?,
         sim_events: bus.subscriber()?,
         coach_events: bus.subscriber()?,
@@ -477,43 +303,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         outputs: vec![output.clone()],
         max_restarts: cli.max_restarts,
     };
-    // A person at the controls sees the car: the driver's view opens unless told otherwise.
-    let driver_view = match (&cli.view, human && !cli.no_view) {
-        (Some(v), _) => Some(v.clone()),
-        (None, true) => {
-            zcoach_runtime::elog!(
-                "zcoach-supervisor: a person drives: the driver's view opens in rerun \
-                 (--view spawn; --no-view to go without)"
-            );
-            Some("spawn".to_string())
-        }
-        (None, false) => None,
-    };
-    let viewing = driver_view.is_some() || cli.experimenter_view.is_some();
-    if viewing {
-        let mut viewer_args = common.clone();
-        viewer_args.extend([
-            "--stats".to_string(),
-            log_dir.join("viewer-stats.json").display().to_string(),
-        ]);
-        if cli.tick_times {
-            viewer_args.push("--tick-times".to_string());
-        }
-        viewer_args.extend(["--expert-line".to_string(), cli.expert_line.clone()]);
-        if realtime {
-            // A quarter of a 60 Hz frame: the lag it adds stays well inside a frame.
-            viewer_args.extend(["--poll-ms".to_string(), VIEWER_POLL_MS.to_string()]);
-        }
-        if let Some(view) = &driver_view {
-            viewer_args.extend(["--view".to_string(), view.clone()]);
-        }
-        if let Some(view) = &cli.experimenter_view {
-            viewer_args.extend(["--experimenter-view".to_string(), view.clone()]);
-        }
-        sup.procs
-            .push(Proc::new(ProcessCode::Viewer, viewer_args, &log_dir));
-    }
-    if keyboard {
+    if plan.keyboard {
         // It reads the terminal, so it stays in the terminal's foreground process group.
         sup.proc_mut(ProcessCode::Input).own_group = false;
     }
@@ -527,7 +317,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
     bar.set_style(
         ProgressStyle::with_template("{spinner} {elapsed} {msg}").expect("valid template"),
     );
-    if keyboard {
+    if plan.keyboard {
         say(
             &bar,
             format!(

@@ -1,0 +1,64 @@
+//! The supervisor's command line (`zcoach up`'s flags).
+
+use clap::Parser;
+use std::path::PathBuf;
+use zcoach_runtime::CommonArgs;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "zcoach-supervisor",
+    about = "Z-COACH supervisor: runs one session's process set"
+)]
+pub struct Cli {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Student input: `simulated` (core's novice for the participant), `expert` (the expert
+    /// pilot, trial k driven as expert demonstration k: laps for `zcoach segments train`),
+    /// `replay:FILE.mcap`
+    /// (the student channel of a recording) or `gamepad:MAPPING.toml` (a game controller or a
+    /// wheel with pedals; mappings in config/input/) or `keyboard`. A person at the controls
+    /// implies the real-time clock.
+    #[arg(long, default_value = "simulated")]
+    pub input: String,
+    /// Real-time clock (at --rate, 20 Hz by default) instead of lockstep.
+    #[arg(long)]
+    pub realtime: bool,
+    /// Directory for the recording and the process logs.
+    #[arg(long, default_value = "sessions")]
+    pub out: PathBuf,
+    /// CompILE skills file (JSON) for the coach's zpd ranking of the SkillSA skill; without it
+    /// the one shipped with the embedded circuit, and on another track the documented fallback.
+    #[arg(long)]
+    pub skills: Option<PathBuf>,
+    /// The driver's live view of the session in rerun: `spawn` (the `rerun` viewer on the
+    /// PATH), a `rerun+http://HOST:PORT/proxy` URL, or FILE.rrd. The viewer process only
+    /// listens; if it cannot start or dies too often, the session goes on without it. When a
+    /// person drives (keyboard, gamepad) it is `spawn` unless --no-view.
+    #[arg(long)]
+    pub view: Option<String>,
+    /// The experimenter's live view (the whole track, the trial, the event log, the zpd
+    /// scores, the time series): the same forms as --view, shown by the same viewer process.
+    #[arg(long)]
+    pub experimenter_view: Option<String>,
+    /// No driver's view by default when a person drives.
+    #[arg(long, conflicts_with = "view")]
+    pub no_view: bool,
+    /// The sim and the viewer note each tick's publish and log times (monotonic clock) in
+    /// their stats files in the log directory: what `zcoach-bench live` measures the viewer's
+    /// lag with.
+    #[arg(long)]
+    pub tick_times: bool,
+    /// When the live views draw the expert's line: `always` (every trial, as in the paper) or
+    /// `assisted` (assisted trials only).
+    #[arg(long, default_value = "always", value_parser = ["always", "assisted"])]
+    pub expert_line: String,
+    /// Restarts allowed per process before the session fails.
+    #[arg(long, default_value_t = 3)]
+    pub max_restarts: u32,
+    /// Seconds to wait for every process to say it is ready.
+    #[arg(long, default_value_t = 120)]
+    pub ready_timeout: u64,
+    /// Where the process binaries are (default: next to this one).
+    #[arg(long)]
+    pub bin_dir: Option<PathBuf>,
+}
