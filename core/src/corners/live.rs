@@ -62,15 +62,20 @@ impl CornerWatch {
         self.samples.push(sample);
         let covered = sample.dist;
         let mut finished = Vec::new();
+        // The lap so far, made once per tick that ends a corner (at most a few per lap), not
+        // per tick.
+        let mut lap = None;
         while let Some(c) = self.corners.corners.get(self.next) {
             if covered < c.end {
                 break;
             }
-            let lap = LapTrace::new(self.samples.iter().copied(), self.corners.lap_length);
+            let lap = lap.get_or_insert_with(|| {
+                LapTrace::new(self.samples.iter().copied(), self.corners.lap_length)
+            });
             let k = self.next;
             self.next += 1;
             let (Some(driver), Some(expert)) = (
-                CornerDrive::measure(&lap, &self.corners, k, &self.params),
+                CornerDrive::measure(lap, &self.corners, k, &self.params),
                 self.expert_drives[k].clone(),
             ) else {
                 continue;

@@ -7,6 +7,7 @@
 //! Parquet, `zcoach-tables` reads the same files into Arrow tables.
 
 pub mod copy;
+pub mod laps;
 pub mod order;
 pub mod scan;
 pub mod trials;

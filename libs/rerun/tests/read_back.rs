@@ -5,7 +5,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 use zcoach_core::analysis::spectrum::amplitude_spectrum;
-use zcoach_core::corners::{CornerMap, FinderParams, LapSample, LapTrace};
+use zcoach_core::corners::{CornerMap, FinderParams, LapTrace};
 use zcoach_core::geom::Vec2;
 use zcoach_core::track::Track;
 use zcoach_recording::Recording;
@@ -14,33 +14,12 @@ use zcoach_rerun::{
     DistanceCharts, Scenery, SessionExtras, SessionLaps, SpectrumPlot, log_session, send_blueprint,
 };
 
-/// Each trial's first run by distance: (trial, first tick, lap).
+/// Each trial's lap by distance: (trial, first tick, lap), as `zcoach rerun` logs them.
 fn trial_laps(recording: &Recording, lap_length: f64) -> Vec<(u32, u64, LapTrace)> {
-    let mut out = Vec::new();
-    for run in recording
-        .states
-        .chunk_by(|a, b| a.trial == b.trial && a.run == b.run)
-        .filter(|r| r[0].run == 0)
-    {
-        let samples = run.iter().map(|s| {
-            let a = recording.applied.iter().find(|a| a.tick == s.tick);
-            LapSample {
-                dist: s.progress * lap_length,
-                time: s.run_tick as f64 * 0.05,
-                speed: s.speed,
-                throttle: a.map_or(0.0, |a| a.throttle),
-                brake: a.map_or(0.0, |a| a.brake),
-                steer: a.map_or(0.0, |a| a.steer),
-                offset: s.d,
-            }
-        });
-        out.push((
-            run[0].trial,
-            run[0].tick,
-            LapTrace::new(samples, lap_length),
-        ));
-    }
-    out
+    zcoach_recording::laps::trial_laps(recording, 0.05, lap_length)
+        .into_iter()
+        .map(|l| (l.trial, l.first_tick, l.trace))
+        .collect()
 }
 
 #[test]

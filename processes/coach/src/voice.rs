@@ -66,17 +66,8 @@ impl Voice {
             controls: student_controls(u),
         };
         if let Some(said) = self.coach.observe(&observed) {
-            self.publisher.send(&CoachFeedback {
-                tick: said.tick,
-                s: said.s,
-                x: said.x,
-                y: said.y,
-                trial: said.trial,
-                category: said.category.code(),
-                said: said.said.code(),
-                reserved: [0; 2],
-                text: pack_lossy(&said.text),
-            })?;
+            let at = (said.tick, said.trial, said.s, said.x, said.y);
+            self.say(at, said.category.code(), said.said.code(), &said.text)?;
         }
         let tick = CornerTick {
             tick: s.tick,
@@ -92,19 +83,32 @@ impl Voice {
             controls: student_controls(u),
         };
         if let Some(d) = self.corners.as_mut().and_then(|c| c.observe(&tick)) {
-            self.publisher.send(&CoachFeedback {
-                tick: d.tick,
-                s: d.s,
-                x: d.x,
-                y: d.y,
-                trial: d.trial,
-                category: CORNER_DEBRIEF,
-                said: d.said.code(),
-                reserved: [0; 2],
-                text: pack_lossy(&d.text),
-            })?;
+            let at = (d.tick, d.trial, d.s, d.x, d.y);
+            self.say(at, CORNER_DEBRIEF, d.said.code(), &d.text)?;
         }
         Ok(())
+    }
+
+    /// Publishes one thing said: where (tick, trial, station, position), its category, the
+    /// passenger-seat category it is said under, and the words.
+    fn say(
+        &mut self,
+        (tick, trial, s, x, y): (u64, u32, f64, f64, f64),
+        category: u8,
+        said: u8,
+        text: &str,
+    ) -> Result<()> {
+        self.publisher.send(&CoachFeedback {
+            tick,
+            s,
+            x,
+            y,
+            trial,
+            category,
+            said,
+            reserved: [0; 2],
+            text: pack_lossy(text),
+        })
     }
 
     pub fn update_connections(&self) -> Result<()> {

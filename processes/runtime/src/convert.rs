@@ -158,26 +158,6 @@ pub fn blend_of(cmd: &CoachCommand) -> Blend {
     }))
 }
 
-/// A `sim/state` by lap distance, with the command the SA applied in answer to it (the
-/// corners' and the time delta's sample). Time is the run's: ticks since the car was put at
-/// the start, times the control period.
-pub fn lap_sample(
-    s: &SimState,
-    applied: &AppliedCommand,
-    period: f64,
-    lap_length: f64,
-) -> zcoach_core::corners::LapSample {
-    zcoach_core::corners::LapSample {
-        dist: s.progress * lap_length,
-        time: s.run_tick as f64 * period,
-        speed: s.speed,
-        throttle: applied.throttle,
-        brake: applied.brake,
-        steer: applied.steer,
-        offset: s.d,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -141,24 +141,6 @@ pub fn common_args(c: &CommonArgs) -> Vec<String> {
     v
 }
 
-#[cfg(test)]
-mod leftover_tests {
-    use super::*;
-
-    #[test]
-    fn an_unfinished_rewrite_in_order_is_refused_and_named() {
-        let dir = std::env::temp_dir().join(format!("zcoach-leftover-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let out = dir.join("P-01-s.mcap");
-        refuse_leftovers(&out).expect("nothing left over");
-        std::fs::write(ordering_of(&out), b"half").unwrap();
-        let e = refuse_leftovers(&out).unwrap_err().to_string();
-        assert!(e.contains(".ordering") && e.contains("remove it"), "{e}");
-        assert_eq!(std::fs::read(ordering_of(&out)).unwrap(), b"half");
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-}
-
 /// How often a real-time session's viewer drains the bus (ms): a quarter of a 60 Hz frame,
 /// so the lag it adds stays well inside a frame.
 const VIEWER_POLL_MS: u64 = 4;
@@ -247,4 +229,22 @@ fn viewer_args(cli: &Cli, plan: &Plan, log_dir: &Path, common: Vec<String>) -> O
         args.extend(["--experimenter-view".to_string(), view.clone()]);
     }
     Some(args)
+}
+
+#[cfg(test)]
+mod leftover_tests {
+    use super::*;
+
+    #[test]
+    fn an_unfinished_rewrite_in_order_is_refused_and_named() {
+        let dir = std::env::temp_dir().join(format!("zcoach-leftover-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("P-01-s.mcap");
+        refuse_leftovers(&out).expect("nothing left over");
+        std::fs::write(ordering_of(&out), b"half").unwrap();
+        let e = refuse_leftovers(&out).unwrap_err().to_string();
+        assert!(e.contains(".ordering") && e.contains("remove it"), "{e}");
+        assert_eq!(std::fs::read(ordering_of(&out)).unwrap(), b"half");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -138,10 +138,14 @@ pub fn run(args: RerunArgs) -> Result<()> {
         });
         let laps = charts.as_ref().map(|charts| SessionLaps {
             charts,
-            trials: crate::corners_cmd::trial_laps(&recording, world.period, world.track.length())
-                .into_iter()
-                .map(|l| (l.trial, l.first_tick, l.trace))
-                .collect(),
+            trials: zcoach_recording::laps::trial_laps(
+                &recording,
+                world.period,
+                world.track.length(),
+            )
+            .into_iter()
+            .map(|l| (l.trial, l.first_tick, l.trace))
+            .collect(),
         });
         let extras = SessionExtras {
             period: world.period,

@@ -6,7 +6,7 @@
 
 use anyhow::Result;
 use rerun::RecordingStream;
-use zcoach_core::corners::{CornerComparison, CornerWatch, LapSample, advice};
+use zcoach_core::corners::{CornerComparison, CornerWatch, advice};
 use zcoach_core::track::Track;
 use zcoach_schemas::{AppliedCommand, SimState};
 
@@ -73,15 +73,9 @@ impl LiveCorners {
         if let Some(a) = applied {
             self.held = [a.steer, a.throttle, a.brake];
         }
-        let finished = self.watch.push(LapSample {
-            dist: s.progress * self.watch.corners().lap_length,
-            time: s.run_tick as f64 * period,
-            speed: s.speed,
-            steer: self.held[0],
-            throttle: self.held[1],
-            brake: self.held[2],
-            offset: s.d,
-        });
+        let lap_length = self.watch.corners().lap_length;
+        let sample = zcoach_recording::laps::lap_sample(s, self.held, period, lap_length);
+        let finished = self.watch.push(sample);
         if let Some(c) = finished.last() {
             self.last = Some(format!("{} {:+.1} s", c.corner.name(), c.time_lost()));
             rec.log(

@@ -10,9 +10,8 @@ mod table;
 use anyhow::{Result, bail};
 use clap::Args;
 use serde::Serialize;
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use zcoach_core::corners::{CornerMap, FinderParams, LapComparison, LapTrace, advice};
+use zcoach_core::corners::{CornerMap, FinderParams, LapComparison, advice};
 use zcoach_recording::Recording;
 use zcoach_recording::trials::TrialLog;
 
@@ -66,56 +65,6 @@ pub struct FileCorners {
     pub trials: Vec<TrialCorners>,
 }
 
-/// A trial's lap by distance: its first run that finished, or its furthest run.
-pub struct TrialLap {
-    pub trial: u32,
-    pub run: u32,
-    /// The session tick the run started at.
-    pub first_tick: u64,
-    pub trace: LapTrace,
-}
-
-/// Every trial's lap in a recording, by distance.
-pub fn trial_laps(rec: &Recording, period: f64, lap_length: f64) -> Vec<TrialLap> {
-    let applied: HashMap<u64, _> = rec.applied.iter().map(|a| (a.tick, a)).collect();
-    let mut runs: std::collections::BTreeMap<(u32, u32), Vec<_>> = Default::default();
-    for s in &rec.states {
-        runs.entry((s.trial, s.run)).or_default().push(s);
-    }
-    let mut best: std::collections::BTreeMap<u32, TrialLap> = Default::default();
-    for ((trial, run), states) in runs {
-        let mut held: zcoach_schemas::AppliedCommand = bytemuck::Zeroable::zeroed();
-        let samples: Vec<_> = states
-            .iter()
-            .map(|s| {
-                // A tick whose command is missing (the SA was down) reads the last one.
-                if let Some(a) = applied.get(&s.tick) {
-                    held = **a;
-                }
-                zcoach_runtime::convert::lap_sample(s, &held, period, lap_length)
-            })
-            .collect();
-        let trace = LapTrace::new(samples, lap_length);
-        let better = match best.get(&trial) {
-            None => true,
-            Some(b) => !b.trace.completed() && trace.covered() > b.trace.covered(),
-        };
-        if better {
-            let first_tick = states[0].tick;
-            best.insert(
-                trial,
-                TrialLap {
-                    trial,
-                    run,
-                    first_tick,
-                    trace,
-                },
-            );
-        }
-    }
-    best.into_values().collect()
-}
-
 /// The corners of one recording, every trial (or the one asked for).
 pub fn file_corners(
     file: &Path,
@@ -129,7 +78,7 @@ pub fn file_corners(
     let expert = world.reference_lap()?;
     let log = TrialLog::of(&rec.commands, &rec.coach_events, &rec.sim_events);
     let params = FinderParams::default();
-    let laps = trial_laps(&rec, world.period, world.track.length());
+    let laps = zcoach_recording::laps::trial_laps(&rec, world.period, world.track.length());
     if let Some(n) = only
         && !laps.iter().any(|l| l.trial + 1 == n)
     {
