@@ -89,6 +89,9 @@ fn a_killed_sa_process_is_restarted_and_the_session_goes_on() {
 #[test]
 fn a_killed_logger_leaves_a_recoverable_file_and_its_successor_records_the_rest() {
     let (mut up, _dir) = start_long("kill-logger");
+    // Past the logger's time flush (`--flush-ms`, 1 s), so that the cut file holds states: on
+    // a loaded machine 0.3 s after "running" could be before the first flush (a .ci/run).
+    std::thread::sleep(Duration::from_millis(1500));
     let pid = up.pid_of("logger").expect("logger pid");
     kill(Pid::from_raw(pid), Signal::SIGKILL).unwrap();
     let status = up.wait(Duration::from_secs(300)).unwrap();
