@@ -1,8 +1,15 @@
 //! The path-tracking pilot: curvature feed-forward with a second-order correction of lateral
 //! and heading error toward the racing line, and a force-based speed controller toward the
-//! speed profile. With [`HumanErrors::NONE`] it is the expert; the
-//! simulated students are the same pilot with reaction delay, short preview, steering gain
-//! error, low-frequency swinging, pedal timidity or aggression, braking point errors and noise.
+//! speed profile. With [`HumanErrors::NONE`] it is the expert; the simulated students are the
+//! same pilot with a driver's faults, each belonging to one channel and visible corner by
+//! corner to anyone who watches the car (issue 23): a line offset and a turn-in early or late
+//! (steering), over- or under-correction, a braking point early or late and a pressure too
+//! light or too hard (braking), a throttle picked up late or early, squeezed timidly or
+//! stamped, and lift-offs mid-corner (throttle). Which way a fault goes changes from corner to
+//! corner (a smooth seeded function of the station, [`CornerVariation`]) around the student's
+//! own bias, the same on every lap. Motor noise is a person's: low-pass (a 0.3 s time
+//! constant, under 1 Hz), not tick-to-tick jitter, so a weak channel shows as faults a coach
+//! can name, not as noise only a reader of the simulator could see.
 
 use crate::control::Controls;
 use crate::drivers::{Driver, Observation};
@@ -62,6 +69,26 @@ pub struct HumanErrors {
     /// Multiplies the brake pressure.
     pub brake_gain: f64,
     pub brake_noise: f64,
+    /// Steering, per corner: amplitude (m) of a systematic offset from the line that changes
+    /// with the corner (wide here, tight there), and (m) of reading the curvature early
+    /// (turning in early, an early apex) or late.
+    pub line_offset: f64,
+    pub turn_in_error: f64,
+    /// Braking, per corner: how far (m) the braking point moves about `brake_point_error`.
+    pub brake_point_spread: f64,
+    /// Throttle, per corner: how far (m) the pick-up moves about `throttle_anticipation`.
+    pub pickup_spread: f64,
+    /// Throttle: the fastest the foot presses (full travel per second; timid students
+    /// squeeze). The expert's is far beyond anything a tick asks.
+    pub throttle_rate: f64,
+    /// Throttle: lift-offs per second while cornering on the throttle (each 0.4 s long).
+    pub lift_rate: f64,
+    /// A person's motor noise per channel (steer, throttle, brake): the standard deviation of
+    /// a low-pass (0.3 s) disturbance of the command.
+    pub motor_noise: [f64; 3],
+    /// The hands' time constant (s): a first-order low-pass on the steering command, a
+    /// person's steering bandwidth (0.1 s is a 1.6 Hz corner). Zero: the expert's hands.
+    pub hands_tau: f64,
 }
 
 impl HumanErrors {
@@ -85,7 +112,75 @@ impl HumanErrors {
         brake_point_error: 0.0,
         brake_gain: 1.0,
         brake_noise: 0.0,
+        line_offset: 0.0,
+        turn_in_error: 0.0,
+        brake_point_spread: 0.0,
+        pickup_spread: 0.0,
+        throttle_rate: 1000.0,
+        lift_rate: 0.0,
+        motor_noise: [0.0; 3],
+        hands_tau: 0.0,
     };
+}
+
+/// The time constant (s) of a person's motor noise: a first-order low-pass, so its power lies
+/// under about 1 Hz (a person's steering bandwidth is 1-2 Hz).
+pub const MOTOR_NOISE_TAU: f64 = 0.3;
+
+/// How long (s) a lift-off lasts.
+const LIFT_SECONDS: f64 = 0.4;
+
+/// Lateral acceleration (m/s^2) above which the car is cornering (where lift-offs happen).
+const CORNERING: f64 = 4.0;
+
+/// A smooth seeded function of the station with unit variance and corner-scale wavelengths
+/// (170, 290 and 470 m): which way a student's fault goes at each corner. The same student
+/// makes the same fault at the same corner on every lap; a different corner, a different one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CornerVariation {
+    phases: [f64; 3],
+}
+
+impl CornerVariation {
+    const WAVELENGTHS: [f64; 3] = [170.0, 290.0, 470.0];
+
+    pub fn seeded(rng: &mut ChaCha8Rng) -> Self {
+        let u = Uniform::new(-std::f64::consts::PI, std::f64::consts::PI).expect("valid range");
+        Self {
+            phases: [(); 3].map(|_| u.sample(rng)),
+        }
+    }
+
+    /// The value at station `s`: zero mean, unit variance over a lap.
+    pub fn at(&self, s: f64) -> f64 {
+        let sum: f64 = Self::WAVELENGTHS
+            .iter()
+            .zip(&self.phases)
+            .map(|(l, p)| (std::f64::consts::TAU * s / l + p).sin())
+            .sum();
+        sum * (2.0f64 / 3.0).sqrt()
+    }
+}
+
+/// The four corner-level faults' variations: line, turn-in, braking point, pick-up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Variations {
+    line: CornerVariation,
+    turn_in: CornerVariation,
+    brake_point: CornerVariation,
+    pickup: CornerVariation,
+}
+
+impl Variations {
+    fn seeded(seed: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xC0_4E25);
+        Self {
+            line: CornerVariation::seeded(&mut rng),
+            turn_in: CornerVariation::seeded(&mut rng),
+            brake_point: CornerVariation::seeded(&mut rng),
+            pickup: CornerVariation::seeded(&mut rng),
+        }
+    }
 }
 
 /// Gains of the pilot's controllers (shared by expert and students).
@@ -128,6 +223,15 @@ pub struct Pilot {
     swing_phase: f64,
     delay: [Controls; MAX_DELAY_TICKS + 1],
     delay_head: usize,
+    variations: Variations,
+    /// The low-pass motor noise per channel.
+    motor: [f64; 3],
+    /// Seconds left of a lift-off.
+    lifting: f64,
+    /// The throttle decided last tick (the foot's rate limit starts from it).
+    last_throttle: f64,
+    /// The hands' steering (low-passed), once the first tick has set it.
+    hands: Option<f64>,
 }
 
 impl Pilot {
@@ -145,6 +249,11 @@ impl Pilot {
             swing_phase: 0.0,
             delay: [Controls::IDLE; MAX_DELAY_TICKS + 1],
             delay_head: 0,
+            variations: Variations::seeded(seed),
+            motor: [0.0; 3],
+            lifting: 0.0,
+            last_throttle: 0.0,
+            hands: None,
         };
         pilot.reset();
         pilot
@@ -188,12 +297,14 @@ impl Pilot {
         }
         let swing = e.swing_amplitude
             * (std::f64::consts::TAU * obs.time / e.swing_period + self.swing_phase).sin();
-        let offset = self.wander + swing;
+        let var = self.variations;
+        let offset = self.wander + swing + e.line_offset * var.line.at(proj.s);
 
         // Steering: the line's curvature ahead (feed-forward) plus a second-order correction
         // of lateral and heading error, turned into a yaw rate and then a wheel angle.
         let v_ctl = v.max(3.0);
-        let ahead = path.pose_at(proj.s + e.preview_time * v);
+        let turn_in = e.turn_in_error * var.turn_in.at(proj.s);
+        let ahead = path.pose_at(proj.s + e.preview_time * v + turn_in);
         let here = path.pose_at(proj.s);
         // Side-slip only means something once the car is rolling.
         let rolling = ((v - 1.0) / 4.0).clamp(0.0, 1.0);
@@ -239,11 +350,13 @@ impl Pilot {
                 + self.car.drag(v)
                 + self.car.rolling_resistance * self.car.mass * G
         };
-        let braking = force_for(e.corner_confidence, -e.brake_point_error);
+        let brake_point = e.brake_point_error + e.brake_point_spread * var.brake_point.at(proj.s);
+        let braking = force_for(e.corner_confidence, -brake_point);
         let (throttle, brake) = if braking < 0.0 {
             (0.0, -braking / self.car.full_brake_force())
         } else {
-            let pulling = force_for(e.speed_confidence, e.throttle_anticipation).max(0.0);
+            let pickup = e.throttle_anticipation + e.pickup_spread * var.pickup.at(proj.s);
+            let pulling = force_for(e.speed_confidence, pickup).max(0.0);
             (
                 pulling / self.car.full_drive_force(v, st.gear).max(1.0),
                 0.0,
@@ -273,6 +386,48 @@ impl Driver for Pilot {
         if e.brake_noise > 0.0 && u.brake > 0.0 {
             u.brake += e.brake_noise * self.gaussian();
         }
+        let dt = self.car.control_period;
+        // The foot presses no faster than its rate; a lift-off holds it off the pedal.
+        if e.throttle_rate < HumanErrors::NONE.throttle_rate {
+            u.throttle = u.throttle.min(self.last_throttle + e.throttle_rate * dt);
+        }
+        if e.lift_rate > 0.0 {
+            let lateral = (obs.state.yaw_rate * obs.state.speed()).abs();
+            if self.lifting <= 0.0 && u.throttle > 0.0 && lateral > CORNERING {
+                let draw: f64 = Uniform::new(0.0, 1.0)
+                    .expect("valid range")
+                    .sample(&mut self.rng);
+                if draw < e.lift_rate * dt {
+                    self.lifting = LIFT_SECONDS;
+                }
+            }
+            if self.lifting > 0.0 {
+                u.throttle = 0.0;
+                self.lifting -= dt;
+            }
+        }
+        self.last_throttle = u.throttle.clamp(0.0, 1.0);
+        // A person's motor noise: low-pass, on the pedal only while it is pressed.
+        for (k, sd) in e.motor_noise.into_iter().enumerate() {
+            if sd > 0.0 {
+                let kick = self.gaussian();
+                let a = dt / MOTOR_NOISE_TAU;
+                self.motor[k] += -self.motor[k] * a + sd * (2.0 * a).sqrt() * kick;
+            }
+        }
+        if e.hands_tau > 0.0 {
+            let a = dt / (e.hands_tau + dt);
+            let held = self.hands.unwrap_or(u.steer);
+            u.steer = held + a * (u.steer - held);
+            self.hands = Some(u.steer);
+        }
+        u.steer += self.motor[0];
+        if u.throttle > 0.0 {
+            u.throttle += self.motor[1];
+        }
+        if u.brake > 0.0 {
+            u.brake += self.motor[2];
+        }
         let u = u.clamped();
         // Reaction delay: each channel acts on what was decided its delay ago.
         let slots = MAX_DELAY_TICKS + 1;
@@ -292,6 +447,10 @@ impl Driver for Pilot {
     fn reset(&mut self) {
         self.hint = None;
         self.wander = 0.0;
+        self.motor = [0.0; 3];
+        self.lifting = 0.0;
+        self.last_throttle = 0.0;
+        self.hands = None;
         self.delay = [Controls::IDLE; MAX_DELAY_TICKS + 1];
         self.delay_head = 0;
         self.swing_phase = if self.errors.swing_amplitude > 0.0 {

@@ -73,28 +73,42 @@ impl StudentProfile {
         );
         let agg = self.aggression.clamp(-1.0, 1.0);
         let base = HumanErrors::NONE;
+        // A driver's faults (issue 23), each channel's own, at a person's bandwidth: short
+        // delays and bounded correction gains (a 3-tick delay with 1.4 times the gain sawed the
+        // wheel lock to lock), no periodic swinging, no tick-to-tick white noise.
         HumanErrors {
-            steer_delay_ticks: (3.0 * gs).round() as usize,
-            preview_time: base.preview_time * (1.0 - gs),
-            steer_gain: 1.0 + 0.4 * gs,
-            swing_amplitude: 1.2 * gs,
-            swing_period: base.swing_period + 2.0 * gs,
-            line_wander: 0.8 * gs,
-            steer_noise: 0.02 * gs,
-            throttle_delay_ticks: (5.0 * gt).round() as usize,
-            // Timid students accelerate toward well below the expert's speed; aggressive ones
-            // get on the throttle early and hard.
-            speed_confidence: 1.0 - gt * (0.5 - 0.3 * agg),
-            throttle_anticipation: gt * (15.0 + 40.0 * agg.max(0.0)),
+            // Steering: late reactions, a short preview, corrections too big (aggressive) or
+            // too small (timid), a line wide here and tight there, turn-in early or late.
+            steer_delay_ticks: (2.0 * gs).round() as usize,
+            preview_time: base.preview_time * (1.0 - 0.5 * gs),
+            steer_gain: 1.0 + 0.4 * gs * agg,
+            swing_amplitude: 0.0,
+            swing_period: base.swing_period,
+            line_wander: 0.3 * gs,
+            steer_noise: 0.0,
+            line_offset: 1.6 * gs,
+            turn_in_error: 12.0 * gs,
+            hands_tau: 0.1 * gs.sqrt(),
+            // Throttle: timid students accelerate toward well below the expert's speed, pick
+            // the throttle up late and squeeze it; aggressive ones pick it up early and stamp.
+            throttle_delay_ticks: (3.0 * gt).round() as usize,
+            speed_confidence: 1.0 - gt * (0.4 - 0.25 * agg),
+            throttle_anticipation: gt * (35.0 * agg - 15.0),
+            pickup_spread: 20.0 * gt,
             throttle_gain: 1.0 + 0.8 * gt * agg.max(0.0),
-            throttle_max: 1.0 - 0.6 * gt * (1.0 - agg) / 2.0,
-            throttle_noise: 0.12 * gt,
-            brake_delay_ticks: (5.0 * gb).round() as usize,
-            // Aggressive students brake late and arrive too fast; timid ones early and slow.
-            corner_confidence: 1.0 + gb * (0.15 + 0.3 * agg),
-            brake_point_error: 50.0 * gb * (0.3 + agg),
+            throttle_max: 1.0 - 0.3 * gt * (1.0 - agg) / 2.0,
+            throttle_rate: (1.0 / (1.2 * gt * (1.0 - agg) / 2.0)).min(base.throttle_rate),
+            lift_rate: 0.1 * gt,
+            throttle_noise: 0.0,
+            // Braking: aggressive students brake late and arrive too fast, timid ones early
+            // and slow, each corner its own way; the pressure too hard or too light.
+            brake_delay_ticks: (3.0 * gb).round() as usize,
+            corner_confidence: 1.0 + gb * (0.12 + 0.25 * agg),
+            brake_point_error: 45.0 * gb * (0.3 + agg),
+            brake_point_spread: 25.0 * gb,
             brake_gain: 1.0 - 0.5 * gb * agg.max(0.0) + 0.4 * gb * (-agg).max(0.0),
-            brake_noise: 0.08 * gb,
+            brake_noise: 0.0,
+            motor_noise: [0.03 * gs, 0.08 * gt, 0.06 * gb],
         }
     }
 }
@@ -173,7 +187,8 @@ mod tests {
             ..base
         }
         .errors();
-        assert!(steer_only.swing_amplitude > 0.5 && steer_only.steer_noise > 0.0);
+        assert!(steer_only.line_offset > 0.5 && steer_only.turn_in_error > 0.0);
+        assert!(steer_only.motor_noise[0] > 0.0 && steer_only.motor_noise[1..] == [0.0, 0.0]);
         assert_eq!(steer_only.speed_confidence, 1.0);
         assert_eq!(steer_only.brake_gain, 1.0);
         let brake_only = StudentProfile {
@@ -184,7 +199,12 @@ mod tests {
             ..base
         }
         .errors();
-        assert_eq!(brake_only.swing_amplitude, 0.0);
+        assert_eq!(
+            (brake_only.line_offset, brake_only.turn_in_error),
+            (0.0, 0.0)
+        );
+        assert_eq!(brake_only.lift_rate, 0.0);
+        assert!(brake_only.brake_point_spread > 0.0);
         assert!(brake_only.corner_confidence > 1.0 && brake_only.brake_point_error != 0.0);
         assert!(brake_only.brake_delay_ticks > 0);
         assert_eq!(
