@@ -15,7 +15,7 @@ mod replay;
 
 /// A participant (of seed 7) whose novice leaves the expert path by more than 20 m and gets a
 /// practice reset within these short trials, so the off-track rule and resets are exercised.
-const PARTICIPANT: &str = "P-04";
+const PARTICIPANT: &str = "P-02";
 
 /// The recording, the study file, and what `zcoach up` printed.
 fn run_short_session() -> (Recording, std::path::PathBuf, Vec<String>) {
