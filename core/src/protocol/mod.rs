@@ -5,6 +5,7 @@
 //! The coach process and the headless session runner both walk this, so the same study
 //! config, participant and seed give the same trials in either.
 
+pub mod channel_score;
 mod clock;
 mod config;
 mod default_skills;
