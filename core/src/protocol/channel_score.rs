@@ -13,24 +13,25 @@
 //! over the corners k that both sides drove: how much of channel z's cost the assistance took
 //! away. Every corner carries all three phases (braking in, the bend, the exit), so each
 //! channel is weighed in its own phase of every corner and none is blocked by a segment's
-//! shares. The conversions to seconds are stated assumptions:
-//! - braking: half the braking point's error over the expert's entry speed (the extra or
-//!   missing distance of braking at about half the speed lost), plus the bend at the apex
-//!   speed's error (the corner speed is set by the braking, judged against the speed the car
-//!   arrived with);
-//! - throttle: half the pick-up's delay over the apex speed, half the extra time to full
-//!   throttle, and the straight after the corner at the speed the acceleration out of the
-//!   corner and along the straight fell short by;
+//! shares. Each cost is measured on the channel's own command or effect, and the conversions
+//! to seconds are stated assumptions:
 //! - steering: [`LINE_SECONDS_PER_M`] per metre off the expert's line at the turn-in, the
-//!   apex and the exit.
+//!   apex and the exit;
+//! - braking: the braking point against the one the expert's deceleration gives for the speed
+//!   the car arrived with, as seconds of travel at that speed, and the apex speed against the
+//!   expert's (lowered by what the car arrived slower) over the bend;
+//! - throttle: the seconds, at the expert's pace, the foot was short of the expert's throttle
+//!   from the expert's slowest point to the next corner, wherever the driver was not braking.
 //!
-//! Not yet the coach's: measured on 50 simulated participants (README, issue 23) it agrees
-//! with the weakest channel no better than chance, because the conversions weigh braking
-//! most; the units are to be calibrated from laps (time lost against each measure) before
-//! the coach uses it.
+//! Not yet the coach's: measured on 50 simulated participants per circuit (README, issue 23)
+//! it agrees with the weakest channel no better than chance; the braking cost hardly follows
+//! the braking deficit, and the units are to be calibrated from laps (time lost against each
+//! measure) before the coach uses it.
 
 use super::skill::SkillChoice;
-use crate::corners::{CornerComparison, CornerMap, FinderParams, LapComparison, LapTrace};
+use crate::corners::{
+    CornerComparison, CornerDrive, CornerMap, FinderParams, LapComparison, LapTrace,
+};
 
 /// Seconds a metre off the expert's line costs at each of turn-in, apex and exit: an
 /// assumption (a wide or tight line forces a lower speed somewhere in the bend).
@@ -46,12 +47,10 @@ const LINE_CAP_M: f64 = 3.0;
 /// A braking point or a pick-up counts up to this far (m) from the expert's.
 const BRAKE_CAP_M: f64 = 80.0;
 
-/// What each channel cost at one corner (s): steer, throttle, brake. `lap` and `expert` give
-/// the speeds at stations the corner's measures do not hold: where the corner's stretch
-/// starts (the expert's braking point), and the fastest on the straight after it. Speed
-/// errors are turned into time at the expert's speed (a speed short by dv over a stretch of
-/// length L at speed v costs L dv / v^2), each error capped at half the expert's speed so that
-/// a car that stopped or left the track does not outweigh a lap of driving.
+/// What each channel cost at one corner (s): steer, throttle, brake. Each is measured on the
+/// channel's own command or its own effect, judged against what the expert did at the same
+/// stations given the speed the car had, each error capped so that a car that stopped or
+/// left the track does not outweigh a lap of driving.
 pub fn corner_costs(
     cmp: &CornerComparison,
     lap: &LapTrace,
@@ -59,55 +58,87 @@ pub fn corner_costs(
     corners: &CornerMap,
     k: usize,
 ) -> [f64; 3] {
-    let (d, e, c) = (&cmp.driver, &cmp.expert, &cmp.corner);
-    let at_speed = |length: f64, dv: f64, v: f64| {
-        let v = v.max(SLOWEST);
-        length.max(0.0) * dv.abs().min(0.5 * v) / (v * v)
-    };
-    let steer = LINE_SECONDS_PER_M
+    [
+        steering_cost(cmp),
+        throttle_cost(cmp, lap, expert, corners, k),
+        braking_cost(cmp, lap, expert),
+    ]
+}
+
+/// Steering: [`LINE_SECONDS_PER_M`] per metre off the expert's line at the turn-in, the apex
+/// and the exit (each capped at [`LINE_CAP_M`]).
+fn steering_cost(cmp: &CornerComparison) -> f64 {
+    LINE_SECONDS_PER_M
         * cmp
             .line_vs_expert()
             .iter()
             .map(|x| x.abs().min(LINE_CAP_M))
-            .sum::<f64>();
-    // Braking is judged on the speed the car had: arriving slow (the throttle's fault, on
-    // the straight before) a driver should brake less, and is not blamed for the slow apex.
-    let arrival = |t: &LapTrace, or: f64| t.at(c.start).map_or(or, |s| s.speed);
-    let slower_by = (arrival(expert, e.entry_speed) - arrival(lap, d.entry_speed)).max(0.0);
-    let right_apex = e.min_speed - slower_by;
-    let brake_point = cmp
-        .braking_vs_expert()
-        .unwrap_or(0.0)
-        .abs()
-        .min(BRAKE_CAP_M);
-    let brake = 0.5 * brake_point / e.entry_speed.max(SLOWEST)
-        + at_speed(c.exit - c.turn_in, d.min_speed - right_apex, e.min_speed);
-    let pickup = cmp.pickup_vs_expert().unwrap_or(0.0).abs().min(BRAKE_CAP_M);
-    let to_full = match (d.to_full_throttle, e.to_full_throttle) {
-        (Some(a), Some(b)) => 0.5 * (a - b).clamp(0.0, 5.0),
-        _ => 0.0,
+            .sum::<f64>()
+}
+
+/// Braking: the braking point against the one the expert's deceleration gives for the speed
+/// the car arrived with and the apex speed it should reach (the expert's, or the arrival speed
+/// when that is lower), as seconds of travel at the arrival speed; and the apex speed against
+/// that target over the bend, at the expert's apex speed.
+fn braking_cost(cmp: &CornerComparison, lap: &LapTrace, expert: &LapTrace) -> f64 {
+    let (d, e, c) = (&cmp.driver, &cmp.expert, &cmp.corner);
+    let speed_at = |t: &LapTrace, x: f64, or: f64| t.at(x).map_or(or, |s| s.speed);
+    let arrive_e = speed_at(expert, c.start, e.entry_speed).max(SLOWEST);
+    // The expert's deceleration from its braking point to its slowest point.
+    let decel = match e.braking_point {
+        Some(bp) if e.min_speed_at > bp + 1.0 && arrive_e > e.min_speed => {
+            (arrive_e * arrive_e - e.min_speed * e.min_speed) / (2.0 * (e.min_speed_at - bp))
+        }
+        _ => f64::INFINITY,
     };
-    // What the acceleration fell short by: out of the corner (apex to its end), and along the
-    // straight after it (its end to the fastest before the next corner).
-    let short_exit = ((e.exit_speed - e.min_speed) - (d.exit_speed - d.min_speed)).max(0.0);
-    let (from, to) = straight(corners, k);
-    let top = |t: &LapTrace| {
-        t.window(from, to)
-            .iter()
-            .map(|s| s.speed)
-            .fold(f64::NAN, f64::max)
+    // How far a drive's braking point is from the one that deceleration gives for the speed
+    // it arrived with and the apex speed it should reach.
+    let point_error = |drive: &CornerDrive, t: &LapTrace| {
+        let arrive = speed_at(t, c.start, drive.entry_speed).max(SLOWEST);
+        // Arriving slower than the expert, the apex to reach is slower by as much.
+        let target = (e.min_speed - (arrive_e - arrive).max(0.0)).max(SLOWEST);
+        let needed = (arrive * arrive - target * target).max(0.0) / (2.0 * decel);
+        let ideal = (needed > 0.5).then_some(e.min_speed_at - needed);
+        let error = match (drive.braking_point, ideal) {
+            (Some(b), Some(i)) => (b - i).abs(),
+            (None, Some(i)) => e.min_speed_at - i,
+            (Some(b), None) => (drive.min_speed_at - b).max(0.0),
+            (None, None) => 0.0,
+        };
+        (error.min(BRAKE_CAP_M), arrive, target)
     };
-    let (top_d, top_e) = (top(lap), top(expert));
-    let short_straight = if top_d.is_finite() && top_e.is_finite() {
-        ((top_e - e.exit_speed) - (top_d - d.exit_speed)).max(0.0)
-    } else {
-        0.0
-    };
-    let throttle = 0.5 * pickup / e.min_speed.max(SLOWEST)
-        + to_full
-        + at_speed(to - from, short_exit, e.exit_speed)
-        + at_speed(to - from, short_straight, top_e.max(e.exit_speed));
-    [steer, throttle, brake]
+    let (error_d, arrive_d, target) = point_error(d, lap);
+    // Measured the same way the expert's own error is not zero (its braking point is where
+    // its pedal passes the finder's level, not where the deceleration starts): only what the
+    // driver adds counts.
+    let (error_e, _, _) = point_error(e, expert);
+    let bend = (c.exit - c.turn_in).max(0.0);
+    let v = e.min_speed.max(SLOWEST);
+    (error_d - error_e).max(0.0) / arrive_d
+        + bend * (d.min_speed.max(SLOWEST) - target).abs().min(0.5 * v) / (v * v)
+}
+
+/// Throttle: the seconds, at the expert's pace, that the foot was short of the expert's
+/// throttle from the expert's slowest point to the next corner's start wherever the expert
+/// was on the throttle and the driver was not braking (a late or timid pick-up, a foot that
+/// squeezes, a lift-off, a straight short of full throttle).
+fn throttle_cost(
+    cmp: &CornerComparison,
+    lap: &LapTrace,
+    expert: &LapTrace,
+    corners: &CornerMap,
+    k: usize,
+) -> f64 {
+    let (_, to) = straight(corners, k);
+    let w = expert.window(cmp.expert.min_speed_at, to.min(lap.covered()));
+    w.windows(2)
+        .filter_map(|pair| {
+            let (a, b) = (pair[0], pair[1]);
+            let mine = lap.at(a.dist)?;
+            (a.throttle > 0.0 && mine.brake < 0.05)
+                .then(|| (a.throttle - mine.throttle).max(0.0) * (b.time - a.time))
+        })
+        .sum()
 }
 
 /// The straight after corner `k`: from its end to the next corner's start (the lap's end for
