@@ -21,7 +21,7 @@ use crate::feedback::virtual_coach::{CoachParams, VirtualCoach};
 use crate::geom::Vec2;
 use crate::protocol::{
     Condition, DisagreementTally, EndReason, Protocol, SkillChoice, SkillsFile, Stage, StudyConfig,
-    TickOutcome, Trace, TrialClock, TrialPlan, participant_seed, zpd,
+    TickOutcome, Trace, TrialClock, TrialPlan, chosen, participant_seed, zpd,
 };
 use crate::sim::Sim;
 use crate::track::Track;
@@ -252,7 +252,20 @@ pub fn run_session(
     let mut tick = 0u64;
     for trial in 0..protocol.trial_count() {
         if protocol.needs_skill(trial) && skill.is_none() {
-            skill = Some(choose_skill(skills, &tally, &assisted, &unassisted));
+            let coach = choose_skill(skills, &tally, &assisted, &unassisted);
+            // The truth as the coach process would last have heard it: the profile at the
+            // start of the last run (`input/truth`).
+            let truth = record.trials.last().and_then(|t| {
+                config
+                    .learning
+                    .best_skill(&t.profile_at_start, config.practice_duration)
+            });
+            skill = Some(chosen(
+                config.coach,
+                coach,
+                truth,
+                participant_seed(config.seed, participant),
+            ));
         }
         let mut trace = Trace::default();
         let plan = protocol

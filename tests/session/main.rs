@@ -8,6 +8,7 @@
 use std::time::Duration;
 use zcoach_system_tests::*;
 
+mod chooser;
 mod coach;
 mod headless;
 mod recording;

@@ -45,6 +45,35 @@ impl Stage4Mode {
     }
 }
 
+/// How the SkillSA skill is chosen before coached practice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Chooser {
+    /// The coach: eq. 3 from the skills file (the fallback without one), from what it sees.
+    #[default]
+    Coach,
+    /// The oracle: the truth's best skill (the simulated student's, at the start of its last
+    /// run before the choice). A study condition that reads the truth on purpose, so that a
+    /// study separates "the choice is wrong" from "one-channel practice teaches less".
+    Oracle,
+    /// A channel drawn at random per participant (seeded by the study seed).
+    Random,
+}
+
+impl Chooser {
+    pub fn name(self) -> &'static str {
+        match self {
+            Chooser::Coach => "coach",
+            Chooser::Oracle => "oracle",
+            Chooser::Random => "random",
+        }
+    }
+
+    fn is_coach(&self) -> bool {
+        *self == Chooser::Coach
+    }
+}
+
 /// Trials per stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -93,6 +122,9 @@ pub struct StudyConfig {
     /// "proximal"` with its parameters; see `drivers::learning`). Human participants learn
     /// as they do.
     pub learning: LearningModel,
+    /// Who chooses the SkillSA skill (`coach = "coach" | "oracle" | "random"`).
+    #[serde(skip_serializing_if = "Chooser::is_coach")]
+    pub coach: Chooser,
 }
 
 impl Default for StudyConfig {
@@ -107,6 +139,7 @@ impl Default for StudyConfig {
             stuck_time: 10.0,
             reset_off_track: 15.0,
             learning: LearningModel::default(),
+            coach: Chooser::Coach,
         }
     }
 }

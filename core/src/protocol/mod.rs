@@ -13,9 +13,9 @@ mod skill;
 mod zpd;
 
 pub use clock::{EndReason, TickOutcome, TrialClock};
-pub use config::{ConfigError, Stage2Mode, Stage4Mode, StageTrials, StudyConfig, shown};
+pub use config::{Chooser, ConfigError, Stage2Mode, Stage4Mode, StageTrials, StudyConfig, shown};
 pub use default_skills::{DEFAULT_SKILLS_JSON, default_skills, default_skills_for};
-pub use skill::{DisagreementTally, SkillChoice};
+pub use skill::{DisagreementTally, SkillChoice, chosen};
 pub use zpd::{
     LapSegment, LapSegmentation, LatentSkill, SKILLS_FORMAT, SegmentReach, SkillSegment,
     SkillsError, SkillsFile, Trace, rank_channels, rank_skills, segment_gains, zpd, zpd_ablation,

@@ -8,7 +8,11 @@
 //! the same quantity eq. 3 weighs by segment, without the segments and without the stage-2
 //! term; the scores are published as such (`from_skills = 0`).
 
+use super::config::Chooser;
 use crate::control::{Channel, Controls};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Uniform};
 
 /// Running sums of |student - agent| per channel.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -59,6 +63,27 @@ impl SkillChoice {
     }
 }
 
+/// The skill practised under `chooser`: the coach's own choice, the truth's best skill (the
+/// oracle; where the truth has none, nothing is learnt and the coach's choice stands), or a
+/// channel drawn for the participant from `seed` (its participant seed). The coach's scores
+/// are kept either way: what it would have chosen stays on record beside what was practised.
+pub fn chosen(
+    chooser: Chooser,
+    coach: SkillChoice,
+    truth_best: Option<Channel>,
+    seed: u64,
+) -> SkillChoice {
+    let skill = match chooser {
+        Chooser::Coach => coach.skill,
+        Chooser::Oracle => truth_best.unwrap_or(coach.skill),
+        Chooser::Random => {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5EED_C401_CE00);
+            Channel::ALL[Uniform::new(0, 3).expect("valid range").sample(&mut rng)]
+        }
+    };
+    SkillChoice { skill, ..coach }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -84,5 +109,37 @@ mod tests {
         assert_eq!(c.skill, Channel::Brake);
         assert!((c.scores[0] - 0.3).abs() < 1e-12);
         assert_eq!(DisagreementTally::default().choose().skill, Channel::Steer);
+    }
+
+    #[test]
+    fn the_oracle_takes_the_truth_and_random_draws_every_channel_by_seed() {
+        let coach = SkillChoice::from_scores([0.3, 0.1, 0.2]);
+        let truth = Some(Channel::Brake);
+        assert_eq!(
+            chosen(Chooser::Coach, coach, truth, 1).skill,
+            Channel::Steer
+        );
+        let oracle = chosen(Chooser::Oracle, coach, truth, 1);
+        assert_eq!(
+            (oracle.skill, oracle.scores),
+            (Channel::Brake, coach.scores)
+        );
+        assert_eq!(
+            chosen(Chooser::Oracle, coach, None, 1).skill,
+            Channel::Steer
+        );
+        let draws: Vec<Channel> = (0..60)
+            .map(|seed| chosen(Chooser::Random, coach, truth, seed).skill)
+            .collect();
+        for c in Channel::ALL {
+            let n = draws.iter().filter(|d| **d == c).count();
+            assert!((10..=30).contains(&n), "{c:?} drawn {n} of 60");
+        }
+        assert_eq!(
+            draws,
+            (0..60)
+                .map(|s| chosen(Chooser::Random, coach, truth, s).skill)
+                .collect::<Vec<_>>()
+        );
     }
 }

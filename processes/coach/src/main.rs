@@ -3,6 +3,9 @@
 //! SkillSA skill (core's fallback: agent disagreement over stages 1 and 3, see
 //! `zcoach_core::protocol::skill`). Ends the session with a `finished` command. The virtual
 //! coach watches every tick and publishes what it says on `coach/feedback` (`voice`).
+//!
+//! The coach reads no truth: it subscribes to the simulated student's `input/truth` only in a
+//! study whose chooser is the oracle (`coach = "oracle"`), a condition that does so on purpose.
 
 mod pairs;
 mod voice;
@@ -13,18 +16,22 @@ use core::time::Duration;
 use std::collections::BTreeMap;
 use std::collections::VecDeque;
 use std::process::ExitCode;
+use zcoach_core::control::Channel;
 use zcoach_core::geom::Vec2;
 use zcoach_core::protocol::{
-    DisagreementTally, Protocol, SkillChoice, SkillsFile, Stage, Trace, TrialPlan,
+    Chooser, DisagreementTally, Protocol, SkillChoice, SkillsFile, Stage, Trace, TrialPlan, chosen,
+    participant_seed,
 };
 use zcoach_core::session::choose_skill;
 use zcoach_runtime::convert::{
-    agent_controls, channel_code, condition_code, mode_code, student_controls,
+    agent_controls, channel_code, channel_of, condition_code, mode_code, student_controls,
 };
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::coach::FEEDBACK_TEXT_LEN;
 use zcoach_schemas::codes::{CoachEventKind, ConditionCode, NO_CHANNEL, SimEventKind};
-use zcoach_schemas::{AgentCommand, CoachCommand, CoachEvent, SimEvent, SimState, StudentInput};
+use zcoach_schemas::{
+    AgentCommand, CoachCommand, CoachEvent, SimEvent, SimState, StudentInput, StudentTruth,
+};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -54,6 +61,11 @@ struct Coach {
     current: Option<TrialPlan>,
     last_state: Option<SimState>,
     lap_time: f64,
+    /// Who chooses the skill, and the participant's seed (the random chooser's).
+    chooser: Chooser,
+    seed: u64,
+    /// The oracle's: the best skill of the newest truth heard.
+    truth_best: Option<Channel>,
 }
 
 impl Coach {
@@ -86,7 +98,8 @@ impl Coach {
                     _ => {}
                 }
             }
-            let choice = choose_skill(self.skills.as_ref(), &self.tally, &assisted, &unassisted);
+            let own = choose_skill(self.skills.as_ref(), &self.tally, &assisted, &unassisted);
+            let choice = chosen(self.chooser, own, self.truth_best, self.seed);
             let from_skills = self.skills.is_some() as u8;
             self.skill = Some(choice);
             let code = channel_code(choice.skill);
@@ -148,6 +161,10 @@ fn run(cli: Cli) -> Result<()> {
     let states: Subscriber<SimState> = bus.subscriber()?;
     let students: Subscriber<StudentInput> = bus.subscriber()?;
     let agents: Subscriber<AgentCommand> = bus.subscriber()?;
+    let truths: Option<Subscriber<StudentTruth>> = match config.coach {
+        Chooser::Oracle => Some(bus.subscriber()?),
+        Chooser::Coach | Chooser::Random => None,
+    };
     let mut coach = Coach {
         condition: condition_code(protocol.condition()),
         protocol,
@@ -161,6 +178,9 @@ fn run(cli: Cli) -> Result<()> {
         current: None,
         last_state: None,
         lap_time: 0.0,
+        chooser: config.coach,
+        seed: participant_seed(config.seed, &cli.common.participant),
+        truth_best: None,
     };
     ready::announce("coach");
     if !coach.start(0, 0)? {
@@ -178,84 +198,84 @@ fn run(cli: Cli) -> Result<()> {
     let mut pairs = pairs::Pairs::default();
     // Trial-over events wait here until every tick of their trial has been paired.
     let mut pending: VecDeque<SimEvent> = VecDeque::new();
-    run_event_loop(
-        &[
-            sim_events.listener(),
-            states.listener(),
-            students.listener(),
-            agents.listener(),
-        ],
-        None,
-        Duration::from_millis(50),
-        |wake| {
-            if wake == Wake::Idle {
-                // Hands the history to a restarted subscriber (SA, logger).
-                coach.commands.update_connections()?;
-                coach.events.update_connections()?;
-                voice.update_connections()?;
+    let mut listeners = vec![
+        sim_events.listener(),
+        states.listener(),
+        students.listener(),
+        agents.listener(),
+    ];
+    listeners.extend(truths.as_ref().map(|t| t.listener()));
+    run_event_loop(&listeners, None, Duration::from_millis(50), |wake| {
+        if wake == Wake::Idle {
+            // Hands the history to a restarted subscriber (SA, logger).
+            coach.commands.update_connections()?;
+            coach.events.update_connections()?;
+            voice.update_connections()?;
+        }
+        // Events first: every state the sim published before an event is already queued
+        // when the event is read, so the drains below see the whole trial. The student
+        // commands come from another process and may still be on their way: see `pairs`.
+        if let Some(t) = &truths {
+            t.drain(|m| coach.truth_best = channel_of(m.best_skill))?;
+        }
+        sim_events.drain(|e| pending.push_back(e))?;
+        states.drain(|s| {
+            if matches!(
+                coach.protocol.stage(s.trial),
+                Some(Stage::Baseline | Stage::Assisted | Stage::Unassisted)
+            ) {
+                coach
+                    .traces
+                    .entry(s.trial)
+                    .or_default()
+                    .push(s.s, Vec2::new(s.x, s.y));
             }
-            // Events first: every state the sim published before an event is already queued
-            // when the event is read, so the drains below see the whole trial. The student
-            // commands come from another process and may still be on their way: see `pairs`.
-            sim_events.drain(|e| pending.push_back(e))?;
-            states.drain(|s| {
-                if matches!(
-                    coach.protocol.stage(s.trial),
-                    Some(Stage::Baseline | Stage::Assisted | Stage::Unassisted)
-                ) {
-                    coach
-                        .traces
-                        .entry(s.trial)
-                        .or_default()
-                        .push(s.s, Vec2::new(s.x, s.y));
-                }
-                coach.last_state = Some(s);
-                voice.state(s);
-            })?;
-            students.drain(|s| pairs.push_left(s))?;
-            agents.drain(|a| pairs.push_right(a))?;
-            for (s, a) in pairs.take() {
-                voice.student(&s);
-                if coach.protocol.informs_skill(s.trial) {
-                    coach.tally.add(student_controls(&s), agent_controls(&a));
-                }
+            coach.last_state = Some(s);
+            voice.state(s);
+        })?;
+        students.drain(|s| pairs.push_left(s))?;
+        agents.drain(|a| pairs.push_right(a))?;
+        for (s, a) in pairs.take() {
+            voice.student(&s);
+            if coach.protocol.informs_skill(s.trial) {
+                coach.tally.add(student_controls(&s), agent_controls(&a));
             }
-            voice.flush()?;
-            while let Some(e) = pending.front().copied() {
-                if SimEventKind::from_code(e.kind) == Some(SimEventKind::TrialOver)
-                    && !pairs.complete_through(e.tick)
-                {
-                    break;
-                }
-                pending.pop_front();
-                match SimEventKind::from_code(e.kind) {
-                    Some(SimEventKind::Lap) => coach.lap_time = e.value,
-                    Some(SimEventKind::TrialOver) => {
-                        let Some(plan) = coach.current else { continue };
-                        if e.trial != plan.trial {
-                            continue;
-                        }
-                        let last = coach.last_state;
-                        let lap_time = coach.lap_time;
-                        let completed = !plan.practice && lap_time > 0.0;
-                        coach.event(e.tick, CoachEventKind::TrialEnd, |ev| {
-                            ev.lap_time = lap_time;
-                            ev.completed = completed as u8;
-                            if let Some(s) = last {
-                                ev.progress = s.progress;
-                                ev.lane_invasions = s.lane_invasions;
-                            }
-                        })?;
-                        if !coach.start(plan.trial + 1, e.tick + 1)? {
-                            return Ok(Flow::Stop);
-                        }
+        }
+        voice.flush()?;
+        while let Some(e) = pending.front().copied() {
+            if SimEventKind::from_code(e.kind) == Some(SimEventKind::TrialOver)
+                && !pairs.complete_through(e.tick)
+            {
+                break;
+            }
+            pending.pop_front();
+            match SimEventKind::from_code(e.kind) {
+                Some(SimEventKind::Lap) => coach.lap_time = e.value,
+                Some(SimEventKind::TrialOver) => {
+                    let Some(plan) = coach.current else { continue };
+                    if e.trial != plan.trial {
+                        continue;
                     }
-                    _ => {}
+                    let last = coach.last_state;
+                    let lap_time = coach.lap_time;
+                    let completed = !plan.practice && lap_time > 0.0;
+                    coach.event(e.tick, CoachEventKind::TrialEnd, |ev| {
+                        ev.lap_time = lap_time;
+                        ev.completed = completed as u8;
+                        if let Some(s) = last {
+                            ev.progress = s.progress;
+                            ev.lane_invasions = s.lane_invasions;
+                        }
+                    })?;
+                    if !coach.start(plan.trial + 1, e.tick + 1)? {
+                        return Ok(Flow::Stop);
+                    }
                 }
+                _ => {}
             }
-            Ok(Flow::Continue)
-        },
-    )?;
+        }
+        Ok(Flow::Continue)
+    })?;
     Ok(())
 }
 

@@ -37,6 +37,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
         jobs: args.jobs,
         study: None,
         seed: None,
+        coach: None,
         assignment: Assignment::Paper,
         track: None,
         skills: None,

@@ -62,6 +62,8 @@ pub struct FileReport {
 /// model learns nothing).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct SkillAgainstTruth {
+    /// Who chose (`coach`, `oracle`, `random`: the study's `coach` setting).
+    pub chooser: &'static str,
     pub chosen: Option<u8>,
     pub best: u8,
     pub weakest: u8,
@@ -104,7 +106,15 @@ fn skill_against_truth(
             })
         })
         .unzip();
+    // The study's chooser, from the study file the recording carries (the coach's by default).
+    let chooser = rec
+        .attachments
+        .get("study.toml")
+        .and_then(|b| std::str::from_utf8(b).ok())
+        .and_then(|t| toml::from_str::<zcoach_core::protocol::StudyConfig>(t).ok())
+        .map_or("coach", |c| c.coach.name());
     Some(SkillAgainstTruth {
+        chooser,
         chosen,
         best: truth.best_skill,
         weakest: truth.weakest,

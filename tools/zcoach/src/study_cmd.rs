@@ -209,7 +209,8 @@ fn compare_with_paper(rows: &[zcoach_core::analysis::report::TableRow]) -> Vec<P
 /// How often a way of choosing the SkillSA skill matched the truth (the Fig. 4 analogue).
 #[derive(Debug, serde::Serialize)]
 pub struct Agreement {
-    /// `coach (strong-sa)`, `coach (weak-sa)`: the coach's live choice, by stage-2 condition,
+    /// `coach (strong-sa)`, `coach (weak-sa)`: the coach's live choice, by stage-2 condition
+    /// (`oracle (...)`, `random (...)` in a study with that chooser),
     /// over the participants it chose for; `eq. 3 offline (...)`: eq. 3 recomputed from the
     /// recording with the report's skills file for every participant; `eq. 3 ablation`: the
     /// paper's ablation of it (tau_SA a constant); `always steer|throttle|brake`: a constant
@@ -247,7 +248,7 @@ fn truth_agreement(skills: &[(String, SkillAgainstTruth)]) -> Vec<Agreement> {
     sorted.sort_by(|a, b| a.0.cmp(&b.0));
     for (stage2, s) in sorted.iter().map(|x| (&x.0, &x.1)) {
         if let Some(chosen) = s.chosen {
-            add(format!("coach ({stage2})"), chosen, s);
+            add(format!("{} ({stage2})", s.chooser), chosen, s);
         }
     }
     for (stage2, s) in sorted.iter().map(|x| (&x.0, &x.1)) {

@@ -44,6 +44,10 @@ pub struct PowerArgs {
     /// The first study's seed (default: the study file's).
     #[arg(long)]
     pub(crate) seed: Option<u64>,
+    /// Who chooses the SkillSA skill, instead of the study file's: `coach` (eq. 3 from what
+    /// it sees), `oracle` (the simulated student's truth: a control condition) or `random`.
+    #[arg(long, value_parser = ["coach", "oracle", "random"])]
+    pub(crate) coach: Option<String>,
     /// Participants simulated at once.
     #[arg(long, default_value_t = 2)]
     pub(crate) jobs: usize,
@@ -127,7 +131,12 @@ pub fn run(args: PowerArgs) -> Result<()> {
             args.sizes
         );
     }
-    let base = study_config(args.jobs, args.study.as_deref(), args.seed)?;
+    let base = study_config(
+        args.jobs,
+        args.study.as_deref(),
+        args.seed,
+        args.coach.as_deref(),
+    )?;
     let models = args
         .models
         .iter()
@@ -255,6 +264,7 @@ fn skill_against_truth(record: &SessionRecord, config: &StudyConfig) -> Option<S
         .find(|t| t.plan.stage == zcoach_core::protocol::Stage::Practice)?;
     let profile = &stage4.profile_at_start;
     Some(SkillAgainstTruth {
+        chooser: config.coach.name(),
         chosen,
         zpd: None,
         ablation: None,

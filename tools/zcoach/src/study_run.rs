@@ -18,7 +18,7 @@ use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-use zcoach_core::protocol::{Stage2Mode, StudyConfig};
+use zcoach_core::protocol::{Chooser, Stage2Mode, StudyConfig};
 use zcoach_recording::Recording;
 use zcoach_schemas::codes::CoachEventKind;
 
@@ -47,6 +47,10 @@ pub struct RunArgs {
     /// The study seed, instead of the study file's.
     #[arg(long)]
     pub(crate) seed: Option<u64>,
+    /// Who chooses the SkillSA skill, instead of the study file's: `coach` (eq. 3 from what
+    /// it sees), `oracle` (the simulated student's truth: a control condition) or `random`.
+    #[arg(long, value_parser = ["coach", "oracle", "random"])]
+    pub(crate) coach: Option<String>,
     /// How participants are assigned to conditions: the paper's groups, or the study file's lists.
     #[arg(long, value_enum, default_value = "paper")]
     pub(crate) assignment: Assignment,
@@ -77,7 +81,12 @@ pub fn run(args: RunArgs) -> Result<()> {
             args.participants
         );
     }
-    let base = study_config(args.jobs, args.study.as_deref(), args.seed)?;
+    let base = study_config(
+        args.jobs,
+        args.study.as_deref(),
+        args.seed,
+        args.coach.as_deref(),
+    )?;
     for (flag, file) in [("--track", &args.track), ("--skills", &args.skills)] {
         if let Some(f) = file.as_ref().filter(|f| !f.is_file()) {
             bail!("{flag} {}: no such file", f.display());
@@ -136,9 +145,14 @@ pub fn run(args: RunArgs) -> Result<()> {
     Ok(())
 }
 
-/// The study a run starts from (the file's, or the paper's protocol), with `seed` instead of
-/// its own, validated; and the `--jobs` count checked.
-pub fn study_config(jobs: usize, study: Option<&Path>, seed: Option<u64>) -> Result<StudyConfig> {
+/// The study a run starts from (the file's, or the paper's protocol), with `seed` and the
+/// chooser `coach` instead of its own, validated; and the `--jobs` count checked.
+pub fn study_config(
+    jobs: usize,
+    study: Option<&Path>,
+    seed: Option<u64>,
+    coach: Option<&str>,
+) -> Result<StudyConfig> {
     if !(1..=16).contains(&jobs) {
         bail!("--jobs must be 1 to 16, got {jobs}");
     }
@@ -148,6 +162,13 @@ pub fn study_config(jobs: usize, study: Option<&Path>, seed: Option<u64>) -> Res
     };
     if let Some(seed) = seed {
         base.seed = seed;
+    }
+    match coach {
+        None => {}
+        Some("coach") => base.coach = Chooser::Coach,
+        Some("oracle") => base.coach = Chooser::Oracle,
+        Some("random") => base.coach = Chooser::Random,
+        Some(other) => bail!("--coach must be coach, oracle or random, got {other:?}"),
     }
     base.validate()?;
     Ok(base)
