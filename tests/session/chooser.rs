@@ -1,12 +1,6 @@
 //! Who chooses the SkillSA skill (issue 23): the oracle practises the truth's best skill, in the
 //! process set as in the headless session, and keeps the coach's own scores beside it.
 
-use std::time::Duration;
-use zcoach_core::protocol::{StudyConfig, default_skills_for};
-use zcoach_core::session::run_session;
-use zcoach_core::track::Track;
-use zcoach_core::vehicle::VehicleParams;
-use zcoach_runtime::args::load_study;
 use zcoach_runtime::convert::channel_code;
 use zcoach_schemas::codes::CoachEventKind;
 use zcoach_system_tests::*;
@@ -21,17 +15,7 @@ fn the_oracle_practises_the_truths_best_skill_as_the_headless_session_does() {
     let study = short_study(&dir, 20.0, 10.0, "skill-sa");
     let text = std::fs::read_to_string(&study).unwrap();
     std::fs::write(&study, format!("coach = \"oracle\"\n{text}")).unwrap();
-    let session = unique_session("oracle");
-    let mut up = Up::start(
-        &dir,
-        &session,
-        PARTICIPANT,
-        &["--study", study.to_str().unwrap()],
-    )
-    .expect("start");
-    let status = up.wait(Duration::from_secs(300)).expect("session ends");
-    assert!(status.success(), "{}", up.lines().join("\n"));
-    let rec = Recording::read(&up.recording()).expect("readable recording");
+    let (rec, _) = super::run_up(&dir, "oracle", PARTICIPANT, &study);
     let chosen = rec
         .coach_events
         .iter()
@@ -44,16 +28,7 @@ fn the_oracle_practises_the_truths_best_skill_as_the_headless_session_does() {
         .rfind(|t| t.tick < chosen.tick)
         .expect("a truth before the choice");
     assert_eq!(chosen.skill, truth.best_skill, "{truth:?}");
-    let config: StudyConfig = load_study(&study).unwrap();
-    let shipped = default_skills_for(&Track::default_circuit().id()).expect("shipped skills");
-    let headless = run_session(
-        &Track::default_circuit(),
-        &VehicleParams::default(),
-        &config,
-        PARTICIPANT,
-        Some(&shipped),
-        |_| {},
-    );
+    let headless = super::run_headless(&study, PARTICIPANT);
     let skill = headless.skill.expect("headless chose").skill;
     assert_eq!(channel_code(skill), chosen.skill);
     // The coach's own ranking is still on record: the zpd scores event carries eq. 3's.

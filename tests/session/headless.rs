@@ -1,9 +1,7 @@
 //! The recorded session against core's headless runner with the same seed.
 
 use super::PARTICIPANT;
-use zcoach_core::protocol::{StudyConfig, default_skills_for};
-use zcoach_core::session::run_session;
-use zcoach_core::track::Track;
+use zcoach_core::protocol::StudyConfig;
 use zcoach_core::vehicle::VehicleParams;
 use zcoach_runtime::args::load_study;
 use zcoach_runtime::convert::{agent_controls, applied_controls, student_controls, vehicle_state};
@@ -14,16 +12,7 @@ use zcoach_system_tests::*;
 pub(crate) fn check_same_as_headless(rec: &Recording, study_path: &std::path::Path) {
     // The same seed through the headless runner: the same session, tick for tick.
     let config: StudyConfig = load_study(study_path).unwrap();
-    // The coach of the embedded circuit ranks by its shipped skills file (eq. 3).
-    let shipped = default_skills_for(&Track::default_circuit().id()).expect("shipped skills");
-    let headless = run_session(
-        &Track::default_circuit(),
-        &VehicleParams::default(),
-        &config,
-        PARTICIPANT,
-        Some(&shipped),
-        |_| {},
-    );
+    let headless = super::run_headless(study_path, PARTICIPANT);
     assert_eq!(
         headless.ticks.len(),
         rec.states.len(),

@@ -18,15 +18,18 @@ mod replay;
 /// practice reset within these short trials, so the off-track rule and resets are exercised.
 const PARTICIPANT: &str = "P-02";
 
-/// The recording, the study file, and what `zcoach up` printed.
-fn run_short_session() -> (Recording, std::path::PathBuf, Vec<String>) {
-    let dir = scratch("session");
-    let study = short_study(&dir, 30.0, 30.0, "skill-sa");
-    let session = unique_session("e2e");
+/// Runs `participant` through `study` with `zcoach up`: the recording and what it printed.
+fn run_up(
+    dir: &std::path::Path,
+    tag: &str,
+    participant: &str,
+    study: &std::path::Path,
+) -> (Recording, Vec<String>) {
+    let session = unique_session(tag);
     let mut up = Up::start(
-        &dir,
+        dir,
         &session,
-        PARTICIPANT,
+        participant,
         &["--study", study.to_str().unwrap()],
     )
     .expect("start");
@@ -41,9 +44,33 @@ fn run_short_session() -> (Recording, std::path::PathBuf, Vec<String>) {
     assert!(!up.partial().exists(), "a .partial file was left");
     (
         Recording::read(&file).expect("readable recording"),
-        study,
         up.lines(),
     )
+}
+
+/// The same participant and study through core's headless runner, the coach ranking by the
+/// embedded circuit's shipped skills file (eq. 3) as the process set's does.
+fn run_headless(study: &std::path::Path, participant: &str) -> zcoach_core::session::SessionRecord {
+    let config: zcoach_core::protocol::StudyConfig =
+        zcoach_runtime::args::load_study(study).unwrap();
+    let track = zcoach_core::track::Track::default_circuit();
+    let shipped = zcoach_core::protocol::default_skills_for(&track.id()).expect("shipped skills");
+    zcoach_core::session::run_session(
+        &track,
+        &zcoach_core::vehicle::VehicleParams::default(),
+        &config,
+        participant,
+        Some(&shipped),
+        |_| {},
+    )
+}
+
+/// The recording, the study file, and what `zcoach up` printed.
+fn run_short_session() -> (Recording, std::path::PathBuf, Vec<String>) {
+    let dir = scratch("session");
+    let study = short_study(&dir, 30.0, 30.0, "skill-sa");
+    let (rec, lines) = run_up(&dir, "e2e", PARTICIPANT, &study);
+    (rec, study, lines)
 }
 
 #[test]

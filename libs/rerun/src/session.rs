@@ -332,7 +332,13 @@ pub fn log_session(
             let entity = format!("spectra/{key}/trial_{:02}", trial + 1);
             let (colour, label) = (style::palette(*trial as usize), trials.short_label(*trial));
             plot.log(rec, &entity, s, colour, &label)?;
-            plot.log_legend_entry(rec, &format!("{entity}/legend"), row + 1, colour, &label)?;
+            plot.frame().log_legend_entry(
+                rec,
+                &format!("{entity}/legend"),
+                row + 1,
+                colour,
+                &label,
+            )?;
         }
     }
     Ok(())

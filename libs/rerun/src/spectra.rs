@@ -85,19 +85,6 @@ impl SpectrumPlot {
         self.frame().log(rec, "spectra")
     }
 
-    /// A legend right of the plot: a coloured, labelled point per curve, `row` from the top.
-    pub fn log_legend_entry(
-        &self,
-        rec: &RecordingStream,
-        entity: &str,
-        row: usize,
-        colour: Color,
-        label: &str,
-    ) -> Result<()> {
-        self.frame()
-            .log_legend_entry(rec, entity, row, colour, label)
-    }
-
     /// One spectrum as a curve (its label shows on hover; the legend names it).
     pub fn log(
         &self,

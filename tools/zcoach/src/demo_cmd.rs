@@ -37,7 +37,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
         jobs: args.jobs,
         study: None,
         seed: None,
-        coach: None,
+        chooser: Default::default(),
         assignment: Assignment::Paper,
         track: None,
         skills: None,

@@ -162,7 +162,13 @@ pub fn run(args: RerunArgs) -> Result<()> {
             p.log_axes(&rec)?;
             if let Some(s) = &expert_spectrum {
                 p.log(&rec, "spectra/expert", s, style::EXPERT, "expert")?;
-                p.log_legend_entry(&rec, "spectra/expert/legend", 0, style::EXPERT, "expert")?;
+                p.frame().log_legend_entry(
+                    &rec,
+                    "spectra/expert/legend",
+                    0,
+                    style::EXPERT,
+                    "expert",
+                )?;
             }
             plot = Some(p);
         }

@@ -11,7 +11,7 @@
 
 use crate::metrics_cmd::{FileReport, SkillAgainstTruth, TrialLabel, expert_paths, measure};
 use crate::study_cmd::{COACH, SELF, change};
-use crate::study_run::{Assignment, group_configs, group_of, study_config};
+use crate::study_run::{Assignment, ChooserArg, group_configs, group_of, study_config};
 use anyhow::{Result, bail};
 use clap::Args;
 use std::collections::BTreeMap;
@@ -44,10 +44,8 @@ pub struct PowerArgs {
     /// The first study's seed (default: the study file's).
     #[arg(long)]
     pub(crate) seed: Option<u64>,
-    /// Who chooses the SkillSA skill, instead of the study file's: `coach` (eq. 3 from what
-    /// it sees), `oracle` (the simulated student's truth: a control condition) or `random`.
-    #[arg(long, value_parser = ["coach", "oracle", "random"])]
-    pub(crate) coach: Option<String>,
+    #[command(flatten)]
+    pub(crate) chooser: ChooserArg,
     /// Participants simulated at once.
     #[arg(long, default_value_t = 2)]
     pub(crate) jobs: usize,
@@ -135,7 +133,7 @@ pub fn run(args: PowerArgs) -> Result<()> {
         args.jobs,
         args.study.as_deref(),
         args.seed,
-        args.coach.as_deref(),
+        args.chooser.coach.as_deref(),
     )?;
     let models = args
         .models

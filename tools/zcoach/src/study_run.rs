@@ -47,10 +47,8 @@ pub struct RunArgs {
     /// The study seed, instead of the study file's.
     #[arg(long)]
     pub(crate) seed: Option<u64>,
-    /// Who chooses the SkillSA skill, instead of the study file's: `coach` (eq. 3 from what
-    /// it sees), `oracle` (the simulated student's truth: a control condition) or `random`.
-    #[arg(long, value_parser = ["coach", "oracle", "random"])]
-    pub(crate) coach: Option<String>,
+    #[command(flatten)]
+    pub(crate) chooser: ChooserArg,
     /// How participants are assigned to conditions: the paper's groups, or the study file's lists.
     #[arg(long, value_enum, default_value = "paper")]
     pub(crate) assignment: Assignment,
@@ -60,6 +58,15 @@ pub struct RunArgs {
     /// CompILE skills file for the coach's zpd ranking (eq. 3).
     #[arg(long)]
     pub(crate) skills: Option<PathBuf>,
+}
+
+/// `--coach`, shared by `study run` and `study power`.
+#[derive(Args, Clone, Default)]
+pub struct ChooserArg {
+    /// Who chooses the SkillSA skill, instead of the study file's: `coach` (eq. 3 from what
+    /// it sees), `oracle` (the simulated student's truth: a control condition) or `random`.
+    #[arg(long, value_parser = ["coach", "oracle", "random"])]
+    pub(crate) coach: Option<String>,
 }
 
 /// The most participants a study may have.
@@ -85,7 +92,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         args.jobs,
         args.study.as_deref(),
         args.seed,
-        args.coach.as_deref(),
+        args.chooser.coach.as_deref(),
     )?;
     for (flag, file) in [("--track", &args.track), ("--skills", &args.skills)] {
         if let Some(f) = file.as_ref().filter(|f| !f.is_file()) {
