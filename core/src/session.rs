@@ -9,7 +9,7 @@
 use crate::agent::{Agent, AgentParams, Demonstration};
 use crate::analysis::metrics::TrialSamples;
 use crate::blend::{Alphas, Blend};
-use crate::control::Controls;
+use crate::control::{Channel, Controls};
 use crate::drivers::Driver;
 use crate::drivers::learning::LearningStudent;
 use crate::drivers::pilot::Pilot;
@@ -20,8 +20,8 @@ use crate::feedback::reference::ExpertReference;
 use crate::feedback::virtual_coach::{CoachParams, VirtualCoach};
 use crate::geom::Vec2;
 use crate::protocol::{
-    Condition, DisagreementTally, EndReason, Protocol, SkillChoice, SkillsFile, Stage, StudyConfig,
-    TickOutcome, Trace, TrialClock, TrialPlan, chosen, participant_seed, zpd,
+    Chooser, Condition, DisagreementTally, EndReason, Protocol, SkillChoice, SkillsFile, Stage,
+    StudyConfig, TickOutcome, Trace, TrialClock, TrialPlan, chosen, participant_seed, zpd,
 };
 use crate::sim::Sim;
 use crate::track::Track;
@@ -217,6 +217,27 @@ pub fn choose_skill(
     match skills {
         Some(f) => zpd(f, assisted, unassisted),
         None => tally.choose(),
+    }
+}
+
+/// The skill an oracle or random study prescribes to the coach (`None`: the coach chooses).
+/// The oracle's is the headless session's, whose student is the one the process set runs
+/// (the same ticks, tested): the truth is read here, by the simulator's side, so that the
+/// coach process is told a skill and never reads the truth itself.
+pub fn prescribed_skill(
+    track: &Track,
+    car: &VehicleParams,
+    config: &StudyConfig,
+    participant: &str,
+    skills: Option<&SkillsFile>,
+) -> Option<Channel> {
+    match config.coach {
+        Chooser::Coach => None,
+        Chooser::Oracle | Chooser::Random => {
+            run_session(track, car, config, participant, skills, |_| {})
+                .skill
+                .map(|s| s.skill)
+        }
     }
 }
 

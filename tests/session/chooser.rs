@@ -1,5 +1,6 @@
 //! Who chooses the SkillSA skill (issue 23): the oracle practises the truth's best skill, in the
-//! process set as in the headless session, and keeps the coach's own scores beside it.
+//! process set as in the headless session (the coach is told it by `zcoach up`, it reads no
+//! truth), and keeps the coach's own scores beside it.
 
 use zcoach_runtime::convert::channel_code;
 use zcoach_schemas::codes::CoachEventKind;

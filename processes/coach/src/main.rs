@@ -4,8 +4,10 @@
 //! `zcoach_core::protocol::skill`). Ends the session with a `finished` command. The virtual
 //! coach watches every tick and publishes what it says on `coach/feedback` (`voice`).
 //!
-//! The coach reads no truth: it subscribes to the simulated student's `input/truth` only in a
-//! study whose chooser is the oracle (`coach = "oracle"`), a condition that does so on purpose.
+//! The coach reads no truth: it decides from trajectories and commands. In an oracle or random
+//! study (`coach = "oracle" | "random"`) the experimenter's side (`zcoach up`, from core's
+//! headless session) prescribes the skill with `--prescribed-skill`, and the coach practises
+//! it, keeping its own ranking beside it.
 
 mod pairs;
 mod voice;
@@ -19,19 +21,16 @@ use std::process::ExitCode;
 use zcoach_core::control::Channel;
 use zcoach_core::geom::Vec2;
 use zcoach_core::protocol::{
-    Chooser, DisagreementTally, Protocol, SkillChoice, SkillsFile, Stage, Trace, TrialPlan, chosen,
-    participant_seed,
+    Chooser, DisagreementTally, Protocol, SkillChoice, SkillsFile, Stage, Trace, TrialPlan,
 };
 use zcoach_core::session::choose_skill;
 use zcoach_runtime::convert::{
-    agent_controls, channel_code, channel_of, condition_code, mode_code, student_controls,
+    agent_controls, channel_code, condition_code, mode_code, student_controls,
 };
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::coach::FEEDBACK_TEXT_LEN;
 use zcoach_schemas::codes::{CoachEventKind, ConditionCode, NO_CHANNEL, SimEventKind};
-use zcoach_schemas::{
-    AgentCommand, CoachCommand, CoachEvent, SimEvent, SimState, StudentInput, StudentTruth,
-};
+use zcoach_schemas::{AgentCommand, CoachCommand, CoachEvent, SimEvent, SimState, StudentInput};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -45,6 +44,10 @@ struct Cli {
     /// embedded circuit's shipped file, and on other tracks the fallback ranking.
     #[arg(long)]
     skills: Option<std::path::PathBuf>,
+    /// The SkillSA skill the study prescribes (an oracle or random study: `zcoach up` works it
+    /// out); the coach's own ranking is still published beside it.
+    #[arg(long, value_parser = ["steer", "throttle", "brake"])]
+    prescribed_skill: Option<String>,
 }
 
 struct Coach {
@@ -61,11 +64,8 @@ struct Coach {
     current: Option<TrialPlan>,
     last_state: Option<SimState>,
     lap_time: f64,
-    /// Who chooses the skill, and the participant's seed (the random chooser's).
-    chooser: Chooser,
-    seed: u64,
-    /// The oracle's: the best skill of the newest truth heard.
-    truth_best: Option<Channel>,
+    /// The skill the study prescribes, instead of the coach's own choice.
+    prescribed: Option<Channel>,
 }
 
 impl Coach {
@@ -99,7 +99,10 @@ impl Coach {
                 }
             }
             let own = choose_skill(self.skills.as_ref(), &self.tally, &assisted, &unassisted);
-            let choice = chosen(self.chooser, own, self.truth_best, self.seed);
+            let choice = match self.prescribed {
+                Some(skill) => SkillChoice { skill, ..own },
+                None => own,
+            };
             let from_skills = self.skills.is_some() as u8;
             self.skill = Some(choice);
             let code = channel_code(choice.skill);
@@ -161,10 +164,19 @@ fn run(cli: Cli) -> Result<()> {
     let states: Subscriber<SimState> = bus.subscriber()?;
     let students: Subscriber<StudentInput> = bus.subscriber()?;
     let agents: Subscriber<AgentCommand> = bus.subscriber()?;
-    let truths: Option<Subscriber<StudentTruth>> = match config.coach {
-        Chooser::Oracle => Some(bus.subscriber()?),
-        Chooser::Coach | Chooser::Random => None,
+    let prescribed = match cli.prescribed_skill.as_deref() {
+        Some("steer") => Some(Channel::Steer),
+        Some("throttle") => Some(Channel::Throttle),
+        Some("brake") => Some(Channel::Brake),
+        _ => None,
     };
+    if config.coach != Chooser::Coach && prescribed.is_none() {
+        anyhow::bail!(
+            "the study's chooser is {}: the skill comes from --prescribed-skill (zcoach up \
+             works it out)",
+            config.coach.name()
+        );
+    }
     let mut coach = Coach {
         condition: condition_code(protocol.condition()),
         protocol,
@@ -178,9 +190,7 @@ fn run(cli: Cli) -> Result<()> {
         current: None,
         last_state: None,
         lap_time: 0.0,
-        chooser: config.coach,
-        seed: participant_seed(config.seed, &cli.common.participant),
-        truth_best: None,
+        prescribed,
     };
     ready::announce("coach");
     if !coach.start(0, 0)? {
@@ -198,13 +208,12 @@ fn run(cli: Cli) -> Result<()> {
     let mut pairs = pairs::Pairs::default();
     // Trial-over events wait here until every tick of their trial has been paired.
     let mut pending: VecDeque<SimEvent> = VecDeque::new();
-    let mut listeners = vec![
+    let listeners = [
         sim_events.listener(),
         states.listener(),
         students.listener(),
         agents.listener(),
     ];
-    listeners.extend(truths.as_ref().map(|t| t.listener()));
     run_event_loop(&listeners, None, Duration::from_millis(50), |wake| {
         if wake == Wake::Idle {
             // Hands the history to a restarted subscriber (SA, logger).
@@ -215,9 +224,6 @@ fn run(cli: Cli) -> Result<()> {
         // Events first: every state the sim published before an event is already queued
         // when the event is read, so the drains below see the whole trial. The student
         // commands come from another process and may still be on their way: see `pairs`.
-        if let Some(t) = &truths {
-            t.drain(|m| coach.truth_best = channel_of(m.best_skill))?;
-        }
         sim_events.drain(|e| pending.push_back(e))?;
         states.drain(|s| {
             if matches!(

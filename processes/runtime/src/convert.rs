@@ -116,12 +116,6 @@ pub fn channel_code(c: Channel) -> u8 {
     }
 }
 
-/// The channel of a wire code (`None` for [`zcoach_schemas::codes::NO_CHANNEL`] or an unknown
-/// code).
-pub fn channel_of(code: u8) -> Option<Channel> {
-    Channel::ALL.into_iter().find(|c| channel_code(*c) == code)
-}
-
 /// A mode's wire code and its skill channel code (255 unless SkillSA).
 pub fn mode_code(m: Mode) -> (ModeCode, u8) {
     match m {

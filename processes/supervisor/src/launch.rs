@@ -180,6 +180,9 @@ pub fn process_set(cli: &Cli, plan: &Plan, log_dir: &Path) -> Vec<Proc> {
     if let Some(path) = &cli.skills {
         coach_args.extend(["--skills".to_string(), path.display().to_string()]);
     }
+    if let Some(skill) = plan.prescribed_skill {
+        coach_args.extend(["--prescribed-skill".to_string(), skill.name().to_string()]);
+    }
     let mut set = vec![
         Proc::new(ProcessCode::Logger, logger_args, log_dir),
         Proc::new(ProcessCode::Sim, sim_args, log_dir),

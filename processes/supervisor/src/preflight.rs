@@ -5,6 +5,9 @@ use crate::cli::Cli;
 use crate::launch::input_source_args;
 use anyhow::{Context, Result, bail};
 use std::path::PathBuf;
+use zcoach_core::control::Channel;
+use zcoach_core::protocol::Chooser;
+use zcoach_core::session::prescribed_skill;
 use zcoach_runtime::Bus;
 use zcoach_runtime::view_sink::ViewSink;
 use zcoach_schemas::codes::ProcessCode;
@@ -21,6 +24,8 @@ pub struct Plan {
     pub bin_dir: PathBuf,
     /// The session's recording, which must not exist yet.
     pub output: PathBuf,
+    /// The skill an oracle or random study prescribes to the coach.
+    pub prescribed_skill: Option<Channel>,
 }
 
 impl Plan {
@@ -29,7 +34,7 @@ impl Plan {
     /// binaries, and an existing recording of the same name.
     pub fn check(cli: &Cli) -> Result<Plan> {
         zcoach_runtime::session::check_name(&cli.common.session)?;
-        cli.common.study()?;
+        let study = cli.common.study()?;
         let track = cli.common.track()?;
         cli.common.participant_field()?;
         cli.common.control_period()?;
@@ -87,7 +92,28 @@ impl Plan {
                 output.display()
             );
         }
+        // The oracle's and the random draw's skill, from core's headless session of this
+        // participant: the truth stays on the simulator's side, the coach is only told.
+        let prescribed_skill = if study.coach == Chooser::Coach {
+            None
+        } else {
+            if cli.input != "simulated" {
+                bail!(
+                    "the study's chooser is {}: it needs the simulated student (--input simulated)",
+                    study.coach.name()
+                );
+            }
+            let skills = zcoach_runtime::args::skills_for(cli.skills.as_deref(), &track)?;
+            prescribed_skill(
+                &track,
+                &cli.common.car()?,
+                &study,
+                &cli.common.participant,
+                skills.as_ref(),
+            )
+        };
         Ok(Plan {
+            prescribed_skill,
             input_source,
             human,
             keyboard,
