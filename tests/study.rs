@@ -115,7 +115,7 @@ fn a_small_study_runs_resumes_and_its_report_follows_the_recordings() {
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let power: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let in_process = power[0]["per_study"][0].as_array().unwrap();
+    let in_process = power["power"][0]["per_study"][0].as_array().unwrap();
     let table = before["table"].as_array().unwrap();
     assert_eq!(in_process.len(), table.len(), "{power}");
     for (p, t) in in_process.iter().zip(table) {
@@ -297,8 +297,8 @@ fn study_power_repeats_studies_reproducibly_and_refuses_bad_arguments() {
     ];
     let o = zcoach(&args);
     assert!(o.status.success(), "{}", text(&o));
-    let rows: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let rows = rows.as_array().unwrap();
+    let out: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = out["power"].as_array().unwrap();
     // Two models by two sizes, each over the two studies, every Table II metric counted.
     assert_eq!(rows.len(), 4, "{rows:?}");
     for r in rows {

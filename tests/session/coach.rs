@@ -4,7 +4,7 @@
 use super::PARTICIPANT;
 use std::time::Duration;
 use zcoach_core::protocol::StudyConfig;
-use zcoach_core::session::run_session;
+use zcoach_core::session::{run_session, skill_ranker};
 use zcoach_core::track::Track;
 use zcoach_core::vehicle::VehicleParams;
 use zcoach_runtime::args::load_study;
@@ -49,6 +49,9 @@ fn skills_file(dir: &std::path::Path) -> std::path::PathBuf {
 fn with_a_skills_file_the_coach_ranks_skills_by_zpd_as_the_headless_session_does() {
     let dir = scratch("skills");
     let study = short_study(&dir, 30.0, 10.0, "skill-sa");
+    // The paper's score, which the skills file is for (the channel score is the default).
+    let text = std::fs::read_to_string(&study).unwrap();
+    std::fs::write(&study, format!("score = \"paper\"\n{text}")).unwrap();
     let skills = skills_file(&dir);
     let session = unique_session("skills");
     let mut up = Up::start(
@@ -78,14 +81,9 @@ fn with_a_skills_file_the_coach_ranks_skills_by_zpd_as_the_headless_session_does
     let text = std::fs::read_to_string(&skills).unwrap();
     let file = zcoach_core::protocol::SkillsFile::parse("skills.json", &text).unwrap();
     let config: StudyConfig = load_study(&study).unwrap();
-    let headless = run_session(
-        &Track::default_circuit(),
-        &VehicleParams::default(),
-        &config,
-        PARTICIPANT,
-        Some(&file),
-        |_| {},
-    );
+    let (track, car) = (Track::default_circuit(), VehicleParams::default());
+    let ranker = skill_ranker(&track, &car, &config, Some(file));
+    let headless = run_session(&track, &car, &config, PARTICIPANT, &ranker, |_| {});
     let choice = headless.skill.expect("a skill");
     assert_eq!(
         [scores.zpd_steer, scores.zpd_throttle, scores.zpd_brake],

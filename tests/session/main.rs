@@ -49,20 +49,15 @@ fn run_up(
 }
 
 /// The same participant and study through core's headless runner, the coach ranking by the
-/// embedded circuit's shipped skills file (eq. 3) as the process set's does.
+/// study's score (with the embedded circuit's shipped skills file) as the process set's does.
 fn run_headless(study: &std::path::Path, participant: &str) -> zcoach_core::session::SessionRecord {
     let config: zcoach_core::protocol::StudyConfig =
         zcoach_runtime::args::load_study(study).unwrap();
     let track = zcoach_core::track::Track::default_circuit();
     let shipped = zcoach_core::protocol::default_skills_for(&track.id()).expect("shipped skills");
-    zcoach_core::session::run_session(
-        &track,
-        &zcoach_core::vehicle::VehicleParams::default(),
-        &config,
-        participant,
-        Some(&shipped),
-        |_| {},
-    )
+    let car = zcoach_core::vehicle::VehicleParams::default();
+    let ranker = zcoach_core::session::skill_ranker(&track, &car, &config, Some(shipped));
+    zcoach_core::session::run_session(&track, &car, &config, participant, &ranker, |_| {})
 }
 
 /// The recording, the study file, and what `zcoach up` printed.

@@ -143,3 +143,33 @@ mod tests {
         assert_eq!(bonferroni(0.5, 3), 1.0);
     }
 }
+
+/// The Wilson score interval at 95 % for `k` successes in `n` trials, as shares (0..1);
+/// `None` without trials. Kept inside 0..1 where the normal approximation would leave it.
+pub fn wilson(k: usize, n: usize) -> Option<(f64, f64)> {
+    if n == 0 {
+        return None;
+    }
+    let (k, n) = (k as f64, n as f64);
+    let z = 1.959_963_984_540_054;
+    let p = k / n;
+    let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
+    let half = z / (1.0 + z * z / n) * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
+    Some(((centre - half).max(0.0), (centre + half).min(1.0)))
+}
+
+#[cfg(test)]
+mod wilson_tests {
+    /// Reference values: Wilson's closed form evaluated in Python (8/20 and 0/10).
+    #[test]
+    fn wilson_matches_the_reference() {
+        let (lo, hi) = super::wilson(8, 20).unwrap();
+        assert!(
+            (lo - 0.218807).abs() < 1e-6 && (hi - 0.613418).abs() < 1e-6,
+            "{lo} {hi}"
+        );
+        let (lo, hi) = super::wilson(0, 10).unwrap();
+        assert!(lo == 0.0 && (hi - 0.277533).abs() < 1e-6, "{lo} {hi}");
+        assert!(super::wilson(0, 0).is_none());
+    }
+}

@@ -51,9 +51,12 @@ pub struct HumanErrors {
     pub line_wander: f64,
     /// Standard deviation of white noise on the steering command.
     pub steer_noise: f64,
-    /// Throttle: fraction of the expert's speed the driver accelerates toward (under 1:
-    /// timid on the straights).
+    /// Throttle: the top speed the driver dares, as a fraction of the plan's highest speed
+    /// (under 1: timid on the fast straights only).
     pub speed_confidence: f64,
+    /// Throttle: the fraction of the plan's speed the driver accelerates toward everywhere (a
+    /// demonstration lap's pace, a little off the expert's plan).
+    pub pace: f64,
     /// Throttle: metres early the driver accelerates toward the speed ahead (positive: on the
     /// throttle before the apex, which runs a front-wheel-drive car wide).
     pub throttle_anticipation: f64,
@@ -104,6 +107,7 @@ impl HumanErrors {
         line_wander: 0.0,
         steer_noise: 0.0,
         speed_confidence: 1.0,
+        pace: 1.0,
         throttle_anticipation: 0.0,
         throttle_gain: 1.0,
         throttle_max: 1.0,
@@ -232,11 +236,15 @@ pub struct Pilot {
     last_throttle: f64,
     /// The hands' steering (low-passed), once the first tick has set it.
     hands: Option<f64>,
+    /// The plan's highest speed (m/s): what a timid throttle's cap is a share of.
+    top_speed: f64,
 }
 
 impl Pilot {
     pub fn new(plan: Arc<RacePlan>, car: VehicleParams, errors: HumanErrors, seed: u64) -> Self {
+        let top_speed = plan.profile.speed.iter().copied().fold(0.0, f64::max);
         let mut pilot = Self {
+            top_speed,
             plan,
             understeer: car.understeer_gradient(),
             car,
@@ -340,8 +348,16 @@ impl Pilot {
         // foot and the brake foot each read the profile their own way (the throttle's target
         // and anticipation, the brake's corner speed and braking point); the brake wins.
         let preview = (v * self.gains.speed_preview).max(2.0);
-        let force_for = |confidence: f64, shift: f64| {
-            let at = |s: f64| confidence * plan.speed_at(s + shift);
+        // The brake foot scales the whole profile (a corner taken slower or faster); the
+        // throttle foot caps it (a top speed the driver dares, below the expert's on the
+        // long straights only), so that a timid throttle does not slow the car into every
+        // corner and hide the brake foot's faults (issue 23).
+        let cap = e.speed_confidence * self.top_speed;
+        let force_for = |confidence: f64, shift: f64, capped: bool| {
+            let at = |s: f64| {
+                let v = confidence * plan.speed_at(s + shift);
+                if capped { v.min(cap) } else { v }
+            };
             let v_now = at(proj.s);
             let v_ahead = at(proj.s + preview);
             let accel =
@@ -351,12 +367,12 @@ impl Pilot {
                 + self.car.rolling_resistance * self.car.mass * G
         };
         let brake_point = e.brake_point_error + e.brake_point_spread * var.brake_point.at(proj.s);
-        let braking = force_for(e.corner_confidence, -brake_point);
+        let braking = force_for(e.corner_confidence, -brake_point, false);
         let (throttle, brake) = if braking < 0.0 {
             (0.0, -braking / self.car.full_brake_force())
         } else {
             let pickup = e.throttle_anticipation + e.pickup_spread * var.pickup.at(proj.s);
-            let pulling = force_for(e.speed_confidence, pickup).max(0.0);
+            let pulling = force_for(e.pace, pickup, true).max(0.0);
             (
                 pulling / self.car.full_drive_force(v, st.gear).max(1.0),
                 0.0,

@@ -72,16 +72,24 @@ impl StudentProfile {
             1.0 - p.brake.clamp(0.0, 1.0),
         );
         let agg = self.aggression.clamp(-1.0, 1.0);
+        // The temperament says only which way a fault goes (timid: early, slow, short, soft;
+        // aggressive: late, fast, abrupt); the channel's proficiency alone says how big it is
+        // (issue 23). What a coach can see of a channel, the size of its faults, then follows
+        // that channel's proficiency: with a temperament that also scaled the faults, a
+        // middling student erred hardly at all on a weak channel (`gb (0.3 + agg)` vanished at
+        // agg = -0.3) and no score could have found it.
+        let timid = agg < 0.0;
+        let lean = if timid { -1.0 } else { 1.0 };
         let base = HumanErrors::NONE;
-        // A driver's faults (issue 23), each channel's own, at a person's bandwidth: short
-        // delays and bounded correction gains (a 3-tick delay with 1.4 times the gain sawed the
-        // wheel lock to lock), no periodic swinging, no tick-to-tick white noise.
+        // A driver's faults, each channel's own, at a person's bandwidth: short delays and
+        // bounded correction gains (a 3-tick delay with 1.4 times the gain sawed the wheel
+        // lock to lock), no periodic swinging, no tick-to-tick white noise.
         HumanErrors {
             // Steering: late reactions, a short preview, corrections too big (aggressive) or
             // too small (timid), a line wide here and tight there, turn-in early or late.
             steer_delay_ticks: (2.0 * gs).round() as usize,
-            preview_time: base.preview_time * (1.0 - 0.5 * gs),
-            steer_gain: 1.0 + 0.4 * gs * agg,
+            preview_time: base.preview_time * (1.0 - 0.3 * gs),
+            steer_gain: 1.0 + 0.2 * gs * lean,
             swing_amplitude: 0.0,
             swing_period: base.swing_period,
             line_wander: 0.3 * gs,
@@ -89,24 +97,38 @@ impl StudentProfile {
             line_offset: 1.6 * gs,
             turn_in_error: 12.0 * gs,
             hands_tau: 0.1 * gs.sqrt(),
-            // Throttle: timid students accelerate toward well below the expert's speed, pick
-            // the throttle up late and squeeze it; aggressive ones pick it up early and stamp.
+            // Throttle: every weak foot accelerates toward below the expert's speed; timid
+            // ones pick the throttle up late, squeeze it and stop short of full travel,
+            // aggressive ones pick it up early and stamp.
             throttle_delay_ticks: (3.0 * gt).round() as usize,
-            speed_confidence: 1.0 - gt * (0.4 - 0.25 * agg),
-            throttle_anticipation: gt * (35.0 * agg - 15.0),
+            speed_confidence: 1.0 - 0.6 * gt,
+            pace: 1.0,
+            throttle_anticipation: if timid { -40.0 * gt } else { 10.0 * gt },
             pickup_spread: 20.0 * gt,
-            throttle_gain: 1.0 + 0.8 * gt * agg.max(0.0),
-            throttle_max: 1.0 - 0.3 * gt * (1.0 - agg) / 2.0,
-            throttle_rate: (1.0 / (1.2 * gt * (1.0 - agg) / 2.0)).min(base.throttle_rate),
+            throttle_gain: if timid { 1.0 } else { 1.0 + 0.5 * gt },
+            throttle_max: if timid { 1.0 - 0.4 * gt } else { 1.0 },
+            throttle_rate: if timid {
+                (1.0 / (1.2 * gt)).min(base.throttle_rate)
+            } else {
+                base.throttle_rate
+            },
             lift_rate: 0.1 * gt,
             throttle_noise: 0.0,
             // Braking: aggressive students brake late and arrive too fast, timid ones early
-            // and slow, each corner its own way; the pressure too hard or too light.
+            // and slow, each corner its own way; the pressure too light or too hard.
             brake_delay_ticks: (3.0 * gb).round() as usize,
-            corner_confidence: 1.0 + gb * (0.12 + 0.25 * agg),
-            brake_point_error: 45.0 * gb * (0.3 + agg),
+            corner_confidence: if timid {
+                1.0 - 0.35 * gb
+            } else {
+                1.0 + 0.1 * gb
+            },
+            brake_point_error: if timid { -40.0 * gb } else { 25.0 * gb },
             brake_point_spread: 25.0 * gb,
-            brake_gain: 1.0 - 0.5 * gb * agg.max(0.0) + 0.4 * gb * (-agg).max(0.0),
+            brake_gain: if timid {
+                1.0 + 0.4 * gb
+            } else {
+                1.0 - 0.5 * gb
+            },
             brake_noise: 0.0,
             motor_noise: [0.03 * gs, 0.08 * gt, 0.06 * gb],
         }
@@ -131,7 +153,7 @@ impl Population {
     /// population calibrate` against the paper's participants (README, "The simulated
     /// population"): about 60 % finish a baseline lap, in about 1.6 times the expert's time.
     pub fn next_novice(&mut self) -> StudentProfile {
-        let beta = Beta::new(1.2, 4.0).expect("valid beta parameters");
+        let beta = Beta::new(1.0, 4.0).expect("valid beta parameters");
         let unit = Uniform::new_inclusive(-1.0, 1.0).expect("valid range");
         let seed_range = Uniform::new_inclusive(0u64, u64::MAX).expect("valid range");
         let proficiency = Proficiency {

@@ -27,7 +27,7 @@ pub fn variation(seed: u64, k: usize) -> HumanErrors {
     HumanErrors {
         line_wander: u(&mut rng, 0.1, 0.3),
         steer_noise: u(&mut rng, 0.002, 0.006),
-        speed_confidence: u(&mut rng, 0.97, 1.0),
+        pace: u(&mut rng, 0.97, 1.0),
         ..HumanErrors::NONE
     }
 }

@@ -1,226 +1,295 @@
-//! A score per channel for eq. 3 (issue 23): at each corner, the seconds a driver's steering,
-//! braking and throttle each cost against the expert at the same stations, measured from what
-//! a coach reads off a telemetry overlay (braking point, corner speed, throttle pick-up, exit,
-//! line), never from the student model.
+//! eq. 3 with a score per channel (issue 23): how much each channel gains from the assistance,
+//! measured from what a coach can see (the car's speed and line, the student's own commands and
+//! the agent's at the same tick), never from the student model.
 //!
-//! The paper's eq. 3 scores a segment by one task metric (path DTW to the expert) and splits it
-//! among skills by CompILE's channel shares; that score follows the steering deficit only
-//! (issue 23, measured), so zpd(z) cannot tell the channels apart. Here each channel has its
-//! own score in one unit (seconds), and
+//! The paper's eq. 3 scores a segment by path DTW to the expert and splits it among skills by
+//! CompILE's channel shares; that score follows the steering deficit only (issue 23, measured),
+//! so zpd(z) cannot tell the channels apart. Here every channel has two measures of its own,
+//! each read as a percentile of a reference cohort of novices ([`ChannelNorms`]: 0.9 is worse
+//! than nine novices in ten), so that channels measured in different units weigh alike:
 //!
-//! `zpd(z) = sum_k (cost_z(tau_student, k) - cost_z(tau_SA, k))`
+//! - in the assisted trials (tau_SA), what the assistance corrected on channel z: the student's
+//!   own command against the agent's at the same tick. The assistance holds the car near the
+//!   expert's line and speed, so this is the student's channel z judged in the expert's
+//!   situation, with the other channels' faults mostly taken away:
+//!   steering |u_student - u_agent|; throttle the agent's throttle the student withheld where
+//!   neither brakes; braking the brake the student added where the agent did not;
+//! - in the unassisted trials (tau_student), what channel z cost driving alone, from the corner
+//!   telemetry against the expert's lap: steering the line off the expert's at turn-in, apex
+//!   and exit (m, each capped at [`LINE_CAP_M`]); throttle the share of the expert's speed given
+//!   away where the driver is slower than the expert and holds a part throttle (a foot that
+//!   holds back, not one catching up at full throttle); braking the metres braked before the
+//!   expert does.
 //!
-//! over the corners k that both sides drove: how much of channel z's cost the assistance took
-//! away. Every corner carries all three phases (braking in, the bend, the exit), so each
-//! channel is weighed in its own phase of every corner and none is blocked by a segment's
-//! shares. Each cost is measured on the channel's own command or effect, and the conversions
-//! to seconds are stated assumptions:
-//! - steering: [`LINE_SECONDS_PER_M`] per metre off the expert's line at the turn-in, the
-//!   apex and the exit;
-//! - braking: the braking point against the one the expert's deceleration gives for the speed
-//!   the car arrived with, as seconds of travel at that speed, and the apex speed against the
-//!   expert's (lowered by what the car arrived slower) over the bend;
-//! - throttle: the seconds, at the expert's pace, the foot was short of the expert's throttle
-//!   from the expert's slowest point to the next corner, wherever the driver was not braking.
+//! `zpd(z) = alpha_z * percentile(assisted_z) + percentile(alone_z)`: the correction the
+//! assistance made on z (weighed by how much it assisted: StrongSA 0.8, WeakSA 0.05) plus what
+//! z cost alone.
+//! The ablation holds the tau_SA term constant, as the paper's did: only the unassisted side.
 //!
-//! Not yet the coach's: measured on 50 simulated participants per circuit (README, issue 23)
-//! it agrees with the weakest channel no better than chance; the braking cost hardly follows
-//! the braking deficit, and the units are to be calibrated from laps (time lost against each
-//! measure) before the coach uses it.
+//! Assumptions, stated: the norms come from simulated novices (`session::channel_reference`),
+//! the only novices this product has; with people they would come from a recorded cohort. A
+//! fault that never shows in the driving cannot be seen: a late braker whose timid throttle
+//! never brings the car up to the speed where braking late matters (measured in the README).
 
 use super::skill::SkillChoice;
-use crate::corners::{
-    CornerComparison, CornerDrive, CornerMap, FinderParams, LapComparison, LapTrace,
-};
+use super::zpd::Trace;
+use crate::control::Controls;
+use crate::corners::{CornerMap, FinderParams, LapComparison, LapSample, LapTrace};
+use crate::geom::Vec2;
+use crate::runner::Trajectory;
 
-/// Seconds a metre off the expert's line costs at each of turn-in, apex and exit: an
-/// assumption (a wide or tight line forces a lower speed somewhere in the bend).
-pub const LINE_SECONDS_PER_M: f64 = 0.1;
+/// A line error counts up to this (m) at each point: beyond it the car is off the road and the
+/// error says nothing more about the steering.
+pub const LINE_CAP_M: f64 = 5.0;
 
-/// Speeds under this (m/s) are taken as this in the conversions (a car nearly stopped).
-const SLOWEST: f64 = 2.0;
+/// A braking point counts up to this far (m) before the expert's.
+const EARLY_CAP_M: f64 = 100.0;
 
-/// A line error counts up to this (m) at each point: beyond it the car is off the road and
-/// the error says nothing more about the steering.
-const LINE_CAP_M: f64 = 3.0;
+/// A driver below `PART_THROTTLE` and above `LIFTED` holds a part throttle; below `SLOWER`
+/// times the expert's speed at the same place, it is slower than the expert.
+const PART_THROTTLE: f64 = 0.9;
+const SLOWER: f64 = 0.97;
+const LIFTED: f64 = 0.05;
 
-/// A braking point or a pick-up counts up to this far (m) from the expert's.
-const BRAKE_CAP_M: f64 = 80.0;
+/// One tick of a trial as the coach sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoachTick {
+    /// The practice reset count so far (a new run starts from the line).
+    pub run: u32,
+    /// The lap fraction covered in this run, and the run's time (s).
+    pub progress: f64,
+    pub run_time: f64,
+    /// Track station and lateral offset from the lane centre (m), position (m), speed (m/s).
+    pub s: f64,
+    pub x: f64,
+    pub y: f64,
+    pub speed: f64,
+    pub d: f64,
+    pub student: Controls,
+    pub agent: Controls,
+    /// The off-track rule handed the car to the student at this tick.
+    pub forced_student: bool,
+}
 
-/// What each channel cost at one corner (s): steer, throttle, brake. Each is measured on the
-/// channel's own command or its own effect, judged against what the expert did at the same
-/// stations given the speed the car had, each error capped so that a car that stopped or
-/// left the track does not outweigh a lap of driving.
-pub fn corner_costs(
-    cmp: &CornerComparison,
-    lap: &LapTrace,
-    expert: &LapTrace,
-    corners: &CornerMap,
-    k: usize,
-) -> [f64; 3] {
+/// One trial's ticks, in order.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TrialTicks {
+    pub ticks: Vec<CoachTick>,
+}
+
+impl TrialTicks {
+    pub fn push(&mut self, t: CoachTick) {
+        self.ticks.push(t);
+    }
+
+    /// A headless trial's ticks (one run, from its start).
+    pub fn from_trajectory(t: &Trajectory) -> Self {
+        let ticks = (0..t.len())
+            .map(|i| CoachTick {
+                run: 0,
+                progress: t.progress[i],
+                run_time: t.time[i],
+                s: t.s[i],
+                x: t.x[i],
+                y: t.y[i],
+                speed: t.speed[i],
+                d: t.d[i],
+                student: t.student.get(i),
+                agent: t.agent.get(i),
+                forced_student: t.forced_student[i],
+            })
+            .collect();
+        Self { ticks }
+    }
+
+    /// The path eq. 3's paper score reads: every tick's station and position.
+    pub fn trace(&self) -> Trace {
+        let mut t = Trace::default();
+        for k in &self.ticks {
+            t.push(k.s, Vec2::new(k.x, k.y));
+        }
+        t
+    }
+
+    /// The first run's lap, with the student's own commands (in an unassisted trial, what the
+    /// car got).
+    pub fn lap(&self, lap_length: f64) -> LapTrace {
+        LapTrace::new(
+            self.ticks.iter().filter(|t| t.run == 0).map(|t| LapSample {
+                dist: t.progress * lap_length,
+                time: t.run_time,
+                speed: t.speed,
+                throttle: t.student.throttle,
+                brake: t.student.brake,
+                steer: t.student.steer,
+                offset: t.d,
+            }),
+            lap_length,
+        )
+    }
+}
+
+/// What the coach compares with: the expert's lap, its corners, and the reference cohort's
+/// typical measures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelReference {
+    pub expert: LapTrace,
+    pub corners: CornerMap,
+    pub norms: ChannelNorms,
+}
+
+/// The reference cohort's measures (steer, throttle, brake), assisted and alone, each sorted:
+/// a measure is read as the share of the cohort it is worse than (a percentile), so that the
+/// three channels, each in its own unit and with its own spread, are weighed alike.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelNorms {
+    pub assisted: [Vec<f64>; 3],
+    pub alone: [Vec<f64>; 3],
+}
+
+impl ChannelNorms {
+    /// From a cohort's measures (an empty cohort reads every measure as itself).
+    pub fn of(assisted: &[[f64; 3]], alone: &[[f64; 3]]) -> Self {
+        let sorted = |rows: &[[f64; 3]], z: usize| {
+            let mut v: Vec<f64> = rows
+                .iter()
+                .map(|r| r[z])
+                .filter(|x| x.is_finite())
+                .collect();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        Self {
+            assisted: std::array::from_fn(|z| sorted(assisted, z)),
+            alone: std::array::from_fn(|z| sorted(alone, z)),
+        }
+    }
+}
+
+/// The share of `cohort` (sorted) that `x` is worse than, ties counted half (mid-rank); `x`
+/// itself for an empty cohort.
+pub fn percentile(cohort: &[f64], x: f64) -> f64 {
+    if cohort.is_empty() {
+        return x;
+    }
+    let below = cohort.partition_point(|v| *v < x);
+    let not_above = cohort.partition_point(|v| *v <= x);
+    (below + not_above) as f64 / (2 * cohort.len()) as f64
+}
+
+/// An assisted trial's measures (steer, throttle, brake): the student's own command against
+/// the agent's, at the ticks the assistance was in force, per tick.
+pub fn assisted_measures(trial: &TrialTicks) -> [f64; 3] {
+    let mut sums = [0.0; 3];
+    let (mut n, mut pedals_free) = (0usize, 0usize);
+    for t in trial
+        .ticks
+        .iter()
+        .filter(|t| t.run == 0 && !t.forced_student)
+    {
+        let (s, a) = (t.student, t.agent);
+        n += 1;
+        sums[0] += (s.steer - a.steer).abs();
+        if s.brake < LIFTED && a.brake < LIFTED {
+            sums[1] += (a.throttle - s.throttle).max(0.0);
+            pedals_free += 1;
+        }
+        sums[2] += (s.brake - a.brake).max(0.0);
+    }
     [
-        steering_cost(cmp),
-        throttle_cost(cmp, lap, expert, corners, k),
-        braking_cost(cmp, lap, expert),
+        sums[0] / n.max(1) as f64,
+        sums[1] / pedals_free.max(1) as f64,
+        sums[2] / n.max(1) as f64,
     ]
 }
 
-/// Steering: [`LINE_SECONDS_PER_M`] per metre off the expert's line at the turn-in, the apex
-/// and the exit (each capped at [`LINE_CAP_M`]).
-fn steering_cost(cmp: &CornerComparison) -> f64 {
-    LINE_SECONDS_PER_M
-        * cmp
+/// An unassisted lap's measures (steer, throttle, brake) against the expert's.
+pub fn alone_measures(lap: &LapTrace, reference: &ChannelReference) -> [f64; 3] {
+    let (expert, corners) = (&reference.expert, &reference.corners);
+    let cmp = LapComparison::of(lap, expert, corners, &FinderParams::default());
+    let mut line = (0.0, 0usize);
+    let mut early = (0.0, 0usize);
+    for c in &cmp.corners {
+        let error: f64 = c
             .line_vs_expert()
             .iter()
             .map(|x| x.abs().min(LINE_CAP_M))
-            .sum::<f64>()
-}
-
-/// Braking: the braking point against the one the expert's deceleration gives for the speed
-/// the car arrived with and the apex speed it should reach (the expert's, or the arrival speed
-/// when that is lower), as seconds of travel at the arrival speed; and the apex speed against
-/// that target over the bend, at the expert's apex speed.
-fn braking_cost(cmp: &CornerComparison, lap: &LapTrace, expert: &LapTrace) -> f64 {
-    let (d, e, c) = (&cmp.driver, &cmp.expert, &cmp.corner);
-    let speed_at = |t: &LapTrace, x: f64, or: f64| t.at(x).map_or(or, |s| s.speed);
-    let arrive_e = speed_at(expert, c.start, e.entry_speed).max(SLOWEST);
-    // The expert's deceleration from its braking point to its slowest point.
-    let decel = match e.braking_point {
-        Some(bp) if e.min_speed_at > bp + 1.0 && arrive_e > e.min_speed => {
-            (arrive_e * arrive_e - e.min_speed * e.min_speed) / (2.0 * (e.min_speed_at - bp))
-        }
-        _ => f64::INFINITY,
-    };
-    // How far a drive's braking point is from the one that deceleration gives for the speed
-    // it arrived with and the apex speed it should reach.
-    let point_error = |drive: &CornerDrive, t: &LapTrace| {
-        let arrive = speed_at(t, c.start, drive.entry_speed).max(SLOWEST);
-        // Arriving slower than the expert, the apex to reach is slower by as much.
-        let target = (e.min_speed - (arrive_e - arrive).max(0.0)).max(SLOWEST);
-        let needed = (arrive * arrive - target * target).max(0.0) / (2.0 * decel);
-        let ideal = (needed > 0.5).then_some(e.min_speed_at - needed);
-        let error = match (drive.braking_point, ideal) {
-            (Some(b), Some(i)) => (b - i).abs(),
-            (None, Some(i)) => e.min_speed_at - i,
-            (Some(b), None) => (drive.min_speed_at - b).max(0.0),
-            (None, None) => 0.0,
-        };
-        (error.min(BRAKE_CAP_M), arrive, target)
-    };
-    let (error_d, arrive_d, target) = point_error(d, lap);
-    // Measured the same way the expert's own error is not zero (its braking point is where
-    // its pedal passes the finder's level, not where the deceleration starts): only what the
-    // driver adds counts.
-    let (error_e, _, _) = point_error(e, expert);
-    let bend = (c.exit - c.turn_in).max(0.0);
-    let v = e.min_speed.max(SLOWEST);
-    (error_d - error_e).max(0.0) / arrive_d
-        + bend * (d.min_speed.max(SLOWEST) - target).abs().min(0.5 * v) / (v * v)
-}
-
-/// Throttle: the seconds, at the expert's pace, that the foot was short of the expert's
-/// throttle from the expert's slowest point to the next corner's start wherever the expert
-/// was on the throttle and the driver was not braking (a late or timid pick-up, a foot that
-/// squeezes, a lift-off, a straight short of full throttle).
-fn throttle_cost(
-    cmp: &CornerComparison,
-    lap: &LapTrace,
-    expert: &LapTrace,
-    corners: &CornerMap,
-    k: usize,
-) -> f64 {
-    let (_, to) = straight(corners, k);
-    let w = expert.window(cmp.expert.min_speed_at, to.min(lap.covered()));
-    w.windows(2)
-        .filter_map(|pair| {
-            let (a, b) = (pair[0], pair[1]);
-            let mine = lap.at(a.dist)?;
-            (a.throttle > 0.0 && mine.brake < 0.05)
-                .then(|| (a.throttle - mine.throttle).max(0.0) * (b.time - a.time))
-        })
-        .sum()
-}
-
-/// The straight after corner `k`: from its end to the next corner's start (the lap's end for
-/// the last one).
-fn straight(corners: &CornerMap, k: usize) -> (f64, f64) {
-    let end = corners.corners[k].end;
-    let next = corners
-        .corners
-        .get(k + 1)
-        .map_or(corners.lap_length, |n| n.start);
-    (end, next.max(end))
-}
-
-/// Each corner's channel costs, averaged over the laps that drove it (`None` where none did).
-pub fn mean_costs(
-    laps: &[LapTrace],
-    expert: &LapTrace,
-    corners: &CornerMap,
-    p: &FinderParams,
-) -> Vec<Option<[f64; 3]>> {
-    let mut sums = vec![([0.0; 3], 0usize); corners.corners.len()];
-    for lap in laps {
-        for cmp in LapComparison::of(lap, expert, corners, p).corners {
-            let Some(k) = corners
-                .corners
-                .iter()
-                .position(|c| c.number == cmp.corner.number)
-            else {
-                continue;
-            };
-            let cost = corner_costs(&cmp, lap, expert, corners, k);
-            let (sum, n) = &mut sums[k];
-            for (s, c) in sum.iter_mut().zip(cost) {
-                *s += c;
-            }
-            *n += 1;
+            .sum();
+        line = (line.0 + error / 3.0, line.1 + 1);
+        let braked = c.expert.min_speed < 0.9 * c.expert.entry_speed;
+        if let (true, Some(d), Some(e)) = (braked, c.driver.braking_point, c.expert.braking_point) {
+            early = (early.0 + (e - d).clamp(0.0, EARLY_CAP_M), early.1 + 1);
         }
     }
-    sums.into_iter()
-        .map(|(sum, n)| (n > 0).then(|| sum.map(|s| s / n as f64)))
-        .collect()
-}
-
-/// zpd per channel: the cost the assistance took away, summed over the corners both the
-/// assisted and the unassisted laps drove. With no such corner, every score is zero (steering,
-/// the first channel, is then chosen: the caller says so).
-pub fn zpd_by_channel(
-    assisted: &[LapTrace],
-    unassisted: &[LapTrace],
-    expert: &LapTrace,
-    corners: &CornerMap,
-    p: &FinderParams,
-) -> SkillChoice {
-    let with = mean_costs(assisted, expert, corners, p);
-    let without = mean_costs(unassisted, expert, corners, p);
-    let mut scores = [0.0; 3];
-    for (a, u) in with.iter().zip(&without) {
-        if let (Some(a), Some(u)) = (a, u) {
-            for z in 0..3 {
-                scores[z] += u[z] - a[z];
-            }
+    let mut held = (0.0, 0usize);
+    for s in lap.samples() {
+        let Some(e) = expert.at(s.dist) else { continue };
+        let part = s.throttle > LIFTED && s.throttle < PART_THROTTLE && s.brake < LIFTED;
+        if part && s.speed < SLOWER * e.speed {
+            held = (held.0 + s.speed / e.speed.max(1.0), held.1 + 1);
         }
     }
-    SkillChoice::from_scores(scores)
+    let mean = |(sum, n): (f64, usize)| if n > 0 { sum / n as f64 } else { 0.0 };
+    let held_back = if held.1 > 0 {
+        (1.0 - mean(held)).max(0.0)
+    } else {
+        0.0
+    };
+    [mean(line), held_back, mean(early)]
 }
 
-/// The ablation of [`zpd_by_channel`]: the assisted side held at zero cost (tau_SA constant),
-/// so the choice is the channel that costs the unassisted laps most.
-pub fn zpd_by_channel_ablation(
-    unassisted: &[LapTrace],
-    expert: &LapTrace,
-    corners: &CornerMap,
-    p: &FinderParams,
-) -> SkillChoice {
-    let mut scores = [0.0; 3];
-    for u in mean_costs(unassisted, expert, corners, p)
-        .into_iter()
-        .flatten()
-    {
+/// Each channel's measures averaged over trials (`None` without trials).
+fn mean_of(rows: impl Iterator<Item = [f64; 3]>) -> Option<[f64; 3]> {
+    let (mut sum, mut n) = ([0.0; 3], 0usize);
+    for r in rows {
         for z in 0..3 {
-            scores[z] += u[z];
+            sum[z] += r[z];
         }
+        n += 1;
     }
-    SkillChoice::from_scores(scores)
+    (n > 0).then(|| sum.map(|s| s / n as f64))
+}
+
+/// The two sides of eq. 3 by channel, each as a percentile of the reference cohort:
+/// (assisted, alone).
+pub fn evidence(
+    reference: &ChannelReference,
+    assisted: &[TrialTicks],
+    unassisted: &[TrialTicks],
+) -> (Option<[f64; 3]>, Option<[f64; 3]>) {
+    let n = &reference.norms;
+    let length = reference.expert.lap_length();
+    let with = mean_of(assisted.iter().map(assisted_measures))
+        .map(|m| std::array::from_fn(|z| percentile(&n.assisted[z], m[z])));
+    let alone = mean_of(
+        unassisted
+            .iter()
+            .map(|t| alone_measures(&t.lap(length), reference)),
+    )
+    .map(|m| std::array::from_fn(|z| percentile(&n.alone[z], m[z])));
+    (with, alone)
+}
+
+/// zpd per channel (the module's formula): `alphas` are the assisted trials' alphas (steer,
+/// throttle, brake). With no trials at all every score is zero and steering is chosen.
+pub fn zpd_by_channel(
+    reference: &ChannelReference,
+    alphas: [f64; 3],
+    assisted: &[TrialTicks],
+    unassisted: &[TrialTicks],
+) -> SkillChoice {
+    let (with, alone) = evidence(reference, assisted, unassisted);
+    let with = with.unwrap_or_default();
+    let alone = alone.unwrap_or_default();
+    SkillChoice::from_scores(std::array::from_fn(|z| alphas[z] * with[z] + alone[z]))
+}
+
+/// The ablation of [`zpd_by_channel`]: the tau_SA term held constant (zero), so the choice is
+/// the channel that cost the unassisted trials most, in typical novices.
+pub fn zpd_by_channel_ablation(
+    reference: &ChannelReference,
+    unassisted: &[TrialTicks],
+) -> SkillChoice {
+    let (_, alone) = evidence(reference, &[], unassisted);
+    SkillChoice::from_scores(alone.unwrap_or_default())
 }

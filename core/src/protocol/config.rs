@@ -74,6 +74,32 @@ impl Chooser {
     }
 }
 
+/// The score the coach's eq. 3 ranks the skills by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Score {
+    /// A score per channel (`protocol::channel_score`): what the assistance corrected on each
+    /// channel and what each cost alone, in typical novices.
+    #[default]
+    Channel,
+    /// The paper's: path DTW to the expert per CompILE segment, split by the segments' skill
+    /// shares (`protocol::zpd`); without a skills file, the agent-disagreement fallback.
+    Paper,
+}
+
+impl Score {
+    pub fn name(self) -> &'static str {
+        match self {
+            Score::Channel => "channel",
+            Score::Paper => "paper",
+        }
+    }
+
+    fn is_channel(&self) -> bool {
+        *self == Score::Channel
+    }
+}
+
 /// Trials per stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -125,6 +151,9 @@ pub struct StudyConfig {
     /// Who chooses the SkillSA skill (`coach = "coach" | "oracle" | "random"`).
     #[serde(skip_serializing_if = "Chooser::is_coach")]
     pub coach: Chooser,
+    /// The score the coach ranks by (`score = "channel" | "paper"`).
+    #[serde(skip_serializing_if = "Score::is_channel")]
+    pub score: Score,
 }
 
 impl Default for StudyConfig {
@@ -140,6 +169,7 @@ impl Default for StudyConfig {
             reset_off_track: 15.0,
             learning: LearningModel::default(),
             coach: Chooser::Coach,
+            score: Score::Channel,
         }
     }
 }

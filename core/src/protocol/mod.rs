@@ -9,12 +9,16 @@ pub mod channel_score;
 mod clock;
 mod config;
 mod default_skills;
+mod ranker;
 mod skill;
 mod zpd;
 
 pub use clock::{EndReason, TickOutcome, TrialClock};
-pub use config::{Chooser, ConfigError, Stage2Mode, Stage4Mode, StageTrials, StudyConfig, shown};
+pub use config::{
+    Chooser, ConfigError, Score, Stage2Mode, Stage4Mode, StageTrials, StudyConfig, shown,
+};
 pub use default_skills::{DEFAULT_SKILLS_JSON, default_skills, default_skills_for};
+pub use ranker::{SkillRanker, StageTicks};
 pub use skill::{DisagreementTally, SkillChoice, chosen};
 pub use zpd::{
     LapSegment, LapSegmentation, LatentSkill, SKILLS_FORMAT, SegmentReach, SkillSegment,
@@ -151,12 +155,12 @@ impl Protocol {
             && self.stage_of(trial).map(|(s, _)| s) == Some(Stage::Practice)
     }
 
-    /// Trials whose student-vs-agent commands feed the fallback skill choice: the unassisted
-    /// stages before practice (1 and 3), the paper's tau_student.
+    /// Trials the skill choice is made from: stages 1 to 3 (the paper's tau_student and
+    /// tau_SA).
     pub fn informs_skill(&self, trial: u32) -> bool {
         matches!(
             self.stage_of(trial).map(|(s, _)| s),
-            Some(Stage::Baseline | Stage::Unassisted)
+            Some(Stage::Baseline | Stage::Assisted | Stage::Unassisted)
         )
     }
 
@@ -255,6 +259,6 @@ mod tests {
         let informing: Vec<u32> = (0..p.trial_count())
             .filter(|&t| p.informs_skill(t))
             .collect();
-        assert_eq!(informing, [0, 1, 4]);
+        assert_eq!(informing, [0, 1, 2, 3, 4]);
     }
 }

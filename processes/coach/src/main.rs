@@ -1,7 +1,7 @@
 //! zcoach-coach: runs the study protocol. Publishes the command of each trial, waits for the
 //! sim's trial-over event, reports trial results, and before coached practice chooses the
-//! SkillSA skill (core's fallback: agent disagreement over stages 1 and 3, see
-//! `zcoach_core::protocol::skill`). Ends the session with a `finished` command. The virtual
+//! SkillSA skill from stages 1-3 by the study's score (`zcoach_core::protocol::SkillRanker`:
+//! eq. 3 by channel, or the paper's). Ends the session with a `finished` command. The virtual
 //! coach watches every tick and publishes what it says on `coach/feedback` (`voice`).
 //!
 //! The coach reads no truth: it decides from trajectories and commands. In an oracle or random
@@ -18,12 +18,11 @@ use core::time::Duration;
 use std::collections::BTreeMap;
 use std::collections::VecDeque;
 use std::process::ExitCode;
+use zcoach_core::blend::DEFAULT_OFF_TRACK_DISTANCE;
 use zcoach_core::control::Channel;
-use zcoach_core::geom::Vec2;
-use zcoach_core::protocol::{
-    Chooser, DisagreementTally, Protocol, SkillChoice, SkillsFile, Stage, Trace, TrialPlan,
-};
-use zcoach_core::session::choose_skill;
+use zcoach_core::protocol::channel_score::{CoachTick, TrialTicks};
+use zcoach_core::protocol::{Chooser, Protocol, SkillChoice, SkillRanker, StageTicks, TrialPlan};
+use zcoach_core::session::skill_ranker;
 use zcoach_runtime::convert::{
     agent_controls, channel_code, condition_code, mode_code, student_controls,
 };
@@ -56,10 +55,9 @@ struct Coach {
     condition: ConditionCode,
     commands: Publisher<CoachCommand>,
     events: Publisher<CoachEvent>,
-    tally: DisagreementTally,
-    skills: Option<SkillsFile>,
-    /// Stage 1-3 paths by trial, for zpd.
-    traces: BTreeMap<u32, Trace>,
+    ranker: SkillRanker,
+    /// Stage 1-3 ticks by trial, for the choice.
+    seen: BTreeMap<u32, TrialTicks>,
     skill: Option<SkillChoice>,
     current: Option<TrialPlan>,
     last_state: Option<SimState>,
@@ -90,20 +88,15 @@ impl Coach {
     /// Publishes trial `trial` starting at `tick`, or the end of the session.
     fn start(&mut self, trial: u32, tick: u64) -> Result<bool> {
         if self.protocol.needs_skill(trial) && self.skill.is_none() {
-            let (mut assisted, mut unassisted) = (Vec::new(), Vec::new());
-            for (trial, trace) in &self.traces {
-                match self.protocol.stage(*trial) {
-                    Some(Stage::Assisted) => assisted.push(trace.clone()),
-                    Some(Stage::Baseline | Stage::Unassisted) => unassisted.push(trace.clone()),
-                    _ => {}
-                }
-            }
-            let own = choose_skill(self.skills.as_ref(), &self.tally, &assisted, &unassisted);
+            let own = self.ranker.choose(&StageTicks::of(
+                &self.protocol,
+                self.seen.iter().map(|(trial, ticks)| (*trial, ticks)),
+            ));
             let choice = match self.prescribed {
                 Some(skill) => SkillChoice { skill, ..own },
                 None => own,
             };
-            let from_skills = self.skills.is_some() as u8;
+            let from_skills = self.ranker.uses_eq3() as u8;
             self.skill = Some(choice);
             let code = channel_code(choice.skill);
             self.event(tick, CoachEventKind::ZpdScores, |e| {
@@ -177,15 +170,16 @@ fn run(cli: Cli) -> Result<()> {
             config.coach.name()
         );
     }
+    let car = cli.common.car()?;
+    let ranker = skill_ranker(&track, &car, &config, skills);
     let mut coach = Coach {
         condition: condition_code(protocol.condition()),
         protocol,
         participant,
         commands: bus.publisher()?,
         events: bus.publisher()?,
-        tally: DisagreementTally::default(),
-        skills,
-        traces: BTreeMap::new(),
+        ranker,
+        seen: BTreeMap::new(),
         skill: None,
         current: None,
         last_state: None,
@@ -196,7 +190,6 @@ fn run(cli: Cli) -> Result<()> {
     if !coach.start(0, 0)? {
         return Ok(());
     }
-    let car = cli.common.car()?;
     let plan = std::sync::Arc::new(zcoach_core::expert::RacePlan::compute(&track, &car));
     let lap = zcoach_core::session::coach_reference_lap(&track, &car, plan, &config);
     let mut voice = voice::Voice::new(
@@ -206,6 +199,8 @@ fn run(cli: Cli) -> Result<()> {
         bus.publisher()?,
     );
     let mut pairs = pairs::Pairs::default();
+    // The state and the two commands of each tick of stages 1-3, for the choice.
+    let mut telemetry: pairs::Join<SimState, (StudentInput, AgentCommand)> = Default::default();
     // Trial-over events wait here until every tick of their trial has been paired.
     let mut pending: VecDeque<SimEvent> = VecDeque::new();
     let listeners = [
@@ -226,15 +221,8 @@ fn run(cli: Cli) -> Result<()> {
         // commands come from another process and may still be on their way: see `pairs`.
         sim_events.drain(|e| pending.push_back(e))?;
         states.drain(|s| {
-            if matches!(
-                coach.protocol.stage(s.trial),
-                Some(Stage::Baseline | Stage::Assisted | Stage::Unassisted)
-            ) {
-                coach
-                    .traces
-                    .entry(s.trial)
-                    .or_default()
-                    .push(s.s, Vec2::new(s.x, s.y));
+            if coach.protocol.informs_skill(s.trial) {
+                telemetry.push_left(s);
             }
             coach.last_state = Some(s);
             voice.state(s);
@@ -244,13 +232,31 @@ fn run(cli: Cli) -> Result<()> {
         for (s, a) in pairs.take() {
             voice.student(&s);
             if coach.protocol.informs_skill(s.trial) {
-                coach.tally.add(student_controls(&s), agent_controls(&a));
+                telemetry.push_right((s, a));
             }
+        }
+        for (state, (s, a)) in telemetry.take() {
+            let tick = CoachTick {
+                run: state.run,
+                progress: state.progress,
+                run_time: state.run_tick as f64 * car.control_period,
+                s: state.s,
+                x: state.x,
+                y: state.y,
+                speed: state.speed,
+                d: state.d,
+                student: student_controls(&s),
+                agent: agent_controls(&a),
+                forced_student: a.distance_to_expert > DEFAULT_OFF_TRACK_DISTANCE,
+            };
+            coach.seen.entry(state.trial).or_default().push(tick);
         }
         voice.flush()?;
         while let Some(e) = pending.front().copied() {
+            let seen_through =
+                !coach.protocol.informs_skill(e.trial) || telemetry.complete_through(e.tick);
             if SimEventKind::from_code(e.kind) == Some(SimEventKind::TrialOver)
-                && !pairs.complete_through(e.tick)
+                && !(pairs.complete_through(e.tick) && seen_through)
             {
                 break;
             }

@@ -37,6 +37,13 @@ impl Ticked for SimState {
     }
 }
 
+/// A tick's two commands, once matched.
+impl Ticked for (StudentInput, AgentCommand) {
+    fn tick(&self) -> u64 {
+        self.0.tick
+    }
+}
+
 /// Two streams, each in tick order, matched by tick.
 pub struct Join<A, B> {
     left: VecDeque<A>,

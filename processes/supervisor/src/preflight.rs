@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use std::path::PathBuf;
 use zcoach_core::control::Channel;
 use zcoach_core::protocol::Chooser;
-use zcoach_core::session::prescribed_skill;
+use zcoach_core::session::{prescribed_skill, skill_ranker};
 use zcoach_runtime::Bus;
 use zcoach_runtime::view_sink::ViewSink;
 use zcoach_schemas::codes::ProcessCode;
@@ -104,13 +104,9 @@ impl Plan {
                 );
             }
             let skills = zcoach_runtime::args::skills_for(cli.skills.as_deref(), &track)?;
-            prescribed_skill(
-                &track,
-                &cli.common.car()?,
-                &study,
-                &cli.common.participant,
-                skills.as_ref(),
-            )
+            let car = cli.common.car()?;
+            let ranker = skill_ranker(&track, &car, &study, skills);
+            prescribed_skill(&track, &car, &study, &cli.common.participant, &ranker)
         };
         Ok(Plan {
             prescribed_skill,

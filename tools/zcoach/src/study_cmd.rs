@@ -278,19 +278,14 @@ fn truth_agreement(skills: &[(String, SkillAgainstTruth)]) -> Vec<Agreement> {
 
 /// `k/n = p % [low, high]` with the Wilson score interval at 95 %.
 fn share(k: usize, n: usize) -> String {
-    if n == 0 {
+    let Some((low, high)) = zcoach_core::analysis::stats::wilson(k, n) else {
         return "-".into();
-    }
-    let (k, n) = (k as f64, n as f64);
-    let z = 1.959_963_984_540_054;
-    let p = k / n;
-    let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
-    let half = z / (1.0 + z * z / n) * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
+    };
     format!(
         "{k}/{n} = {:.0} % [{:.0}, {:.0}]",
-        p * 100.0,
-        (centre - half).max(0.0) * 100.0,
-        (centre + half).min(1.0) * 100.0
+        100.0 * k as f64 / n as f64,
+        low * 100.0,
+        high * 100.0
     )
 }
 

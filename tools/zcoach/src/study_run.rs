@@ -18,7 +18,7 @@ use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-use zcoach_core::protocol::{Chooser, Stage2Mode, StudyConfig};
+use zcoach_core::protocol::{Chooser, Score, Stage2Mode, StudyConfig};
 use zcoach_recording::Recording;
 use zcoach_schemas::codes::CoachEventKind;
 
@@ -60,13 +60,17 @@ pub struct RunArgs {
     pub(crate) skills: Option<PathBuf>,
 }
 
-/// `--coach`, shared by `study run` and `study power`.
+/// `--coach` and `--score`, shared by `study run` and `study power`.
 #[derive(Args, Clone, Default)]
 pub struct ChooserArg {
     /// Who chooses the SkillSA skill, instead of the study file's: `coach` (eq. 3 from what
     /// it sees), `oracle` (the simulated student's truth: a control condition) or `random`.
     #[arg(long, value_parser = ["coach", "oracle", "random"])]
     pub(crate) coach: Option<String>,
+    /// The score the coach's eq. 3 ranks by, instead of the study file's: `channel` (a score
+    /// per channel, the default) or `paper` (path DTW over CompILE segments).
+    #[arg(long, value_parser = ["channel", "paper"])]
+    pub(crate) score: Option<String>,
 }
 
 /// The most participants a study may have.
@@ -88,12 +92,7 @@ pub fn run(args: RunArgs) -> Result<()> {
             args.participants
         );
     }
-    let base = study_config(
-        args.jobs,
-        args.study.as_deref(),
-        args.seed,
-        args.chooser.coach.as_deref(),
-    )?;
+    let base = study_config(args.jobs, args.study.as_deref(), args.seed, &args.chooser)?;
     for (flag, file) in [("--track", &args.track), ("--skills", &args.skills)] {
         if let Some(f) = file.as_ref().filter(|f| !f.is_file()) {
             bail!("{flag} {}: no such file", f.display());
@@ -158,7 +157,7 @@ pub fn study_config(
     jobs: usize,
     study: Option<&Path>,
     seed: Option<u64>,
-    coach: Option<&str>,
+    chooser: &ChooserArg,
 ) -> Result<StudyConfig> {
     if !(1..=16).contains(&jobs) {
         bail!("--jobs must be 1 to 16, got {jobs}");
@@ -170,12 +169,18 @@ pub fn study_config(
     if let Some(seed) = seed {
         base.seed = seed;
     }
-    match coach {
+    match chooser.coach.as_deref() {
         None => {}
         Some("coach") => base.coach = Chooser::Coach,
         Some("oracle") => base.coach = Chooser::Oracle,
         Some("random") => base.coach = Chooser::Random,
         Some(other) => bail!("--coach must be coach, oracle or random, got {other:?}"),
+    }
+    match chooser.score.as_deref() {
+        None => {}
+        Some("channel") => base.score = Score::Channel,
+        Some("paper") => base.score = Score::Paper,
+        Some(other) => bail!("--score must be channel or paper, got {other:?}"),
     }
     base.validate()?;
     Ok(base)

@@ -9,6 +9,8 @@
 //! sizes are nested: a study of N participants is the first N of the largest, as if the study
 //! had stopped recruiting there. The metrics are `zcoach metrics`'s, from the same samples.
 
+mod choices;
+
 use crate::metrics_cmd::{FileReport, SkillAgainstTruth, TrialLabel, expert_paths, measure};
 use crate::study_cmd::{COACH, SELF, change};
 use crate::study_run::{Assignment, ChooserArg, group_configs, group_of, study_config};
@@ -20,8 +22,11 @@ use std::sync::Arc;
 use zcoach_core::analysis::report::{ParticipantChange, table};
 use zcoach_core::drivers::learning::LearningModel;
 use zcoach_core::expert::RacePlan;
-use zcoach_core::protocol::{SkillsFile, StudyConfig};
-use zcoach_core::session::{SessionRecord, expert_demonstrations, run_session};
+use zcoach_core::protocol::Stage2Mode;
+use zcoach_core::protocol::{Score, SkillsFile, StudyConfig};
+use zcoach_core::session::{
+    Estimates, SessionRecord, estimates, expert_demonstrations, run_session, skill_ranker,
+};
 use zcoach_core::track::Track;
 use zcoach_core::vehicle::VehicleParams;
 use zcoach_runtime::convert::channel_code;
@@ -59,7 +64,8 @@ pub struct PowerArgs {
     /// with the embedded circuit, as the process set's coach.
     #[arg(long, conflicts_with = "no_skills")]
     pub(crate) skills: Option<PathBuf>,
-    /// Rank by the coach's fallback (the disagreement tally), not eq. 3: the comparison.
+    /// Rank by the coach's fallback (the disagreement tally), not eq. 3: the comparison
+    /// (implies the paper's score without its skills file).
     #[arg(long)]
     pub(crate) no_skills: bool,
     #[command(flatten)]
@@ -109,6 +115,8 @@ pub struct StudyMetric {
 /// One simulated participant's contribution.
 struct Outcome {
     change: ParticipantChange,
+    /// Every chooser's choice beside the truth (participants with a stage 4).
+    estimates: Option<(Stage2Mode, Estimates)>,
     /// Whether the coach chose the model's best skill and the weakest channel (StrongSA
     /// participants with a SkillSA choice).
     agreed: Option<(bool, bool)>,
@@ -129,12 +137,7 @@ pub fn run(args: PowerArgs) -> Result<()> {
             args.sizes
         );
     }
-    let base = study_config(
-        args.jobs,
-        args.study.as_deref(),
-        args.seed,
-        args.chooser.coach.as_deref(),
-    )?;
+    let base = study_config(args.jobs, args.study.as_deref(), args.seed, &args.chooser)?;
     let models = args
         .models
         .iter()
@@ -155,6 +158,29 @@ pub fn run(args: PowerArgs) -> Result<()> {
         .map(|k| base.seed.wrapping_add(k))
         .collect();
     let plan = Arc::new(RacePlan::compute(&track, &car));
+    // Each seed's rankers (the coach's reference lap is the seed's first demonstration): the
+    // study's, and the channel score's for the benchmark when the study ranks otherwise.
+    let score = if args.no_skills {
+        Score::Paper
+    } else {
+        base.score
+    };
+    let rankers = crate::jobs::in_order(args.jobs, &seeds, |&seed| {
+        let study = StudyConfig {
+            seed,
+            score,
+            ..base.clone()
+        };
+        let ranker = skill_ranker(&track, &car, &study, skills.clone());
+        let channel = (score != Score::Channel).then(|| {
+            let study = StudyConfig {
+                score: Score::Channel,
+                ..study.clone()
+            };
+            skill_ranker(&track, &car, &study, skills.clone())
+        });
+        (ranker, channel)
+    })?;
     // The expert paths each seed's metrics compare with (the recordings' own demonstrations).
     let experts = crate::jobs::in_order(args.jobs, &seeds, |&seed| {
         expert_paths(
@@ -180,8 +206,18 @@ pub fn run(args: PowerArgs) -> Result<()> {
         };
         let config = &group_configs(&study, args.assignment)[group_of(args.assignment, i)].1;
         let id = format!("P-{i:02}");
-        let record = run_session(&track, &car, config, &id, skills.as_ref(), |_| {});
-        let out = outcome(&record, config, &id, &experts[k]);
+        let (ranker, channel) = &rankers[k];
+        let record = run_session(&track, &car, config, &id, ranker, |_| {});
+        let mut out = outcome(&record, config, &id, &experts[k]);
+        out.estimates = estimates(
+            &record,
+            config,
+            &id,
+            ranker,
+            channel.as_ref().unwrap_or(ranker),
+            car.control_period,
+        )
+        .map(|e| (record.condition.stage2, e));
         bar.inc(1);
         out
     })?;
@@ -197,7 +233,18 @@ pub fn run(args: PowerArgs) -> Result<()> {
         by_study.entry((*m, *k)).or_default().push(o);
     }
     let rows = power_rows(&models, &args.sizes, seeds.len(), &by_study);
-    print(&rows, &args, seeds[0])
+    let pooled: Vec<(String, Vec<(Stage2Mode, Estimates)>)> = models
+        .iter()
+        .enumerate()
+        .map(|(m, (name, _))| {
+            let all = (0..seeds.len())
+                .flat_map(|k| by_study[&(m, k)].iter().filter_map(|o| o.estimates.clone()))
+                .collect();
+            (name.clone(), all)
+        })
+        .collect();
+    let choices = choices::rows(&pooled);
+    print(&rows, &choices, &args, seeds[0])
 }
 
 /// The resampling period of the metrics (s), as `zcoach study report`'s default.
@@ -247,6 +294,7 @@ fn outcome(
     let strong = record.condition.stage2 == zcoach_core::protocol::Stage2Mode::StrongSa;
     Outcome {
         change: change(&report),
+        estimates: None,
         agreed: skill
             .filter(|s| strong && s.best != zcoach_schemas::codes::NO_CHANNEL)
             .and_then(|s| Some((s.chosen? == s.best, s.chosen? == s.weakest))),
@@ -343,9 +391,15 @@ fn power_rows(
     rows
 }
 
-fn print(rows: &[PowerRow], args: &PowerArgs, first_seed: u64) -> Result<()> {
+fn print(
+    rows: &[PowerRow],
+    choices: &[choices::ChoiceRow],
+    args: &PowerArgs,
+    first_seed: u64,
+) -> Result<()> {
     if args.format.json {
-        println!("{}", serde_json::to_string_pretty(rows)?);
+        let out = serde_json::json!({ "power": rows, "choices": choices });
+        println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
     if args.format.csv {
@@ -434,5 +488,6 @@ fn print(rows: &[PowerRow], args: &PowerArgs, first_seed: u64) -> Result<()> {
          A study of N participants is the first N of the largest. The last column: the \
          StrongSA participants whose coach chose the model's best skill, the weakest channel."
     );
+    choices::print(choices);
     Ok(())
 }

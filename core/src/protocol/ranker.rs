@@ -1,0 +1,116 @@
+//! Ranking the SkillSA skill from stages 1-3, by the score the study names: the coach process
+//! and the headless session both call [`SkillRanker::choose`], so they choose alike.
+
+use super::channel_score::{ChannelReference, TrialTicks, zpd_by_channel};
+use super::config::Score;
+use super::skill::{DisagreementTally, SkillChoice};
+use super::zpd::{SkillsFile, Trace, zpd};
+use super::{Protocol, Stage};
+
+/// What the coach ranks with: the score, the circuit's skills file (the paper's score), and
+/// the expert's lap with the reference cohort's norms (the channel score; built only for it).
+#[derive(Debug, Clone)]
+pub struct SkillRanker {
+    score: Score,
+    skills: Option<SkillsFile>,
+    reference: Option<ChannelReference>,
+}
+
+/// The trials that inform the choice, as the coach saw them.
+#[derive(Debug, Clone, Default)]
+pub struct StageTicks {
+    /// Stage 2 (StrongSA or WeakSA), and its alphas (steer, throttle, brake).
+    pub assisted: Vec<TrialTicks>,
+    pub assisted_alphas: [f64; 3],
+    /// Stages 1 and 3 (unassisted).
+    pub unassisted: Vec<TrialTicks>,
+}
+
+impl StageTicks {
+    /// The trials of `trials` (by trial number) that inform the choice, sorted by stage.
+    pub fn of<'a>(
+        protocol: &Protocol,
+        trials: impl IntoIterator<Item = (u32, &'a TrialTicks)>,
+    ) -> Self {
+        let mut out = StageTicks::default();
+        for (trial, ticks) in trials {
+            match protocol.stage(trial) {
+                Some(Stage::Assisted) => {
+                    if let Some(plan) = protocol.trial(trial, None) {
+                        let a = plan.mode.alphas();
+                        out.assisted_alphas = [a.steer, a.throttle, a.brake];
+                    }
+                    out.assisted.push(ticks.clone());
+                }
+                Some(Stage::Baseline | Stage::Unassisted) => out.unassisted.push(ticks.clone()),
+                _ => {}
+            }
+        }
+        out
+    }
+
+    /// The fallback's tally: the student's command against the agent's over every unassisted
+    /// tick.
+    pub fn tally(&self) -> DisagreementTally {
+        let mut tally = DisagreementTally::default();
+        for t in self.unassisted.iter().flat_map(|t| &t.ticks) {
+            tally.add(t.student, t.agent);
+        }
+        tally
+    }
+}
+
+impl SkillRanker {
+    /// The channel score against `reference` (the skills file is kept for the paper's score
+    /// beside it in reports).
+    pub fn channel(reference: ChannelReference, skills: Option<SkillsFile>) -> Self {
+        Self {
+            score: Score::Channel,
+            skills,
+            reference: Some(reference),
+        }
+    }
+
+    /// The paper's score from `skills`; without a file, the fallback tally.
+    pub fn paper(skills: Option<SkillsFile>) -> Self {
+        Self {
+            score: Score::Paper,
+            skills,
+            reference: None,
+        }
+    }
+
+    pub fn score(&self) -> Score {
+        self.score
+    }
+
+    pub fn skills(&self) -> Option<&SkillsFile> {
+        self.skills.as_ref()
+    }
+
+    pub fn reference(&self) -> Option<&ChannelReference> {
+        self.reference.as_ref()
+    }
+
+    /// Whether the choice comes from eq. 3 (the channel score, or the paper's with a skills
+    /// file), not from the fallback tally.
+    pub fn uses_eq3(&self) -> bool {
+        self.reference.is_some() && self.score == Score::Channel || self.skills.is_some()
+    }
+
+    /// The SkillSA skill: eq. 3 by the study's score; the paper's score without a skills file
+    /// falls back to the agent-disagreement tally.
+    pub fn choose(&self, seen: &StageTicks) -> SkillChoice {
+        let paths = |t: &[TrialTicks]| t.iter().map(TrialTicks::trace).collect::<Vec<Trace>>();
+        match (self.score, &self.reference, &self.skills) {
+            (Score::Channel, Some(reference), _) => zpd_by_channel(
+                reference,
+                seen.assisted_alphas,
+                &seen.assisted,
+                &seen.unassisted,
+            ),
+            (_, _, Some(file)) => zpd(file, &paths(&seen.assisted), &paths(&seen.unassisted)),
+            _ => seen.tally().choose(),
+        }
+    }
+}

@@ -1,0 +1,100 @@
+//! The coach's ranker for a study: the channel score's reference (the expert's lap, its corners,
+//! and the norms of a reference cohort of simulated novices) and the score the study names.
+
+use super::{TickRecord, agent, coach_reference_lap, expert_demonstrations};
+use crate::blend::{Blend, Mode};
+use crate::corners::{CornerMap, FinderParams, LapTrace};
+use crate::drivers::pilot::Pilot;
+use crate::drivers::student::Population;
+use crate::expert::RacePlan;
+use crate::protocol::channel_score::{
+    ChannelNorms, ChannelReference, CoachTick, TrialTicks, alone_measures, assisted_measures,
+};
+use crate::protocol::{Score, SkillRanker, SkillsFile, StudyConfig};
+use crate::runner::{Assist, TrialConfig, run_trial};
+use crate::track::Track;
+use crate::vehicle::VehicleParams;
+use std::sync::Arc;
+
+/// The reference cohort the channel score's norms come from (`protocol::channel_score`):
+/// novices drawn from a population no study draws from (its own seed), each driving one
+/// unassisted and one StrongSA trial. What "a typical novice" means to the coach.
+pub const REFERENCE_COHORT: usize = 40;
+const REFERENCE_COHORT_SEED: u64 = 0x2EF0_C0A0_2023;
+
+/// What the coach's channel score compares with: the study's expert lap
+/// ([`coach_reference_lap`]), its corners, and the reference cohort's norms.
+pub fn channel_reference(
+    track: &Track,
+    car: &VehicleParams,
+    plan: Arc<RacePlan>,
+    config: &StudyConfig,
+) -> ChannelReference {
+    let lap = coach_reference_lap(track, car, plan.clone(), config);
+    let expert = LapTrace::from_trajectory(&lap, track.length());
+    let corners = CornerMap::find(track.centre(), Some(&expert), &FinderParams::default());
+    let demos = expert_demonstrations(track, car, plan.clone(), config.seed);
+    let trial = TrialConfig {
+        time_limit: config.time_limit,
+        ..TrialConfig::default()
+    };
+    let mut reference = ChannelReference {
+        expert,
+        corners,
+        norms: ChannelNorms::of(&[], &[]),
+    };
+    let (mut with, mut alone) = (Vec::new(), Vec::new());
+    for profile in Population::novices(REFERENCE_COHORT_SEED, REFERENCE_COHORT) {
+        let pilot = || Pilot::new(plan.clone(), car.clone(), profile.errors(), profile.seed);
+        let r = run_trial(track, car, &mut pilot(), None, &trial, |_| {});
+        let lap = LapTrace::from_trajectory(&r.trajectory, track.length());
+        alone.push(alone_measures(&lap, &reference));
+        let mut agent = agent(demos.clone(), car.control_period);
+        let assist = Assist {
+            agent: &mut agent,
+            blend: Blend::new(Mode::StrongSa),
+        };
+        let r = run_trial(track, car, &mut pilot(), Some(assist), &trial, |_| {});
+        with.push(assisted_measures(&TrialTicks::from_trajectory(
+            &r.trajectory,
+        )));
+    }
+    reference.norms = ChannelNorms::of(&with, &alone);
+    reference
+}
+
+/// The coach's ranker for a study: its score, the circuit's skills file, and the channel
+/// score's reference. The coach process builds the same one.
+pub fn skill_ranker(
+    track: &Track,
+    car: &VehicleParams,
+    config: &StudyConfig,
+    skills: Option<SkillsFile>,
+) -> SkillRanker {
+    match config.score {
+        Score::Channel => {
+            let plan = Arc::new(RacePlan::compute(track, car));
+            SkillRanker::channel(channel_reference(track, car, plan, config), skills)
+        }
+        Score::Paper => SkillRanker::paper(skills),
+    }
+}
+
+impl TickRecord {
+    /// The tick as the coach process sees it (`period`: seconds per tick).
+    pub fn coach_tick(&self, period: f64) -> CoachTick {
+        CoachTick {
+            run: self.run,
+            progress: self.progress,
+            run_time: self.run_tick as f64 * period,
+            s: self.s,
+            x: self.state.x,
+            y: self.state.y,
+            speed: self.state.speed(),
+            d: self.d,
+            student: self.student,
+            agent: self.agent,
+            forced_student: self.forced_student,
+        }
+    }
+}
