@@ -16,7 +16,7 @@ mod replay;
 
 /// A participant (of seed 7) whose novice leaves the expert path by more than 20 m and gets a
 /// practice reset within these short trials, so the off-track rule and resets are exercised.
-const PARTICIPANT: &str = "P-02";
+const PARTICIPANT: &str = "P-06";
 
 /// Runs `participant` through `study` with `zcoach up`: the recording and what it printed.
 fn run_up(

@@ -6,6 +6,8 @@ use super::config::Score;
 use super::skill::{DisagreementTally, SkillChoice};
 use super::zpd::{SkillsFile, Trace, zpd};
 use super::{Protocol, Stage};
+use crate::control::Controls;
+use crate::corners::LapTrace;
 
 /// What the coach ranks with: the score, the circuit's skills file (the paper's score), and
 /// the expert's lap with the reference cohort's norms (the channel score; built only for it).
@@ -49,12 +51,25 @@ impl StageTicks {
         out
     }
 
-    /// The fallback's tally: the student's command against the agent's over every unassisted
-    /// tick.
-    pub fn tally(&self) -> DisagreementTally {
+    /// The fallback's tally over every unassisted tick: the student's command against the
+    /// expert's at the same place of the lap (`expert`: the coach's reference lap), or, without
+    /// a lap, against the agent's at the same tick. The agent is no yardstick for a slow
+    /// driver: behind the expert's speed it is at full throttle (92 % of the ticks on
+    /// Thunderhill, issue 23), so the throttle always looked the weakest.
+    pub fn tally(&self, expert: Option<&LapTrace>) -> DisagreementTally {
         let mut tally = DisagreementTally::default();
         for t in self.unassisted.iter().flat_map(|t| &t.ticks) {
-            tally.add(t.student, t.agent);
+            let reference = match expert {
+                None => Some(t.agent),
+                Some(lap) => lap.at(t.progress * lap.lap_length()).map(|e| Controls {
+                    steer: e.steer,
+                    throttle: e.throttle,
+                    brake: e.brake,
+                }),
+            };
+            if let Some(r) = reference {
+                tally.add(t.student, r);
+            }
         }
         tally
     }
@@ -71,12 +86,13 @@ impl SkillRanker {
         }
     }
 
-    /// The paper's score from `skills`; without a file, the fallback tally.
-    pub fn paper(skills: Option<SkillsFile>) -> Self {
+    /// The paper's score from `skills`; without a file, the fallback tally against the
+    /// expert's lap of `reference` (its norms are not used), or against the agent without one.
+    pub fn paper(skills: Option<SkillsFile>, reference: Option<ChannelReference>) -> Self {
         Self {
             score: Score::Paper,
             skills,
-            reference: None,
+            reference,
         }
     }
 
@@ -95,7 +111,10 @@ impl SkillRanker {
     /// Whether the choice comes from eq. 3 (the channel score, or the paper's with a skills
     /// file), not from the fallback tally.
     pub fn uses_eq3(&self) -> bool {
-        self.reference.is_some() && self.score == Score::Channel || self.skills.is_some()
+        match self.score {
+            Score::Channel => self.reference.is_some(),
+            Score::Paper => self.skills.is_some(),
+        }
     }
 
     /// The SkillSA skill: eq. 3 by the study's score; the paper's score without a skills file
@@ -110,7 +129,9 @@ impl SkillRanker {
                 &seen.unassisted,
             ),
             (_, _, Some(file)) => zpd(file, &paths(&seen.assisted), &paths(&seen.unassisted)),
-            _ => seen.tally().choose(),
+            _ => seen
+                .tally(self.reference.as_ref().map(|r| &r.expert))
+                .choose(),
         }
     }
 }

@@ -1,12 +1,12 @@
-//! Choosing the skill SkillSA practises when no CompILE skills file is given.
+//! The skill choice as a value, who makes it (`chosen`), and the paper's score's fallback.
 //!
-//! The paper ranks skills by zpd (eq. 3), which needs the expert's skill segmentation. Without
-//! it the coach falls back to *agent disagreement*: over the unassisted trials that inform the
-//! choice (stages 1 and 3), the mean absolute difference between the student's and the agent's
-//! command per channel, steering divided by its range of 2 so every channel is a fraction of
-//! its travel. The channel where the student departs most from the agent is practised. It is
-//! the same quantity eq. 3 weighs by segment, without the segments and without the stage-2
-//! term; the scores are published as such (`from_skills = 0`).
+//! The paper ranks skills by zpd (eq. 3), which with the paper's score needs the expert's
+//! skill segmentation. Without it the coach falls back to *disagreement*: over the unassisted
+//! trials that inform the choice (stages 1 and 3), the mean absolute difference between the
+//! student's command and the expert's at the same place of the lap (the agent's at the same
+//! tick where no expert lap is known; `StageTicks::tally`) per channel, steering divided by
+//! its range of 2 so every channel is a fraction of its travel. The channel where the student
+//! departs most is practised; the scores are published as such (`from_skills = 0`).
 
 use super::config::Chooser;
 use crate::control::{Channel, Controls};
@@ -14,7 +14,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Uniform};
 
-/// Running sums of |student - agent| per channel.
+/// Running sums of |student - reference| per channel.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct DisagreementTally {
     sums: [f64; 3],
@@ -29,10 +29,10 @@ pub struct SkillChoice {
 }
 
 impl DisagreementTally {
-    pub fn add(&mut self, student: Controls, agent: Controls) {
-        self.sums[0] += (student.steer - agent.steer).abs() / 2.0;
-        self.sums[1] += (student.throttle - agent.throttle).abs();
-        self.sums[2] += (student.brake - agent.brake).abs();
+    pub fn add(&mut self, student: Controls, reference: Controls) {
+        self.sums[0] += (student.steer - reference.steer).abs() / 2.0;
+        self.sums[1] += (student.throttle - reference.throttle).abs();
+        self.sums[2] += (student.brake - reference.brake).abs();
         self.ticks += 1;
     }
 

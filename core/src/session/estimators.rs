@@ -109,7 +109,10 @@ pub fn estimates(
                 .skills()
                 .and_then(|f| skill(zpd_ablation(f, &paths(&seen.unassisted), 0.0))),
         ),
-        ("fallback", skill(seen.tally().choose())),
+        (
+            "fallback",
+            skill(seen.tally(reference.map(|r| &r.expert)).choose()),
+        ),
     ];
     for c in Channel::ALL {
         let name = match c {

@@ -30,18 +30,11 @@ pub fn channel_reference(
     plan: Arc<RacePlan>,
     config: &StudyConfig,
 ) -> ChannelReference {
-    let lap = coach_reference_lap(track, car, plan.clone(), config);
-    let expert = LapTrace::from_trajectory(&lap, track.length());
-    let corners = CornerMap::find(track.centre(), Some(&expert), &FinderParams::default());
+    let mut reference = expert_reference(track, car, plan.clone(), config);
     let demos = expert_demonstrations(track, car, plan.clone(), config.seed);
     let trial = TrialConfig {
         time_limit: config.time_limit,
         ..TrialConfig::default()
-    };
-    let mut reference = ChannelReference {
-        expert,
-        corners,
-        norms: ChannelNorms::of(&[], &[]),
     };
     let (mut with, mut alone) = (Vec::new(), Vec::new());
     for profile in Population::novices(REFERENCE_COHORT_SEED, REFERENCE_COHORT) {
@@ -63,6 +56,24 @@ pub fn channel_reference(
     reference
 }
 
+/// The study's expert lap ([`coach_reference_lap`]) and its corners, without norms (what the
+/// paper's score's fallback compares with).
+fn expert_reference(
+    track: &Track,
+    car: &VehicleParams,
+    plan: Arc<RacePlan>,
+    config: &StudyConfig,
+) -> ChannelReference {
+    let lap = coach_reference_lap(track, car, plan, config);
+    let expert = LapTrace::from_trajectory(&lap, track.length());
+    let corners = CornerMap::find(track.centre(), Some(&expert), &FinderParams::default());
+    ChannelReference {
+        expert,
+        corners,
+        norms: ChannelNorms::of(&[], &[]),
+    }
+}
+
 /// The coach's ranker for a study: its score, the circuit's skills file, and the channel
 /// score's reference. The coach process builds the same one.
 pub fn skill_ranker(
@@ -71,12 +82,12 @@ pub fn skill_ranker(
     config: &StudyConfig,
     skills: Option<SkillsFile>,
 ) -> SkillRanker {
+    let plan = Arc::new(RacePlan::compute(track, car));
     match config.score {
-        Score::Channel => {
-            let plan = Arc::new(RacePlan::compute(track, car));
-            SkillRanker::channel(channel_reference(track, car, plan, config), skills)
+        Score::Channel => SkillRanker::channel(channel_reference(track, car, plan, config), skills),
+        Score::Paper => {
+            SkillRanker::paper(skills, Some(expert_reference(track, car, plan, config)))
         }
-        Score::Paper => SkillRanker::paper(skills),
     }
 }
 

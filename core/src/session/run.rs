@@ -191,7 +191,7 @@ mod tests {
             &car,
             &config,
             "P-01",
-            &SkillRanker::paper(None),
+            &SkillRanker::paper(None, None),
             |_| {},
         );
         assert_eq!(r.trials.len(), 5);
@@ -212,7 +212,7 @@ mod tests {
             &car,
             &config,
             "P-01",
-            &SkillRanker::paper(None),
+            &SkillRanker::paper(None, None),
             |_| {},
         );
         assert_eq!(again, r);
@@ -233,7 +233,7 @@ mod tests {
             &car,
             &none,
             "P-02",
-            &SkillRanker::paper(None),
+            &SkillRanker::paper(None, None),
             |_| {},
         );
         let first = r.trials[0].profile_at_start;
@@ -244,7 +244,7 @@ mod tests {
             &car,
             &short,
             "P-02",
-            &SkillRanker::paper(None),
+            &SkillRanker::paper(None, None),
             |_| {},
         );
         let (a, b) = (

@@ -343,7 +343,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
         if viewing {
             sup.wait_optional(ProcessCode::Viewer, timeout, &bar);
         }
-        sup.start(ProcessCode::Coach)
+        // The coach works out its reference (the expert's lap and the reference cohort's
+        // norms, a few seconds) before it is ready: the session is running once it is.
+        sup.start(ProcessCode::Coach)?;
+        sup.wait_ready(&[ProcessCode::Coach], timeout)
     })();
     let outcome = match started {
         Ok(()) => {
