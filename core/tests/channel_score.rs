@@ -168,3 +168,103 @@ fn each_channels_fault_under_assistance_moves_its_own_measure_and_eq3_ranks_it_f
         ablation.scores
     );
 }
+
+/// Spearman's rank correlation (mid-ranks for ties).
+fn spearman(a: &[f64], b: &[f64]) -> f64 {
+    let ranks = |v: &[f64]| {
+        let mut idx: Vec<usize> = (0..v.len()).collect();
+        idx.sort_by(|x, y| v[*x].total_cmp(&v[*y]));
+        let mut r = vec![0.0; v.len()];
+        let mut i = 0;
+        while i < idx.len() {
+            let mut j = i;
+            while j + 1 < idx.len() && v[idx[j + 1]] == v[idx[i]] {
+                j += 1;
+            }
+            for k in i..=j {
+                r[idx[k]] = (i + j) as f64 / 2.0;
+            }
+            i = j + 1;
+        }
+        r
+    };
+    let (ra, rb) = (ranks(a), ranks(b));
+    let n = ra.len() as f64;
+    let (ma, mb) = (ra.iter().sum::<f64>() / n, rb.iter().sum::<f64>() / n);
+    let cov: f64 = ra.iter().zip(&rb).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = ra.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = rb.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
+
+/// Where the signal is lost (README, issue 23; `-- --nocapture` prints the table): each
+/// measure's rank correlation with each channel's deficit (1 - proficiency) over 60 novices,
+/// one baseline and one StrongSA trial each. It asserts what holds: both steering measures and
+/// both throttle measures follow their own channel's deficit more than any other.
+#[test]
+fn each_measure_follows_its_own_channels_deficit() {
+    use zcoach_core::agent::{Agent, AgentParams};
+    use zcoach_core::blend::{Blend, Mode};
+    use zcoach_core::drivers::pilot::Pilot;
+    use zcoach_core::drivers::student::Population;
+    use zcoach_core::runner::{Assist, TrialConfig, run_trial};
+    use zcoach_core::session::expert_demonstrations;
+    for (name, track, limit) in [
+        ("Z-Park", Track::default_circuit(), 180.0),
+        ("Thunderhill", common::thunderhill(), 285.0),
+    ] {
+        let car = VehicleParams::default();
+        let plan = Arc::new(RacePlan::compute(&track, &car));
+        let demos = expert_demonstrations(&track, &car, plan.clone(), 1);
+        let (reference, _) = reference(&track);
+        let trial = TrialConfig {
+            time_limit: limit,
+            ..TrialConfig::default()
+        };
+        let mut rows: Vec<([f64; 6], [f64; 3])> = Vec::new();
+        for profile in Population::novices(23, 60) {
+            let pilot = || Pilot::new(plan.clone(), car.clone(), profile.errors(), profile.seed);
+            let r = run_trial(&track, &car, &mut pilot(), None, &trial, |_| {});
+            let lap = LapTrace::from_trajectory(&r.trajectory, track.length());
+            let u = alone_measures(&lap, &reference);
+            let mut agent = Agent::new(demos.clone(), AgentParams::default());
+            let assist = Assist {
+                agent: &mut agent,
+                blend: Blend::new(Mode::StrongSa),
+            };
+            let r = run_trial(&track, &car, &mut pilot(), Some(assist), &trial, |_| {});
+            let a = assisted_measures(&TrialTicks::from_trajectory(&r.trajectory));
+            let q = profile.proficiency;
+            rows.push((
+                [a[0], a[1], a[2], u[0], u[1], u[2]],
+                [1.0 - q.steer, 1.0 - q.throttle, 1.0 - q.brake],
+            ));
+        }
+        let labels = [
+            "assisted steer",
+            "assisted throttle",
+            "assisted brake",
+            "alone steer",
+            "alone throttle",
+            "alone brake",
+        ];
+        for (m, label) in labels.iter().enumerate() {
+            let x: Vec<f64> = rows.iter().map(|r| r.0[m]).collect();
+            let rho: Vec<f64> = (0..3)
+                .map(|d| spearman(&x, &rows.iter().map(|r| r.1[d]).collect::<Vec<_>>()))
+                .collect();
+            println!(
+                "{name}: {label:<18} vs steer / throttle / brake deficit {:+.2} / {:+.2} / {:+.2}",
+                rho[0], rho[1], rho[2]
+            );
+            let own = m % 3;
+            if own < 2 {
+                let others = (0..3).filter(|d| *d != own).map(|d| rho[d]);
+                assert!(
+                    rho[own] > 0.3 && others.clone().all(|r| r < rho[own]),
+                    "{name}: the {label} measure against the deficits {rho:?}"
+                );
+            }
+        }
+    }
+}

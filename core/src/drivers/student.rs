@@ -38,8 +38,9 @@ impl Proficiency {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StudentProfile {
     pub proficiency: Proficiency,
-    /// Temperament on the pedals, -1 (timid: lifts early, brakes early, short of throttle) to
-    /// +1 (over-aggressive: too fast into corners, brakes late).
+    /// Temperament, -1 to +1: its sign says which way the faults go, timid (below zero: brakes
+    /// early, corners slow, picks the throttle up late) or aggressive (brakes late, corners
+    /// fast, stamps); their size is the proficiency's alone.
     pub aggression: f64,
     /// Seed of the student's own noise.
     pub seed: u64,
@@ -148,8 +149,8 @@ impl Population {
         }
     }
 
-    /// The next novice: each channel's proficiency from Beta(1.2, 4) (mean 0.23, mostly
-    /// 0.05-0.5, some stronger), temperament uniform in [-1, 1]. Calibrated with `zcoach
+    /// The next novice: each channel's proficiency from Beta(1, 4) (mean 0.2, mostly
+    /// 0.03-0.45, some stronger), temperament uniform in [-1, 1]. Calibrated with `zcoach
     /// population calibrate` against the paper's participants (README, "The simulated
     /// population"): about 60 % finish a baseline lap, in about 1.6 times the expert's time.
     pub fn next_novice(&mut self) -> StudentProfile {

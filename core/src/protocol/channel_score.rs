@@ -16,10 +16,10 @@
 //!   neither brakes; braking the brake the student added where the agent did not;
 //! - in the unassisted trials (tau_student), what channel z cost driving alone, from the corner
 //!   telemetry against the expert's lap: steering the line off the expert's at turn-in, apex
-//!   and exit (m, each capped at [`LINE_CAP_M`]); throttle the share of the expert's speed given
-//!   away where the driver is slower than the expert and holds a part throttle (a foot that
-//!   holds back, not one catching up at full throttle); braking the metres braked before the
-//!   expert does.
+//!   and exit (m, each capped at [`LINE_CAP_M`]); throttle the share of the expert's speed
+//!   given away on the straights where the driver, on the expert's line and slower than the
+//!   expert, holds a part throttle (a foot that holds back, not one catching up at full
+//!   throttle); braking the metres braked before the expert does.
 //!
 //! `zpd(z) = alpha_z * percentile(assisted_z) + percentile(alone_z)`: the correction the
 //! assistance made on z (weighed by how much it assisted: StrongSA 0.8, WeakSA 0.05) plus what
@@ -49,6 +49,9 @@ const EARLY_CAP_M: f64 = 100.0;
 /// times the expert's speed at the same place, it is slower than the expert.
 const PART_THROTTLE: f64 = 0.9;
 const SLOWER: f64 = 0.97;
+
+/// Within this of the expert's line (m) a car is on it.
+const ON_LINE_M: f64 = 2.0;
 const LIFTED: f64 = 0.05;
 
 /// One tick of a trial as the coach sees it.
@@ -221,11 +224,21 @@ pub fn alone_measures(lap: &LapTrace, reference: &ChannelReference) -> [f64; 3] 
             early = (early.0 + (e - d).clamp(0.0, EARLY_CAP_M), early.1 + 1);
         }
     }
+    // On the straights (between a corner's exit and the next one's start: the brake's corner
+    // speed is not the throttle's), on the expert's line (a car recovering from a spin is the
+    // steering's).
+    let straight = |x: f64| {
+        !corners
+            .corners
+            .iter()
+            .any(|c| (c.start..=c.exit).contains(&x))
+    };
     let mut held = (0.0, 0usize);
     for s in lap.samples() {
         let Some(e) = expert.at(s.dist) else { continue };
         let part = s.throttle > LIFTED && s.throttle < PART_THROTTLE && s.brake < LIFTED;
-        if part && s.speed < SLOWER * e.speed {
+        let tidy = (s.offset - e.offset).abs() < ON_LINE_M;
+        if part && tidy && s.speed < SLOWER * e.speed && straight(s.dist) {
             held = (held.0 + s.speed / e.speed.max(1.0), held.1 + 1);
         }
     }
