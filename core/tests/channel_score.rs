@@ -222,6 +222,7 @@ fn each_measure_follows_its_own_channels_deficit() {
             ..TrialConfig::default()
         };
         let mut rows: Vec<([f64; 6], [f64; 3])> = Vec::new();
+        let mut timid = Vec::new();
         for profile in Population::novices(23, 60) {
             let pilot = || Pilot::new(plan.clone(), car.clone(), profile.errors(), profile.seed);
             let r = run_trial(&track, &car, &mut pilot(), None, &trial, |_| {});
@@ -235,6 +236,7 @@ fn each_measure_follows_its_own_channels_deficit() {
             let r = run_trial(&track, &car, &mut pilot(), Some(assist), &trial, |_| {});
             let a = assisted_measures(&TrialTicks::from_trajectory(&r.trajectory));
             let q = profile.proficiency;
+            timid.push(profile.aggression < 0.0);
             rows.push((
                 [a[0], a[1], a[2], u[0], u[1], u[2]],
                 [1.0 - q.steer, 1.0 - q.throttle, 1.0 - q.brake],
@@ -248,6 +250,19 @@ fn each_measure_follows_its_own_channels_deficit() {
             "alone throttle",
             "alone brake",
         ];
+        // The assisted braking measure among the timid and among the aggressive.
+        for (who, keep) in [("timid", true), ("aggressive", false)] {
+            let (x, y): (Vec<f64>, Vec<f64>) = rows
+                .iter()
+                .zip(&timid)
+                .filter(|(_, t)| **t == keep)
+                .map(|(r, _)| (r.0[2], r.1[2]))
+                .unzip();
+            println!(
+                "{name}: assisted brake vs brake deficit among the {who}: {:+.2}",
+                spearman(&x, &y)
+            );
+        }
         for (m, label) in labels.iter().enumerate() {
             let x: Vec<f64> = rows.iter().map(|r| r.0[m]).collect();
             let rho: Vec<f64> = (0..3)

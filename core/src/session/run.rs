@@ -186,14 +186,9 @@ mod tests {
             stage4: vec![Stage4Mode::SkillSa],
             ..one_trial_per_stage(4.0, 6.0)
         };
-        let r = run_session(
-            &track,
-            &car,
-            &config,
-            "P-01",
-            &SkillRanker::paper(None, None),
-            |_| {},
-        );
+        let ranker = SkillRanker::paper(None, None);
+        let run = || run_session(&track, &car, &config, "P-01", &ranker, |_| {});
+        let r = run();
         assert_eq!(r.trials.len(), 5);
         assert!(r.ticks.windows(2).all(|w| w[1].tick == w[0].tick + 1));
         // 4 s trials: 81 states (t = 0 .. 4.0) each.
@@ -207,15 +202,7 @@ mod tests {
                 assert!((t.applied.get(c) - want).abs() < 1e-12);
             }
         }
-        let again = run_session(
-            &track,
-            &car,
-            &config,
-            "P-01",
-            &SkillRanker::paper(None, None),
-            |_| {},
-        );
-        assert_eq!(again, r);
+        assert_eq!(run(), r);
     }
 
     #[test]
