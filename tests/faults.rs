@@ -9,9 +9,11 @@ use std::time::Duration;
 use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SystemEventKind};
 use zcoach_system_tests::*;
 
-/// Long enough trials that a kill lands mid-trial (about 10,800 ticks in all).
+/// Long enough (about 15 s of lockstep on this VM) for a fault injected seconds after
+/// "running" to land mid-session: the session is running only once the coach is ready, so
+/// the ticks start at once (a 120 s protocol was over 3 s later).
 fn long_study(dir: &std::path::Path) -> std::path::PathBuf {
-    short_study(dir, 120.0, 60.0, "self-practice")
+    short_study(dir, 600.0, 300.0, "self-practice")
 }
 
 fn start_long(tag: &str) -> (Up, std::path::PathBuf) {

@@ -56,8 +56,8 @@ impl Trial {
     }
 }
 
-/// The zpd scores per channel (steer, throttle, brake), and whether eq. 3 made them (from a
-/// skills file) or the fallback did.
+/// The zpd scores per channel (steer, throttle, brake), and whether eq. 3 made them (by
+/// channel, or the paper's from a skills file) or the fallback did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZpdScores {
     pub scores: [f64; 3],
@@ -76,9 +76,9 @@ pub struct TrialLog {
 /// How the coach made its zpd scores, in words.
 pub fn zpd_source(from_skills: bool) -> &'static str {
     if from_skills {
-        "zpd of eq. 3 from the skills file"
+        "zpd of eq. 3 (the study's score: by channel, or the paper's from a skills file)"
     } else {
-        "the fallback without a skills file (where the student's commands depart most from the agent's)"
+        "the fallback of the paper's score without a skills file (where the student's commands depart most from the expert's)"
     }
 }
 
