@@ -77,8 +77,14 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
     });
     let shown = || String::from_utf8_lossy(&screen.lock().unwrap()).into_owned();
     let deadline = Instant::now() + Duration::from_secs(120);
-    while !shown().contains("running") {
-        assert!(Instant::now() < deadline, "the session did not start");
+    // Running, and the status line showing the car (its speed): the ticks have started. On a
+    // loaded machine the first status line with a speed can come a second after "running".
+    while !(shown().contains("running") && shown().contains("km/h")) {
+        assert!(
+            Instant::now() < deadline,
+            "the session did not start, or no status line with the speed: {}",
+            shown()
+        );
         std::thread::sleep(Duration::from_millis(50));
     }
     std::thread::sleep(Duration::from_millis(500));
