@@ -9,9 +9,9 @@ use std::time::Duration;
 use zcoach_schemas::codes::{CoachEventKind, ProcessCode, SystemEventKind};
 use zcoach_system_tests::*;
 
-/// Long enough (about 15 s of lockstep on this VM) for a fault injected seconds after
-/// "running" to land mid-session: the session is running only once the coach is ready, so
-/// the ticks start at once (a 120 s protocol was over 3 s later).
+/// Five times the 120 s protocol, which was over 3 s after "running" on this VM, so that a
+/// fault injected seconds after "running" lands mid-session (the session is running only once
+/// the coach is ready, so the ticks start at once).
 fn long_study(dir: &std::path::Path) -> std::path::PathBuf {
     short_study(dir, 600.0, 300.0, "self-practice")
 }

@@ -55,8 +55,8 @@ impl SessionRecord {
 }
 
 /// Every estimator's choice for `participant`'s session. `ranker` is the study's (its skills
-/// file serves the paper's score; its reference, or `channel`'s when the study ranks by the
-/// paper's score, the channel score).
+/// file serves the paper's score); `channel` is the channel score's (the study's own ranker
+/// when the study ranks by channel).
 pub fn estimates(
     record: &SessionRecord,
     config: &StudyConfig,
@@ -78,7 +78,10 @@ pub fn estimates(
     let seen = record.stage_ticks(&protocol, period);
     let paths = |t: &[TrialTicks]| t.iter().map(TrialTicks::trace).collect::<Vec<Trace>>();
     let skill = |c: SkillChoice| Some(c.skill);
-    let reference = ranker.reference().or(channel.reference());
+    // The channel score's norms are the channel ranker's (a paper-score ranker's reference is
+    // the expert's lap alone, without norms); the fallback needs only the expert's lap.
+    let reference = channel.reference();
+    let expert = ranker.reference().or(reference).map(|r| &r.expert);
     let coach = ranker.choose(&seen);
     let mut choices: Vec<(&'static str, Option<Channel>)> = vec![
         ("coach", skill(coach)),
@@ -109,10 +112,7 @@ pub fn estimates(
                 .skills()
                 .and_then(|f| skill(zpd_ablation(f, &paths(&seen.unassisted), 0.0))),
         ),
-        (
-            "fallback",
-            skill(seen.tally(reference.map(|r| &r.expert)).choose()),
-        ),
+        ("fallback", skill(seen.tally(expert).choose())),
     ];
     for c in Channel::ALL {
         let name = match c {
