@@ -213,8 +213,19 @@ fn a_small_study_gives_table_two_and_reports_a_bad_recording() {
     assert_eq!(row("coach (strong-sa)")["n"].as_u64(), Some(nb));
     // eq. 3 recomputed from every recording with the embedded circuit's skills file, and the
     // paper's ablation of it, for all eight.
-    assert_eq!(row("eq. 3 offline (strong-sa)")["n"], 8);
-    assert_eq!(row("eq. 3 ablation")["n"], 8);
+    assert_eq!(row("eq. 3 paper offline (strong-sa)")["n"], 8);
+    assert_eq!(row("eq. 3 paper ablation")["n"], 8);
+    // The coach's own score, eq. 3 by channel, recomputed from the recordings alone: for
+    // all eight, and for every participant the live coach chose for, the same choice.
+    assert_eq!(row("eq. 3 by channel offline (strong-sa)")["n"], 8);
+    assert_eq!(row("eq. 3 by channel ablation")["n"], 8);
+    let choices = report["skill_choices"].as_array().unwrap();
+    assert_eq!(choices.len(), 8, "{choices:?}");
+    let live: Vec<_> = choices.iter().filter(|c| !c["chosen"].is_null()).collect();
+    assert_eq!(live.len() as u64, nb, "{choices:?}");
+    for c in live {
+        assert_eq!(c["chosen"], c["channel"], "live against offline: {c}");
+    }
     let constants = ["always steer", "always throttle", "always brake"];
     for name in constants.into_iter().chain(["weakest channel"]) {
         assert_eq!(row(name)["n"], 8, "{name}");

@@ -6,11 +6,13 @@
 //! coach's sentence.
 
 pub mod advice;
+pub mod alignment;
 pub mod compare;
 pub mod finder;
 pub mod live;
 pub mod trace;
 
+pub use alignment::{Alignment, BoundaryOffset, Edge};
 pub use compare::{CornerComparison, CornerDrive, LapComparison, SectionDelta};
 pub use finder::{Corner, CornerMap, FinderParams, Section, Turn};
 pub use live::CornerWatch;

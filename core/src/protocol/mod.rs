@@ -17,7 +17,9 @@ pub use clock::{EndReason, TickOutcome, TrialClock};
 pub use config::{
     Chooser, ConfigError, Score, Stage2Mode, Stage4Mode, StageTrials, StudyConfig, shown,
 };
-pub use default_skills::{DEFAULT_SKILLS_JSON, default_skills, default_skills_for};
+pub use default_skills::{
+    DEFAULT_SKILLS_JSON, THUNDERHILL_SKILLS_JSON, default_skills, default_skills_for,
+};
 pub use ranker::{SkillRanker, StageTicks};
 pub use skill::{DisagreementTally, SkillChoice, chosen};
 pub use zpd::{

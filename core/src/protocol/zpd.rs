@@ -173,6 +173,20 @@ impl SkillsFile {
 
     /// Refuses a file learnt on another circuit than `track` (a file without a track, written
     /// by hand or by an older tool, is accepted).
+    /// The stations where one zpd segment ends and the next begins (the first segment's start,
+    /// the lap's start line, is not one).
+    pub fn boundaries(&self) -> Vec<f64> {
+        self.segments.iter().skip(1).map(|s| s.start_s).collect()
+    }
+
+    /// The longest zpd segment (m) on a lap of `lap_length`.
+    pub fn longest_segment(&self, lap_length: f64) -> f64 {
+        self.segments
+            .iter()
+            .map(|s| s.length(lap_length))
+            .fold(0.0, f64::max)
+    }
+
     pub fn check_track(&self, source_name: &str, track: &TrackId) -> Result<(), SkillsError> {
         match &self.track {
             Some(t) if !t.matches(track) => Err(SkillsError {
@@ -185,6 +199,11 @@ impl SkillsFile {
 }
 
 impl SkillSegment {
+    /// Its length along the lap (m), over the start line where it wraps.
+    pub fn length(&self, lap_length: f64) -> f64 {
+        (self.end_s - self.start_s).rem_euclid(lap_length)
+    }
+
     fn contains(&self, s: f64) -> bool {
         if self.start_s <= self.end_s {
             (self.start_s..self.end_s).contains(&s)

@@ -90,6 +90,23 @@ pub fn coach_reference_lap(
         .trajectory
 }
 
+/// The circuit's corners as the study's coaches see them: found on the lane centre and widened
+/// to where the study's expert lap ([`coach_reference_lap`]) brakes and is back at full throttle.
+pub fn study_corners(
+    track: &Track,
+    car: &VehicleParams,
+    config: &StudyConfig,
+) -> crate::corners::CornerMap {
+    let plan = Arc::new(RacePlan::compute(track, car));
+    let lap = coach_reference_lap(track, car, plan, config);
+    let expert = crate::corners::LapTrace::from_trajectory(&lap, track.length());
+    crate::corners::CornerMap::find(
+        track.centre(),
+        Some(&expert),
+        &crate::corners::FinderParams::default(),
+    )
+}
+
 /// The virtual coach of a participant: it keeps the study's first expert demonstration lap in
 /// mind ([`coach_reference_lap`]) and speaks at the session's control period, seeded by the
 /// study seed and the participant id.

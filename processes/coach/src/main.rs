@@ -18,14 +18,11 @@ use core::time::Duration;
 use std::collections::BTreeMap;
 use std::collections::VecDeque;
 use std::process::ExitCode;
-use zcoach_core::blend::DEFAULT_OFF_TRACK_DISTANCE;
 use zcoach_core::control::Channel;
-use zcoach_core::protocol::channel_score::{CoachTick, TrialTicks};
+use zcoach_core::protocol::channel_score::TrialTicks;
 use zcoach_core::protocol::{Chooser, Protocol, SkillChoice, SkillRanker, StageTicks, TrialPlan};
 use zcoach_core::session::skill_ranker;
-use zcoach_runtime::convert::{
-    agent_controls, channel_code, condition_code, mode_code, student_controls,
-};
+use zcoach_runtime::convert::{channel_code, coach_tick, condition_code, mode_code};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::coach::FEEDBACK_TEXT_LEN;
 use zcoach_schemas::codes::{CoachEventKind, ConditionCode, NO_CHANNEL, SimEventKind};
@@ -236,19 +233,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         for (state, (s, a)) in telemetry.take() {
-            let tick = CoachTick {
-                run: state.run,
-                progress: state.progress,
-                run_time: state.run_tick as f64 * car.control_period,
-                s: state.s,
-                x: state.x,
-                y: state.y,
-                speed: state.speed,
-                d: state.d,
-                student: student_controls(&s),
-                agent: agent_controls(&a),
-                forced_student: a.distance_to_expert > DEFAULT_OFF_TRACK_DISTANCE,
-            };
+            let tick = coach_tick(&state, &s, &a, car.control_period);
             coach.seen.entry(state.trial).or_default().push(tick);
         }
         voice.flush()?;

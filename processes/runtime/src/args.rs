@@ -97,9 +97,9 @@ pub fn load_skills(path: &Path, track: &Track) -> Result<SkillsFile> {
     Ok(skills)
 }
 
-/// The skills file the coach ranks by: the one given, else the one shipped with the embedded
-/// circuit when `track` is that circuit (`zcoach_core::protocol::default_skills`), else none
-/// (the coach's fallback ranking).
+/// The skills file the paper's score ranks by: the one given, else the one shipped for `track`
+/// (Z-Park's or Thunderhill's, `zcoach_core::protocol::default_skills_for`), else none (the
+/// fallback ranking).
 pub fn skills_for(path: Option<&Path>, track: &Track) -> Result<Option<SkillsFile>> {
     match path {
         Some(p) => load_skills(p, track).map(Some),

@@ -1,9 +1,10 @@
 //! Between core's types and the wire types, field for field, so that a driver in another
 //! process sees bit-identical inputs to an in-process one.
 
-use zcoach_core::blend::{Alphas, Blend, Mode};
+use zcoach_core::blend::{Alphas, Blend, DEFAULT_OFF_TRACK_DISTANCE, Mode};
 use zcoach_core::control::{Channel, Controls};
 use zcoach_core::drivers::learning::{LearningModel, LearningStudent};
+use zcoach_core::protocol::channel_score::CoachTick;
 use zcoach_core::protocol::{Condition, EndReason, Stage2Mode, Stage4Mode};
 use zcoach_core::vehicle::VehicleState;
 use zcoach_schemas::codes::LearningModelCode;
@@ -60,6 +61,30 @@ pub fn agent_controls(m: &AgentCommand) -> Controls {
         steer: m.steer,
         throttle: m.throttle,
         brake: m.brake,
+    }
+}
+
+/// One tick as the coach ranks it (core's `CoachTick`): the state, the student's and the
+/// agent's command of the same tick (`period`: seconds per tick). The coach process builds it
+/// live; `zcoach study report` rebuilds it from a recording, so both rank alike.
+pub fn coach_tick(
+    state: &SimState,
+    student: &StudentInput,
+    agent: &AgentCommand,
+    period: f64,
+) -> CoachTick {
+    CoachTick {
+        run: state.run,
+        progress: state.progress,
+        run_time: state.run_tick as f64 * period,
+        s: state.s,
+        x: state.x,
+        y: state.y,
+        speed: state.speed,
+        d: state.d,
+        student: student_controls(student),
+        agent: agent_controls(agent),
+        forced_student: agent.distance_to_expert > DEFAULT_OFF_TRACK_DISTANCE,
     }
 }
 

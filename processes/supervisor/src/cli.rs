@@ -26,8 +26,8 @@ pub struct Cli {
     /// Directory for the recording and the process logs.
     #[arg(long, default_value = "sessions")]
     pub out: PathBuf,
-    /// CompILE skills file (JSON) for the coach's zpd ranking of the SkillSA skill; without it
-    /// the one shipped with the embedded circuit, and on another track the documented fallback.
+    /// CompILE skills file (JSON) for the paper's score (`score = "paper"`); without it the one
+    /// shipped for the circuit (Z-Park, Thunderhill), on another circuit the documented fallback.
     #[arg(long)]
     pub skills: Option<PathBuf>,
     /// The driver's live view of the session in rerun: `spawn` (the `rerun` viewer on the

@@ -2,6 +2,7 @@
 //! prints tables or JSON.
 
 mod calc_cmd;
+mod coach_replay;
 mod corners_cmd;
 mod csv_input;
 mod demo_cmd;

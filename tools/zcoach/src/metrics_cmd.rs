@@ -72,6 +72,11 @@ pub struct SkillAgainstTruth {
     /// tau_SA term a constant, 0).
     pub zpd: Option<u8>,
     pub ablation: Option<u8>,
+    /// The coach's default score, eq. 3 by channel, recomputed from the recording (the ticks
+    /// of stages 1-3 against the coach's reference cohort), and its ablation (alone measures
+    /// only); when asked for.
+    pub channel: Option<u8>,
+    pub channel_ablation: Option<u8>,
 }
 
 /// The truth of a recording at stage 4 and the coach's choice: `None` for a person (no
@@ -79,6 +84,8 @@ pub struct SkillAgainstTruth {
 fn skill_against_truth(
     rec: &zcoach_recording::Recording,
     skills: Option<&SkillsFile>,
+    channel: Option<&crate::recording::World>,
+    participant: &str,
 ) -> Option<SkillAgainstTruth> {
     let chosen = rec
         .coach_events
@@ -107,12 +114,18 @@ fn skill_against_truth(
         })
         .unzip();
     // The study's chooser, from the study file the recording carries (the coach's by default).
-    let chooser = rec
+    let config = rec
         .attachments
         .get("study.toml")
         .and_then(|b| std::str::from_utf8(b).ok())
-        .and_then(|t| toml::from_str::<zcoach_core::protocol::StudyConfig>(t).ok())
-        .map_or("coach", |c| c.coach.name());
+        .and_then(|t| toml::from_str::<zcoach_core::protocol::StudyConfig>(t).ok());
+    let chooser = config.as_ref().map_or("coach", |c| c.coach.name());
+    let (channel, channel_ablation) = channel
+        .and_then(|world| {
+            let config = config.clone().unwrap_or_default();
+            crate::coach_replay::channel_choices(rec, world, &config, participant)
+        })
+        .unzip();
     Some(SkillAgainstTruth {
         chooser,
         chosen,
@@ -120,21 +133,46 @@ fn skill_against_truth(
         weakest: truth.weakest,
         zpd: zpd_choice,
         ablation,
+        channel,
+        channel_ablation,
     })
 }
 
+/// Which skills file the paper's eq. 3 is recomputed with.
+#[derive(Clone, Copy)]
+pub enum PaperSkills<'a> {
+    /// Not recomputed.
+    Not,
+    /// This file, for recordings on the circuit it was learnt on.
+    Given(&'a SkillsFile),
+    /// The recording's circuit's shipped file, where there is one.
+    Shipped,
+}
+
 /// The metrics of one recording, resampled every `resample` seconds.
-/// With `skills` (when learnt on the recording's track) eq. 3 and its ablation are recomputed
-/// for the skill-against-truth comparison.
+/// With `skills` the paper's eq. 3 and its ablation are recomputed for the skill-against-truth
+/// comparison; with `channel`, eq. 3 by channel and its ablation (the first recording of a
+/// study simulates the coach's reference cohort).
 pub fn report(
     file: &Path,
     resample_period: f64,
     track: Option<&Path>,
-    skills: Option<&SkillsFile>,
+    skills: PaperSkills,
+    channel: bool,
 ) -> Result<FileReport> {
     let rec = zcoach_recording::Recording::read(file)?;
     let world = crate::recording::world(&rec, file, track)?;
-    let skills = skills.filter(|s| s.check_track("skills", &world.track.id()).is_ok());
+    let shipped;
+    let skills = match skills {
+        PaperSkills::Not => None,
+        PaperSkills::Given(s) => {
+            Some(s).filter(|s| s.check_track("skills", &world.track.id()).is_ok())
+        }
+        PaperSkills::Shipped => {
+            shipped = zcoach_core::protocol::default_skills_for(&world.track.id());
+            shipped.as_ref()
+        }
+    };
     let period = world.period;
     let expert = expert_paths(&world.demonstrations, resample_period);
     let participant = rec
@@ -190,7 +228,12 @@ pub fn report(
             .to_string(),
         trials,
         consistency,
-        skill: skill_against_truth(&rec, skills),
+        skill: skill_against_truth(
+            &rec,
+            skills,
+            channel.then_some(world.as_ref()),
+            &participant,
+        ),
     })
 }
 
@@ -272,7 +315,13 @@ pub fn run(args: MetricsArgs) -> Result<()> {
         );
     }
     let processed = crate::each_file::each_file(&args.files, "measuring", |f| {
-        report(f, args.resample, args.track.as_deref(), None)
+        report(
+            f,
+            args.resample,
+            args.track.as_deref(),
+            PaperSkills::Not,
+            false,
+        )
     });
     let reports = &processed.done;
     if args.format.json {

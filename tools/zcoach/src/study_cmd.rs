@@ -3,7 +3,7 @@
 //! per stage-4 condition (self-practice, Z-COACH = SkillSA) the mean change with its 95 %
 //! interval; Welch's t-test between them, Bonferroni-corrected over the metrics tested.
 
-use crate::metrics_cmd::{FileReport, SkillAgainstTruth, TrialRow, report};
+use crate::metrics_cmd::{FileReport, PaperSkills, SkillAgainstTruth, TrialRow, report};
 use anyhow::{Result, bail};
 use clap::{Args, Subcommand};
 use std::collections::BTreeMap;
@@ -32,7 +32,7 @@ pub struct ReportArgs {
     #[command(flatten)]
     pub(crate) format: crate::output::Format,
     /// CompILE skills file to recompute eq. 3 and its ablation with, for every participant
-    /// (default: the one shipped with the embedded circuit, for recordings made on it).
+    /// (default: the one shipped for the recording's circuit, Z-Park or Thunderhill).
     #[arg(long)]
     pub(crate) skills: Option<PathBuf>,
     /// Also write the report as a rerun recording (learning curves, the skill choice against
@@ -211,9 +211,11 @@ fn compare_with_paper(rows: &[zcoach_core::analysis::report::TableRow]) -> Vec<P
 pub struct Agreement {
     /// `coach (strong-sa)`, `coach (weak-sa)`: the coach's live choice, by stage-2 condition
     /// (`oracle (...)`, `random (...)` in a study with that chooser),
-    /// over the participants it chose for; `eq. 3 offline (...)`: eq. 3 recomputed from the
-    /// recording with the report's skills file for every participant; `eq. 3 ablation`: the
-    /// paper's ablation of it (tau_SA a constant); `always steer|throttle|brake`: a constant
+    /// over the participants it chose for; `eq. 3 by channel offline (...)`: the coach's default
+    /// score recomputed from the recording for every participant, `eq. 3 by channel ablation`
+    /// its ablation (the alone measures only); `eq. 3 paper offline (...)`: the paper's eq. 3
+    /// recomputed with the report's skills file, `eq. 3 paper ablation`: the paper's ablation
+    /// of it (tau_SA a constant); `always steer|throttle|brake`: a constant
     /// choice; `weakest channel`: a coach who knew the proficiencies. The eq. 3 rows count every
     /// participant with a truth, the last two those whose model has a best skill.
     chooser: String,
@@ -222,6 +224,16 @@ pub struct Agreement {
     best: usize,
     /// Chose the weakest channel.
     weakest: usize,
+}
+
+/// One participant's skill choices beside the truth (the JSON report's `skill_choices`).
+#[derive(Debug, Clone, serde::Serialize)]
+struct ChoiceRow {
+    file: String,
+    /// The stage-2 condition (`strong-sa`, `weak-sa`).
+    stage2: String,
+    #[serde(flatten)]
+    skill: SkillAgainstTruth,
 }
 
 fn truth_agreement(skills: &[(String, SkillAgainstTruth)]) -> Vec<Agreement> {
@@ -252,13 +264,23 @@ fn truth_agreement(skills: &[(String, SkillAgainstTruth)]) -> Vec<Agreement> {
         }
     }
     for (stage2, s) in sorted.iter().map(|x| (&x.0, &x.1)) {
+        if let Some(chosen) = s.channel {
+            add(format!("eq. 3 by channel offline ({stage2})"), chosen, s);
+        }
+    }
+    for (_, s) in skills {
+        if let Some(chosen) = s.channel_ablation {
+            add("eq. 3 by channel ablation".to_string(), chosen, s);
+        }
+    }
+    for (stage2, s) in sorted.iter().map(|x| (&x.0, &x.1)) {
         if let Some(chosen) = s.zpd {
-            add(format!("eq. 3 offline ({stage2})"), chosen, s);
+            add(format!("eq. 3 paper offline ({stage2})"), chosen, s);
         }
     }
     for (_, s) in skills {
         if let Some(chosen) = s.ablation {
-            add("eq. 3 ablation".to_string(), chosen, s);
+            add("eq. 3 paper ablation".to_string(), chosen, s);
         }
     }
     for (name, code) in [
@@ -356,20 +378,32 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
                 &text,
             )?)
         }
-        None => zcoach_core::protocol::default_skills().ok(),
+        None => None,
     };
+    let paper_skills = skills
+        .as_ref()
+        .map_or(PaperSkills::Shipped, PaperSkills::Given);
     let processed = crate::each_file::each_file(&list, "measuring", |f| {
-        report(f, args.resample, None, skills.as_ref()).map(|r| {
+        report(f, args.resample, None, paper_skills, true).map(|r| {
             let stage2 = r.condition.split('/').next().unwrap_or("").to_string();
-            (change(&r), r.skill.map(|s| (stage2, s)), stage_means(&r))
+            let choice = r.skill.map(|skill| ChoiceRow {
+                file: r.file.clone(),
+                stage2,
+                skill,
+            });
+            (change(&r), choice, stage_means(&r))
         })
     });
     let participants: Vec<ParticipantChange> =
         processed.done.iter().map(|(c, _, _)| c.clone()).collect();
-    let skills: Vec<(String, SkillAgainstTruth)> = processed
+    let choices: Vec<ChoiceRow> = processed
         .done
         .iter()
         .filter_map(|(_, s, _)| s.clone())
+        .collect();
+    let skills: Vec<(String, SkillAgainstTruth)> = choices
+        .iter()
+        .map(|c| (c.stage2.clone(), c.skill))
         .collect();
     let curves = learning_curves(
         &processed
@@ -413,12 +447,14 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
             table: &'a [zcoach_core::analysis::report::TableRow],
             paper: &'a [PaperComparison],
             skill_agreement: &'a [Agreement],
+            skill_choices: &'a [ChoiceRow],
             learning_curves: &'a [CurvePoint],
         }
         let out = Out {
             table: &rows,
             paper: &paper,
             skill_agreement: &agreement,
+            skill_choices: &choices,
             learning_curves: &curves,
         };
         println!("{}", serde_json::to_string_pretty(&out)?);

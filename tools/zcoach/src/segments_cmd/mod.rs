@@ -155,6 +155,10 @@ pub struct CompareArgs {
 pub struct ShowArgs {
     /// A skills file (JSON) written by `zcoach segments train`.
     file: PathBuf,
+    /// The circuit's OpenDRIVE file, for a file learnt on a circuit other than the embedded one:
+    /// the segment boundaries are then measured against the circuit's corners.
+    #[arg(long)]
+    track: Option<PathBuf>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,

@@ -25,9 +25,12 @@ pub struct ChoiceRow {
     pub best_n: usize,
     pub best: usize,
     pub best_interval: Option<(f64, f64)>,
-    /// How often it chose steer, throttle, brake; and how often each was the weakest.
+    /// How often it chose steer, throttle, brake; how often each was the weakest; and, of
+    /// the participants whose weakest channel each was, how many it found (where the signal
+    /// is lost: a channel it seldom finds).
     pub chosen: [usize; 3],
     pub truth_weakest: [usize; 3],
+    pub found: [usize; 3],
 }
 
 fn condition_name(m: Stage2Mode) -> &'static str {
@@ -63,6 +66,7 @@ pub fn rows(by_model: &[(String, Vec<(Stage2Mode, Estimates)>)]) -> Vec<ChoiceRo
                     best_interval: None,
                     chosen: [0; 3],
                     truth_weakest: [0; 3],
+                    found: [0; 3],
                 };
                 for e in group {
                     let Some((_, Some(choice))) = e.choices.iter().find(|(n, _)| *n == chooser)
@@ -73,6 +77,7 @@ pub fn rows(by_model: &[(String, Vec<(Stage2Mode, Estimates)>)]) -> Vec<ChoiceRo
                     row.chosen[*choice as usize] += 1;
                     row.truth_weakest[e.weakest as usize] += 1;
                     row.weakest += usize::from(*choice == e.weakest);
+                    row.found[e.weakest as usize] += usize::from(*choice == e.weakest);
                     if let Some(best) = e.best {
                         row.best_n += 1;
                         row.best += usize::from(*choice == best);
@@ -105,7 +110,12 @@ fn share(k: usize, n: usize, interval: Option<(f64, f64)>) -> String {
 
 /// The channel shares of `counts` over `n`, as "s 40 / t 30 / b 30 %".
 fn shares(counts: [usize; 3], n: usize) -> String {
-    let pc = |c: Channel| 100.0 * counts[c as usize] as f64 / n.max(1) as f64;
+    per_channel(counts, [n; 3])
+}
+
+/// Each channel's `counts` over its own `n`, as "s 40 / t 30 / b 30 %".
+fn per_channel(counts: [usize; 3], n: [usize; 3]) -> String {
+    let pc = |c: Channel| 100.0 * counts[c as usize] as f64 / n[c as usize].max(1) as f64;
     format!(
         "s {:.0} / t {:.0} / b {:.0} %",
         pc(Channel::Steer),
@@ -130,17 +140,18 @@ pub fn print(rows: &[ChoiceRow]) {
                 shares(r.truth_weakest, r.n)
             );
             println!(
-                "  {:<21} {:>24} {:>24}  chosen",
-                "chooser", "= weakest", "= best skill"
+                "  {:<21} {:>24} {:>24}  {:<22}  found where weakest",
+                "chooser", "= weakest", "= best skill", "chosen"
             );
             last = Some((&r.model, r.stage2));
         }
         println!(
-            "  {:<21} {:>24} {:>24}  {}",
+            "  {:<21} {:>24} {:>24}  {:<22}  {}",
             r.chooser,
             share(r.weakest, r.n, r.weakest_interval),
             share(r.best, r.best_n, r.best_interval),
-            shares(r.chosen, r.n)
+            shares(r.chosen, r.n),
+            per_channel(r.found, r.truth_weakest)
         );
     }
 }

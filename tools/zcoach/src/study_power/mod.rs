@@ -60,8 +60,8 @@ pub struct PowerArgs {
     /// OpenDRIVE file of the circuit (default: the embedded Z-Park circuit).
     #[arg(long)]
     pub(crate) track: Option<PathBuf>,
-    /// CompILE skills file for the coach's zpd ranking (eq. 3); without it the one shipped
-    /// with the embedded circuit, as the process set's coach.
+    /// CompILE skills file for the paper's score (eq. 3); without it the one shipped for the
+    /// circuit (Z-Park, Thunderhill), as the process set's coach.
     #[arg(long, conflicts_with = "no_skills")]
     pub(crate) skills: Option<PathBuf>,
     /// Rank by the coach's fallback (the disagreement tally), not eq. 3: the comparison
@@ -314,6 +314,8 @@ fn skill_against_truth(record: &SessionRecord, config: &StudyConfig) -> Option<S
         chosen,
         zpd: None,
         ablation: None,
+        channel: None,
+        channel_ablation: None,
         best: config
             .learning
             .best_skill(profile, config.practice_duration)
