@@ -97,11 +97,22 @@ fn each_channels_fault_alone_moves_its_own_measure_and_no_other() {
         let early = with_fault(expert, bp - 60.0, k.apex, |s| {
             s.brake = expert.at(s.dist + 30.0).map_or(0.0, |e| e.brake)
         });
+        // 30 m of the 100 m cap, in one of the braked corners.
+        let share = 0.3 / braked.len() as f64;
         only(
             Channel::Brake,
             alone(&early, &reference),
-            1.0,
+            0.9 * share,
             &format!("{name} early"),
+        );
+        // Slowed 10 % through the bend on the expert's line (braked too hard, or too fast in
+        // and scrubbing): the brake's, not the line's nor the throttle's.
+        let slow = with_fault(expert, k.turn_in, k.exit, |s| s.speed *= 0.9);
+        only(
+            Channel::Brake,
+            alone(&slow, &reference),
+            0.9 * 0.1 / braked.len() as f64,
+            &format!("{name} slow"),
         );
         // After the corner: a part throttle and a car 10 % slower than the expert over 50 m
         // (a foot that holds back).
@@ -250,18 +261,20 @@ fn each_measure_follows_its_own_channels_deficit() {
             "alone throttle",
             "alone brake",
         ];
-        // The assisted braking measure among the timid and among the aggressive.
+        // The braking measures among the timid and among the aggressive.
         for (who, keep) in [("timid", true), ("aggressive", false)] {
-            let (x, y): (Vec<f64>, Vec<f64>) = rows
-                .iter()
-                .zip(&timid)
-                .filter(|(_, t)| **t == keep)
-                .map(|(r, _)| (r.0[2], r.1[2]))
-                .unzip();
-            println!(
-                "{name}: assisted brake vs brake deficit among the {who}: {:+.2}",
-                spearman(&x, &y)
-            );
+            for (m, side) in [(2, "assisted"), (5, "alone")] {
+                let (x, y): (Vec<f64>, Vec<f64>) = rows
+                    .iter()
+                    .zip(&timid)
+                    .filter(|(_, t)| **t == keep)
+                    .map(|(r, _)| (r.0[m], r.1[2]))
+                    .unzip();
+                println!(
+                    "{name}: {side} brake vs brake deficit among the {who}: {:+.2}",
+                    spearman(&x, &y)
+                );
+            }
         }
         for (m, label) in labels.iter().enumerate() {
             let x: Vec<f64> = rows.iter().map(|r| r.0[m]).collect();

@@ -19,7 +19,8 @@
 //!   and exit (m, each capped at [`LINE_CAP_M`]); throttle the share of the expert's speed
 //!   given away on the straights where the driver, on the expert's line and slower than the
 //!   expert, holds a part throttle (a foot that holds back, not one catching up at full
-//!   throttle); braking the metres braked before the expert does.
+//!   throttle); braking, in the corners entered on the expert's line, the share of the
+//!   expert's corner speed given away plus how early the braking began.
 //!
 //! `zpd(z) = alpha_z * percentile(assisted_z) + percentile(alone_z)`: the correction the
 //! assistance made on z (weighed by how much it assisted: StrongSA 0.8, WeakSA 0.05) plus what
@@ -42,7 +43,7 @@ use crate::runner::Trajectory;
 /// error says nothing more about the steering.
 pub const LINE_CAP_M: f64 = 5.0;
 
-/// A braking point counts up to this far (m) before the expert's.
+/// A braking point counts up to this far (m) before the expert's (as a share of it).
 const EARLY_CAP_M: f64 = 100.0;
 
 /// A driver below `PART_THROTTLE` and above `LIFTED` holds a part throttle; below `SLOWER`
@@ -211,7 +212,7 @@ pub fn alone_measures(lap: &LapTrace, reference: &ChannelReference) -> [f64; 3] 
     let (expert, corners) = (&reference.expert, &reference.corners);
     let cmp = LapComparison::of(lap, expert, corners, &FinderParams::default());
     let mut line = (0.0, 0usize);
-    let mut early = (0.0, 0usize);
+    let mut brake = (0.0, 0usize);
     for c in &cmp.corners {
         let error: f64 = c
             .line_vs_expert()
@@ -219,9 +220,23 @@ pub fn alone_measures(lap: &LapTrace, reference: &ChannelReference) -> [f64; 3] 
             .map(|x| x.abs().min(LINE_CAP_M))
             .sum();
         line = (line.0 + error / 3.0, line.1 + 1);
+        // Braking, in the corners the expert brakes for and the driver enters on the
+        // expert's line (a wide entry is the steering's, and slows the car for it): the corner
+        // speed given away at the slowest point, plus how far before the expert the braking
+        // began (a share of [`EARLY_CAP_M`]). A brake foot that is timid brakes early; one that
+        // is aggressive brakes late, arrives too fast and scrubs off more than the expert; both
+        // leave the corner slower than the line allows. A throttle fault does not (its slow
+        // straights end in a late braking point, not a slow corner), which is why late braking
+        // itself is not counted.
         let braked = c.expert.min_speed < 0.9 * c.expert.entry_speed;
-        if let (true, Some(d), Some(e)) = (braked, c.driver.braking_point, c.expert.braking_point) {
-            early = (early.0 + (e - d).clamp(0.0, EARLY_CAP_M), early.1 + 1);
+        let entered_on_line = c.line_vs_expert()[0].abs() < ON_LINE_M;
+        if braked && entered_on_line {
+            let slow = (1.0 - c.driver.min_speed / c.expert.min_speed.max(1.0)).max(0.0);
+            let early_by = match (c.driver.braking_point, c.expert.braking_point) {
+                (Some(d), Some(e)) => (e - d).clamp(0.0, EARLY_CAP_M) / EARLY_CAP_M,
+                _ => 0.0,
+            };
+            brake = (brake.0 + slow + early_by, brake.1 + 1);
         }
     }
     // On the straights (between a corner's exit and the next one's start: the brake's corner
@@ -248,7 +263,7 @@ pub fn alone_measures(lap: &LapTrace, reference: &ChannelReference) -> [f64; 3] 
     } else {
         0.0
     };
-    [mean(line), held_back, mean(early)]
+    [mean(line), held_back, mean(brake)]
 }
 
 /// Each channel's measures averaged over trials (`None` without trials).

@@ -568,8 +568,9 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
             println!(
                 "The skill to practise with SkillSA against the simulated students' truth at \
                  stage 4 (the Fig. 4 analogue, 95 % Wilson intervals): the coach's live choice \
-                 by stage-2 condition, eq. 3 recomputed for every participant with the skills \
-                 file and the paper's ablation of it (tau_SA a constant), a constant choice, \
+                 by stage-2 condition; recomputed for every participant from the recording, \
+                 eq. 3 by channel (the coach's default score) and the paper's eq. 3 with the \
+                 skills file, each beside its ablation (tau_SA a constant); a constant choice; \
                  and a coach who knew the proficiencies (the weakest channel)"
             );
             println!(
