@@ -41,6 +41,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
         assignment: Assignment::Paper,
         track: None,
         skills: None,
+        shard: None,
     })?;
     println!();
     crate::study_cmd::run(StudyCommand::Report(ReportArgs {

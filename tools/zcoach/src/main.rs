@@ -29,6 +29,7 @@ mod student_cmd;
 mod study_cmd;
 mod study_power;
 mod study_run;
+mod study_shard;
 mod track_cmd;
 mod up;
 mod zpd_cmd;

@@ -263,24 +263,22 @@ fn truth_agreement(skills: &[(String, SkillAgainstTruth)]) -> Vec<Agreement> {
             add(format!("{} ({stage2})", s.chooser), chosen, s);
         }
     }
-    for (stage2, s) in sorted.iter().map(|x| (&x.0, &x.1)) {
-        if let Some(chosen) = s.channel {
-            add(format!("eq. 3 by channel offline ({stage2})"), chosen, s);
+    // Each score recomputed offline, by stage-2 condition, then its ablation over everyone.
+    type Pick = fn(&SkillAgainstTruth) -> Option<u8>;
+    let offline: [(&str, Pick, Pick); 2] = [
+        ("eq. 3 by channel", |s| s.channel, |s| s.channel_ablation),
+        ("eq. 3 paper", |s| s.zpd, |s| s.ablation),
+    ];
+    for (score, full, ablation) in offline {
+        for (stage2, s) in sorted.iter().map(|x| (&x.0, &x.1)) {
+            if let Some(chosen) = full(s) {
+                add(format!("{score} offline ({stage2})"), chosen, s);
+            }
         }
-    }
-    for (_, s) in skills {
-        if let Some(chosen) = s.channel_ablation {
-            add("eq. 3 by channel ablation".to_string(), chosen, s);
-        }
-    }
-    for (stage2, s) in sorted.iter().map(|x| (&x.0, &x.1)) {
-        if let Some(chosen) = s.zpd {
-            add(format!("eq. 3 paper offline ({stage2})"), chosen, s);
-        }
-    }
-    for (_, s) in skills {
-        if let Some(chosen) = s.ablation {
-            add("eq. 3 paper ablation".to_string(), chosen, s);
+        for (_, s) in skills {
+            if let Some(chosen) = ablation(s) {
+                add(format!("{score} ablation"), chosen, s);
+            }
         }
     }
     for (name, code) in [
@@ -369,6 +367,7 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
         StudyCommand::Report(args) => args,
     };
     let list = files(&args.paths)?;
+    crate::study_shard::check_whole(&args.paths, &list)?;
     let skills = match &args.skills {
         Some(p) => {
             let text = std::fs::read_to_string(p)

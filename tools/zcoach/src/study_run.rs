@@ -58,6 +58,11 @@ pub struct RunArgs {
     /// CompILE skills file for the coach's zpd ranking (eq. 3).
     #[arg(long)]
     pub(crate) skills: Option<PathBuf>,
+    /// Run only shard K of N: participants K, K+N, K+2N, ... (`zcoach study report` reads
+    /// the shards' directories together and refuses an incomplete set). Shards may share the
+    /// directory (a cluster's shared filesystem) or each have their own.
+    #[arg(long, value_name = "K/N")]
+    pub(crate) shard: Option<crate::study_shard::Shard>,
 }
 
 /// `--coach` and `--score`, shared by `study run` and `study power`.
@@ -110,10 +115,11 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     std::fs::create_dir_all(&args.dir)
         .with_context(|| format!("cannot create {}", args.dir.display()))?;
-    let _lock = lock_study(&args.dir)?;
+    let shard = args.shard.unwrap_or(crate::study_shard::Shard::ALL);
+    let _lock = lock_study(&args.dir, args.shard)?;
     let groups = write_study_files(&args.dir, &base, args.assignment)?;
     let prefix = session_prefix(&args.dir);
-    let ids: Vec<usize> = (1..=args.participants).collect();
+    let ids: Vec<usize> = (1..=args.participants).filter(|&i| shard.owns(i)).collect();
     let started = Instant::now();
     let bar = crate::progress::bar(ids.len() as u64, "participants");
     let results = crate::jobs::in_order(args.jobs, &ids, |&i| {
@@ -128,6 +134,22 @@ pub fn run(args: RunArgs) -> Result<()> {
     bar.finish_and_clear();
     let count = |f: fn(&Done) -> bool| results.iter().filter(|(_, d)| f(d)).count();
     let failed = count(|d| matches!(d, Done::Failed(_)));
+    if let Some(shard) = args.shard {
+        let name = |i: &usize| format!("P-{i:02}");
+        let manifest = crate::study_shard::write_manifest(
+            &args.dir,
+            shard,
+            args.participants,
+            &groups,
+            ids.iter().map(name).collect(),
+            results
+                .iter()
+                .filter(|(_, d)| matches!(d, Done::Failed(_)))
+                .map(|(i, _)| name(i))
+                .collect(),
+        )?;
+        eprintln!("shard {shard}: {}", manifest.display());
+    }
     eprintln!(
         "study {}: {} participants in {:.0} s: {} run, {} kept from an earlier run, {} failed",
         args.dir.display(),
@@ -241,8 +263,8 @@ fn write_study_files(
                  use another directory",
                 path.display()
             ),
-            Err(_) => std::fs::write(&path, &text)
-                .with_context(|| format!("cannot write {}", path.display()))?,
+            // Atomic: shards starting together in one directory never read half a file.
+            Err(_) => crate::study_shard::write_atomically(&path, text.as_bytes())?,
         }
         paths.push(path);
     }
@@ -252,8 +274,18 @@ fn write_study_files(
 /// One runner per study folder: a second `zcoach study run` (or a resume) of a folder that is
 /// being run would move the first one's live recordings aside. Held until the runner exits;
 /// the kernel lets go of it however the runner dies.
-fn lock_study(dir: &Path) -> Result<zcoach_runtime::lock::FileLock> {
-    let path = dir.join(".zcoach-study.lock");
+fn lock_study(
+    dir: &Path,
+    shard: Option<crate::study_shard::Shard>,
+) -> Result<zcoach_runtime::lock::FileLock> {
+    // Shards own disjoint participants: each has its own lock.
+    let path = match shard {
+        None => dir.join(".zcoach-study.lock"),
+        Some(s) => dir.join(format!(
+            ".zcoach-study-shard-{}-of-{}.lock",
+            s.index, s.count
+        )),
+    };
     zcoach_runtime::lock::FileLock::acquire_at(path, |pid| {
         format!(
             "study {} is being run already (zcoach study run, pid {pid}): wait for it to end \
