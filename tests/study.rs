@@ -514,9 +514,11 @@ fn a_failed_participant_says_why_without_a_terminal() {
 fn a_study_in_shards_is_the_whole_study_and_an_incomplete_set_is_refused() {
     let scratch = scratch("study-shards");
     let study = small_study(&scratch, "");
-    // The same directory name: the session names (in the recordings) come from it.
-    let whole = scratch.join("whole").join("run");
-    let sharded = scratch.join("sharded").join("run");
+    // The same directory name: the session names (in the recordings) come from it. Its own
+    // name: sessions are machine-wide, and the other study tests run at the same time.
+    let name = format!("shards-{}", std::process::id());
+    let whole = scratch.join("whole").join(&name);
+    let sharded = scratch.join("sharded").join(&name);
     let run = |dir: &Path, shard: Option<&str>| {
         let mut args = vec![
             "study",
