@@ -29,8 +29,9 @@
 //!
 //! Assumptions, stated: the norms come from simulated novices (`session::channel_reference`),
 //! the only novices this product has; with people they would come from a recorded cohort. A
-//! fault that never shows in the driving cannot be seen: a late braker whose timid throttle
-//! never brings the car up to the speed where braking late matters (measured in the README).
+//! fault that does not show apart from the others cannot be told apart: an aggressive brake
+//! foot costs corner speed as a poor line does, and under assistance the agent brakes before
+//! it would (README, "The estimator benchmark": the braking measures among the aggressive).
 
 use super::skill::SkillChoice;
 use super::zpd::Trace;
