@@ -23,7 +23,8 @@ use zcoach_recording::Recording;
 use zcoach_schemas::codes::CoachEventKind;
 
 /// How participants are assigned to conditions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Assignment {
     /// Participants 1-20 draw StrongSA or WeakSA in stage 2, the rest have StrongSA.
     Paper,

@@ -150,66 +150,98 @@ fn manifests(paths: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>> {
     Ok(out)
 }
 
+/// One shard's file as found: where, which shard, and what study it says it is of.
+pub struct Found<T> {
+    pub path: PathBuf,
+    pub shard: Shard,
+    pub identity: T,
+}
+
+/// Refuses shard files that are not one whole set: shards of different studies (`differ`
+/// says how two identities differ, `None` when they are the same study), a shard given twice,
+/// a shard missing (named; `pattern` is the file name it would have, with K and N). An empty
+/// set passes.
+pub fn check_set<T>(
+    found: &[Found<T>],
+    differ: impl Fn(&T, &T) -> Option<String>,
+    looked_in: &[PathBuf],
+    pattern: &str,
+) -> Result<()> {
+    let Some(first) = found.first() else {
+        return Ok(());
+    };
+    let of = first.shard.count;
+    for f in &found[1..] {
+        let what = if f.shard.count != of {
+            Some(format!("{} shards against {of}", f.shard.count))
+        } else {
+            differ(&first.identity, &f.identity)
+        };
+        if let Some(what) = what {
+            bail!(
+                "shards of different studies: {} and {} ({what})",
+                first.path.display(),
+                f.path.display()
+            );
+        }
+    }
+    let mut by_index: BTreeMap<usize, Vec<&PathBuf>> = BTreeMap::new();
+    for f in found {
+        by_index.entry(f.shard.index).or_default().push(&f.path);
+    }
+    if let Some((k, twice)) = by_index.iter().find(|(_, v)| v.len() > 1) {
+        bail!("shard {k}/{of} given more than once: {}", listed(twice));
+    }
+    let missing: Vec<String> = (1..=of)
+        .filter(|k| !by_index.contains_key(k))
+        .map(|k| format!("{k}/{of}"))
+        .collect();
+    if !missing.is_empty() {
+        bail!(
+            "shard{} {} of this study missing (no {pattern} in {})",
+            if missing.len() > 1 { "s" } else { "" },
+            missing.join(", "),
+            listed(looked_in)
+        );
+    }
+    Ok(())
+}
+
 /// Refuses a set of study directories that is not one whole study (see the module's doc);
 /// directories without manifests (a study run whole, before shards existed) pass as they are.
 /// `recordings`: the recordings the report will read.
 pub fn check_whole(paths: &[PathBuf], recordings: &[PathBuf]) -> Result<()> {
-    let found = manifests(paths)?;
-    if let Some((first_path, first)) = found.first() {
-        for (path, m) in &found[1..] {
-            let differ = if m.of != first.of {
-                Some(format!("{} shards against {}", m.of, first.of))
-            } else if m.participants != first.participants {
-                Some(format!(
-                    "{} participants against {}",
-                    m.participants, first.participants
-                ))
-            } else if m.study != first.study {
-                Some("other study files".to_string())
-            } else {
-                None
-            };
-            if let Some(what) = differ {
-                bail!(
-                    "shards of different studies: {} and {} ({what})",
-                    first_path.display(),
-                    path.display()
-                );
-            }
+    let found: Vec<Found<Manifest>> = manifests(paths)?
+        .into_iter()
+        .map(|(path, m)| Found {
+            path,
+            shard: Shard {
+                index: m.shard,
+                count: m.of,
+            },
+            identity: m,
+        })
+        .collect();
+    let differ = |a: &Manifest, b: &Manifest| {
+        if a.participants != b.participants {
+            Some(format!(
+                "{} participants against {}",
+                b.participants, a.participants
+            ))
+        } else if a.study != b.study {
+            Some("other study files".to_string())
+        } else {
+            None
         }
-        let mut by_index: BTreeMap<usize, Vec<&PathBuf>> = BTreeMap::new();
-        for (path, m) in &found {
-            by_index.entry(m.shard).or_default().push(path);
-        }
-        if let Some((k, twice)) = by_index.iter().find(|(_, v)| v.len() > 1) {
-            bail!(
-                "shard {k}/{} given more than once: {}",
-                first.of,
-                listed(twice)
-            );
-        }
-        let missing: Vec<String> = (1..=first.of)
-            .filter(|k| !by_index.contains_key(k))
-            .map(|k| format!("{k}/{}", first.of))
-            .collect();
-        if !missing.is_empty() {
-            bail!(
-                "shard{} {} of this study missing (no shard-K-of-{}.json in {})",
-                if missing.len() > 1 { "s" } else { "" },
-                missing.join(", "),
-                first.of,
-                listed(paths)
-            );
-        }
-        if let Some((path, m)) = found.iter().find(|(_, m)| !m.failed.is_empty()) {
-            bail!(
-                "shard {}/{} did not complete ({}: {} failed); run it again to finish it",
-                m.shard,
-                m.of,
-                path.display(),
-                m.failed.join(", ")
-            );
-        }
+    };
+    check_set(&found, differ, paths, "shard-K-of-N.json")?;
+    if let Some(f) = found.iter().find(|f| !f.identity.failed.is_empty()) {
+        bail!(
+            "shard {} did not complete ({}: {} failed); run it again to finish it",
+            f.shard,
+            f.path.display(),
+            f.identity.failed.join(", ")
+        );
     }
     // One participant's recording in two places would be counted twice.
     let mut seen: BTreeMap<String, &PathBuf> = BTreeMap::new();

@@ -10,11 +10,14 @@
 //! had stopped recruiting there. The metrics are `zcoach metrics`'s, from the same samples.
 
 mod choices;
+mod merge;
+pub mod shard_file;
 
 use crate::metrics_cmd::{FileReport, SkillAgainstTruth, TrialLabel, expert_paths, measure};
 use crate::study_cmd::{COACH, SELF, change};
 use crate::study_run::{Assignment, ChooserArg, group_configs, group_of, study_config};
-use anyhow::{Result, bail};
+use crate::study_shard::Shard;
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -68,8 +71,48 @@ pub struct PowerArgs {
     /// (implies the paper's score without its skills file).
     #[arg(long)]
     pub(crate) no_skills: bool,
+    /// Run only shard K of N: the participants K, K+N, K+2N, ... in the order model, study,
+    /// participant; needs --out (`--merge` reads the shards' files together).
+    #[arg(long, requires = "out")]
+    pub(crate) shard: Option<Shard>,
+    /// Directory to write this run's participants into, as Parquet
+    /// (`power-shard-K-of-N.parquet`, one row per participant), for `--merge`, DuckDB or Spark.
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+    /// Print the power study whose shards are in these directories, instead of running one
+    /// (the study's arguments come from the shards; the others are ignored).
+    #[arg(long, num_args = 1.., conflicts_with_all = ["shard", "out"])]
+    pub(crate) merge: Vec<PathBuf>,
     #[command(flatten)]
     pub(crate) format: crate::output::Format,
+}
+
+/// Everything a power study's results depend on: two shards are of one study when these are
+/// equal, and `--merge` prints from it alone.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Identity {
+    /// The study file as resolved (seed, chooser and score applied).
+    study: StudyConfig,
+    models: Vec<(String, LearningModel)>,
+    first_seed: u64,
+    studies: usize,
+    sizes: Vec<usize>,
+    assignment: Assignment,
+    /// The circuit and the skills file: their file names and CRC-32 of their bytes (or what
+    /// stood in for them: the embedded circuit, the shipped skills, none).
+    track: String,
+    skills: String,
+}
+
+/// A file named with its bytes' CRC-32, or `default` without a file.
+fn file_identity(path: Option<&std::path::Path>, default: &str) -> Result<String> {
+    let Some(p) = path else {
+        return Ok(default.to_string());
+    };
+    let bytes = std::fs::read(p).with_context(|| format!("cannot read {}", p.display()))?;
+    let name = p.file_name().unwrap_or_default().to_string_lossy();
+    Ok(format!("{name} crc32 {:08x}", crc32fast::hash(&bytes)))
 }
 
 /// The most studies and participants a run may ask for.
@@ -113,7 +156,8 @@ pub struct StudyMetric {
 }
 
 /// One simulated participant's contribution.
-struct Outcome {
+#[derive(Debug, Clone)]
+pub struct Outcome {
     change: ParticipantChange,
     /// Every chooser's choice beside the truth (participants with a stage 4).
     estimates: Option<(Stage2Mode, Estimates)>,
@@ -123,6 +167,10 @@ struct Outcome {
 }
 
 pub fn run(args: PowerArgs) -> Result<()> {
+    if !args.merge.is_empty() {
+        let (identity, by_study) = merge::read(&args.merge)?;
+        return summarize(&identity, &by_study, &args.format);
+    }
     if !(1..=MAX_STUDIES).contains(&args.studies) {
         bail!("--studies must be 1 to {MAX_STUDIES}, got {}", args.studies);
     }
@@ -152,22 +200,59 @@ pub fn run(args: PowerArgs) -> Result<()> {
     } else {
         zcoach_runtime::args::skills_for(args.skills.as_deref(), &track)?
     };
+    let identity = Identity {
+        study: base.clone(),
+        models: models.clone(),
+        first_seed: base.seed,
+        studies: args.studies,
+        sizes: args.sizes.clone(),
+        assignment: args.assignment,
+        track: file_identity(args.track.as_deref(), "embedded Z-Park")?,
+        skills: if args.no_skills {
+            "none".into()
+        } else {
+            file_identity(args.skills.as_deref(), "shipped for the circuit")?
+        },
+    };
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    if let Some(out) = &args.out {
+        std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    }
     let car = VehicleParams::default();
     let largest = *args.sizes.iter().max().expect("sizes checked non-empty");
     let seeds: Vec<u64> = (0..args.studies as u64)
         .map(|k| base.seed.wrapping_add(k))
         .collect();
+    let mut items = Vec::new();
+    for m in 0..models.len() {
+        for k in 0..seeds.len() {
+            for i in 1..=largest {
+                items.push((m, k, i));
+            }
+        }
+    }
+    let total = items.len();
+    let items: Vec<(usize, usize, usize)> = items
+        .into_iter()
+        .enumerate()
+        .filter(|(j, _)| shard.owns(j + 1))
+        .map(|(_, item)| item)
+        .collect();
+    // The seeds this shard simulates, and each one's rankers (the coach's reference lap is
+    // the seed's first demonstration): the study's, and the channel score's for the
+    // benchmark when the study ranks otherwise.
+    let mut needed: Vec<usize> = items.iter().map(|&(_, k, _)| k).collect();
+    needed.sort_unstable();
+    needed.dedup();
     let plan = Arc::new(RacePlan::compute(&track, &car));
-    // Each seed's rankers (the coach's reference lap is the seed's first demonstration): the
-    // study's, and the channel score's for the benchmark when the study ranks otherwise.
     let score = if args.no_skills {
         Score::Paper
     } else {
         base.score
     };
-    let rankers = crate::jobs::in_order(args.jobs, &seeds, |&seed| {
+    let prepared = crate::jobs::in_order(args.jobs, &needed, |&k| {
         let study = StudyConfig {
-            seed,
+            seed: seeds[k],
             score,
             ..base.clone()
         };
@@ -179,23 +264,15 @@ pub fn run(args: PowerArgs) -> Result<()> {
             };
             skill_ranker(&track, &car, &study, skills.clone())
         });
-        (ranker, channel)
-    })?;
-    // The expert paths each seed's metrics compare with (the recordings' own demonstrations).
-    let experts = crate::jobs::in_order(args.jobs, &seeds, |&seed| {
-        expert_paths(
-            &expert_demonstrations(&track, &car, plan.clone(), seed),
+        // The expert paths the seed's metrics compare with (the recordings' own
+        // demonstrations).
+        let expert = expert_paths(
+            &expert_demonstrations(&track, &car, plan.clone(), seeds[k]),
             RESAMPLE,
-        )
+        );
+        (k, (ranker, channel, expert))
     })?;
-    let mut items = Vec::new();
-    for m in 0..models.len() {
-        for k in 0..seeds.len() {
-            for i in 1..=largest {
-                items.push((m, k, i));
-            }
-        }
-    }
+    let prepared: BTreeMap<usize, _> = prepared.into_iter().collect();
     let bar = crate::progress::bar(items.len() as u64, "participants");
     let started = std::time::Instant::now();
     let outcomes = crate::jobs::in_order(args.jobs, &items, |&(m, k, i)| {
@@ -206,9 +283,9 @@ pub fn run(args: PowerArgs) -> Result<()> {
         };
         let config = &group_configs(&study, args.assignment)[group_of(args.assignment, i)].1;
         let id = format!("P-{i:02}");
-        let (ranker, channel) = &rankers[k];
+        let (ranker, channel, expert) = &prepared[&k];
         let record = run_session(&track, &car, config, &id, ranker, |_| {});
-        let mut out = outcome(&record, config, &id, &experts[k]);
+        let mut out = outcome(&record, config, &id, expert);
         out.estimates = estimates(
             &record,
             config,
@@ -225,26 +302,71 @@ pub fn run(args: PowerArgs) -> Result<()> {
     eprintln!(
         "{} participants in {} studies in {:.0} s",
         items.len(),
-        models.len() * seeds.len(),
+        items
+            .iter()
+            .map(|&(m, k, _)| (m, k))
+            .collect::<std::collections::BTreeSet<_>>()
+            .len(),
         started.elapsed().as_secs_f64()
     );
+    if let Some(out) = &args.out {
+        let rows: Vec<shard_file::Row> = items
+            .iter()
+            .zip(&outcomes)
+            .map(|(&(m, k, i), o)| shard_file::Row {
+                model: models[m].0.clone(),
+                seed: seeds[k],
+                participant: i as u32,
+                outcome: o.clone(),
+            })
+            .collect();
+        let header = shard_file::ShardHeader::new(shard, total, serde_json::to_value(&identity)?);
+        let path = out.join(merge::file_name(shard));
+        shard_file::write(&path, &header, &rows)?;
+        eprintln!(
+            "shard {shard}: {} participants in {}",
+            rows.len(),
+            path.display()
+        );
+    }
+    if args.shard.is_some() {
+        return Ok(());
+    }
     let mut by_study: BTreeMap<(usize, usize), Vec<Outcome>> = BTreeMap::new();
     for ((m, k, _), o) in items.iter().zip(outcomes) {
         by_study.entry((*m, *k)).or_default().push(o);
     }
-    let rows = power_rows(&models, &args.sizes, seeds.len(), &by_study);
-    let pooled: Vec<(String, Vec<(Stage2Mode, Estimates)>)> = models
+    summarize(&identity, &by_study, &args.format)
+}
+
+/// Participants' outcomes by (model, study), each study's in participant order.
+pub type ByStudy = BTreeMap<(usize, usize), Vec<Outcome>>;
+
+/// The power table and the estimator benchmark of a whole power study, printed.
+fn summarize(
+    identity: &Identity,
+    by_study: &ByStudy,
+    format: &crate::output::Format,
+) -> Result<()> {
+    let rows = power_rows(
+        &identity.models,
+        &identity.sizes,
+        identity.studies,
+        by_study,
+    );
+    let pooled: Vec<(String, Vec<(Stage2Mode, Estimates)>)> = identity
+        .models
         .iter()
         .enumerate()
         .map(|(m, (name, _))| {
-            let all = (0..seeds.len())
+            let all = (0..identity.studies)
                 .flat_map(|k| by_study[&(m, k)].iter().filter_map(|o| o.estimates.clone()))
                 .collect();
             (name.clone(), all)
         })
         .collect();
     let choices = choices::rows(&pooled);
-    print(&rows, &choices, &args, seeds[0])
+    print(&rows, &choices, identity, format)
 }
 
 /// The resampling period of the metrics (s), as `zcoach study report`'s default.
@@ -396,15 +518,16 @@ fn power_rows(
 fn print(
     rows: &[PowerRow],
     choices: &[choices::ChoiceRow],
-    args: &PowerArgs,
-    first_seed: u64,
+    identity: &Identity,
+    format: &crate::output::Format,
 ) -> Result<()> {
-    if args.format.json {
+    let first_seed = identity.first_seed;
+    if format.json {
         let out = serde_json::json!({ "power": rows, "choices": choices });
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
-    if args.format.csv {
+    if format.csv {
         #[derive(serde::Serialize)]
         struct CsvRow<'a> {
             model: &'a str,
@@ -442,7 +565,7 @@ fn print(
                 .first()
                 .map_or(0, |r| r.studies as u64)
                 .saturating_sub(1),
-        args.assignment
+        identity.assignment
     );
     print!("{:<9} {:>4}", "model", "N");
     for m in &metrics {
