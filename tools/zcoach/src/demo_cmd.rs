@@ -4,8 +4,8 @@
 //! coach's skill against the students' truth) and the first participant's hidden profile.
 
 use crate::output::Format;
-use crate::study_cmd::{ReportArgs, StudyCommand};
-use crate::study_run::{Assignment, RunArgs};
+use crate::study::run::{Assignment, RunArgs};
+use crate::study::{ReportArgs, StudyCommand};
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
@@ -31,7 +31,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
         args.jobs,
         args.dir.display()
     );
-    crate::study_run::run(RunArgs {
+    crate::study::run::run(RunArgs {
         dir: args.dir.clone(),
         participants: args.participants,
         jobs: args.jobs,
@@ -44,7 +44,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
         shard: None,
     })?;
     println!();
-    crate::study_cmd::run(StudyCommand::Report(ReportArgs {
+    crate::study::run(StudyCommand::Report(ReportArgs {
         paths: vec![args.dir.clone()],
         resample: 1.0,
         format: Format {
@@ -55,7 +55,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
         rrd: None,
     }))?;
     println!();
-    let first = crate::study_run::recording_of(&args.dir, 1);
+    let first = crate::study::run::recording_of(&args.dir, 1);
     println!(
         "The first participant's hidden profile: zcoach student show {first}\n\
          Their session in rerun: zcoach rerun {first} --spawn\n\

@@ -26,10 +26,7 @@ mod rerun_cmd;
 mod rrd_file;
 mod segments_cmd;
 mod student_cmd;
-mod study_cmd;
-mod study_power;
-mod study_run;
-mod study_shard;
+mod study;
 mod track_cmd;
 mod up;
 mod zpd_cmd;
@@ -101,7 +98,7 @@ enum Command {
     /// Study-level results (Table II) from many recordings.
     Study {
         #[command(subcommand)]
-        command: study_cmd::StudyCommand,
+        command: study::StudyCommand,
     },
     /// Recordings as Parquet datasets partitioned by participant and trial.
     Export {
@@ -154,7 +151,7 @@ fn main() -> ExitCode {
         Command::Population { command } => population_cmd::run(command),
         Command::Student { command } => student_cmd::run(command),
         Command::Demo(args) => demo_cmd::run(args),
-        Command::Study { command } => study_cmd::run(command),
+        Command::Study { command } => study::run(command),
         Command::Export { command } => export_cmd::run(command),
         Command::Rerun(args) => rerun_cmd::run(args),
         Command::Segments { command } => segments_cmd::run(command),

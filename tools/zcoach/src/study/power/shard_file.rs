@@ -8,7 +8,7 @@
 //! the merge would read.
 
 use super::Outcome;
-use crate::study_shard::write_atomically;
+use crate::study::shard::write_atomically;
 use anyhow::{Context, Result, anyhow, bail};
 use arrow::array::{
     Array, ArrayRef, AsArray, BooleanArray, Float64Array, RecordBatch, StringArray, UInt32Array,
@@ -46,7 +46,7 @@ pub struct ShardHeader {
 
 impl ShardHeader {
     pub fn new(
-        shard: crate::study_shard::Shard,
+        shard: crate::study::shard::Shard,
         items: usize,
         identity: serde_json::Value,
     ) -> Self {

@@ -5,7 +5,7 @@
 
 use super::shard_file::{self, Row};
 use super::{ByStudy, Identity};
-use crate::study_shard::{Found, Shard, check_set};
+use crate::study::shard::{Found, Shard, check_set};
 use anyhow::{Context, Result, bail};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -63,7 +63,7 @@ pub struct RunArgs {
     /// the shards' directories together and refuses an incomplete set). Shards may share the
     /// directory (a cluster's shared filesystem) or each have their own.
     #[arg(long, value_name = "K/N")]
-    pub(crate) shard: Option<crate::study_shard::Shard>,
+    pub(crate) shard: Option<crate::study::shard::Shard>,
 }
 
 /// `--coach` and `--score`, shared by `study run` and `study power`.
@@ -116,7 +116,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     std::fs::create_dir_all(&args.dir)
         .with_context(|| format!("cannot create {}", args.dir.display()))?;
-    let shard = args.shard.unwrap_or(crate::study_shard::Shard::ALL);
+    let shard = args.shard.unwrap_or(crate::study::shard::Shard::ALL);
     let _lock = lock_study(&args.dir, args.shard)?;
     let groups = write_study_files(&args.dir, &base, args.assignment)?;
     let prefix = session_prefix(&args.dir);
@@ -137,7 +137,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     let failed = count(|d| matches!(d, Done::Failed(_)));
     if let Some(shard) = args.shard {
         let name = |i: &usize| format!("P-{i:02}");
-        let manifest = crate::study_shard::write_manifest(
+        let manifest = crate::study::shard::write_manifest(
             &args.dir,
             shard,
             args.participants,
@@ -265,7 +265,7 @@ fn write_study_files(
                 path.display()
             ),
             // Atomic: shards starting together in one directory never read half a file.
-            Err(_) => crate::study_shard::write_atomically(&path, text.as_bytes())?,
+            Err(_) => crate::study::shard::write_atomically(&path, text.as_bytes())?,
         }
         paths.push(path);
     }
@@ -277,7 +277,7 @@ fn write_study_files(
 /// the kernel lets go of it however the runner dies.
 fn lock_study(
     dir: &Path,
-    shard: Option<crate::study_shard::Shard>,
+    shard: Option<crate::study::shard::Shard>,
 ) -> Result<zcoach_runtime::lock::FileLock> {
     // Shards own disjoint participants: each has its own lock.
     let path = match shard {

@@ -11,12 +11,13 @@
 
 mod choices;
 mod merge;
+mod print;
 pub mod shard_file;
 
 use crate::metrics_cmd::{FileReport, SkillAgainstTruth, TrialLabel, expert_paths, measure};
-use crate::study_cmd::{COACH, SELF, change};
-use crate::study_run::{Assignment, ChooserArg, group_configs, group_of, study_config};
-use crate::study_shard::Shard;
+use crate::study::run::{Assignment, ChooserArg, group_configs, group_of, study_config};
+use crate::study::shard::Shard;
+use crate::study::{COACH, SELF, change};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use std::collections::BTreeMap;
@@ -366,7 +367,7 @@ fn summarize(
         })
         .collect();
     let choices = choices::rows(&pooled);
-    print(&rows, &choices, identity, format)
+    print::print(&rows, &choices, identity, format)
 }
 
 /// The resampling period of the metrics (s), as `zcoach study report`'s default.
@@ -513,106 +514,4 @@ fn power_rows(
         }
     }
     rows
-}
-
-fn print(
-    rows: &[PowerRow],
-    choices: &[choices::ChoiceRow],
-    identity: &Identity,
-    format: &crate::output::Format,
-) -> Result<()> {
-    let first_seed = identity.first_seed;
-    if format.json {
-        let out = serde_json::json!({ "power": rows, "choices": choices });
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
-    }
-    if format.csv {
-        #[derive(serde::Serialize)]
-        struct CsvRow<'a> {
-            model: &'a str,
-            participants: usize,
-            studies: usize,
-            metric: &'a str,
-            tested: usize,
-            significant: usize,
-            zcoach_better: usize,
-        }
-        return crate::output::write_csv(rows.iter().flat_map(|r| {
-            r.tested.iter().map(move |(metric, tested)| CsvRow {
-                model: &r.model,
-                participants: r.participants,
-                studies: r.studies,
-                metric,
-                tested: *tested,
-                significant: r.significant[metric],
-                zcoach_better: r.zcoach_better[metric],
-            })
-        }));
-    }
-    let metrics: Vec<&'static str> = rows
-        .first()
-        .map(|r| r.tested.keys().copied().collect())
-        .unwrap_or_default();
-    println!(
-        "Repeated studies: {} per learning model and size (seeds {first_seed}..{}), {:?} \
-         assignment; the share of studies with a significant Z-COACH vs self-practice \
-         difference (Welch, Bonferroni over the metrics, p < {ALPHA}); in brackets, how many \
-         of those favour Z-COACH",
-        rows.first().map_or(0, |r| r.studies),
-        first_seed
-            + rows
-                .first()
-                .map_or(0, |r| r.studies as u64)
-                .saturating_sub(1),
-        identity.assignment
-    );
-    print!("{:<9} {:>4}", "model", "N");
-    for m in &metrics {
-        print!(" {m:>16}");
-    }
-    println!(" {:>12} {:>26}", "any metric", "coach = best, = weakest");
-    for r in rows {
-        print!("{:<9} {:>4}", r.model, r.participants);
-        for m in &metrics {
-            let cell = format!(
-                "{:.0} % ({})",
-                100.0 * r.significant[m] as f64 / r.studies as f64,
-                r.zcoach_better[m]
-            );
-            let cell = if r.tested[m] == 0 {
-                // Not "0 %": nothing was tested, so nothing can be said.
-                "n/a".to_string()
-            } else if r.tested[m] < r.studies {
-                format!("{cell} t{}", r.tested[m])
-            } else {
-                cell
-            };
-            print!(" {cell:>16}");
-        }
-        let agreement = if r.skill_n == 0 {
-            "-".to_string()
-        } else {
-            format!(
-                "{:.0} %, {:.0} % of {}",
-                100.0 * r.skill_agreement as f64 / r.skill_n as f64,
-                100.0 * r.skill_weakest as f64 / r.skill_n as f64,
-                r.skill_n
-            )
-        };
-        let any = if r.tested.values().all(|&t| t == 0) {
-            "n/a".to_string()
-        } else {
-            format!("{:.0} %", 100.0 * r.any as f64 / r.studies as f64)
-        };
-        println!(" {any:>12} {agreement:>26}");
-    }
-    println!(
-        "  tN: the test was possible in only N studies (a group with fewer than two values); \
-         n/a: in none, so the share says nothing (give more participants). \
-         A study of N participants is the first N of the largest. The last column: the \
-         StrongSA participants whose coach chose the model's best skill, the weakest channel."
-    );
-    choices::print(choices);
-    Ok(())
 }
