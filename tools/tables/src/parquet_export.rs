@@ -61,16 +61,7 @@ pub fn export_with(recording: &Path, out: &Path, derived: Vec<Derived>) -> Resul
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "recording".into());
-    let mut job = Job {
-        out: out.to_path_buf(),
-        stem,
-        partial: Vec::new(),
-        created_dirs: Vec::new(),
-        rows: 0,
-        participant: String::new(),
-        pending: BTreeMap::new(),
-        per_tick: BTreeMap::new(),
-    };
+    let mut job = Job::new(out, stem);
     let result = job.run(recording).and_then(|bytes| {
         let participant = job.participant.clone();
         for d in &derived {
@@ -78,33 +69,26 @@ pub fn export_with(recording: &Path, out: &Path, derived: Vec<Derived>) -> Resul
         }
         Ok(bytes)
     });
-    match result {
-        Ok(bytes_read) => {
-            let mut files = Vec::new();
-            for p in &job.partial {
-                let done = p.with_extension("");
-                std::fs::rename(p, &done)
-                    .with_context(|| format!("cannot rename {}", p.display()))?;
-                files.push(done);
-            }
-            Ok(Exported {
-                files,
-                rows: job.rows,
-                bytes_read,
-            })
-        }
-        Err(e) => {
-            for p in &job.partial {
-                let _ = std::fs::remove_file(p);
-            }
-            // The partition folders this export made, deepest first; `remove_dir` removes
-            // only empty ones, so nothing that was there before goes.
-            for d in job.created_dirs.iter().rev() {
-                let _ = std::fs::remove_dir(d);
-            }
-            Err(e)
-        }
-    }
+    job.finish(result)
+}
+
+/// Writes only tables derived from a recording (no topics), as [`export_with`] writes them:
+/// `dataset/participant=P/[trial=T/]STEM.parquet`, all or nothing. `participant` names a
+/// folder, so it must be an id (letters, digits, '-', '_').
+pub fn export_derived(
+    stem: &str,
+    participant: &str,
+    out: &Path,
+    derived: Vec<Derived>,
+) -> Result<Exported> {
+    zcoach_schemas::text::pack::<{ zcoach_schemas::text::PARTICIPANT_LEN }>(participant)
+        .map_err(|e| anyhow::anyhow!("participant id {participant:?}: {e}"))?;
+    let mut job = Job::new(out, stem.to_string());
+    let result = derived
+        .iter()
+        .try_for_each(|d| job.write(&d.dataset, participant, d.trial, &d.table))
+        .map(|()| 0);
+    job.finish(result)
 }
 
 struct Job {
@@ -124,6 +108,50 @@ struct Job {
 }
 
 impl Job {
+    fn new(out: &Path, stem: String) -> Self {
+        Job {
+            out: out.to_path_buf(),
+            stem,
+            partial: Vec::new(),
+            created_dirs: Vec::new(),
+            rows: 0,
+            participant: String::new(),
+            pending: BTreeMap::new(),
+            per_tick: BTreeMap::new(),
+        }
+    }
+
+    /// Ends the export: on success every file takes its final name; on failure every file
+    /// and every folder this export made goes, and nothing that was there before.
+    fn finish(self, result: Result<u64>) -> Result<Exported> {
+        match result {
+            Ok(bytes_read) => {
+                let mut files = Vec::new();
+                for p in &self.partial {
+                    let done = p.with_extension("");
+                    std::fs::rename(p, &done)
+                        .with_context(|| format!("cannot rename {}", p.display()))?;
+                    files.push(done);
+                }
+                Ok(Exported {
+                    files,
+                    rows: self.rows,
+                    bytes_read,
+                })
+            }
+            Err(e) => {
+                for p in &self.partial {
+                    let _ = std::fs::remove_file(p);
+                }
+                // Deepest first; `remove_dir` removes only empty ones.
+                for d in self.created_dirs.iter().rev() {
+                    let _ = std::fs::remove_dir(d);
+                }
+                Err(e)
+            }
+        }
+    }
+
     fn run(&mut self, recording: &Path) -> Result<u64> {
         let mut reader = TableReader::open(recording)?;
         while let Some(b) = reader.next() {

@@ -11,7 +11,7 @@ mod dtw_cmd;
 mod each_file;
 mod expert_cmd;
 mod expert_laps;
-mod export_cmd;
+mod export;
 mod feedback_cmd;
 mod fft_cmd;
 mod jobs;
@@ -103,7 +103,7 @@ enum Command {
     /// Recordings as Parquet datasets partitioned by participant and trial.
     Export {
         #[command(subcommand)]
-        command: export_cmd::ExportCommand,
+        command: export::ExportCommand,
     },
     /// Recordings and analyses in the rerun viewer (or an .rrd file), with a blueprint.
     Rerun(rerun_cmd::RerunArgs),
@@ -152,7 +152,7 @@ fn main() -> ExitCode {
         Command::Student { command } => student_cmd::run(command),
         Command::Demo(args) => demo_cmd::run(args),
         Command::Study { command } => study::run(command),
-        Command::Export { command } => export_cmd::run(command),
+        Command::Export { command } => export::run(command),
         Command::Rerun(args) => rerun_cmd::run(args),
         Command::Segments { command } => segments_cmd::run(command),
         Command::Feedback { command } => feedback_cmd::run(command),

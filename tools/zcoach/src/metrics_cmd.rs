@@ -48,6 +48,8 @@ pub struct TrialRow {
 #[derive(Serialize)]
 pub struct FileReport {
     pub file: String,
+    /// The recording's participant id (`session` metadata).
+    pub participant: String,
     /// The participant's condition (`session` metadata), e.g. `strong-sa/skill-sa`.
     pub condition: String,
     pub trials: Vec<TrialRow>,
@@ -222,6 +224,7 @@ pub fn report(
     let (trials, consistency) = measure(measured, &expert, resample_period);
     Ok(FileReport {
         file: file.display().to_string(),
+        participant: participant.clone(),
         condition: rec
             .meta("session", "condition")
             .unwrap_or("unknown")

@@ -34,7 +34,7 @@ pub struct ReportArgs {
 pub const SELF: &str = "self-practice";
 pub const COACH: &str = "skill-sa";
 
-fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+pub(crate) fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for p in paths {
         if p.is_dir() {

@@ -409,6 +409,7 @@ fn outcome(
     let skill = skill_against_truth(record, config);
     let report = FileReport {
         file: String::new(),
+        participant: id.to_string(),
         condition: record.condition.name(),
         trials,
         consistency,

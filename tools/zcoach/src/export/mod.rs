@@ -9,7 +9,10 @@
 use anyhow::Result;
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
-use zcoach_tables::parquet_export::Derived;
+use crate::each_file::Processed;
+use zcoach_tables::parquet_export::{Derived, Exported};
+
+mod study;
 
 #[derive(Subcommand)]
 pub enum ExportCommand {
@@ -19,9 +22,14 @@ pub enum ExportCommand {
 
 #[derive(Args)]
 pub struct ParquetArgs {
-    /// Session recordings (.mcap) to export.
+    /// Session recordings (.mcap) to export; with --study, study directories (of `zcoach
+    /// study run`, or its shards' directories) or their recordings.
     #[arg(required = true)]
     files: Vec<PathBuf>,
+    /// Export the study's corpus (per trial metrics, per stage consistency, per participant
+    /// choices and truth, per corner rows) instead of the recordings' topics.
+    #[arg(long)]
+    study: bool,
     /// Output directory (created; datasets `sim_state/`, `ticks/`, ... inside).
     #[arg(long)]
     out: PathBuf,
@@ -61,17 +69,11 @@ fn corner_tables(f: &std::path::Path, track: Option<&std::path::Path>) -> Result
 
 pub fn run(command: ExportCommand) -> Result<()> {
     let ExportCommand::Parquet(args) = command;
-    let processed = crate::each_file::each_file(&args.files, "exporting", |f| {
-        let derived = match corner_tables(f, args.track.as_deref()) {
-            Ok(d) => d,
-            Err(e) => {
-                eprintln!("{}: exported without corners: {e:#}", f.display());
-                Vec::new()
-            }
-        };
-        let e = zcoach_tables::parquet_export::export_with(f, &args.out, derived)?;
-        Ok((f.display().to_string(), e))
-    });
+    let processed = if args.study {
+        study::export(&args.files, &args.out, args.track.as_deref())?
+    } else {
+        topics(&args)
+    };
     let done = &processed.done;
     if args.json {
         let rows: Vec<_> = done
@@ -93,4 +95,19 @@ pub fn run(command: ExportCommand) -> Result<()> {
         }
     }
     processed.outcome("exported")
+}
+
+/// Each recording's topics, with its corners beside them.
+fn topics(args: &ParquetArgs) -> Processed<(String, Exported)> {
+    crate::each_file::each_file(&args.files, "exporting", |f| {
+        let derived = match corner_tables(f, args.track.as_deref()) {
+            Ok(d) => d,
+            Err(e) => {
+                eprintln!("{}: exported without corners: {e:#}", f.display());
+                Vec::new()
+            }
+        };
+        let e = zcoach_tables::parquet_export::export_with(f, &args.out, derived)?;
+        Ok((f.display().to_string(), e))
+    })
 }
