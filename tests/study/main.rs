@@ -3,6 +3,7 @@
 //! corrupt recording and an interrupted session, bad learning models refused before anything
 //! starts, and studies and power studies cut into shards (issue 24).
 
+mod export;
 mod power;
 mod run;
 mod shards;

@@ -6,10 +6,10 @@
 //! recordings whose expert reference can be rebuilt (a recording without one is exported
 //! without it, said on stderr).
 
+use crate::each_file::Processed;
 use anyhow::Result;
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
-use crate::each_file::Processed;
 use zcoach_tables::parquet_export::{Derived, Exported};
 
 mod study;

@@ -81,7 +81,10 @@ fn participant_table(r: &FileReport) -> Result<RecordBatch> {
         ("zpd", channel(s.and_then(|s| s.zpd))),
         ("zpd_ablation", channel(s.and_then(|s| s.ablation))),
         ("channel", channel(s.and_then(|s| s.channel))),
-        ("channel_ablation", channel(s.and_then(|s| s.channel_ablation))),
+        (
+            "channel_ablation",
+            channel(s.and_then(|s| s.channel_ablation)),
+        ),
     ];
     let mut fields: Vec<Field> = columns
         .iter()
@@ -95,10 +98,7 @@ fn participant_table(r: &FileReport) -> Result<RecordBatch> {
     // has none): the skill agreement counts only these.
     fields.push(Field::new("has_truth", DataType::Boolean, false));
     arrays.push(Arc::new(BooleanArray::from(vec![s.is_some()])));
-    Ok(RecordBatch::try_new(
-        Arc::new(Schema::new(fields)),
-        arrays,
-    )?)
+    Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), arrays)?)
 }
 
 /// The study tables of one recording's report.
