@@ -53,25 +53,67 @@ def fail(msg):
     sys.exit(1)
 
 
-def main():
-    zcoach = os.path.abspath(sys.argv[1])
-    ray = shutil.which("ray", path=os.path.dirname(sys.executable)) or "ray"
-    work = tempfile.mkdtemp(prefix="zcoach-ray-")
+def start_head(work, cpus):
+    """`ray start --head` with `cpus` CPUs, a token and a temporary directory of its own under
+    `work`: returns (address, environment for Ray's clients, its temporary directory)."""
     env = dict(os.environ)
-    # Ray 2.61 clusters require a token; this one is the check's own.
+    # Ray 2.61 clusters require a token; this one is the head's own.
     token = os.path.join(work, "token")
     with open(token, "w") as f:
         f.write(secrets.token_hex(32))
     os.chmod(token, 0o600)
     env["RAY_AUTH_TOKEN_PATH"] = token
+    ray = shutil.which("ray", path=os.path.dirname(sys.executable)) or "ray"
     port = free_port()
-    address = f"127.0.0.1:{port}"
-    head = [ray, "start", "--head", "--num-cpus", "2", "--node-ip-address", "127.0.0.1",
+    temp = os.path.join(work, "ray")
+    head = [ray, "start", "--head", "--num-cpus", str(cpus), "--node-ip-address", "127.0.0.1",
             "--port", str(port), "--include-dashboard=false", "--disable-usage-stats",
-            "--temp-dir", os.path.join(work, "ray")]
+            "--temp-dir", temp]
     started = subprocess.run(head, env=env, capture_output=True, text=True)
     if started.returncode != 0:
         fail(f"ray start failed: {started.stderr[-3000:]}")
+    return f"127.0.0.1:{port}", env, temp
+
+
+SHORT_STUDY = ("seed = 7\ntime_limit = 60.0\npractice_duration = 20.0\n\n[trials]\nbaseline = 1\n"
+               "assisted = 1\nunassisted = 1\npractice = 1\nevaluation = 1\n")
+
+
+def check_run(zcoach, address, env, work):
+    """`ray_study.py run`: two shards of a 4-participant study through Ray, shard 1's worker
+    killed mid-run, against a whole run in a directory of the same name (session names come
+    from it): the recordings byte for byte."""
+    study = os.path.join(work, "short.toml")
+    with open(study, "w") as f:
+        f.write(SHORT_STUDY)
+    whole = os.path.join(work, "whole", "ray-study")
+    sharded = os.path.join(work, "sharded", "ray-study")
+    args = ["--participants", "4", "--study", study]
+    subprocess.run([zcoach, "study", "run", whole, *args], check=True, capture_output=True)
+    ray_run = subprocess.run(
+        [sys.executable, os.path.join(HERE, "ray_study.py"), "run", "--zcoach", zcoach,
+         "--shards", "2", "--dir", sharded, "--address", address, "--kill-shard", "1", "--", *args],
+        env=env, capture_output=True)
+    log = ray_run.stderr.decode(errors="replace")
+    if ray_run.returncode != 0 or "shard 1/2 done" not in log or "attempt 2" not in log:
+        fail(f"ray_study.py run failed or did not retry shard 1 ({ray_run.returncode}):\n{log[-4000:]}")
+    names = sorted(n for n in os.listdir(whole) if n.endswith(".mcap"))
+    if len(names) != 4:
+        fail(f"the whole run made {names}")
+    for n in names:
+        with open(os.path.join(whole, n), "rb") as a, open(os.path.join(sharded, n), "rb") as b:
+            if a.read() != b.read():
+                fail(f"{n}: the Ray shards' recording differs from the whole run's")
+    if b"Table II" not in ray_run.stdout:
+        fail("the driver did not print the study report")
+    print("a study as two Ray shards, shard 1 killed mid-run and retried: the 4 recordings "
+          "byte for byte the whole run's, and its report")
+
+
+def main():
+    zcoach = os.path.abspath(sys.argv[1])
+    work = tempfile.mkdtemp(prefix="zcoach-ray-")
+    address, env, temp = start_head(work, 2)
     try:
         one = subprocess.run([zcoach, "study", "power", *STUDY], capture_output=True, check=True).stdout
         out = os.path.join(work, "shards")
@@ -102,8 +144,9 @@ def main():
         if merged.returncode == 0 or "shard 2/4 of this study missing" not in merged.stderr:
             fail(f"a merge without shard 2 was not refused naming it: {merged.stderr}")
         print(f"a merge without shard 2 refused: {merged.stderr.strip()}")
+        check_run(zcoach, address, env, work)
     finally:
-        stop_head(os.path.join(work, "ray"))
+        stop_head(temp)
         shutil.rmtree(work, ignore_errors=True)
 
 

@@ -215,11 +215,8 @@ pub fn alone_measures(lap: &LapTrace, reference: &ChannelReference) -> [f64; 3] 
     let mut line = (0.0, 0usize);
     let mut brake = (0.0, 0usize);
     for c in &cmp.corners {
-        let error: f64 = c
-            .line_vs_expert()
-            .iter()
-            .map(|x| x.abs().min(LINE_CAP_M))
-            .sum();
+        let line_vs_expert = c.line_vs_expert();
+        let error: f64 = line_vs_expert.iter().map(|x| x.abs().min(LINE_CAP_M)).sum();
         line = (line.0 + error / 3.0, line.1 + 1);
         // Braking, in the corners the expert brakes for and the driver enters on the
         // expert's line (a wide entry is the steering's, and slows the car for it): the corner
@@ -230,7 +227,7 @@ pub fn alone_measures(lap: &LapTrace, reference: &ChannelReference) -> [f64; 3] 
         // straights end in a late braking point, not a slow corner), which is why late braking
         // itself is not counted.
         let braked = c.expert.min_speed < 0.9 * c.expert.entry_speed;
-        let entered_on_line = c.line_vs_expert()[0].abs() < ON_LINE_M;
+        let entered_on_line = line_vs_expert[0].abs() < ON_LINE_M;
         if braked && entered_on_line {
             let slow = (1.0 - c.driver.min_speed / c.expert.min_speed.max(1.0)).max(0.0);
             let early_by = match (c.driver.braking_point, c.expert.braking_point) {

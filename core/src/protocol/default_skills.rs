@@ -27,10 +27,22 @@ pub fn default_skills() -> Result<SkillsFile, SkillsError> {
 
 /// The shipped skills file learnt on `track`, if there is one.
 pub fn default_skills_for(track: &TrackId) -> Option<SkillsFile> {
-    SHIPPED
+    shipped()
         .iter()
-        .filter_map(|(name, json)| SkillsFile::parse(name, json).ok())
         .find(|s| s.track.as_ref().is_some_and(|t| t.matches(track)))
+        .cloned()
+}
+
+/// The shipped files, parsed once per process (a study report asks once per recording, and
+/// the files are 450 KB of JSON together).
+fn shipped() -> &'static [SkillsFile] {
+    static PARSED: std::sync::OnceLock<Vec<SkillsFile>> = std::sync::OnceLock::new();
+    PARSED.get_or_init(|| {
+        SHIPPED
+            .iter()
+            .filter_map(|(name, json)| SkillsFile::parse(name, json).ok())
+            .collect()
+    })
 }
 
 #[cfg(test)]

@@ -98,13 +98,7 @@ pub fn study_corners(
     config: &StudyConfig,
 ) -> crate::corners::CornerMap {
     let plan = Arc::new(RacePlan::compute(track, car));
-    let lap = coach_reference_lap(track, car, plan, config);
-    let expert = crate::corners::LapTrace::from_trajectory(&lap, track.length());
-    crate::corners::CornerMap::find(
-        track.centre(),
-        Some(&expert),
-        &crate::corners::FinderParams::default(),
-    )
+    ranking::expert_lap_and_corners(track, car, plan, config).1
 }
 
 /// The virtual coach of a participant: it keeps the study's first expert demonstration lap in

@@ -64,14 +64,26 @@ fn expert_reference(
     plan: Arc<RacePlan>,
     config: &StudyConfig,
 ) -> ChannelReference {
-    let lap = coach_reference_lap(track, car, plan, config);
-    let expert = LapTrace::from_trajectory(&lap, track.length());
-    let corners = CornerMap::find(track.centre(), Some(&expert), &FinderParams::default());
+    let (expert, corners) = expert_lap_and_corners(track, car, plan, config);
     ChannelReference {
         expert,
         corners,
         norms: ChannelNorms::of(&[], &[]),
     }
+}
+
+/// The coach's reference lap ([`coach_reference_lap`]) as a trace by distance, and the
+/// corners found on it: what every score compares a student's corner with.
+pub(crate) fn expert_lap_and_corners(
+    track: &Track,
+    car: &VehicleParams,
+    plan: Arc<RacePlan>,
+    config: &StudyConfig,
+) -> (LapTrace, CornerMap) {
+    let lap = coach_reference_lap(track, car, plan, config);
+    let expert = LapTrace::from_trajectory(&lap, track.length());
+    let corners = CornerMap::find(track.centre(), Some(&expert), &FinderParams::default());
+    (expert, corners)
 }
 
 /// The coach's ranker for a study: its score, the circuit's skills file, and the channel

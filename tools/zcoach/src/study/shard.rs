@@ -57,6 +57,14 @@ impl Shard {
         (i - 1) % self.count == self.index - 1
     }
 
+    /// Whether item `j` (0-based) of `total` is in this shard's block: shard K of N has the
+    /// K-th of N contiguous blocks of as equal sizes as can be. A power study's items are its
+    /// participants study by study, so that a shard simulates few seeds and builds few seeds'
+    /// references (each seed's coach reference is set up once per shard that has it).
+    pub fn owns_block(&self, j: usize, total: usize) -> bool {
+        j < total && j * self.count / total == self.index - 1
+    }
+
     fn file_name(&self) -> String {
         format!("shard-{}-of-{}.json", self.index, self.count)
     }
@@ -281,6 +289,15 @@ mod tests {
         }
         assert!(shards[0].owns(1) && shards[0].owns(4) && shards[2].owns(3));
         assert!(Shard::ALL.owns(7));
+        // Blocks: 10 items in 3 shards as 4 + 3 + 3 (or so), each item once, in order.
+        let owner = |j: usize| shards.iter().position(|s| s.owns_block(j, 10)).unwrap();
+        let owners: Vec<usize> = (0..10).map(owner).collect();
+        assert!(owners.windows(2).all(|w| w[0] <= w[1]), "{owners:?}");
+        for (k, s) in shards.iter().enumerate() {
+            let n = (0..10).filter(|&j| s.owns_block(j, 10)).count();
+            assert!((3..=4).contains(&n), "shard {k}: {n}");
+        }
+        assert!(!shards[2].owns_block(10, 10), "beyond the total");
         for bad in ["0/3", "4/3", "3", "a/b", "1/0", "1/20000"] {
             assert!(bad.parse::<Shard>().is_err(), "{bad}");
         }

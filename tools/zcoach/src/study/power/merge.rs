@@ -94,8 +94,8 @@ pub fn read(dirs: &[PathBuf]) -> Result<(Identity, ByStudy)> {
                     r.participant
                 )
             })?;
-            let j = (item.0 * identity.studies + item.1) * largest + item.2;
-            if !f.shard.owns(j) {
+            let j = (item.0 * identity.studies + item.1) * largest + item.2 - 1;
+            if !f.shard.owns_block(j, items) {
                 bail!(
                     "{}: P-{:02} of seed {} ({}) is not shard {}'s",
                     path.display(),

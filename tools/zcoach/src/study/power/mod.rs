@@ -72,8 +72,9 @@ pub struct PowerArgs {
     /// (implies the paper's score without its skills file).
     #[arg(long)]
     pub(crate) no_skills: bool,
-    /// Run only shard K of N: the participants K, K+N, K+2N, ... in the order model, study,
-    /// participant; needs --out (`--merge` reads the shards' files together).
+    /// Run only shard K of N: the K-th of N contiguous blocks of the participants, counted
+    /// model by model, study by study (so that a shard sets up few seeds); needs --out
+    /// (`--merge` reads the shards' files together).
     #[arg(long, requires = "out")]
     pub(crate) shard: Option<Shard>,
     /// Directory to write this run's participants into, as Parquet
@@ -236,7 +237,7 @@ pub fn run(args: PowerArgs) -> Result<()> {
     let items: Vec<(usize, usize, usize)> = items
         .into_iter()
         .enumerate()
-        .filter(|(j, _)| shard.owns(j + 1))
+        .filter(|(j, _)| shard.owns_block(*j, total))
         .map(|(_, item)| item)
         .collect();
     // The seeds this shard simulates, and each one's rankers (the coach's reference lap is
