@@ -26,25 +26,52 @@ fn open(path: &Path) -> Result<File> {
         .with_context(|| format!("cannot open the lock {}", path.display()))
 }
 
+/// Opens the lock at `path` and takes it (shared or alone), or fails with `refused(the pid
+/// the file names)`.
+fn take(path: &Path, shared: bool, refused: impl FnOnce(&str) -> String) -> Result<File> {
+    let mut file = open(path)?;
+    let taken = if shared {
+        file.try_lock_shared()
+    } else {
+        file.try_lock()
+    };
+    match taken {
+        Ok(()) => Ok(file),
+        Err(TryLockError::WouldBlock) => {
+            let mut holder = String::new();
+            let _ = file.read_to_string(&mut holder);
+            anyhow::bail!("{}", refused(holder.trim()));
+        }
+        Err(TryLockError::Error(e)) => {
+            Err(e).with_context(|| format!("cannot take the lock {}", path.display()))
+        }
+    }
+}
+
 impl FileLock {
     /// Takes the lock at `path`, or fails with `refused(holder's pid)`.
     pub fn acquire_at(path: PathBuf, refused: impl FnOnce(&str) -> String) -> Result<Self> {
-        let mut file = open(&path)?;
-        match file.try_lock() {
-            Ok(()) => {}
-            Err(TryLockError::WouldBlock) => {
-                let mut holder = String::new();
-                let _ = file.read_to_string(&mut holder);
-                anyhow::bail!("{}", refused(holder.trim()));
-            }
-            Err(TryLockError::Error(e)) => {
-                return Err(e).with_context(|| format!("cannot take the lock {}", path.display()));
-            }
-        }
+        let mut file = take(&path, false, refused)?;
         file.set_len(0)?;
         file.rewind()?;
         write!(file, "{}", std::process::id())?;
         Ok(Self { _file: file, path })
+    }
+}
+
+/// A lock several holders may share (`flock`'s shared mode), against one exclusive holder:
+/// held by each of the shards of a study while a whole run of it holds it alone. Shared
+/// holders write no pid (there are several); they empty the file, so that the one refused
+/// is not told a stale pid. Fails with `refused(exclusive holder's pid)`.
+pub struct SharedLock {
+    _file: File,
+}
+
+impl SharedLock {
+    pub fn acquire_at(path: &Path, refused: impl FnOnce(&str) -> String) -> Result<Self> {
+        let file = take(path, true, refused)?;
+        file.set_len(0)?;
+        Ok(Self { _file: file })
     }
 }
 
@@ -83,6 +110,23 @@ mod tests {
         assert_eq!(e.err().unwrap().to_string(), format!("held by {me}"));
         drop(held);
         assert_eq!(holder(&path).unwrap(), None);
+        std::fs::remove_file(&path).unwrap();
+    }
+
+    #[test]
+    fn shared_holders_coexist_and_exclude_an_exclusive_one_and_back() {
+        let path = std::env::temp_dir().join(format!("shared-test-{}.lock", std::process::id()));
+        let a = SharedLock::acquire_at(&path, |pid| format!("held by {pid}")).unwrap();
+        let b = SharedLock::acquire_at(&path, |pid| format!("held by {pid}")).unwrap();
+        // Separate open files: flock excludes between them as between processes.
+        let e = FileLock::acquire_at(path.clone(), |pid| format!("held by [{pid}]"));
+        assert_eq!(e.err().unwrap().to_string(), "held by []");
+        drop((a, b));
+        let whole = FileLock::acquire_at(path.clone(), |pid| pid.to_string()).unwrap();
+        let me = std::process::id().to_string();
+        let e = SharedLock::acquire_at(&path, |pid| format!("held by {pid}"));
+        assert_eq!(e.err().unwrap().to_string(), format!("held by {me}"));
+        drop(whole);
         std::fs::remove_file(&path).unwrap();
     }
 }

@@ -251,21 +251,44 @@ pub fn check_whole(paths: &[PathBuf], recordings: &[PathBuf]) -> Result<()> {
             f.identity.failed.join(", ")
         );
     }
-    // One participant's recording in two places would be counted twice.
-    let mut seen: BTreeMap<String, &PathBuf> = BTreeMap::new();
+    // One recording in two places (a directory given twice, a whole run's directory beside
+    // its shards') would be counted twice. Two studies whose directories have the same name
+    // make recordings of the same names too, but other bytes: those may be reported together.
+    let mut seen: BTreeMap<String, Vec<&PathBuf>> = BTreeMap::new();
     for r in recordings {
         let Some(name) = r.file_name().map(|n| n.to_string_lossy().into_owned()) else {
             continue;
         };
-        if let Some(other) = seen.insert(name.clone(), r) {
-            bail!(
-                "{name} is in two of the directories given ({} and {}): a participant counted twice",
-                other.display(),
-                r.display()
-            );
+        let earlier = seen.entry(name.clone()).or_default();
+        for other in earlier.iter() {
+            if same_file(other, r)? {
+                bail!(
+                    "{name} is in two of the places given ({} and {}): a participant counted twice",
+                    other.display(),
+                    r.display()
+                );
+            }
         }
+        earlier.push(r);
     }
     Ok(())
+}
+
+/// Whether two paths hold the same recording: one file, or the same bytes.
+fn same_file(a: &Path, b: &Path) -> Result<bool> {
+    let read = |p: &Path| std::fs::read(p).with_context(|| format!("cannot read {}", p.display()));
+    let (ma, mb) = (std::fs::metadata(a), std::fs::metadata(b));
+    if let (Ok(ma), Ok(mb)) = (&ma, &mb)
+        && ma.len() != mb.len()
+    {
+        return Ok(false);
+    }
+    if let (Ok(x), Ok(y)) = (a.canonicalize(), b.canonicalize())
+        && x == y
+    {
+        return Ok(true);
+    }
+    Ok(read(a)? == read(b)?)
 }
 
 /// Paths as "a, b, c".
