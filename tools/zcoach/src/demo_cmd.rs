@@ -4,7 +4,7 @@
 //! coach's skill against the students' truth) and the first participant's hidden profile.
 
 use crate::output::Format;
-use crate::study::run::{Assignment, RunArgs};
+use crate::study::run::RunArgs;
 use crate::study::{ReportArgs, StudyCommand};
 use anyhow::Result;
 use clap::Args;
@@ -35,11 +35,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
         dir: args.dir.clone(),
         participants: args.participants,
         jobs: args.jobs,
-        study: None,
-        seed: None,
-        chooser: Default::default(),
-        assignment: Assignment::Paper,
-        track: None,
+        setup: Default::default(),
         skills: None,
         shard: None,
     })?;

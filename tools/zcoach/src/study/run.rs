@@ -23,10 +23,13 @@ use zcoach_recording::Recording;
 use zcoach_schemas::codes::CoachEventKind;
 
 /// How participants are assigned to conditions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Assignment {
     /// Participants 1-20 draw StrongSA or WeakSA in stage 2, the rest have StrongSA.
+    #[default]
     Paper,
     /// Every participant draws from the study file's own `stage2` and `stage4` lists.
     Study,
@@ -42,10 +45,26 @@ pub struct RunArgs {
     /// Sessions run at once (each is its own process set).
     #[arg(long, default_value_t = 2)]
     pub(crate) jobs: usize,
+    #[command(flatten)]
+    pub(crate) setup: StudyArgs,
+    /// CompILE skills file for the coach's zpd ranking (eq. 3).
+    #[arg(long)]
+    pub(crate) skills: Option<PathBuf>,
+    /// Run only shard K of N: participants K, K+N, K+2N, ... (`zcoach study report` reads
+    /// the shards' directories together and refuses an incomplete set). Shards may share the
+    /// directory (a cluster's shared filesystem) or each have their own.
+    #[arg(long, value_name = "K/N")]
+    pub(crate) shard: Option<crate::study::shard::Shard>,
+}
+
+/// What `study run` and `study power` are both asked: the study, its seed, who chooses, how
+/// participants are assigned, the circuit.
+#[derive(Args, Clone, Default)]
+pub struct StudyArgs {
     /// The study file (default: the paper's protocol, seed 1, the proximal learning model).
     #[arg(long)]
     pub(crate) study: Option<PathBuf>,
-    /// The study seed, instead of the study file's.
+    /// The study seed, instead of the study file's (`study power`: the first study's).
     #[arg(long)]
     pub(crate) seed: Option<u64>,
     #[command(flatten)]
@@ -56,14 +75,6 @@ pub struct RunArgs {
     /// OpenDRIVE file of the circuit (default: the embedded Z-Park circuit).
     #[arg(long)]
     pub(crate) track: Option<PathBuf>,
-    /// CompILE skills file for the coach's zpd ranking (eq. 3).
-    #[arg(long)]
-    pub(crate) skills: Option<PathBuf>,
-    /// Run only shard K of N: participants K, K+N, K+2N, ... (`zcoach study report` reads
-    /// the shards' directories together and refuses an incomplete set). Shards may share the
-    /// directory (a cluster's shared filesystem) or each have their own.
-    #[arg(long, value_name = "K/N")]
-    pub(crate) shard: Option<crate::study::shard::Shard>,
 }
 
 /// `--coach` and `--score`, shared by `study run` and `study power`.
@@ -98,8 +109,8 @@ pub fn run(args: RunArgs) -> Result<()> {
             args.participants
         );
     }
-    let base = study_config(args.jobs, args.study.as_deref(), args.seed, &args.chooser)?;
-    for (flag, file) in [("--track", &args.track), ("--skills", &args.skills)] {
+    let base = study_config(args.jobs, &args.setup)?;
+    for (flag, file) in [("--track", &args.setup.track), ("--skills", &args.skills)] {
         if let Some(f) = file.as_ref().filter(|f| !f.is_file()) {
             bail!("{flag} {}: no such file", f.display());
         }
@@ -118,13 +129,13 @@ pub fn run(args: RunArgs) -> Result<()> {
         .with_context(|| format!("cannot create {}", args.dir.display()))?;
     let shard = args.shard.unwrap_or(crate::study::shard::Shard::ALL);
     let _lock = lock_study(&args.dir, args.shard)?;
-    let groups = write_study_files(&args.dir, &base, args.assignment)?;
+    let groups = write_study_files(&args.dir, &base, args.setup.assignment)?;
     let prefix = session_prefix(&args.dir);
     let ids: Vec<usize> = (1..=args.participants).filter(|&i| shard.owns(i)).collect();
     let started = Instant::now();
     let bar = crate::progress::bar(ids.len() as u64, "participants");
     let results = crate::jobs::in_order(args.jobs, &ids, |&i| {
-        let group = &groups[group_of(args.assignment, i)];
+        let group = &groups[group_of(args.setup.assignment, i)];
         let done = participant(&args, &supervisor, &prefix, i, group);
         if let Done::Failed(why) = &done {
             crate::progress::say(&bar, format!("P-{i:02}: {why}"));
@@ -176,12 +187,8 @@ pub fn run(args: RunArgs) -> Result<()> {
 
 /// The study a run starts from (the file's, or the paper's protocol), with `seed` and the
 /// chooser `coach` instead of its own, validated; and the `--jobs` count checked.
-pub fn study_config(
-    jobs: usize,
-    study: Option<&Path>,
-    seed: Option<u64>,
-    chooser: &ChooserArg,
-) -> Result<StudyConfig> {
+pub fn study_config(jobs: usize, setup: &StudyArgs) -> Result<StudyConfig> {
+    let (study, seed, chooser) = (setup.study.as_deref(), setup.seed, &setup.chooser);
     if !(1..=16).contains(&jobs) {
         bail!("--jobs must be 1 to 16, got {jobs}");
     }
@@ -489,7 +496,7 @@ fn participant(args: &RunArgs, supervisor: &Path, prefix: &str, i: usize, study:
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(log);
-    if let Some(t) = &args.track {
+    if let Some(t) = &args.setup.track {
         cmd.arg("--track").arg(t);
     }
     if let Some(s) = &args.skills {

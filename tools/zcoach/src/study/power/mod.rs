@@ -15,7 +15,7 @@ mod print;
 pub mod shard_file;
 
 use crate::metrics_cmd::{FileReport, SkillAgainstTruth, TrialLabel, expert_paths, measure};
-use crate::study::run::{Assignment, ChooserArg, group_configs, group_of, study_config};
+use crate::study::run::{Assignment, StudyArgs, group_configs, group_of, study_config};
 use crate::study::shard::Shard;
 use crate::study::{COACH, SELF, change};
 use anyhow::{Context, Result, bail};
@@ -47,23 +47,11 @@ pub struct PowerArgs {
     /// its `[learning]` names the same model).
     #[arg(long, value_delimiter = ',', default_value = "none,practice,proximal")]
     pub(crate) models: Vec<String>,
-    /// The study file (default: the paper's protocol).
-    #[arg(long)]
-    pub(crate) study: Option<PathBuf>,
-    /// The first study's seed (default: the study file's).
-    #[arg(long)]
-    pub(crate) seed: Option<u64>,
     #[command(flatten)]
-    pub(crate) chooser: ChooserArg,
+    pub(crate) setup: StudyArgs,
     /// Participants simulated at once.
     #[arg(long, default_value_t = 2)]
     pub(crate) jobs: usize,
-    /// How participants are assigned to conditions: the paper's groups, or the study file's lists.
-    #[arg(long, value_enum, default_value = "paper")]
-    pub(crate) assignment: Assignment,
-    /// OpenDRIVE file of the circuit (default: the embedded Z-Park circuit).
-    #[arg(long)]
-    pub(crate) track: Option<PathBuf>,
     /// CompILE skills file for the paper's score (eq. 3); without it the one shipped for the
     /// circuit (Z-Park, Thunderhill), as the process set's coach.
     #[arg(long, conflicts_with = "no_skills")]
@@ -187,13 +175,13 @@ pub fn run(args: PowerArgs) -> Result<()> {
             args.sizes
         );
     }
-    let base = study_config(args.jobs, args.study.as_deref(), args.seed, &args.chooser)?;
+    let base = study_config(args.jobs, &args.setup)?;
     let models = args
         .models
         .iter()
         .map(|name| model_named(name, &base.learning))
         .collect::<Result<Vec<_>>>()?;
-    let track = match &args.track {
+    let track = match &args.setup.track {
         Some(p) => zcoach_runtime::args::load_track(p)?,
         None => Track::default_circuit(),
     };
@@ -208,8 +196,8 @@ pub fn run(args: PowerArgs) -> Result<()> {
         first_seed: base.seed,
         studies: args.studies,
         sizes: args.sizes.clone(),
-        assignment: args.assignment,
-        track: file_identity(args.track.as_deref(), "embedded Z-Park")?,
+        assignment: args.setup.assignment,
+        track: file_identity(args.setup.track.as_deref(), "embedded Z-Park")?,
         skills: if args.no_skills {
             "none".into()
         } else {
@@ -283,7 +271,8 @@ pub fn run(args: PowerArgs) -> Result<()> {
             learning: models[m].1,
             ..base.clone()
         };
-        let config = &group_configs(&study, args.assignment)[group_of(args.assignment, i)].1;
+        let config =
+            &group_configs(&study, args.setup.assignment)[group_of(args.setup.assignment, i)].1;
         let id = format!("P-{i:02}");
         let (ranker, channel, expert) = &prepared[&k];
         let record = run_session(&track, &car, config, &id, ranker, |_| {});
