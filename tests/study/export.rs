@@ -11,18 +11,7 @@ fn a_study_exports_as_a_corpus_and_an_existing_corpus_is_left_alone() {
     let scratch = scratch("study-export");
     let study = small_study(&scratch, "");
     let dir = scratch.join(format!("export-{}", std::process::id()));
-    let o = zcoach(&[
-        "study",
-        "run",
-        s(&dir),
-        "--participants",
-        "3",
-        "--jobs",
-        "2",
-        "--study",
-        s(&study),
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
+    run_study(&dir, &study, 3, &[]);
     let corpus = scratch.join("corpus");
     let export = || {
         zcoach(&[

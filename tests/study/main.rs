@@ -45,6 +45,27 @@ pub fn small_study(dir: &Path, extra: &str) -> std::path::PathBuf {
     p
 }
 
+/// `zcoach study run DIR --participants N --jobs 2 --study STUDY` and `extra`, which must
+/// succeed.
+pub fn run_study(dir: &Path, study: &Path, participants: usize, extra: &[&str]) -> Output {
+    let n = participants.to_string();
+    let mut args = vec![
+        "study",
+        "run",
+        s(dir),
+        "--participants",
+        &n,
+        "--jobs",
+        "2",
+        "--study",
+        s(study),
+    ];
+    args.extend_from_slice(extra);
+    let o = zcoach(&args);
+    assert!(o.status.success(), "{}", text(&o));
+    o
+}
+
 pub fn report(dir: &Path) -> serde_json::Value {
     let o = zcoach(&["study", "report", "--json", s(dir)]);
     assert!(o.status.success(), "{}", text(&o));

@@ -16,24 +16,9 @@ fn a_study_in_shards_is_the_whole_study_and_an_incomplete_set_is_refused() {
     let name = format!("shards-{}", std::process::id());
     let whole = scratch.join("whole").join(&name);
     let sharded = scratch.join("sharded").join(&name);
-    let run = |dir: &Path, shard: Option<&str>| {
-        let mut args = vec![
-            "study",
-            "run",
-            s(dir),
-            "--participants",
-            "3",
-            "--jobs",
-            "2",
-            "--study",
-            s(&study),
-        ];
-        if let Some(k) = shard {
-            args.extend_from_slice(&["--shard", k]);
-        }
-        let o = zcoach(&args);
-        assert!(o.status.success(), "{}", text(&o));
-        o
+    let run = |dir: &Path, shard: Option<&str>| match shard {
+        Some(k) => run_study(dir, &study, 3, &["--shard", k]),
+        None => run_study(dir, &study, 3, &[]),
     };
     run(&whole, None);
     let first = run(&sharded, Some("1/2"));
@@ -107,20 +92,7 @@ fn a_study_in_shards_is_the_whole_study_and_an_incomplete_set_is_refused() {
     // Another study (another seed) in a directory of the same name: recordings of the same
     // names but other bytes, reported together (review: the file names alone refused it).
     let other = scratch.join("other").join(&name);
-    let o = zcoach(&[
-        "study",
-        "run",
-        s(&other),
-        "--participants",
-        "3",
-        "--jobs",
-        "2",
-        "--study",
-        s(&study),
-        "--seed",
-        "11",
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
+    run_study(&other, &study, 3, &["--seed", "11"]);
     let o = zcoach(&["study", "report", "--json", s(&whole), s(&other)]);
     assert!(o.status.success(), "{}", text(&o));
 }
