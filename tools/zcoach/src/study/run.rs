@@ -128,7 +128,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     std::fs::create_dir_all(&args.dir)
         .with_context(|| format!("cannot create {}", args.dir.display()))?;
     let shard = args.shard.unwrap_or(crate::study::shard::Shard::ALL);
-    let _lock = lock_study(&args.dir, args.shard)?;
+    let _lock = super::lock::lock_study(&args.dir, args.shard)?;
     let groups = write_study_files(&args.dir, &base, args.setup.assignment)?;
     let prefix = session_prefix(&args.dir);
     let ids: Vec<usize> = (1..=args.participants).filter(|&i| shard.owns(i)).collect();
@@ -277,58 +277,6 @@ fn write_study_files(
         paths.push(path);
     }
     Ok(paths)
-}
-
-/// One runner per study folder: a second `zcoach study run` (or a resume) of a folder that is
-/// being run would move the first one's live recordings aside. Held until the runner exits;
-/// the kernel lets go of it however the runner dies.
-/// A study directory's locks: a whole run holds the study's lock alone; each shard holds it
-/// shared (shards own disjoint participants and run at once) and its own shard lock alone, so
-/// that a whole run and a shard run of one directory exclude each other.
-struct StudyLocks {
-    _study: Option<zcoach_runtime::lock::FileLock>,
-    _shared: Option<zcoach_runtime::lock::SharedLock>,
-    _shard: Option<zcoach_runtime::lock::FileLock>,
-}
-
-fn lock_study(dir: &Path, shard: Option<crate::study::shard::Shard>) -> Result<StudyLocks> {
-    let study = dir.join(".zcoach-study.lock");
-    let busy = |pid: &str| {
-        let who = if pid.is_empty() {
-            "shards of it (zcoach study run --shard)".to_string()
-        } else {
-            format!("zcoach study run, pid {pid}")
-        };
-        format!(
-            "study {} is being run already ({who}): wait for it to end or stop it, then run \
-             this again to resume",
-            dir.display()
-        )
-    };
-    let Some(s) = shard else {
-        return Ok(StudyLocks {
-            _study: Some(zcoach_runtime::lock::FileLock::acquire_at(study, busy)?),
-            _shared: None,
-            _shard: None,
-        });
-    };
-    let shared = zcoach_runtime::lock::SharedLock::acquire_at(&study, busy)?;
-    let path = dir.join(format!(
-        ".zcoach-study-shard-{}-of-{}.lock",
-        s.index, s.count
-    ));
-    let own = zcoach_runtime::lock::FileLock::acquire_at(path, |pid| {
-        format!(
-            "shard {s} of study {} is being run already (zcoach study run, pid {pid}): wait \
-             for it to end or stop it, then run this again to resume",
-            dir.display()
-        )
-    })?;
-    Ok(StudyLocks {
-        _study: None,
-        _shared: Some(shared),
-        _shard: Some(own),
-    })
 }
 
 /// How long a resume waits for a session of an earlier, killed runner to finish its stop.
