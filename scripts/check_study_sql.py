@@ -48,11 +48,11 @@ def duckdb_rows(corpus):
 def datafusion_rows(corpus):
     """The same two query files in DataFusion, its tables registered over the same files."""
     import datafusion
+    import pyarrow as pa
 
     ctx = datafusion.SessionContext()
     for table, parts in (("trials", ["participant"]), ("stages", ["participant"]),
                          ("participants", ["participant"]), ("corners", ["participant", "trial"])):
-        import pyarrow as pa
         ctx.register_parquet(table, os.path.join(corpus, table),
                              table_partition_cols=[(p, pa.string()) for p in parts])
     rows = lambda sql: [tuple(r.values()) for r in ctx.sql(sql).to_pylist()]

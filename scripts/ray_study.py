@@ -98,7 +98,7 @@ def new_attempt(shard_dir):
             n += 1
 
 
-def shard_task(what, zcoach, k, n, target, study_args, jobs):
+def shard_task(what, zcoach, k, n, target, study_args):
     """One shard, in a Ray worker: zcoach itself, its output moved into place when it ends."""
     tag = f"{k}/{n}"
     if what == "power":
@@ -166,7 +166,7 @@ def main(argv):
         if a.what == "power" and os.path.exists(kept):
             print(f"ray_study: shard {k}/{a.shards} kept ({kept})", file=sys.stderr)
             continue
-        pending[task.remote(a.what, a.zcoach, k, a.shards, target, args, a.cpus_per_shard)] = k
+        pending[task.remote(a.what, a.zcoach, k, a.shards, target, args)] = k
     if a.kill_shard is not None and a.kill_shard not in pending.values():
         raise SystemExit(f"ray_study: --kill-shard {a.kill_shard}: that shard is already done")
     if a.kill_shard is not None:

@@ -123,7 +123,9 @@ pub fn run(args: FftArgs) -> Result<()> {
             }
             let s = on_grid(&amplitude_spectrum(&steer, world.period));
             if matches!(cmd.stage, 1 | 5) {
-                let practice = condition.rsplit('/').next().unwrap_or("").to_string();
+                let practice = crate::metrics_cmd::condition_parts(&condition)
+                    .1
+                    .to_string();
                 by_practice
                     .entry((practice, cmd.stage))
                     .or_default()

@@ -59,6 +59,14 @@ pub struct FileReport {
     pub skill: Option<SkillAgainstTruth>,
 }
 
+/// The stage-2 and stage-4 parts of a recorded condition (`strong-sa/skill-sa` gives
+/// `strong-sa`, `skill-sa`).
+pub fn condition_parts(condition: &str) -> (&str, &str) {
+    let stage2 = condition.split('/').next().unwrap_or("");
+    let stage4 = condition.rsplit('/').next().unwrap_or("");
+    (stage2, stage4)
+}
+
 /// The skill the coach chose for stage 4 (if it chose one: SkillSA practice) and what the
 /// student's hidden profile says at the start of stage 4 (channel codes; `NO_CHANNEL` when the
 /// model learns nothing).

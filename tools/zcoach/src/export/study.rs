@@ -14,7 +14,7 @@
 //! `study report`'s (checked in CI by `scripts/check_study_sql.py`). Shards of a study are
 //! checked as `study report` checks them.
 
-use crate::metrics_cmd::{FileReport, PaperSkills, report};
+use crate::metrics_cmd::{FileReport, PaperSkills, condition_parts, report};
 use anyhow::Result;
 use arrow::array::{ArrayRef, BooleanArray, RecordBatch, StringArray};
 use arrow::datatypes::{DataType, Field, Schema};
@@ -52,13 +52,6 @@ struct StageOut<'a> {
     consistency: f64,
 }
 
-/// The stage-2 and stage-4 parts of a condition (`strong-sa/skill-sa`).
-fn parts(condition: &str) -> (&str, &str) {
-    let stage2 = condition.split('/').next().unwrap_or("");
-    let stage4 = condition.rsplit('/').next().unwrap_or("");
-    (stage2, stage4)
-}
-
 /// A channel code as its name; no channel (or none recorded) as null.
 fn channel(code: Option<u8>) -> Option<&'static str> {
     code.and_then(ChannelCode::from_code).map(ChannelCode::name)
@@ -67,7 +60,7 @@ fn channel(code: Option<u8>) -> Option<&'static str> {
 /// The participants table's one row, with a fixed schema (a column of nulls keeps its type,
 /// so every participant's file has the same columns).
 fn participant_table(r: &FileReport) -> Result<RecordBatch> {
-    let (stage2, stage4) = parts(&r.condition);
+    let (stage2, stage4) = condition_parts(&r.condition);
     let s = r.skill.as_ref();
     let columns: [(&str, Option<&str>); 12] = [
         ("file", Some(r.file.as_str())),
@@ -103,7 +96,7 @@ fn participant_table(r: &FileReport) -> Result<RecordBatch> {
 
 /// The study tables of one recording's report.
 fn study_tables(r: &FileReport) -> Result<Vec<Derived>> {
-    let (stage2, stage4) = parts(&r.condition);
+    let (stage2, stage4) = condition_parts(&r.condition);
     let trials: Vec<TrialOut> = r
         .trials
         .iter()

@@ -5,14 +5,16 @@
 use super::shard::Shard;
 use anyhow::Result;
 use std::path::Path;
+use zcoach_runtime::lock::{FileLock, SharedLock};
 
 /// A study directory's locks: a whole run holds the study's lock alone; each shard holds it
 /// shared (shards own disjoint participants and run at once) and its own shard lock alone, so
 /// that a whole run and a shard run of one directory exclude each other.
-pub struct StudyLocks {
-    _study: Option<zcoach_runtime::lock::FileLock>,
-    _shared: Option<zcoach_runtime::lock::SharedLock>,
-    _shard: Option<zcoach_runtime::lock::FileLock>,
+/// Held, never read: dropping it lets go.
+#[expect(dead_code, reason = "the locks are held for their Drop, never read")]
+pub enum StudyLocks {
+    Whole(FileLock),
+    Shard(SharedLock, FileLock),
 }
 
 /// Takes `dir`'s locks for a whole run (`shard` None) or one shard of it, or fails naming who
@@ -32,27 +34,19 @@ pub fn lock_study(dir: &Path, shard: Option<Shard>) -> Result<StudyLocks> {
         )
     };
     let Some(s) = shard else {
-        return Ok(StudyLocks {
-            _study: Some(zcoach_runtime::lock::FileLock::acquire_at(study, busy)?),
-            _shared: None,
-            _shard: None,
-        });
+        return Ok(StudyLocks::Whole(FileLock::acquire_at(study, busy)?));
     };
-    let shared = zcoach_runtime::lock::SharedLock::acquire_at(&study, busy)?;
+    let shared = SharedLock::acquire_at(&study, busy)?;
     let path = dir.join(format!(
         ".zcoach-study-shard-{}-of-{}.lock",
         s.index, s.count
     ));
-    let own = zcoach_runtime::lock::FileLock::acquire_at(path, |pid| {
+    let own = FileLock::acquire_at(path, |pid| {
         format!(
             "shard {s} of study {} is being run already (zcoach study run, pid {pid}): wait \
              for it to end or stop it, then run this again to resume",
             dir.display()
         )
     })?;
-    Ok(StudyLocks {
-        _study: None,
-        _shared: Some(shared),
-        _shard: Some(own),
-    })
+    Ok(StudyLocks::Shard(shared, own))
 }

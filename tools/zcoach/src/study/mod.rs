@@ -23,6 +23,22 @@ pub enum StudyCommand {
     Power(power::PowerArgs),
 }
 
+/// The files in `dir` whose names `keep` takes, in name order (recordings, shard manifests,
+/// power shards: every reader of a study directory lists it this way).
+pub(crate) fn files_in(
+    dir: &std::path::Path,
+    keep: impl Fn(&str) -> bool,
+) -> Result<Vec<std::path::PathBuf>> {
+    use anyhow::Context;
+    let mut found: Vec<std::path::PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot list {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|f| f.file_name().is_some_and(|n| keep(&n.to_string_lossy())))
+        .collect();
+    found.sort();
+    Ok(found)
+}
+
 pub fn run(cmd: StudyCommand) -> Result<()> {
     match cmd {
         StudyCommand::Run(args) => run::run(args),

@@ -38,13 +38,7 @@ pub(crate) fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for p in paths {
         if p.is_dir() {
-            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| anyhow::anyhow!("cannot list {}: {e}", p.display()))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| f.extension().is_some_and(|x| x == "mcap"))
-                .collect();
-            found.sort();
-            out.extend(found);
+            out.extend(super::files_in(p, |n| n.ends_with(".mcap"))?);
         } else {
             out.push(p.clone());
         }
@@ -90,7 +84,9 @@ pub fn change(r: &FileReport) -> ParticipantChange {
     if let (Some(b), Some(e)) = (r.consistency.get(&1), r.consistency.get(&5)) {
         change.insert("consistency", e - b);
     }
-    let condition = r.condition.rsplit('/').next().unwrap_or("").to_string();
+    let condition = crate::metrics_cmd::condition_parts(&r.condition)
+        .1
+        .to_string();
     ParticipantChange { condition, change }
 }
 
@@ -279,7 +275,9 @@ pub fn run(args: ReportArgs) -> Result<()> {
         .map_or(PaperSkills::Shipped, PaperSkills::Given);
     let processed = crate::each_file::each_file(&list, "measuring", |f| {
         report(f, args.resample, None, paper_skills, true).map(|r| {
-            let stage2 = r.condition.split('/').next().unwrap_or("").to_string();
+            let stage2 = crate::metrics_cmd::condition_parts(&r.condition)
+                .0
+                .to_string();
             let choice = r.skill.map(|skill| ChoiceRow {
                 file: r.file.clone(),
                 stage2,

@@ -133,17 +133,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
 fn manifests(paths: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>> {
     let mut out = Vec::new();
     for dir in paths.iter().filter(|p| p.is_dir()) {
-        let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
-            .with_context(|| format!("cannot list {}", dir.display()))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|f| {
-                f.file_name().is_some_and(|n| {
-                    let n = n.to_string_lossy();
-                    n.starts_with("shard-") && n.ends_with(".json")
-                })
-            })
-            .collect();
-        found.sort();
+        let found = super::files_in(dir, |n| n.starts_with("shard-") && n.ends_with(".json"))?;
         for f in found {
             let text = std::fs::read_to_string(&f)
                 .with_context(|| format!("cannot read {}", f.display()))?;

@@ -33,23 +33,13 @@ pub struct ChoiceRow {
     pub found: [usize; 3],
 }
 
-fn condition_name(m: Stage2Mode) -> &'static str {
-    match m {
-        Stage2Mode::StrongSa => "strong-sa",
-        Stage2Mode::WeakSa => "weak-sa",
-    }
-}
-
 /// The rows of every (model, condition) with participants, choosers in [`ESTIMATORS`]' order.
 pub fn rows(by_model: &[(String, Vec<(Stage2Mode, Estimates)>)]) -> Vec<ChoiceRow> {
     let mut out = Vec::new();
     for (model, participants) in by_model {
         let mut by_condition: BTreeMap<&'static str, Vec<&Estimates>> = BTreeMap::new();
         for (mode, e) in participants {
-            by_condition
-                .entry(condition_name(*mode))
-                .or_default()
-                .push(e);
+            by_condition.entry(mode.name()).or_default().push(e);
         }
         // StrongSA first, as the paper reports it.
         for (stage2, group) in by_condition.iter().rev() {

@@ -28,21 +28,13 @@ fn shard_files(dirs: &[PathBuf]) -> Result<Vec<PathBuf>> {
             out.push(d.clone());
             continue;
         }
-        let mut found: Vec<PathBuf> = std::fs::read_dir(d)
-            .with_context(|| format!("cannot list {}", d.display()))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| {
-                p.file_name()
-                    .is_some_and(|n| is_shard_file(&n.to_string_lossy()))
-            })
-            .collect();
+        let found = crate::study::files_in(d, is_shard_file)?;
         if found.is_empty() {
             bail!(
                 "{}: no power study shards (power-shard-K-of-N.parquet)",
                 d.display()
             );
         }
-        found.sort();
         out.extend(found);
     }
     Ok(out)

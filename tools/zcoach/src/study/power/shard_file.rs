@@ -73,13 +73,6 @@ fn column_name(prefix: &str, name: &str) -> String {
     format!("{prefix}{}", name.replace([' ', '-'], "_"))
 }
 
-fn stage2_name(m: Stage2Mode) -> &'static str {
-    match m {
-        Stage2Mode::StrongSa => "strong-sa",
-        Stage2Mode::WeakSa => "weak-sa",
-    }
-}
-
 /// The rows as one Arrow table.
 fn batch(rows: &[Row]) -> Result<RecordBatch> {
     let mut fields = Vec::new();
@@ -134,7 +127,7 @@ fn batch(rows: &[Row]) -> Result<RecordBatch> {
         "stage2".into(),
         DataType::Utf8,
         true,
-        text(&|r| est(r).map(|(m, _)| stage2_name(*m).to_string())),
+        text(&|r| est(r).map(|(m, _)| m.name().to_string())),
     );
     push(
         "truth_weakest".into(),
@@ -298,10 +291,11 @@ fn rows_of(b: &RecordBatch) -> Result<Vec<Row>> {
         let estimates = match opt_text(stage2, i) {
             None => None,
             Some(s) => {
-                let mode = match s {
-                    "strong-sa" => Stage2Mode::StrongSa,
-                    "weak-sa" => Stage2Mode::WeakSa,
-                    other => bail!("row {i}: stage2 {other:?} is not strong-sa or weak-sa"),
+                let Some(mode) = [Stage2Mode::StrongSa, Stage2Mode::WeakSa]
+                    .into_iter()
+                    .find(|m| m.name() == s)
+                else {
+                    bail!("row {i}: stage2 {s:?} is not strong-sa or weak-sa");
                 };
                 let weakest = channel(opt_text(weakest, i), "truth_weakest")?
                     .ok_or_else(|| anyhow!("row {i}: stage2 without truth_weakest"))?;
