@@ -180,32 +180,9 @@ fn each_channels_fault_under_assistance_moves_its_own_measure_and_eq3_ranks_it_f
     );
 }
 
-/// Spearman's rank correlation (mid-ranks for ties).
+/// Spearman's rank correlation, 0 where it is undefined (a constant measure).
 fn spearman(a: &[f64], b: &[f64]) -> f64 {
-    let ranks = |v: &[f64]| {
-        let mut idx: Vec<usize> = (0..v.len()).collect();
-        idx.sort_by(|x, y| v[*x].total_cmp(&v[*y]));
-        let mut r = vec![0.0; v.len()];
-        let mut i = 0;
-        while i < idx.len() {
-            let mut j = i;
-            while j + 1 < idx.len() && v[idx[j + 1]] == v[idx[i]] {
-                j += 1;
-            }
-            for k in i..=j {
-                r[idx[k]] = (i + j) as f64 / 2.0;
-            }
-            i = j + 1;
-        }
-        r
-    };
-    let (ra, rb) = (ranks(a), ranks(b));
-    let n = ra.len() as f64;
-    let (ma, mb) = (ra.iter().sum::<f64>() / n, rb.iter().sum::<f64>() / n);
-    let cov: f64 = ra.iter().zip(&rb).map(|(x, y)| (x - ma) * (y - mb)).sum();
-    let va: f64 = ra.iter().map(|x| (x - ma).powi(2)).sum();
-    let vb: f64 = rb.iter().map(|y| (y - mb).powi(2)).sum();
-    cov / (va * vb).sqrt()
+    zcoach_core::analysis::stats::spearman(a, b).unwrap_or(0.0)
 }
 
 /// Where the signal is lost (README, issue 23; `-- --nocapture` prints the table): each
@@ -222,7 +199,7 @@ fn each_measure_follows_its_own_channels_deficit() {
     use zcoach_core::session::expert_demonstrations;
     for (name, track, limit) in [
         ("Z-Park", Track::default_circuit(), 180.0),
-        ("Thunderhill", common::thunderhill(), 285.0),
+        ("Thunderhill", common::thunderhill(), 260.0),
     ] {
         let car = VehicleParams::default();
         let plan = Arc::new(RacePlan::compute(&track, &car));

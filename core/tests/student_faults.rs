@@ -125,9 +125,8 @@ fn students_steer_at_a_persons_bandwidth() {
 fn the_baseline_population_drives_like_the_papers_participants_on_both_circuits() {
     for (name, track, limit, finished) in [
         ("Z-Park", Track::default_circuit(), 180.0, 0.33..0.7),
-        // Thunderhill (issue 14's 285 s limit) is the easier of the two for this population:
-        // 78 % finish (README, "The population, calibrated").
-        ("Thunderhill", common::thunderhill(), 285.0, 0.5..0.85),
+        // Thunderhill with its study's 260 s limit (config/studies/thunderhill.toml says why).
+        ("Thunderhill", common::thunderhill(), 260.0, 0.33..0.7),
     ] {
         let (results, expert) = baselines(&track, limit, 50);
         let mut laps: Vec<f64> = results.iter().filter_map(|r| r.summary.lap_time).collect();

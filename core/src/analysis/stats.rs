@@ -173,3 +173,56 @@ mod wilson_tests {
         assert!(super::wilson(0, 0).is_none());
     }
 }
+
+/// Spearman's rank correlation (mid-ranks for ties): how well one measure orders units as
+/// another does, whatever their units. `None` with fewer than two pairs, unequal lengths or a
+/// constant side.
+pub fn spearman(a: &[f64], b: &[f64]) -> Option<f64> {
+    if a.len() != b.len() || a.len() < 2 {
+        return None;
+    }
+    let (ra, rb) = (mid_ranks(a), mid_ranks(b));
+    let n = ra.len() as f64;
+    let (ma, mb) = (ra.iter().sum::<f64>() / n, rb.iter().sum::<f64>() / n);
+    let cov: f64 = ra.iter().zip(&rb).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = ra.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = rb.iter().map(|y| (y - mb).powi(2)).sum();
+    (va > 0.0 && vb > 0.0).then(|| cov / (va * vb).sqrt())
+}
+
+/// Each value's rank (0-based), ties given the mean of their ranks.
+fn mid_ranks(v: &[f64]) -> Vec<f64> {
+    let mut idx: Vec<usize> = (0..v.len()).collect();
+    idx.sort_by(|x, y| v[*x].total_cmp(&v[*y]));
+    let mut r = vec![0.0; v.len()];
+    let mut i = 0;
+    while i < idx.len() {
+        let mut j = i;
+        while j + 1 < idx.len() && v[idx[j + 1]] == v[idx[i]] {
+            j += 1;
+        }
+        for k in &idx[i..=j] {
+            r[*k] = (i + j) as f64 / 2.0;
+        }
+        i = j + 1;
+    }
+    r
+}
+
+#[cfg(test)]
+mod spearman_tests {
+    /// Reference: scipy.stats.spearmanr([1, 2, 2, 5, 3], [2, 1, 4, 4, 9]) = 0.605263... and
+    /// spearmanr([3, 1, 2, 7, 5, 5], [1, 2, 3, 4, 5, 6]) = 0.637748...
+    #[test]
+    fn spearman_matches_scipy_with_ties() {
+        let rho = super::spearman(&[1.0, 2.0, 2.0, 5.0, 3.0], &[2.0, 1.0, 4.0, 4.0, 9.0]);
+        assert!((rho.unwrap() - 0.605_263_16).abs() < 1e-6, "{rho:?}");
+        let rho = super::spearman(
+            &[3.0, 1.0, 2.0, 7.0, 5.0, 5.0],
+            &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+        );
+        assert!((rho.unwrap() - 0.637_748_14).abs() < 1e-6, "{rho:?}");
+        assert_eq!(super::spearman(&[1.0, 1.0], &[1.0, 2.0]), None);
+        assert_eq!(super::spearman(&[1.0], &[1.0]), None);
+    }
+}
