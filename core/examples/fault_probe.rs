@@ -7,22 +7,18 @@
 //! `cargo run --release -p zcoach-core --example fault_probe [TRACK.xodr [TIME_LIMIT]]`
 //! (default: the embedded Z-Park, 180 s).
 
+mod common;
+
 use std::sync::Arc;
 use zcoach_core::corners::{CornerMap, FinderParams, LapComparison, LapTrace};
 use zcoach_core::drivers::pilot::Pilot;
 use zcoach_core::drivers::student::{Proficiency, StudentProfile};
 use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::runner::{TrialConfig, run_trial};
-use zcoach_core::track::Track;
 use zcoach_core::vehicle::VehicleParams;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let track = match args.first() {
-        Some(path) => Track::from_xodr(path, &std::fs::read_to_string(path)?)?,
-        None => Track::default_circuit(),
-    };
-    let limit: f64 = args.get(1).map_or(Ok(180.0), |s| s.parse())?;
+    let (track, limit) = common::track_and_limit()?;
     let car = VehicleParams::default();
     let plan = Arc::new(RacePlan::compute(&track, &car));
     let lap = demonstrations::record(&track, &car, plan.clone(), 1, 1).swap_remove(0);

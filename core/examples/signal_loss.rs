@@ -31,6 +31,8 @@
 //! `cargo run --release -p zcoach-core --example signal_loss [TRACK.xodr [TIME_LIMIT]]`
 //! (default: the embedded Z-Park, 180 s).
 
+mod common;
+
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -82,40 +84,33 @@ impl World {
         let r = run_trial(&self.track, &self.car, pilot, None, &self.trial, |_| {});
         let lap = LapTrace::from_trajectory(&r.trajectory, self.track.length());
         let alone = alone_measures(&lap, &self.reference);
+        let r = self.assisted(pilot, Mode::StrongSa);
+        let with = assisted_measures(&TrialTicks::from_trajectory(&r.trajectory));
+        [with[0], with[1], with[2], alone[0], alone[1], alone[2]]
+    }
+
+    /// One trial of `pilot` with the agent blended in by `mode`.
+    fn assisted(&self, pilot: &mut Pilot, mode: Mode) -> zcoach_core::runner::TrialResult {
         let mut agent = agent(self.demos.clone(), self.car.control_period);
         let assist = Assist {
             agent: &mut agent,
-            blend: Blend::new(Mode::StrongSa),
+            blend: Blend::new(mode),
         };
-        let r = run_trial(
+        run_trial(
             &self.track,
             &self.car,
             pilot,
             Some(assist),
             &self.trial,
             |_| {},
-        );
-        let with = assisted_measures(&TrialTicks::from_trajectory(&r.trajectory));
-        [with[0], with[1], with[2], alone[0], alone[1], alone[2]]
+        )
     }
 
     /// One SkillSA(z) probe trial per channel z: z's measure of what it cost alone (steering
     /// the line, throttle the speed held back, braking the share of time lost).
     fn probes(&self, pilot: &mut Pilot) -> [f64; 3] {
         std::array::from_fn(|z| {
-            let mut agent = agent(self.demos.clone(), self.car.control_period);
-            let assist = Assist {
-                agent: &mut agent,
-                blend: Blend::new(Mode::SkillSa(Channel::ALL[z])),
-            };
-            let r = run_trial(
-                &self.track,
-                &self.car,
-                pilot,
-                Some(assist),
-                &self.trial,
-                |_| {},
-            );
+            let r = self.assisted(pilot, Mode::SkillSa(Channel::ALL[z]));
             let lap = LapTrace::from_trajectory(&r.trajectory, self.track.length());
             match z {
                 2 => self.time_lost(&lap),
@@ -165,12 +160,7 @@ struct Row {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let track = match args.first() {
-        Some(path) => Track::from_xodr(path, &std::fs::read_to_string(path)?)?,
-        None => Track::default_circuit(),
-    };
-    let limit: f64 = args.get(1).map_or(Ok(180.0), |s| s.parse())?;
+    let (track, limit) = common::track_and_limit()?;
     let car = VehicleParams::default();
     let plan = Arc::new(RacePlan::compute(&track, &car));
     let config = StudyConfig {
