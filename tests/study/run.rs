@@ -43,6 +43,29 @@ fn a_small_study_runs_resumes_and_its_report_follows_the_recordings() {
         })
         .collect();
     let before = report(&dir);
+    // The printed skill-choice table: every row's columns where the header's are (a long
+    // chooser name once overran its column and shifted its row), no trailing blanks.
+    let o = zcoach(&["study", "report", s(&dir)]);
+    assert!(o.status.success(), "{}", text(&o));
+    let printed = String::from_utf8_lossy(&o.stdout).into_owned();
+    let mut lines = printed.lines().skip_while(|l| !l.starts_with("chosen by"));
+    let header = lines.next().expect("the skill-choice table");
+    let column = header.find("= the model's").unwrap();
+    let rows: Vec<&str> = lines.take_while(|l| !l.trim().is_empty()).collect();
+    assert!(
+        rows.iter()
+            .any(|r| r.starts_with("eq. 3 by channel offline")),
+        "{printed}"
+    );
+    for row in rows.iter().chain([&header]) {
+        assert_eq!(row.trim_end(), *row, "trailing blanks: {row:?}");
+    }
+    for row in &rows {
+        // The first share, "k/n = ...", begins where its header does.
+        let eq = row.find(" = ").expect("a share");
+        let share = row[..eq].rfind(' ').map_or(0, |i| i + 1);
+        assert_eq!(share, column, "a shifted row: {row:?}\n{header:?}");
+    }
     // `--rrd`: the report as a rerun recording (CI renders its views); never over a file.
     let rrd = scratch.join("report.rrd");
     let o = zcoach(&["study", "report", s(&dir), "--rrd", s(&rrd)]);

@@ -465,13 +465,19 @@ pub fn run(args: ReportArgs) -> Result<()> {
                  skills file, each beside its ablation (tau_SA a constant); a constant choice; \
                  and a coach who knew the proficiencies (the weakest channel)"
             );
+            // The first column as wide as its longest chooser ("eq. 3 by channel offline
+            // (strong-sa)" overran a fixed width and shifted its row).
+            let width = agreement
+                .iter()
+                .map(|a| a.chooser.chars().count())
+                .fold("chosen by".len(), usize::max);
             println!(
-                "{:<26} {:>4}  {:<32} {:<32}",
+                "{:<width$} {:>4}  {:<32} {}",
                 "chosen by", "n", "= the model's best skill", "= the weakest channel"
             );
             for a in &agreement {
                 println!(
-                    "{:<26} {:>4}  {:<32} {:<32}",
+                    "{:<width$} {:>4}  {:<32} {}",
                     a.chooser,
                     a.n,
                     share(a.best, a.n),
