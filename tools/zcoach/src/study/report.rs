@@ -472,8 +472,8 @@ pub fn run(args: ReportArgs) -> Result<()> {
                 .map(|a| a.chooser.chars().count())
                 .fold("chosen by".len(), usize::max);
             println!(
-                "{:<width$} {:>4}  {:<32} {}",
-                "chosen by", "n", "= the model's best skill", "= the weakest channel"
+                "{:<width$} {:>4}  {:<32} = the weakest channel",
+                "chosen by", "n", "= the model's best skill"
             );
             for a in &agreement {
                 println!(
