@@ -13,27 +13,21 @@ mod choices;
 mod merge;
 mod print;
 pub mod shard_file;
+mod simulate;
 
-use crate::metrics_cmd::{FileReport, SkillAgainstTruth, TrialLabel, expert_paths, measure};
-use crate::study::run::{Assignment, StudyArgs, group_configs, group_of, study_config};
+use crate::study::run::{Assignment, StudyArgs, study_config};
 use crate::study::shard::Shard;
-use crate::study::{COACH, SELF, change};
+use crate::study::{COACH, SELF};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use std::sync::Arc;
 use zcoach_core::analysis::report::{ParticipantChange, table};
 use zcoach_core::drivers::learning::LearningModel;
-use zcoach_core::expert::RacePlan;
 use zcoach_core::protocol::Stage2Mode;
 use zcoach_core::protocol::{Score, SkillsFile, StudyConfig};
-use zcoach_core::session::{
-    Estimates, SessionRecord, estimates, expert_demonstrations, run_session, skill_ranker,
-};
+use zcoach_core::session::Estimates;
 use zcoach_core::track::Track;
-use zcoach_core::vehicle::VehicleParams;
-use zcoach_runtime::convert::channel_code;
 
 #[derive(Args)]
 pub struct PowerArgs {
@@ -208,98 +202,27 @@ pub fn run(args: PowerArgs) -> Result<()> {
     if let Some(out) = &args.out {
         std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     }
-    let car = VehicleParams::default();
-    let largest = *args.sizes.iter().max().expect("sizes checked non-empty");
     let seeds: Vec<u64> = (0..args.studies as u64)
         .map(|k| base.seed.wrapping_add(k))
         .collect();
-    let mut items = Vec::new();
-    for m in 0..models.len() {
-        for k in 0..seeds.len() {
-            for i in 1..=largest {
-                items.push((m, k, i));
-            }
-        }
-    }
-    let total = items.len();
-    let items: Vec<(usize, usize, usize)> = items
-        .into_iter()
-        .enumerate()
-        .filter(|(j, _)| shard.owns_block(*j, total))
-        .map(|(_, item)| item)
-        .collect();
-    // The seeds this shard simulates, and each one's rankers (the coach's reference lap is
-    // the seed's first demonstration): the study's, and the channel score's for the
-    // benchmark when the study ranks otherwise.
-    let mut needed: Vec<usize> = items.iter().map(|&(_, k, _)| k).collect();
-    needed.sort_unstable();
-    needed.dedup();
-    let plan = Arc::new(RacePlan::compute(&track, &car));
-    let score = if args.no_skills {
-        Score::Paper
-    } else {
-        base.score
+    let largest = *args.sizes.iter().max().expect("sizes checked non-empty");
+    let (items, total) = simulate::shard_items(shard, models.len(), seeds.len(), largest);
+    let simulation = simulate::Simulation {
+        track: &track,
+        base: &base,
+        models: &models,
+        seeds: &seeds,
+        assignment: args.setup.assignment,
+        skills,
+        // `--no-skills`: the paper's score without its file, which is the fallback.
+        score: if args.no_skills {
+            Score::Paper
+        } else {
+            base.score
+        },
+        jobs: args.jobs,
     };
-    let prepared = crate::jobs::in_order(args.jobs, &needed, |&k| {
-        let study = StudyConfig {
-            seed: seeds[k],
-            score,
-            ..base.clone()
-        };
-        let ranker = skill_ranker(&track, &car, &study, skills.clone());
-        let channel = (score != Score::Channel).then(|| {
-            let study = StudyConfig {
-                score: Score::Channel,
-                ..study.clone()
-            };
-            skill_ranker(&track, &car, &study, skills.clone())
-        });
-        // The expert paths the seed's metrics compare with (the recordings' own
-        // demonstrations).
-        let expert = expert_paths(
-            &expert_demonstrations(&track, &car, plan.clone(), seeds[k]),
-            RESAMPLE,
-        );
-        (k, (ranker, channel, expert))
-    })?;
-    let prepared: BTreeMap<usize, _> = prepared.into_iter().collect();
-    let bar = crate::progress::bar(items.len() as u64, "participants");
-    let started = std::time::Instant::now();
-    let outcomes = crate::jobs::in_order(args.jobs, &items, |&(m, k, i)| {
-        let study = StudyConfig {
-            seed: seeds[k],
-            learning: models[m].1,
-            ..base.clone()
-        };
-        let config =
-            &group_configs(&study, args.setup.assignment)[group_of(args.setup.assignment, i)].1;
-        let id = format!("P-{i:02}");
-        let (ranker, channel, expert) = &prepared[&k];
-        let record = run_session(&track, &car, config, &id, ranker, |_| {});
-        let mut out = outcome(&record, config, &id, expert);
-        out.estimates = estimates(
-            &record,
-            config,
-            &id,
-            ranker,
-            channel.as_ref().unwrap_or(ranker),
-            car.control_period,
-        )
-        .map(|e| (record.condition.stage2, e));
-        bar.inc(1);
-        out
-    })?;
-    bar.finish_and_clear();
-    eprintln!(
-        "{} participants in {} studies in {:.0} s",
-        items.len(),
-        items
-            .iter()
-            .map(|&(m, k, _)| (m, k))
-            .collect::<std::collections::BTreeSet<_>>()
-            .len(),
-        started.elapsed().as_secs_f64()
-    );
+    let outcomes = simulation.run(&items)?;
     if let Some(out) = &args.out {
         let rows: Vec<shard_file::Row> = items
             .iter()
@@ -370,72 +293,6 @@ fn model_named(name: &str, study: &LearningModel) -> Result<(String, LearningMod
     })?;
     let same = std::mem::discriminant(&model) == std::mem::discriminant(study);
     Ok((name.to_string(), if same { *study } else { model }))
-}
-
-/// Table II's changes and the skill agreement of one in-process session.
-fn outcome(
-    record: &SessionRecord,
-    config: &StudyConfig,
-    id: &str,
-    expert: &[Vec<zcoach_core::geom::Vec2>],
-) -> Outcome {
-    let period = VehicleParams::default().control_period;
-    let measured = record
-        .trials
-        .iter()
-        .enumerate()
-        .filter(|(_, t)| !t.plan.practice)
-        .map(|(index, t)| {
-            let label = TrialLabel {
-                participant: id.to_string(),
-                trial: t.plan.trial,
-                stage: t.plan.stage.number(),
-                mode: t.plan.mode.name().to_string(),
-            };
-            (label, record.trial_samples(index, period))
-        })
-        .collect();
-    let (trials, consistency) = measure(measured, expert, RESAMPLE);
-    let skill = skill_against_truth(record, config);
-    let report = FileReport {
-        file: String::new(),
-        participant: id.to_string(),
-        condition: record.condition.name(),
-        trials,
-        consistency,
-        skill,
-    };
-    let strong = record.condition.stage2 == zcoach_core::protocol::Stage2Mode::StrongSa;
-    Outcome {
-        change: change(&report),
-        estimates: None,
-        agreed: skill
-            .filter(|s| strong && s.best != zcoach_schemas::codes::NO_CHANNEL)
-            .and_then(|s| Some((s.chosen? == s.best, s.chosen? == s.weakest))),
-    }
-}
-
-/// The coach's choice beside the truth at the start of stage 4, as the recording says it.
-fn skill_against_truth(record: &SessionRecord, config: &StudyConfig) -> Option<SkillAgainstTruth> {
-    let chosen = record.skill.map(|s| channel_code(s.skill));
-    let stage4 = record
-        .trials
-        .iter()
-        .find(|t| t.plan.stage == zcoach_core::protocol::Stage::Practice)?;
-    let profile = &stage4.profile_at_start;
-    Some(SkillAgainstTruth {
-        chooser: config.coach.name(),
-        chosen,
-        zpd: None,
-        ablation: None,
-        channel: None,
-        channel_ablation: None,
-        best: config
-            .learning
-            .best_skill(profile, config.practice_duration)
-            .map_or(zcoach_schemas::codes::NO_CHANNEL, channel_code),
-        weakest: channel_code(profile.weakest()),
-    })
 }
 
 fn power_rows(
