@@ -22,11 +22,11 @@
 //! measures of each channel's faults alone, and the coach's assisted steering with the two
 //! pedal probes would give (percentiles within the novices, StrongSA's 0.8 on the assisted
 //! term), each also counted as right when the chosen channel's proficiency is within 0.05 of the
-//! lowest (a coach as good as right); and the ceiling the population itself sets: a measure that equals the deficit plus Gaussian
-//! noise, for several noise levels, its rank correlation with the deficit and the agreement of
-//! the largest of three such (20,000 novices). Proficiencies are Beta(1, 4): most novices are
-//! within a few tenths of each other on every channel, so the weakest channel is a fine
-//! distinction.
+//! lowest (a coach as good as right); and the ceiling the population itself sets: how often the
+//! second-weakest channel is within 0.05 of the weakest (proficiencies are Beta(1, 4), so the
+//! weakest channel is often a fine distinction), and, for a measure that equals the deficit
+//! plus Gaussian noise at several noise levels, its rank correlation with the deficit and the
+//! agreement of the largest of three such (20,000 novices).
 //!
 //! `cargo run --release -p zcoach-core --example signal_loss [TRACK.xodr [TIME_LIMIT]]`
 //! (default: the embedded Z-Park, 180 s).
@@ -42,7 +42,7 @@ use zcoach_core::blend::{Blend, Mode};
 use zcoach_core::control::Channel;
 use zcoach_core::corners::LapTrace;
 use zcoach_core::drivers::pilot::Pilot;
-use zcoach_core::drivers::student::{Population, StudentProfile};
+use zcoach_core::drivers::student::{Population, Proficiency, StudentProfile};
 use zcoach_core::expert::RacePlan;
 use zcoach_core::protocol::StudyConfig;
 use zcoach_core::protocol::channel_score::{
@@ -147,16 +147,26 @@ impl World {
 
 /// One novice as measured.
 struct Row {
-    deficit: [f64; 3],
     timid: bool,
-    weakest: usize,
     novice: [f64; 6],
     retest: [f64; 6],
     /// Each measure with only its own channel's faults (the others expert).
     own_only: [f64; 6],
     /// The probe trials' measures (steer, throttle, brake).
     probes: [f64; 3],
+    /// The truth (steer, throttle, brake), which only the simulator knows.
     proficiency: [f64; 3],
+}
+
+impl Row {
+    /// Channel z's deficit, 1 - proficiency: what a measure of z should follow.
+    fn deficit(&self, z: usize) -> f64 {
+        1.0 - self.proficiency[z]
+    }
+
+    fn weakest(&self) -> usize {
+        argmin(&self.proficiency)
+    }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -198,35 +208,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn row(world: &World, profile: &StudentProfile) -> Row {
-    let q = profile.proficiency;
-    let deficit = [1.0 - q.steer, 1.0 - q.throttle, 1.0 - q.brake];
     let mut pilot = world.pilot(profile);
     let novice = world.measures(&mut pilot);
     let retest = world.measures(&mut pilot);
     let probes = world.probes(&mut pilot);
+    let proficiency = profile.proficiency.to_array();
     let mut own_only = [0.0; 6];
     for z in 0..3 {
-        let mut alone = *profile;
-        let p = &mut alone.proficiency;
-        let keep = [p.steer, p.throttle, p.brake][z];
-        (p.steer, p.throttle, p.brake) = (1.0, 1.0, 1.0);
-        match z {
-            0 => p.steer = keep,
-            1 => p.throttle = keep,
-            _ => p.brake = keep,
-        }
+        let mut keep = [1.0; 3];
+        keep[z] = proficiency[z];
+        let alone = StudentProfile {
+            proficiency: Proficiency::from_array(keep),
+            ..*profile
+        };
         let m = world.measures(&mut world.pilot(&alone));
         (own_only[z], own_only[z + 3]) = (m[z], m[z + 3]);
     }
     Row {
-        deficit,
         timid: profile.aggression < 0.0,
-        weakest: profile.weakest() as usize,
         novice,
         retest,
         own_only,
         probes,
-        proficiency: [q.steer, q.throttle, q.brake],
+        proficiency,
     }
 }
 
@@ -249,7 +253,7 @@ fn print_correlations(rows: &[Row]) {
         "measure                  novices  retest  own faults alone  alone, timid  alone, aggressive"
     );
     for (m, label) in LABELS.iter().enumerate() {
-        let own = |r: &Row| r.deficit[m % 3];
+        let own = |r: &Row| r.deficit(m % 3);
         println!(
             "{label:<24} {:+7.2} {:+7.2} {:+17.2} {:+13.2} {:+18.2}",
             rho(&all, |r| r.novice[m], own),
@@ -268,7 +272,7 @@ fn print_correlations(rows: &[Row]) {
     .iter()
     .enumerate()
     {
-        let own = |r: &Row| r.deficit[z];
+        let own = |r: &Row| r.deficit(z);
         println!(
             "{label:<36} {:+7.2} {:+6.2} {:+11.2}",
             rho(&all, |r| r.probes[z], own),
@@ -300,7 +304,7 @@ fn agreement(rows: &[Row], weights: [f64; 6], measures: impl Fn(&Row) -> [f64; 6
             zpd[m % 3] += w * percentile(&cohort[m], x[m]);
         }
         let chosen = argmax(&zpd);
-        exact += usize::from(chosen == r.weakest);
+        exact += usize::from(chosen == r.weakest());
         let lowest = r.proficiency.iter().copied().fold(f64::INFINITY, f64::min);
         near += usize::from(r.proficiency[chosen] <= lowest + NEAR);
     }
@@ -310,6 +314,10 @@ fn agreement(rows: &[Row], weights: [f64; 6], measures: impl Fn(&Row) -> [f64; 6
 
 fn argmax(v: &[f64]) -> usize {
     (0..v.len()).fold(0, |best, i| if v[i] > v[best] { i } else { best })
+}
+
+fn argmin(v: &[f64]) -> usize {
+    (0..v.len()).fold(0, |best, i| if v[i] < v[best] { i } else { best })
 }
 
 fn print_agreement(rows: &[Row]) {
@@ -344,10 +352,7 @@ fn print_ceiling() {
     let novices = Population::novices(0xCE11_1A6E, CEILING_NOVICES);
     let deficits: Vec<[f64; 3]> = novices
         .iter()
-        .map(|s| {
-            let q = s.proficiency;
-            [1.0 - q.steer, 1.0 - q.throttle, 1.0 - q.brake]
-        })
+        .map(|s| s.proficiency.to_array().map(|p| 1.0 - p))
         .collect();
     let mut gaps: Vec<f64> = deficits
         .iter()

@@ -227,7 +227,7 @@ fn each_measure_follows_its_own_channels_deficit() {
             timid.push(profile.aggression < 0.0);
             rows.push((
                 [a[0], a[1], a[2], u[0], u[1], u[2]],
-                [1.0 - q.steer, 1.0 - q.throttle, 1.0 - q.brake],
+                q.to_array().map(|p| 1.0 - p),
             ));
         }
         let labels = [

@@ -26,10 +26,20 @@ impl Proficiency {
     };
 
     pub fn uniform(p: f64) -> Self {
+        Self::from_array([p; 3])
+    }
+
+    /// Steer, throttle, brake: in `Channel::ALL`'s order, for per-channel code.
+    pub fn to_array(self) -> [f64; 3] {
+        [self.steer, self.throttle, self.brake]
+    }
+
+    /// From steer, throttle, brake (`Channel::ALL`'s order).
+    pub fn from_array([steer, throttle, brake]: [f64; 3]) -> Self {
         Self {
-            steer: p,
-            throttle: p,
-            brake: p,
+            steer,
+            throttle,
+            brake,
         }
     }
 }
@@ -53,8 +63,7 @@ pub struct StudentProfile {
 impl StudentProfile {
     /// The channel this student is worst at (ties: steer, throttle, brake).
     pub fn weakest(&self) -> Channel {
-        let p = self.proficiency;
-        let values = [p.steer, p.throttle, p.brake];
+        let values = self.proficiency.to_array();
         let mut lowest = 0;
         for (i, v) in values.iter().enumerate() {
             if *v < values[lowest] {
