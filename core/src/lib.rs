@@ -16,6 +16,7 @@
 //! - [`feedback`]: the virtual coach's utterances, their clustering, and psi(s).
 //! - [`protocol`]: the study's stages, trials, conditions, trial ends and skill choice.
 //! - [`session`]: a whole session in lockstep, in the order the process set runs it.
+//! - [`streams`]: one random stream per purpose and participant, so that no two draws share bits.
 
 pub mod agent;
 pub mod analysis;
@@ -32,5 +33,6 @@ pub mod protocol;
 pub mod runner;
 pub mod session;
 pub mod sim;
+pub mod streams;
 pub mod track;
 pub mod vehicle;

@@ -16,7 +16,7 @@ fn identical_driving_under_different_truths_gets_identical_choices() {
     .unwrap();
     let (track, car) = (Track::default_circuit(), VehicleParams::default());
     let ranker = skill_ranker(&track, &car, &config, None);
-    let driven = run_session(&track, &car, &config, "P-01", &ranker, |_| {});
+    let driven = run_session(&track, &car, &config, "P-01", &ranker, |_| {}).unwrap();
     // The same ticks, told about another participant: a different truth at every trial.
     let mut told = driven.clone();
     let other = (2..40)

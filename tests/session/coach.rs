@@ -83,7 +83,7 @@ fn with_a_skills_file_the_coach_ranks_skills_by_zpd_as_the_headless_session_does
     let config: StudyConfig = load_study(&study).unwrap();
     let (track, car) = (Track::default_circuit(), VehicleParams::default());
     let ranker = skill_ranker(&track, &car, &config, Some(file));
-    let headless = run_session(&track, &car, &config, PARTICIPANT, &ranker, |_| {});
+    let headless = run_session(&track, &car, &config, PARTICIPANT, &ranker, |_| {}).unwrap();
     let choice = headless.skill.expect("a skill");
     assert_eq!(
         [scores.zpd_steer, scores.zpd_throttle, scores.zpd_brake],

@@ -57,7 +57,7 @@ fn run_headless(study: &std::path::Path, participant: &str) -> zcoach_core::sess
     let shipped = zcoach_core::protocol::default_skills_for(&track.id()).expect("shipped skills");
     let car = zcoach_core::vehicle::VehicleParams::default();
     let ranker = zcoach_core::session::skill_ranker(&track, &car, &config, Some(shipped));
-    zcoach_core::session::run_session(&track, &car, &config, participant, &ranker, |_| {})
+    zcoach_core::session::run_session(&track, &car, &config, participant, &ranker, |_| {}).unwrap()
 }
 
 /// The recording, the study file, and what `zcoach up` printed.

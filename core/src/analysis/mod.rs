@@ -1,5 +1,6 @@
 //! Trajectory analyses shared by the coach (online, zpd) and the offline tools.
 
+pub mod baseline;
 pub mod dtw;
 pub mod metrics;
 pub mod report;

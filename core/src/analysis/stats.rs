@@ -56,6 +56,34 @@ pub fn welch(a: &[f64], b: &[f64]) -> Option<TTest> {
     two_sided(t, df)
 }
 
+/// The difference mean(a) - mean(b) with its Welch confidence interval at `level` (0.95 for
+/// 95 %: t quantile at the Welch-Satterthwaite degrees of freedom) and the test.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Difference {
+    pub difference: f64,
+    pub low: f64,
+    pub high: f64,
+    pub test: TTest,
+}
+
+/// `None` where [`welch`] is.
+pub fn welch_difference(a: &[f64], b: &[f64], level: f64) -> Option<Difference> {
+    let (ma, va) = mean_var(a)?;
+    let (mb, vb) = mean_var(b)?;
+    let test = welch(a, b)?;
+    let se = (va / a.len() as f64 + vb / b.len() as f64).sqrt();
+    let q = StudentsT::new(0.0, 1.0, test.df)
+        .ok()?
+        .inverse_cdf(0.5 + level / 2.0);
+    let difference = ma - mb;
+    Some(Difference {
+        difference,
+        low: difference - q * se,
+        high: difference + q * se,
+        test,
+    })
+}
+
 /// Student's paired t-test of mean(a - b) = 0, pairs by index (the same seeds, the same
 /// participants): df = n - 1. `None` with unequal lengths, fewer than two pairs, or differences
 /// that do not vary.
@@ -130,6 +158,12 @@ mod tests {
         assert!((w.p - 0.0805).abs() < 5e-4, "{w:?}");
         assert!(welch(&[1.0], &b).is_none());
         assert!(welch(&[1.0, 1.0], &[2.0, 2.0]).is_none());
+        // The interval: difference -2, se 1, t(8, 0.975) = 2.306 (tables).
+        let d = welch_difference(&a, &b, 0.95).unwrap();
+        assert_eq!(d.difference, -2.0);
+        assert!((d.high + 2.0 - 2.306).abs() < 1e-3, "{d:?}");
+        assert!((d.low + 2.0 + 2.306).abs() < 1e-3, "{d:?}");
+        assert_eq!(d.test, w);
     }
 
     #[test]

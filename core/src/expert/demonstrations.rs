@@ -46,7 +46,7 @@ pub fn record(
                 plan.clone(),
                 car.clone(),
                 variation(seed, k),
-                seed + k as u64,
+                seed.wrapping_add(k as u64),
             );
             run_trial(
                 track,

@@ -100,6 +100,36 @@ impl Score {
     }
 }
 
+/// How participants are allocated to the conditions of the study's `stage2` and `stage4` lists
+/// (`[randomisation]` in the study file).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, tag = "method", rename_all = "kebab-case")]
+pub enum Randomisation {
+    /// Each participant's own draw, independent of every other's (the paper's: "randomly
+    /// assigned"). Arms may end up unequal in size.
+    Simple,
+    /// Permuted blocks: participants 1 to `block`, `block + 1` to `2 block`, ... (the number
+    /// in the participant id, `P-07` is 7) each receive every condition equally often, in an
+    /// order drawn per block. `block` is a multiple of the number of conditions.
+    Blocked { block: u32 },
+}
+
+impl Randomisation {
+    pub fn name(&self) -> String {
+        match self {
+            Randomisation::Simple => "simple".into(),
+            Randomisation::Blocked { block } => format!("blocked (blocks of {block})"),
+        }
+    }
+
+    fn is_simple(&self) -> bool {
+        *self == Randomisation::Simple
+    }
+}
+
+/// Largest allocation block.
+pub const MAX_BLOCK: u32 = 1000;
+
 /// Trials per stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -140,6 +170,9 @@ pub struct StudyConfig {
     pub stage2: Vec<Stage2Mode>,
     /// Stage-4 practice drawn from per participant.
     pub stage4: Vec<Stage4Mode>,
+    /// How the conditions are allocated (`[randomisation] method = "simple" | "blocked"`).
+    #[serde(skip_serializing_if = "Randomisation::is_simple")]
+    pub randomisation: Randomisation,
     /// Practice: a run is reset when the car has been slower than 0.5 m/s this long (s).
     pub stuck_time: f64,
     /// Practice: a run is reset when the car is this far beyond the lane edge (m).
@@ -165,6 +198,7 @@ impl Default for StudyConfig {
             trials: StageTrials::default(),
             stage2: vec![Stage2Mode::StrongSa, Stage2Mode::WeakSa],
             stage4: vec![Stage4Mode::SelfPractice, Stage4Mode::SkillSa],
+            randomisation: Randomisation::Simple,
             stuck_time: 10.0,
             reset_off_track: 15.0,
             learning: LearningModel::default(),
@@ -233,6 +267,18 @@ impl StudyConfig {
                 field: "stage4",
                 problem: "needs at least one of \"self-practice\", \"skill-sa\"".into(),
             });
+        }
+        if let Randomisation::Blocked { block } = self.randomisation {
+            let conditions = (self.stage2.len() * self.stage4.len()) as u32;
+            if block == 0 || block > MAX_BLOCK || block % conditions != 0 {
+                return Err(ConfigError {
+                    field: "randomisation.block",
+                    problem: format!(
+                        "must be a multiple of the {conditions} conditions (stage2 times stage4) \
+                         up to {MAX_BLOCK}, got {block}"
+                    ),
+                });
+            }
         }
         let t = &self.trials;
         for (field, n) in [

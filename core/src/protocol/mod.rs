@@ -5,6 +5,7 @@
 //! The coach process and the headless session runner both walk this, so the same study
 //! config, participant and seed give the same trials in either.
 
+mod allocation;
 pub mod channel_score;
 mod clock;
 mod config;
@@ -13,9 +14,11 @@ mod ranker;
 mod skill;
 mod zpd;
 
+pub use allocation::{AllocationError, condition, sequence_number};
 pub use clock::{EndReason, TickOutcome, TrialClock};
 pub use config::{
-    Chooser, ConfigError, Score, Stage2Mode, Stage4Mode, StageTrials, StudyConfig, shown,
+    Chooser, ConfigError, MAX_BLOCK, Randomisation, Score, Stage2Mode, Stage4Mode, StageTrials,
+    StudyConfig, shown,
 };
 pub use default_skills::{
     DEFAULT_SKILLS_JSON, THUNDERHILL_SKILLS_JSON, default_skills, default_skills_for,
@@ -29,9 +32,6 @@ pub use zpd::{
 
 use crate::blend::Mode;
 use crate::control::Channel;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Uniform};
 use serde::Serialize;
 
 /// The five stages.
@@ -91,19 +91,6 @@ pub struct TrialPlan {
     pub practice: bool,
 }
 
-/// FNV-1a of a participant id: a stable, platform-independent seed component.
-fn fnv1a(text: &str) -> u64 {
-    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
-
-/// The seed of everything random about one participant in one study (condition draw,
-/// simulated student).
-pub fn participant_seed(study_seed: u64, participant: &str) -> u64 {
-    study_seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ fnv1a(participant)
-}
-
 /// A participant's session: condition and trials.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Protocol {
@@ -112,20 +99,14 @@ pub struct Protocol {
 }
 
 impl Protocol {
-    /// Assigns the condition by a seeded draw from the config's stage-2 and stage-4 choices.
-    pub fn new(config: &StudyConfig, participant: &str) -> Self {
-        let mut rng = ChaCha8Rng::seed_from_u64(participant_seed(config.seed, participant));
-        let mut pick = |n: usize| {
-            Uniform::new(0, n.max(1))
-                .expect("non-empty range")
-                .sample(&mut rng)
-        };
-        let stage2 = config.stage2[pick(config.stage2.len())];
-        let stage4 = config.stage4[pick(config.stage4.len())];
-        Self {
+    /// Assigns the condition from the config's stage-2 and stage-4 lists by the study's
+    /// randomisation ([`condition`]), from the condition's own random stream; refuses a
+    /// participant id blocked randomisation cannot place.
+    pub fn new(config: &StudyConfig, participant: &str) -> Result<Self, AllocationError> {
+        Ok(Self {
             config: config.clone(),
-            condition: Condition { stage2, stage4 },
-        }
+            condition: condition(config, participant)?,
+        })
     }
 
     pub fn config(&self) -> &StudyConfig {
@@ -217,7 +198,7 @@ mod tests {
 
     #[test]
     fn the_papers_protocol_has_nine_trials_in_stage_order() {
-        let p = Protocol::new(&StudyConfig::default(), "P-01");
+        let p = Protocol::new(&StudyConfig::default(), "P-01").unwrap();
         assert_eq!(p.trial_count(), 2 + 2 + 1 + 1 + 3);
         let stages: Vec<u8> = (0..p.trial_count())
             .map(|i| p.trial(i, Some(Channel::Brake)).unwrap().stage.number())
@@ -236,11 +217,16 @@ mod tests {
     fn conditions_are_seeded_per_participant_and_cover_the_choices() {
         let c = StudyConfig::default();
         assert_eq!(
-            Protocol::new(&c, "P-01").condition(),
-            Protocol::new(&c, "P-01").condition()
+            Protocol::new(&c, "P-01").unwrap().condition(),
+            Protocol::new(&c, "P-01").unwrap().condition()
         );
         let seen: std::collections::HashSet<String> = (0..40)
-            .map(|i| Protocol::new(&c, &format!("P-{i:02}")).condition().name())
+            .map(|i| {
+                Protocol::new(&c, &format!("P-{i:02}"))
+                    .unwrap()
+                    .condition()
+                    .name()
+            })
             .collect();
         assert_eq!(seen.len(), 4, "{seen:?}");
     }
@@ -251,7 +237,7 @@ mod tests {
             stage4: vec![Stage4Mode::SkillSa],
             ..StudyConfig::default()
         };
-        let p = Protocol::new(&c, "P-01");
+        let p = Protocol::new(&c, "P-01").unwrap();
         let coached: Vec<u32> = (0..p.trial_count()).filter(|&t| p.needs_skill(t)).collect();
         assert_eq!(coached, [5]);
         assert_eq!(

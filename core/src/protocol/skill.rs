@@ -65,7 +65,8 @@ impl SkillChoice {
 
 /// The skill practised under `chooser`: the coach's own choice, the truth's best skill (the
 /// oracle; where the truth has none, nothing is learnt and the coach's choice stands), or a
-/// channel drawn for the participant from `seed` (its participant seed). The coach's scores
+/// channel drawn for the participant from `seed` (its random-skill stream,
+/// [`crate::streams::Purpose::RandomSkill`]). The coach's scores
 /// are kept either way: what it would have chosen stays on record beside what was practised.
 pub fn chosen(
     chooser: Chooser,
@@ -77,7 +78,7 @@ pub fn chosen(
         Chooser::Coach => coach.skill,
         Chooser::Oracle => truth_best.unwrap_or(coach.skill),
         Chooser::Random => {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5EED_C401_CE00);
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
             Channel::ALL[Uniform::new(0, 3).expect("valid range").sample(&mut rng)]
         }
     };

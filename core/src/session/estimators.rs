@@ -7,8 +7,9 @@ use crate::control::Channel;
 use crate::protocol::channel_score::{TrialTicks, zpd_by_channel, zpd_by_channel_ablation};
 use crate::protocol::{
     Chooser, Protocol, SkillChoice, SkillRanker, Stage, StageTicks, StudyConfig, Trace, chosen,
-    participant_seed, zpd, zpd_ablation,
+    zpd, zpd_ablation,
 };
+use crate::streams::{Purpose, participant_stream};
 use std::collections::BTreeMap;
 
 /// The choosers compared, in the table's order.
@@ -65,7 +66,7 @@ pub fn estimates(
     channel: &SkillRanker,
     period: f64,
 ) -> Option<Estimates> {
-    let protocol = Protocol::new(config, participant);
+    let protocol = Protocol::new(config, participant).ok()?;
     // The truth as the oracle reads it: the profile when the last trial before practice began.
     let practice = record
         .trials
@@ -122,7 +123,7 @@ pub fn estimates(
         };
         choices.push((name, Some(c)));
     }
-    let seed = participant_seed(config.seed, participant);
+    let seed = participant_stream(config.seed, participant, Purpose::RandomSkill);
     choices.push(("random", skill(chosen(Chooser::Random, coach, best, seed))));
     choices.push(("oracle", best));
     Some(Estimates {

@@ -28,18 +28,23 @@ use crate::feedback::virtual_coach::{CoachParams, VirtualCoach};
 use crate::geom::Vec2;
 use crate::protocol::{
     Chooser, Condition, EndReason, SkillChoice, SkillRanker, StudyConfig, TrialPlan,
-    participant_seed,
 };
+use crate::streams::{Purpose, participant_stream, study_stream};
 use crate::track::Track;
 use crate::vehicle::{VehicleParams, VehicleState};
 use std::sync::Arc;
 /// The station every trial and practice run starts from.
 pub const START_S: f64 = 0.0;
 
-/// The simulated participant `participant` of a study: a novice drawn from the population
-/// seeded by the study seed and the participant id.
+/// The simulated participant `participant` of a study: a novice drawn from the participant's
+/// profile stream, whose faults fall by the participant's faults stream (its `seed`); neither
+/// shares a bit with the condition's draw ([`crate::streams`]).
 pub fn participant_profile(config: &StudyConfig, participant: &str) -> StudentProfile {
-    Population::new(participant_seed(config.seed, participant)).next_novice()
+    let profile_seed = participant_stream(config.seed, participant, Purpose::StudentProfile);
+    StudentProfile {
+        seed: participant_stream(config.seed, participant, Purpose::StudentFaults),
+        ..Population::new(profile_seed).next_novice()
+    }
 }
 
 /// The simulated participant as a driver who learns by the study's learning model.
@@ -54,19 +59,21 @@ pub fn simulated_student(
     LearningStudent::new(pilot, profile, config.learning, car.control_period)
 }
 
-/// The agent's expert demonstrations for a study (seeded by the study seed), always recorded
+/// The agent's expert demonstrations for the study seeded `study_seed` (from its
+/// demonstrations stream), always recorded
 /// at the study's 20 Hz whatever the session's control rate, so the agent's look-ahead in
 /// recorded steps means the same distance.
 pub fn expert_demonstrations(
     track: &Track,
     car: &VehicleParams,
     plan: Arc<RacePlan>,
-    seed: u64,
+    study_seed: u64,
 ) -> Vec<Demonstration> {
     let car = VehicleParams {
         control_period: crate::vehicle::CONTROL_PERIOD,
         ..car.clone()
     };
+    let seed = study_stream(study_seed, Purpose::ExpertDemonstrations);
     demonstrations::record(track, &car, plan, demonstrations::DEMONSTRATIONS, seed)
         .iter()
         .map(demonstrations::to_demonstration)
@@ -85,7 +92,8 @@ pub fn coach_reference_lap(
         control_period: crate::vehicle::CONTROL_PERIOD,
         ..car.clone()
     };
-    demonstrations::record(track, &demo_car, plan, 1, config.seed)
+    let seed = study_stream(config.seed, Purpose::ExpertDemonstrations);
+    demonstrations::record(track, &demo_car, plan, 1, seed)
         .swap_remove(0)
         .trajectory
 }
@@ -102,8 +110,8 @@ pub fn study_corners(
 }
 
 /// The virtual coach of a participant: it keeps the study's first expert demonstration lap in
-/// mind ([`coach_reference_lap`]) and speaks at the session's control period, seeded by the
-/// study seed and the participant id.
+/// mind ([`coach_reference_lap`]) and speaks at the session's control period, from the
+/// participant's virtual-coach stream.
 pub fn virtual_coach(
     track: &Track,
     car: &VehicleParams,
@@ -119,7 +127,7 @@ pub fn virtual_coach(
     VirtualCoach::new(
         reference,
         params,
-        participant_seed(config.seed, participant) ^ 0xC0AC_4FEE_DBAC_0001,
+        participant_stream(config.seed, participant, Purpose::VirtualCoach),
     )
 }
 
@@ -238,6 +246,7 @@ pub fn prescribed_skill(
         Chooser::Coach => None,
         Chooser::Oracle | Chooser::Random => {
             run_session(track, car, config, participant, ranker, |_| {})
+                .ok()?
                 .skill
                 .map(|s| s.skill)
         }

@@ -12,15 +12,15 @@ use crate::protocol::channel_score::{
 };
 use crate::protocol::{Score, SkillRanker, SkillsFile, StudyConfig};
 use crate::runner::{Assist, TrialConfig, run_trial};
+use crate::streams::{Purpose, study_stream};
 use crate::track::Track;
 use crate::vehicle::VehicleParams;
 use std::sync::Arc;
 
 /// The reference cohort the channel score's norms come from (`protocol::channel_score`):
-/// novices drawn from a population no study draws from (its own seed), each driving one
-/// unassisted and one StrongSA trial. What "a typical novice" means to the coach.
+/// novices drawn from the study's coach-cohort stream (no participant is drawn from it), each
+/// driving one unassisted and one StrongSA trial. What "a typical novice" means to the coach.
 pub const REFERENCE_COHORT: usize = 40;
-const REFERENCE_COHORT_SEED: u64 = 0x2EF0_C0A0_2023;
 
 /// What the coach's channel score compares with: the study's expert lap
 /// ([`coach_reference_lap`]), its corners, and the reference cohort's norms.
@@ -37,7 +37,8 @@ pub fn channel_reference(
         ..TrialConfig::default()
     };
     let (mut with, mut alone) = (Vec::new(), Vec::new());
-    for profile in Population::novices(REFERENCE_COHORT_SEED, REFERENCE_COHORT) {
+    let cohort_seed = study_stream(config.seed, Purpose::CoachCohort);
+    for profile in Population::novices(cohort_seed, REFERENCE_COHORT) {
         let pilot = || Pilot::new(plan.clone(), car.clone(), profile.errors(), profile.seed);
         let r = run_trial(track, car, &mut pilot(), None, &trial, |_| {});
         let lap = LapTrace::from_trajectory(&r.trajectory, track.length());

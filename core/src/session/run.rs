@@ -10,16 +10,18 @@ use crate::drivers::Driver;
 use crate::expert::RacePlan;
 use crate::protocol::channel_score::TrialTicks;
 use crate::protocol::{
-    Protocol, SkillChoice, SkillRanker, StageTicks, StudyConfig, TickOutcome, TrialClock, chosen,
-    participant_seed,
+    AllocationError, Protocol, SkillChoice, SkillRanker, StageTicks, StudyConfig, TickOutcome,
+    TrialClock, chosen,
 };
 use crate::sim::Sim;
+use crate::streams::{Purpose, participant_stream};
 use crate::track::Track;
 use crate::vehicle::VehicleParams;
 use std::sync::Arc;
 
 /// Runs every trial of `participant`'s protocol with the simulated student; `ranker` ranks
-/// the SkillSA skill as the coach process does.
+/// the SkillSA skill as the coach process does. Refuses a participant the study's
+/// randomisation cannot place (blocked randomisation needs a numbered id).
 pub fn run_session(
     track: &Track,
     car: &VehicleParams,
@@ -27,9 +29,9 @@ pub fn run_session(
     participant: &str,
     ranker: &SkillRanker,
     mut on_tick: impl FnMut(u64),
-) -> SessionRecord {
+) -> Result<SessionRecord, AllocationError> {
     let plan = Arc::new(RacePlan::compute(track, car));
-    let protocol = Protocol::new(config, participant);
+    let protocol = Protocol::new(config, participant)?;
     let mut student = simulated_student(config, participant, plan.clone(), car);
     let profile = *student.profile();
     let mut agent = agent(
@@ -64,7 +66,7 @@ pub fn run_session(
                 config.coach,
                 coach,
                 truth,
-                participant_seed(config.seed, participant),
+                participant_stream(config.seed, participant, Purpose::RandomSkill),
             ));
         }
         let mut ticks = TrialTicks::default();
@@ -152,7 +154,7 @@ pub fn run_session(
         });
     }
     record.skill = skill;
-    record
+    Ok(record)
 }
 
 #[cfg(test)]
@@ -187,7 +189,7 @@ mod tests {
             ..one_trial_per_stage(4.0, 6.0)
         };
         let ranker = SkillRanker::paper(None, None);
-        let run = || run_session(&track, &car, &config, "P-01", &ranker, |_| {});
+        let run = || run_session(&track, &car, &config, "P-01", &ranker, |_| {}).unwrap();
         let r = run();
         assert_eq!(r.trials.len(), 5);
         assert!(r.ticks.windows(2).all(|w| w[1].tick == w[0].tick + 1));
@@ -222,7 +224,8 @@ mod tests {
             "P-02",
             &SkillRanker::paper(None, None),
             |_| {},
-        );
+        )
+        .unwrap();
         let first = r.trials[0].profile_at_start;
         assert!(r.trials.iter().all(|t| t.profile_at_start == first));
         assert_eq!(first, r.profile);
@@ -233,7 +236,8 @@ mod tests {
             "P-02",
             &SkillRanker::paper(None, None),
             |_| {},
-        );
+        )
+        .unwrap();
         let (a, b) = (
             r.trials[0].profile_at_start.proficiency,
             r.trials[4].profile_at_start.proficiency,

@@ -146,7 +146,7 @@ impl Coach {
 fn run(cli: Cli) -> Result<()> {
     let config = cli.common.study()?;
     let participant = cli.common.participant_field()?;
-    let protocol = Protocol::new(&config, &cli.common.participant);
+    let protocol = Protocol::new(&config, &cli.common.participant)?;
     let track = cli.common.track()?;
     let skills = zcoach_runtime::args::skills_for(cli.skills.as_deref(), &track)?;
     let bus = Bus::new(&cli.common.session, "coach")?;

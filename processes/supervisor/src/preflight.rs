@@ -30,13 +30,15 @@ pub struct Plan {
 
 impl Plan {
     /// Every check that can refuse the session before a process starts: the session's name,
-    /// the study, the track, the participant, the input, the skills file, the views, the
+    /// the study, the track, the participant (and its place in the allocation), the input, the skills file, the views, the
     /// binaries, and an existing recording of the same name.
     pub fn check(cli: &Cli) -> Result<Plan> {
         zcoach_runtime::session::check_name(&cli.common.session)?;
         let study = cli.common.study()?;
         let track = cli.common.track()?;
         cli.common.participant_field()?;
+        // The study's randomisation must place the participant (blocked: a numbered id).
+        zcoach_core::protocol::condition(&study, &cli.common.participant)?;
         cli.common.control_period()?;
         let input_source = input_source_args(&cli.input)?;
         if let Some(path) = &cli.skills {

@@ -81,7 +81,7 @@ pub fn channel_choices(
     config: &StudyConfig,
     participant: &str,
 ) -> Option<(u8, u8)> {
-    let protocol = Protocol::new(config, participant);
+    let protocol = Protocol::new(config, participant).ok()?;
     let seen = stage_ticks(rec, &protocol, world.period);
     if seen.assisted.is_empty() || seen.unassisted.is_empty() {
         return None;

@@ -57,6 +57,10 @@ pub struct FileReport {
     pub consistency: BTreeMap<u8, f64>,
     /// The coach's SkillSA choice beside the simulated student's truth, when both exist.
     pub skill: Option<SkillAgainstTruth>,
+    /// The simulated student's truth at the first trial, by baseline measure
+    /// (`analysis::baseline::TRUTH_MEASURES`); `None` for a person.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub truth_at_start: Option<BTreeMap<&'static str, f64>>,
 }
 
 /// The stage-2 and stage-4 parts of a recorded condition (`strong-sa/skill-sa` gives
@@ -245,6 +249,13 @@ pub fn report(
             channel.then_some(world.as_ref()),
             &participant,
         ),
+        truth_at_start: rec.truths.iter().min_by_key(|t| t.tick).map(|t| {
+            zcoach_core::analysis::baseline::truth_values(
+                [t.steer, t.throttle, t.brake],
+                t.aggression,
+                [t.rate_steer, t.rate_throttle, t.rate_brake],
+            )
+        }),
     })
 }
 

@@ -3,6 +3,7 @@
 //! (`power`); each of them cut into shards for many machines (`shard`, issue 24).
 
 mod agreement;
+pub mod baseline;
 mod lock;
 pub mod power;
 pub mod report;

@@ -2,6 +2,8 @@
 //! participant the change of each metric from Baseline (stage 1) to Evaluation (stage 5);
 //! per stage-4 condition (self-practice, Z-COACH = SkillSA) the mean change with its 95 %
 //! interval; Welch's t-test between them, Bonferroni-corrected over the metrics tested.
+//! Before it, the arms at baseline (`super::baseline`), so that a difference can be told apart
+//! from arms that differed before practice.
 
 use super::agreement::{Agreement, ChoiceRow, truth_agreement};
 use crate::metrics_cmd::{FileReport, PaperSkills, SkillAgainstTruth, TrialRow, report};
@@ -9,6 +11,7 @@ use anyhow::{Result, bail};
 use clap::Args;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
+use zcoach_core::analysis::baseline::baseline_table;
 use zcoach_core::analysis::report::{ParticipantChange, Side, table};
 
 #[derive(Args)]
@@ -283,15 +286,22 @@ pub fn run(args: ReportArgs) -> Result<()> {
                 stage2,
                 skill,
             });
-            (change(&r), choice, stage_means(&r))
+            (
+                change(&r),
+                choice,
+                stage_means(&r),
+                super::baseline::unit(&r),
+            )
         })
     });
     let participants: Vec<ParticipantChange> =
-        processed.done.iter().map(|(c, _, _)| c.clone()).collect();
+        processed.done.iter().map(|(c, ..)| c.clone()).collect();
+    let units: Vec<_> = processed.done.iter().map(|(.., u)| u.clone()).collect();
+    let baseline = baseline_table(&units, SELF, COACH);
     let choices: Vec<ChoiceRow> = processed
         .done
         .iter()
-        .filter_map(|(_, s, _)| s.clone())
+        .filter_map(|(_, s, ..)| s.clone())
         .collect();
     let skills: Vec<(String, SkillAgainstTruth)> = choices
         .iter()
@@ -301,7 +311,7 @@ pub fn run(args: ReportArgs) -> Result<()> {
         &processed
             .done
             .iter()
-            .map(|(c, _, m)| (c.condition.clone(), m.clone()))
+            .map(|(c, _, m, _)| (c.condition.clone(), m.clone()))
             .collect::<Vec<_>>(),
     );
     let agreement = truth_agreement(&skills);
@@ -326,7 +336,9 @@ pub fn run(args: ReportArgs) -> Result<()> {
                     n: a.n,
                 })
                 .collect(),
-            table_markdown: table_markdown(&rows, &paper, &agreement),
+            table_markdown: super::baseline::markdown(&baseline)
+                + "\n"
+                + &table_markdown(&rows, &paper, &agreement),
         };
         crate::rrd_file::save(path, "zcoach:study-report", |rec| {
             zcoach_rerun::log_study_report(rec, &report)
@@ -336,6 +348,7 @@ pub fn run(args: ReportArgs) -> Result<()> {
     if args.format.json {
         #[derive(serde::Serialize)]
         struct Out<'a> {
+            baseline: &'a [zcoach_core::analysis::baseline::BaselineRow],
             table: &'a [zcoach_core::analysis::report::TableRow],
             paper: &'a [PaperComparison],
             skill_agreement: &'a [Agreement],
@@ -343,6 +356,7 @@ pub fn run(args: ReportArgs) -> Result<()> {
             learning_curves: &'a [CurvePoint],
         }
         let out = Out {
+            baseline: &baseline,
             table: &rows,
             paper: &paper,
             skill_agreement: &agreement,
@@ -383,6 +397,12 @@ pub fn run(args: ReportArgs) -> Result<()> {
             p_bonferroni: r.p_bonferroni,
         }))?;
     } else {
+        let truth = units.iter().any(|u| {
+            u.values
+                .contains_key(zcoach_core::analysis::baseline::TRUTH_MEASURES[0])
+        });
+        super::baseline::print(&baseline, truth);
+        println!();
         let count = |c: &str| participants.iter().filter(|p| p.condition == c).count();
         println!(
             "Table II: change from Baseline (stage 1) to Evaluation (stage 5); self-practice n = {}, Z-COACH n = {}",

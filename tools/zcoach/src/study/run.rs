@@ -6,8 +6,10 @@
 //! stage 2 (they are the student-modelling group of Fig. 4); the others have StrongSA. Every
 //! participant draws self-practice or SkillSA for stage 4 from the study's `stage4` list (the
 //! paper does not say what the first 20 practised; we let them draw too). The draws are the
-//! protocol's own, seeded by the study seed and the participant id, so they are the same on
-//! every run.
+//! protocol's own (`core::protocol::condition`), from the condition's random stream of the
+//! study seed and the participant id, never from the simulated student's, so they are the
+//! same on every run and independent of the student; the study file's `[randomisation]`
+//! chooses simple draws (the paper's) or permuted blocks.
 //!
 //! Resumable: a complete, readable recording of a participant is kept and not run again; a
 //! corrupt or unfinished one (and any `.partial` or `.ordering` left by a killed session) is
@@ -213,6 +215,13 @@ pub fn study_config(jobs: usize, setup: &StudyArgs) -> Result<StudyConfig> {
         Some(other) => bail!("--score must be channel or paper, got {other:?}"),
     }
     base.validate()?;
+    // Each assignment group's own lists must suit the randomisation too (a block of 2 fits
+    // the file's StrongSA-only list, not the paper's first group's four conditions).
+    for (name, group) in group_configs(&base, setup.assignment) {
+        group
+            .validate()
+            .with_context(|| format!("the {:?} assignment's {name}", setup.assignment))?;
+    }
     Ok(base)
 }
 

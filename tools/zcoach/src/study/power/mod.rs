@@ -22,6 +22,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
+use zcoach_core::analysis::baseline::{BaselineUnit, baseline_table, imbalanced};
 use zcoach_core::analysis::report::{ParticipantChange, table};
 use zcoach_core::drivers::learning::LearningModel;
 use zcoach_core::protocol::Stage2Mode;
@@ -125,6 +126,12 @@ pub struct PowerRow {
     skill_n: usize,
     /// The coach's choice equal to the weakest channel, over the same participants.
     skill_weakest: usize,
+    /// Studies whose arms differ at baseline beyond chance: some baseline measure (truth or
+    /// stage 1) with a Welch p below 0.05 after Bonferroni over the baseline measures.
+    baseline_imbalanced: usize,
+    /// Per baseline measure: studies where it differs with an uncorrected p below 0.05
+    /// (about 5 % by chance under random allocation).
+    baseline_p05: BTreeMap<&'static str, usize>,
     /// Every study's Table II, for a reader who wants more than the shares (JSON only).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     per_study: Vec<Vec<StudyMetric>>,
@@ -148,6 +155,9 @@ pub struct Outcome {
     /// Whether the coach chose the model's best skill and the weakest channel (StrongSA
     /// participants with a SkillSA choice).
     agreed: Option<(bool, bool)>,
+    /// Before practice: the truth at the first trial and the stage-1 measures, by baseline
+    /// measure (`analysis::baseline`); the arm is `change.condition`.
+    baseline: BTreeMap<&'static str, f64>,
 }
 
 pub fn run(args: PowerArgs) -> Result<()> {
@@ -319,6 +329,8 @@ fn power_rows(
                 skill_agreement: 0,
                 skill_n: 0,
                 skill_weakest: 0,
+                baseline_imbalanced: 0,
+                baseline_p05: BTreeMap::new(),
                 per_study: Vec::new(),
             };
             for k in 0..studies {
@@ -350,6 +362,19 @@ fn power_rows(
                     any |= significant;
                 }
                 row.any += usize::from(any);
+                let units: Vec<BaselineUnit> = outcomes
+                    .iter()
+                    .map(|o| BaselineUnit {
+                        arm: o.change.condition.clone(),
+                        values: o.baseline.clone(),
+                    })
+                    .collect();
+                let baseline = baseline_table(&units, SELF, COACH);
+                row.baseline_imbalanced += usize::from(imbalanced(&baseline, ALPHA));
+                for b in &baseline {
+                    *row.baseline_p05.entry(b.measure).or_default() +=
+                        usize::from(b.p.is_some_and(|p| p < ALPHA));
+                }
                 for o in outcomes {
                     if let Some((best, weakest)) = o.agreed {
                         row.skill_n += 1;

@@ -4,6 +4,43 @@
 use super::{ALPHA, Identity, PowerRow, choices};
 use anyhow::Result;
 
+/// Per baseline measure, the share of studies whose arms differ at p < 0.05 before the
+/// correction (about 5 % each by chance), at each model's largest size.
+fn print_balance(rows: &[PowerRow]) {
+    let largest: Vec<&PowerRow> = rows
+        .iter()
+        .filter(|r| {
+            rows.iter()
+                .filter(|o| o.model == r.model)
+                .all(|o| o.participants <= r.participants)
+        })
+        .collect();
+    let Some(first) = largest.first() else {
+        return;
+    };
+    println!();
+    println!(
+        "Baseline balance (before practice, SkillSA against self-practice): per measure, the \
+         share of studies with Welch p < {ALPHA} before correction (about 5 % by chance)"
+    );
+    print!("{:<24}", "measure");
+    for r in &largest {
+        print!(" {:>16}", format!("{} N={}", r.model, r.participants));
+    }
+    println!();
+    for measure in first.baseline_p05.keys() {
+        print!("{measure:<24}");
+        for r in &largest {
+            let k = r.baseline_p05.get(measure).copied().unwrap_or(0);
+            print!(
+                " {:>16}",
+                format!("{:.0} %", 100.0 * k as f64 / r.studies as f64)
+            );
+        }
+        println!();
+    }
+}
+
 pub(super) fn print(
     rows: &[PowerRow],
     choices: &[choices::ChoiceRow],
@@ -60,7 +97,10 @@ pub(super) fn print(
     for m in &metrics {
         print!(" {m:>16}");
     }
-    println!(" {:>12} {:>26}", "any metric", "coach = best, = weakest");
+    println!(
+        " {:>12} {:>26} {:>10}",
+        "any metric", "coach = best, = weakest", "imbalanced"
+    );
     for r in rows {
         print!("{:<9} {:>4}", r.model, r.participants);
         for m in &metrics {
@@ -94,14 +134,22 @@ pub(super) fn print(
         } else {
             format!("{:.0} %", 100.0 * r.any as f64 / r.studies as f64)
         };
-        println!(" {any:>12} {agreement:>26}");
+        let imbalanced = format!(
+            "{:.0} %",
+            100.0 * r.baseline_imbalanced as f64 / r.studies as f64
+        );
+        println!(" {any:>12} {agreement:>26} {imbalanced:>10}");
     }
     println!(
         "  tN: the test was possible in only N studies (a group with fewer than two values); \
          n/a: in none, so the share says nothing (give more participants). \
          A study of N participants is the first N of the largest. The last column: the \
-         StrongSA participants whose coach chose the model's best skill, the weakest channel."
+         StrongSA participants whose coach chose the model's best skill, the weakest channel. \
+         imbalanced: the studies whose arms differ at baseline beyond chance (a truth or \
+         stage-1 measure with Welch p < 0.05 after Bonferroni over the baseline measures; \
+         at most about 5 % under random allocation)."
     );
+    print_balance(rows);
     choices::print(choices);
     Ok(())
 }

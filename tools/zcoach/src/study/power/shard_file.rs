@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
+use zcoach_core::analysis::baseline::{STAGE1_MEASURES, TRUTH_MEASURES};
 use zcoach_core::analysis::report::{METRICS, ParticipantChange};
 use zcoach_core::control::Channel;
 use zcoach_core::protocol::Stage2Mode;
@@ -29,7 +30,13 @@ use zcoach_core::session::{ESTIMATORS, Estimates};
 
 /// The metadata key of a shard's header.
 pub const METADATA_KEY: &str = "zcoach.power";
-const FORMAT: &str = "zcoach-power-shard/1";
+/// Version 2 added the baseline columns (`baseline_*`).
+const FORMAT: &str = "zcoach-power-shard/2";
+
+/// Every baseline measure a row may carry, in column order.
+fn baseline_measures() -> impl Iterator<Item = &'static str> {
+    TRUTH_MEASURES.into_iter().chain(STAGE1_MEASURES)
+}
 
 /// Which study and which shard a file holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -115,6 +122,18 @@ fn batch(rows: &[Row]) -> Result<RecordBatch> {
             .collect();
         push(
             column_name("change_", m),
+            DataType::Float64,
+            true,
+            Arc::new(values),
+        );
+    }
+    for m in baseline_measures() {
+        let values: Float64Array = rows
+            .iter()
+            .map(|r| r.outcome.baseline.get(m).copied())
+            .collect();
+        push(
+            column_name("baseline_", m),
             DataType::Float64,
             true,
             Arc::new(values),
@@ -270,6 +289,9 @@ fn rows_of(b: &RecordBatch) -> Result<Vec<Row>> {
         .iter()
         .map(|m| Ok((*m, c.f64(&column_name("change_", m))?)))
         .collect::<Result<Vec<_>>>()?;
+    let baseline = baseline_measures()
+        .map(|m| Ok((m, c.f64(&column_name("baseline_", m))?)))
+        .collect::<Result<Vec<_>>>()?;
     let stage2 = c.text("stage2")?;
     let weakest = c.text("truth_weakest")?;
     let best = c.text("truth_best")?;
@@ -329,6 +351,11 @@ fn rows_of(b: &RecordBatch) -> Result<Vec<Row>> {
                 },
                 estimates,
                 agreed,
+                baseline: baseline
+                    .iter()
+                    .filter(|(_, a)| a.is_valid(i))
+                    .map(|(m, a)| (*m, a.value(i)))
+                    .collect(),
             },
         });
     }
@@ -366,6 +393,10 @@ mod tests {
                     )
                 }),
                 agreed: estimates.then_some((false, true)),
+                baseline: BTreeMap::from([
+                    ("steering proficiency", 0.25),
+                    ("stage-1 lap time", 150.5),
+                ]),
             },
         }
     }
@@ -389,6 +420,7 @@ mod tests {
             assert_eq!(a.outcome.change, b.outcome.change);
             assert_eq!(a.outcome.estimates, b.outcome.estimates);
             assert_eq!(a.outcome.agreed, b.outcome.agreed);
+            assert_eq!(a.outcome.baseline, b.outcome.baseline);
         }
         // A file without the header is refused, naming it.
         std::fs::write(&path, b"not parquet").unwrap();

@@ -144,7 +144,9 @@ impl Simulation<'_> {
         };
         let config = &group_configs(&study, self.assignment)[group_of(self.assignment, i)].1;
         let id = format!("P-{i:02}");
-        let record = run_session(self.track, car, config, &id, &setup.ranker, |_| {});
+        // Power studies number their participants P-01, P-02, ...: every randomisation places them.
+        let record = run_session(self.track, car, config, &id, &setup.ranker, |_| {})
+            .expect("a numbered participant id");
         let mut out = outcome(&record, config, &id, &setup.expert);
         out.estimates = estimates(
             &record,
@@ -184,6 +186,12 @@ fn outcome(
         .collect();
     let (trials, consistency) = measure(measured, expert, RESAMPLE);
     let skill = skill_against_truth(record, config);
+    let mut baseline = zcoach_core::analysis::baseline::truth_values(
+        record.profile.proficiency.to_array(),
+        record.profile.aggression,
+        config.learning.rates(&record.profile),
+    );
+    baseline.extend(crate::study::baseline::stage1_of(&trials));
     let report = FileReport {
         file: String::new(),
         participant: id.to_string(),
@@ -191,6 +199,7 @@ fn outcome(
         trials,
         consistency,
         skill,
+        truth_at_start: None,
     };
     let strong = record.condition.stage2 == zcoach_core::protocol::Stage2Mode::StrongSa;
     Outcome {
@@ -199,6 +208,7 @@ fn outcome(
         agreed: skill
             .filter(|s| strong && s.best != zcoach_schemas::codes::NO_CHANNEL)
             .and_then(|s| Some((s.chosen? == s.best, s.chosen? == s.weakest))),
+        baseline,
     }
 }
 
