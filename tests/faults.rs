@@ -335,6 +335,33 @@ fn bad_input_is_refused_before_anything_starts() {
         &["unknown input source \"wheel\"", "simulated"],
     );
     refused(&["--participant", "no spaces please"], &["participant id"]);
+    // Blocked randomisation allocates by the id's number: an id without one is refused, and
+    // a block that cannot hold every condition equally often names the field.
+    let blocked = dir.join("blocked.toml");
+    std::fs::write(
+        &blocked,
+        "[randomisation]\nmethod = \"blocked\"\nblock = 4\n",
+    )
+    .unwrap();
+    refused(
+        &[
+            "--study",
+            blocked.to_str().unwrap(),
+            "--participant",
+            "Alice",
+        ],
+        &["\"Alice\"", "sequence number"],
+    );
+    let odd = dir.join("odd-block.toml");
+    std::fs::write(&odd, "[randomisation]\nmethod = \"blocked\"\nblock = 3\n").unwrap();
+    refused(
+        &["--study", odd.to_str().unwrap()],
+        &[
+            "odd-block.toml",
+            "randomisation.block",
+            "multiple of the 4 conditions",
+        ],
+    );
     refused(
         &["--track", "/nonexistent/track.xodr"],
         &["cannot read track"],

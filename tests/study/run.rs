@@ -109,6 +109,34 @@ fn a_small_study_runs_resumes_and_its_report_follows_the_recordings() {
         table.iter().any(|t| t["a"]["mean"].is_number()),
         "the comparison compared values: {before}"
     );
+    // The baseline table by arm: the students' truth at the first trial and the stage-1
+    // measures, every participant in one arm or the other.
+    let baseline = before["baseline"].as_array().unwrap();
+    let measures: Vec<&str> = baseline
+        .iter()
+        .map(|r| r["measure"].as_str().unwrap())
+        .collect();
+    for m in [
+        "steering proficiency",
+        "temperament",
+        "stage-1 success rate",
+    ] {
+        assert!(measures.contains(&m), "{m}: {measures:?}");
+    }
+    for r in baseline
+        .iter()
+        .filter(|r| r["measure"] != "stage-1 lap time")
+    {
+        let n = r["a"]["n"].as_u64().unwrap() + r["b"]["n"].as_u64().unwrap();
+        assert_eq!(n, 4, "{r}");
+        if let (Some(a), Some(b), Some(d)) = (
+            r["a"]["mean"].as_f64(),
+            r["b"]["mean"].as_f64(),
+            r["difference"].as_f64(),
+        ) {
+            assert!((d - (b - a)).abs() < 1e-12, "{r}");
+        }
+    }
     // The paper's Table II beside ours, from the data file, every metric compared.
     let paper = before["paper"].as_array().unwrap();
     assert_eq!(paper.len(), 7, "{before}");

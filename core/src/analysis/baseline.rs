@@ -226,10 +226,6 @@ mod tests {
         assert_eq!(v["stage-1 lap progress"], 0.75);
         assert_eq!(v["stage-1 lap time"], 100.0);
         assert_eq!(v["stage-1 lane invasions"], 4.0);
-        assert!(
-            stage1_values([(false, 0.2, None, 0)])
-                .get("stage-1 lap time")
-                .is_none()
-        );
+        assert!(!stage1_values([(false, 0.2, None, 0)]).contains_key("stage-1 lap time"));
     }
 }

@@ -52,6 +52,17 @@ fn p_cell(r: &BaselineRow) -> String {
     }
 }
 
+/// A row's cells: measure, both arms, the difference, the test.
+fn cells(r: &BaselineRow) -> [String; 5] {
+    [
+        r.measure.to_string(),
+        arm_cell(&r.a),
+        arm_cell(&r.b),
+        difference_cell(r),
+        p_cell(r),
+    ]
+}
+
 /// The table as text, with how to read it.
 pub fn print(rows: &[BaselineRow], truth: bool) {
     println!(
@@ -69,14 +80,8 @@ pub fn print(rows: &[BaselineRow], truth: bool) {
         "measure", "self-practice", "Z-COACH (SkillSA)", "difference [95 %]"
     );
     for r in rows {
-        println!(
-            "{:<width$} {:<26} {:<26} {:<26} {}",
-            r.measure,
-            arm_cell(&r.a),
-            arm_cell(&r.b),
-            difference_cell(r),
-            p_cell(r)
-        );
+        let [measure, a, b, difference, p] = cells(r);
+        println!("{measure:<width$} {a:<26} {b:<26} {difference:<26} {p}");
     }
     let beyond = zcoach_core::analysis::baseline::imbalanced(rows, 0.05);
     println!(
@@ -103,14 +108,7 @@ pub fn markdown(rows: &[BaselineRow]) -> String {
          |---|---|---|---|---|\n",
     );
     for r in rows {
-        md += &format!(
-            "| {} | {} | {} | {} | {} |\n",
-            r.measure,
-            arm_cell(&r.a),
-            arm_cell(&r.b),
-            difference_cell(r),
-            p_cell(r)
-        );
+        md += &format!("| {} |\n", cells(r).join(" | "));
     }
     md
 }
