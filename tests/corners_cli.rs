@@ -101,7 +101,7 @@ fn unfinished_trials_are_compared_on_the_corners_driven() {
     let table = ok(&["corners", "recordings/sample/P-05-sample.mcap"]);
     assert!(
         table.contains(
-            "trial 1 (stage 1, baseline): not finished: 630 m of 3681 m, 0 of 8 corners driven"
+            "trial 1 (stage 1, baseline): not finished: 748 m of 3681 m, 0 of 8 corners driven"
         ) && table.contains("no corner driven to its end (T1 ends at 810 m)"),
         "{table}"
     );

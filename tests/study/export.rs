@@ -37,15 +37,41 @@ fn a_study_exports_as_a_corpus_and_an_existing_corpus_is_left_alone() {
     // One trial per stage in this study: no stage has a consistency (two trials or more), so
     // no `stages` rows (CI's check_study_sql.py exports a study that has them).
     assert!(!files.iter().any(|f| f.contains("/stages/")), "{files:?}");
+    // Corners rows for every participant who drove a corner to its end (`zcoach corners`
+    // says who did: a slow student may finish none in 40 s), and for one at least.
+    let mut cornered = 0;
     for i in 1..=3 {
-        for dataset in ["participants", "trials", "corners"] {
-            let part = format!("{dataset}/participant=P-{i:02}/");
+        let id = format!("P-{i:02}");
+        let recording = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| {
+                let name = p.file_name().unwrap().to_string_lossy();
+                name.starts_with(&format!("{id}-")) && name.ends_with(".mcap")
+            })
+            .unwrap();
+        let o = zcoach(&["corners", "--json", s(&recording)]);
+        assert!(o.status.success(), "{}", text(&o));
+        let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let drove = report[0]["trials"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|t| !t["corners"].as_array().unwrap().is_empty());
+        cornered += usize::from(drove);
+        let mut datasets = vec!["participants", "trials"];
+        if drove {
+            datasets.push("corners");
+        }
+        for dataset in datasets {
+            let part = format!("{dataset}/participant={id}/");
             assert!(
                 files.iter().any(|f| f.contains(&part)),
                 "no {part} in {files:?}"
             );
         }
     }
+    assert!(cornered > 0, "nobody drove a corner: {files:?}");
     // No topic datasets: the corpus is the study's, not the recordings'.
     assert!(!corpus.join("sim_state").exists() && !corpus.join("ticks").exists());
     let before: Vec<_> = files.iter().map(|f| std::fs::read(f).unwrap()).collect();

@@ -6,11 +6,16 @@
 
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
-/// Mean and unbiased (n - 1) variance; `None` with fewer than two values.
+/// Mean and unbiased (n - 1) variance; `None` with fewer than two values. Values that are all
+/// the same have a variance of exactly 0 (their mean, summed in floating point, may differ
+/// from them by an ulp, and a test of two such groups would find a "difference").
 fn mean_var(x: &[f64]) -> Option<(f64, f64)> {
     let n = x.len();
     if n < 2 {
         return None;
+    }
+    if x.iter().all(|&v| v == x[0]) {
+        return Some((x[0], 0.0));
     }
     let mean = x.iter().sum::<f64>() / n as f64;
     let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
@@ -158,6 +163,11 @@ mod tests {
         assert!((w.p - 0.0805).abs() < 5e-4, "{w:?}");
         assert!(welch(&[1.0], &b).is_none());
         assert!(welch(&[1.0, 1.0], &[2.0, 2.0]).is_none());
+        // Constant groups whose float means are an ulp apart: no variance, no test (a learning
+        // rate of 0.1 for every student once gave p = 0).
+        let (a, b) = ([0.1; 2], [0.1; 3]);
+        assert_ne!(a.iter().sum::<f64>() / 2.0, b.iter().sum::<f64>() / 3.0);
+        assert!(welch(&a, &b).is_none());
         // The interval: difference -2, se 1, t(8, 0.975) = 2.306 (tables).
         let d = welch_difference(&a, &b, 0.95).unwrap();
         assert_eq!(d.difference, -2.0);

@@ -59,6 +59,21 @@ pub fn simulated_student(
     LearningStudent::new(pilot, profile, config.learning, car.control_period)
 }
 
+/// The study's `n` expert demonstration laps driven by `car`, from the demonstrations stream
+/// of the study seeded `study_seed`: every reader of a study's demonstrations (the agent, the
+/// coaches' reference lap, the viewer's line, the metrics' expert paths) starts here, so all
+/// see the same laps.
+pub fn demonstration_laps(
+    track: &Track,
+    car: &VehicleParams,
+    plan: Arc<RacePlan>,
+    n: usize,
+    study_seed: u64,
+) -> Vec<crate::runner::TrialResult> {
+    let seed = study_stream(study_seed, Purpose::ExpertDemonstrations);
+    demonstrations::record(track, car, plan, n, seed)
+}
+
 /// The agent's expert demonstrations for the study seeded `study_seed` (from its
 /// demonstrations stream), always recorded
 /// at the study's 20 Hz whatever the session's control rate, so the agent's look-ahead in
@@ -73,11 +88,16 @@ pub fn expert_demonstrations(
         control_period: crate::vehicle::CONTROL_PERIOD,
         ..car.clone()
     };
-    let seed = study_stream(study_seed, Purpose::ExpertDemonstrations);
-    demonstrations::record(track, &car, plan, demonstrations::DEMONSTRATIONS, seed)
-        .iter()
-        .map(demonstrations::to_demonstration)
-        .collect()
+    demonstration_laps(
+        track,
+        &car,
+        plan,
+        demonstrations::DEMONSTRATIONS,
+        study_seed,
+    )
+    .iter()
+    .map(demonstrations::to_demonstration)
+    .collect()
 }
 
 /// The expert lap the coaches keep in mind: the study's first demonstration, recorded at
@@ -92,8 +112,7 @@ pub fn coach_reference_lap(
         control_period: crate::vehicle::CONTROL_PERIOD,
         ..car.clone()
     };
-    let seed = study_stream(config.seed, Purpose::ExpertDemonstrations);
-    demonstrations::record(track, &demo_car, plan, 1, seed)
+    demonstration_laps(track, &demo_car, plan, 1, config.seed)
         .swap_remove(0)
         .trajectory
 }

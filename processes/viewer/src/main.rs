@@ -22,8 +22,8 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::time::Instant;
 use zcoach_core::corners::{CornerMap, CornerWatch, FinderParams, LapTrace};
+use zcoach_core::expert::RacePlan;
 use zcoach_core::expert::splits::ExpertSplits;
-use zcoach_core::expert::{RacePlan, demonstrations};
 use zcoach_core::geom::Vec2;
 use zcoach_recording::trials::TrialLog;
 use zcoach_rerun::events::{self, Level};
@@ -290,7 +290,7 @@ fn run(cli: Cli) -> Result<()> {
     let plan = Arc::new(RacePlan::compute(&track, &car));
     // One expert lap, driven at the session's rate: its line is drawn, and the time delta is
     // measured against it.
-    let lap = demonstrations::record(&track, &car, plan, 1, config.seed)
+    let lap = zcoach_core::session::demonstration_laps(&track, &car, plan, 1, config.seed)
         .swap_remove(0)
         .trajectory;
     let expert: Vec<Vec2> = lap

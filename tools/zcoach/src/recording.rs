@@ -93,7 +93,7 @@ pub fn world(rec: &Recording, file: &Path, track_override: Option<&Path>) -> Res
     }
     let car = VehicleParams::default();
     let plan = Arc::new(RacePlan::compute(&track, &car));
-    let laps = demonstrations::record(
+    let laps = zcoach_core::session::demonstration_laps(
         &track,
         &car,
         plan,

@@ -132,9 +132,14 @@ pub struct PowerRow {
     /// Per baseline measure: studies where it differs with an uncorrected p below 0.05
     /// (about 5 % by chance under random allocation).
     baseline_p05: BTreeMap<&'static str, usize>,
+    /// Per baseline measure: studies where its test was possible (both arms vary).
+    baseline_tested: BTreeMap<&'static str, usize>,
     /// Every study's Table II, for a reader who wants more than the shares (JSON only).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     per_study: Vec<Vec<StudyMetric>>,
+    /// Every study's baseline table, in the same order (JSON only).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    per_study_baseline: Vec<Vec<zcoach_core::analysis::baseline::BaselineRow>>,
 }
 
 /// One metric of one study: the two groups' mean changes and the corrected p.
@@ -331,7 +336,9 @@ fn power_rows(
                 skill_weakest: 0,
                 baseline_imbalanced: 0,
                 baseline_p05: BTreeMap::new(),
+                baseline_tested: BTreeMap::new(),
                 per_study: Vec::new(),
+                per_study_baseline: Vec::new(),
             };
             for k in 0..studies {
                 let outcomes = &by_study[&(m, k)][..n];
@@ -374,7 +381,10 @@ fn power_rows(
                 for b in &baseline {
                     *row.baseline_p05.entry(b.measure).or_default() +=
                         usize::from(b.p.is_some_and(|p| p < ALPHA));
+                    *row.baseline_tested.entry(b.measure).or_default() +=
+                        usize::from(b.p.is_some());
                 }
+                row.per_study_baseline.push(baseline);
                 for o in outcomes {
                     if let Some((best, weakest)) = o.agreed {
                         row.skill_n += 1;

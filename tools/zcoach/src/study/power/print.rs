@@ -21,7 +21,8 @@ fn print_balance(rows: &[PowerRow]) {
     println!();
     println!(
         "Baseline balance (before practice, SkillSA against self-practice): per measure, the \
-         share of studies with Welch p < {ALPHA} before correction (about 5 % by chance)"
+         share of studies with Welch p < {ALPHA} before correction (about 5 % by chance; n/a: \
+         the measure does not vary, tN: testable in N studies)"
     );
     print!("{:<24}", "measure");
     for r in &largest {
@@ -32,10 +33,14 @@ fn print_balance(rows: &[PowerRow]) {
         print!("{measure:<24}");
         for r in &largest {
             let k = r.baseline_p05.get(measure).copied().unwrap_or(0);
-            print!(
-                " {:>16}",
-                format!("{:.0} %", 100.0 * k as f64 / r.studies as f64)
-            );
+            let share = format!("{:.0} %", 100.0 * k as f64 / r.studies as f64);
+            let cell = match r.baseline_tested.get(measure).copied().unwrap_or(0) {
+                // Nothing varies (learning rates under equal rates): nothing to test.
+                0 => "n/a".to_string(),
+                t if t < r.studies => format!("{share} t{t}"),
+                _ => share,
+            };
+            print!(" {cell:>16}");
         }
         println!();
     }
