@@ -6,7 +6,8 @@
 #
 # WHAT is any of: studies (the six 50-participant studies and their calibrations), power (the
 # repeated studies on Z-Park), benchmark (the estimator benchmark, development and held-out
-# seeds, both circuits), oracle (Table II under the coach and the oracle, both circuits).
+# seeds, both circuits), oracle (Table II under the coach and the oracle, both circuits),
+# assisted6 (the benchmark with six stage-2 trials), calibrate (the population's calibration).
 # Thunderhill needs ../shared/tracks/ThunderHill.xodr. Scratch data goes to $SCRATCH
 # (default /tmp/zcoach-remeasure; an existing study directory there is resumed, not removed).
 set -euo pipefail
@@ -108,8 +109,19 @@ for what in "$@"; do
           --studies 6 --sizes 50 --models practice,proximal --seed 2300 --track "$th" --study config/studies/thunderhill.toml --coach "$chooser" --jobs 2
       done
       ;;
+    assisted6)
+      { cat config/studies/equal-rates.toml; printf '\n[trials]\nassisted = 6\n'; } >"$scratch/equal-rates-assisted6.toml"
+      power choices-zpark-equal-rates-assisted6 "six StrongSA/WeakSA trials in stage 2 instead of the paper's two: config/studies/equal-rates.toml with [trials] assisted = 6" \
+        --studies 4 --sizes 50 --models proximal --study "$scratch/equal-rates-assisted6.toml" --jobs 2
+      ;;
+    calibrate)
+      header "$out/calibrate-zpark.txt" "zcoach population calibrate"
+      timed "$out/calibrate-zpark.txt" "$zcoach" population calibrate
+      header "$out/calibrate-thunderhill.txt" "zcoach population calibrate --track $th --study config/studies/thunderhill.toml"
+      timed "$out/calibrate-thunderhill.txt" "$zcoach" population calibrate --track "$th" --study config/studies/thunderhill.toml
+      ;;
     *)
-      echo "remeasure_studies.sh: unknown measurement $what (studies, power, benchmark, oracle)" >&2
+      echo "remeasure_studies.sh: unknown measurement $what (studies, power, benchmark, oracle, assisted6, calibrate)" >&2
       exit 2
       ;;
   esac
