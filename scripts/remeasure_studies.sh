@@ -4,7 +4,8 @@
 #
 #   scripts/remeasure_studies.sh ZCOACH WHAT...
 #
-# WHAT is any of: studies (the six 50-participant studies and their calibrations), power (the
+# WHAT is any of: studies (the six 50-participant studies and their calibrations, or one of
+# them by name: zpark-proximal, zpark-none, zpark-practice, thunderhill-...), power (the
 # repeated studies on Z-Park), benchmark (the estimator benchmark, development and held-out
 # seeds, both circuits), oracle (Table II under the coach and the oracle, both circuits),
 # assisted6 (the benchmark with six stage-2 trials), calibrate (the population's calibration).
@@ -64,6 +65,25 @@ study() {
   echo "wrote $out/$name.txt ($((end - start)) s)" >&2
 }
 
+# One of the six studies by name (circuit-hypothesis).
+one_study() {
+  case "$1" in
+    zpark-proximal) study zpark-proximal "The paper's study on Z-Park (embedded), 50 simulated participants, proximal learning, seed 1" \
+      config/studies/zpark.toml ;;
+    zpark-none) study zpark-none "The paper's study on Z-Park, 50 simulated participants who do not learn: the null case" \
+      config/studies/zpark-none.toml ;;
+    zpark-practice) study zpark-practice "The paper's study on Z-Park, 50 simulated participants who learn by the practice hypothesis" \
+      config/studies/zpark-practice.toml ;;
+    thunderhill-proximal) study thunderhill-proximal "The paper's study on Thunderhill (260 s trials), 50 simulated participants, proximal learning, seed 1" \
+      config/studies/thunderhill.toml --track "$th" ;;
+    thunderhill-none) study thunderhill-none "The paper's study on Thunderhill, 50 simulated participants who do not learn: the null case" \
+      config/studies/thunderhill-none.toml --track "$th" ;;
+    thunderhill-practice) study thunderhill-practice "The paper's study on Thunderhill, 50 simulated participants who learn by the practice hypothesis" \
+      config/studies/thunderhill-practice.toml --track "$th" ;;
+    *) echo "remeasure_studies.sh: unknown study $1" >&2; exit 2 ;;
+  esac
+}
+
 power() {
   local name="$1" what="$2"
   shift 2
@@ -74,18 +94,12 @@ power() {
 for what in "$@"; do
   case "$what" in
     studies)
-      study zpark-proximal "The paper's study on Z-Park (embedded), 50 simulated participants, proximal learning, seed 1" \
-        config/studies/zpark.toml
-      study zpark-none "The paper's study on Z-Park, 50 simulated participants who do not learn: the null case" \
-        config/studies/zpark-none.toml
-      study zpark-practice "The paper's study on Z-Park, 50 simulated participants who learn by the practice hypothesis" \
-        config/studies/zpark-practice.toml
-      study thunderhill-proximal "The paper's study on Thunderhill (260 s trials), 50 simulated participants, proximal learning, seed 1" \
-        config/studies/thunderhill.toml --track "$th"
-      study thunderhill-none "The paper's study on Thunderhill, 50 simulated participants who do not learn: the null case" \
-        config/studies/thunderhill-none.toml --track "$th"
-      study thunderhill-practice "The paper's study on Thunderhill, 50 simulated participants who learn by the practice hypothesis" \
-        config/studies/thunderhill-practice.toml --track "$th"
+      for name in zpark-proximal zpark-none zpark-practice thunderhill-proximal thunderhill-none thunderhill-practice; do
+        one_study "$name"
+      done
+      ;;
+    zpark-* | thunderhill-*)
+      one_study "$what"
       ;;
     power)
       power power-zpark "Z-Park (embedded), the paper's assignment, sizes 10,20,50 nested, seeds 1..20" \
