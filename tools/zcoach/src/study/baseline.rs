@@ -83,21 +83,21 @@ pub fn print(rows: &[BaselineRow], truth: bool) {
         let [measure, a, b, difference, p] = cells(r);
         println!("{measure:<width$} {a:<26} {b:<26} {difference:<26} {p}");
     }
-    let beyond = zcoach_core::analysis::baseline::imbalanced(rows, 0.05);
-    println!(
-        "  {}; {}",
-        if truth {
-            "truth rows: the simulated students' hidden profile at the first trial"
-        } else {
-            "no truth rows: these recordings have no simulated student (a study with people)"
-        },
-        if beyond {
-            "* the arms differ at baseline beyond chance: read Table II's differences with this \
-             in mind"
-        } else {
-            "no difference beyond chance (about one row in twenty has p < 0.05 by chance)"
-        }
-    );
+    let tested = rows.iter().any(|r| r.p.is_some());
+    let verdict = if !tested {
+        "nothing could be tested (an arm with fewer than two participants, or no variation)"
+    } else if zcoach_core::analysis::baseline::imbalanced(rows, 0.05) {
+        "* the arms differ at baseline beyond chance: read Table II's differences with this in \
+         mind"
+    } else {
+        "no difference beyond chance (about one row in twenty has p < 0.05 by chance)"
+    };
+    let kind = if truth {
+        "truth rows: the simulated students' hidden profile at the first trial"
+    } else {
+        "no truth rows: these recordings have no simulated student (a study with people)"
+    };
+    println!("  {kind}; {verdict}");
 }
 
 /// The table as markdown (the `--rrd` text view).
