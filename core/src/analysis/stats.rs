@@ -165,9 +165,9 @@ mod tests {
         assert!(welch(&[1.0, 1.0], &[2.0, 2.0]).is_none());
         // Constant groups whose float means are an ulp apart: no variance, no test (a learning
         // rate of 0.1 for every student once gave p = 0).
-        let (a, b) = ([0.1; 2], [0.1; 3]);
-        assert_ne!(a.iter().sum::<f64>() / 2.0, b.iter().sum::<f64>() / 3.0);
-        assert!(welch(&a, &b).is_none());
+        let (ca, cb) = ([0.1; 2], [0.1; 3]);
+        assert_ne!(ca.iter().sum::<f64>() / 2.0, cb.iter().sum::<f64>() / 3.0);
+        assert!(welch(&ca, &cb).is_none());
         // The interval: difference -2, se 1, t(8, 0.975) = 2.306 (tables).
         let d = welch_difference(&a, &b, 0.95).unwrap();
         assert_eq!(d.difference, -2.0);
