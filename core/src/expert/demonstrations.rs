@@ -32,6 +32,17 @@ pub fn variation(seed: u64, k: usize) -> HumanErrors {
     }
 }
 
+/// The pilot that drives demonstration lap `k` of the demonstrations seeded `seed` (what the
+/// expert input source drives a study's trial `k` with, and what [`record`] records).
+pub fn pilot(plan: Arc<RacePlan>, car: &VehicleParams, seed: u64, k: usize) -> Pilot {
+    Pilot::new(
+        plan,
+        car.clone(),
+        variation(seed, k),
+        seed.wrapping_add(k as u64),
+    )
+}
+
 /// Drives `n` demonstration laps; each result's trajectory is one lap from a standing start.
 pub fn record(
     track: &Track,
@@ -42,12 +53,7 @@ pub fn record(
 ) -> Vec<TrialResult> {
     (0..n)
         .map(|k| {
-            let mut pilot = Pilot::new(
-                plan.clone(),
-                car.clone(),
-                variation(seed, k),
-                seed.wrapping_add(k as u64),
-            );
+            let mut pilot = pilot(plan.clone(), car, seed, k);
             run_trial(
                 track,
                 car,

@@ -59,6 +59,12 @@ pub fn simulated_student(
     LearningStudent::new(pilot, profile, config.learning, car.control_period)
 }
 
+/// The seed of the demonstrations of the study seeded `study_seed` (its demonstrations
+/// stream): lap `k` is `demonstrations::pilot(.., demonstration_seed(study_seed), k)`'s.
+pub fn demonstration_seed(study_seed: u64) -> u64 {
+    study_stream(study_seed, Purpose::ExpertDemonstrations)
+}
+
 /// The study's `n` expert demonstration laps driven by `car`, from the demonstrations stream
 /// of the study seeded `study_seed`: every reader of a study's demonstrations (the agent, the
 /// coaches' reference lap, the viewer's line, the metrics' expert paths) starts here, so all
@@ -70,8 +76,7 @@ pub fn demonstration_laps(
     n: usize,
     study_seed: u64,
 ) -> Vec<crate::runner::TrialResult> {
-    let seed = study_stream(study_seed, Purpose::ExpertDemonstrations);
-    demonstrations::record(track, car, plan, n, seed)
+    demonstrations::record(track, car, plan, n, demonstration_seed(study_seed))
 }
 
 /// The agent's expert demonstrations for the study seeded `study_seed` (from its

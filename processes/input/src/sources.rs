@@ -109,7 +109,8 @@ impl Expert {
         Self {
             plan: Arc::new(RacePlan::compute(track, car)),
             car: car.clone(),
-            seed: config.seed,
+            // The study's demonstrations stream: trial k is the agent's demonstration k.
+            seed: zcoach_core::session::demonstration_seed(config.seed),
             trial: None,
             pilot: None,
         }
@@ -130,11 +131,11 @@ impl Source for Expert {
     fn command(&mut self, s: &SimState) -> Controls {
         if self.trial != Some(s.trial) || self.pilot.is_none() {
             let k = s.trial as usize;
-            self.pilot = Some(Pilot::new(
+            self.pilot = Some(demonstrations::pilot(
                 self.plan.clone(),
-                self.car.clone(),
-                demonstrations::variation(self.seed, k),
-                self.seed + k as u64,
+                &self.car,
+                self.seed,
+                k,
             ));
             self.trial = Some(s.trial);
         }
