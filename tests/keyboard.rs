@@ -25,87 +25,144 @@ fn key(name: &str) -> &'static [u8] {
     }
 }
 
+/// `zcoach up --input keyboard` in a terminal of its own (a pseudo-terminal, no terminal
+/// program needed): `zcoach up` is the session leader with the terminal as its controlling
+/// one, as in a shell. `kitty`: the terminal answers the keyboard protocol's query as kitty
+/// does (and so reports key releases); otherwise it answers as xterm does, without.
+struct PtySession {
+    child: std::process::Child,
+    terminal: std::fs::File,
+    screen: std::sync::Arc<std::sync::Mutex<Vec<u8>>>,
+    dir: std::path::PathBuf,
+    session: String,
+}
+
+impl PtySession {
+    fn start(tag: &str, kitty: bool) -> Self {
+        use std::sync::{Arc, Mutex};
+        let dir = scratch(tag);
+        let study = short_study(&dir, 30.0, 30.0, "self-practice");
+        let session = unique_session(tag);
+        let size = nix::pty::Winsize {
+            ws_row: 30,
+            ws_col: 120,
+            ws_xpixel: 0,
+            ws_ypixel: 0,
+        };
+        let pty = nix::pty::openpty(Some(&size), None).expect("a pseudo-terminal");
+        // No rerun viewer to spawn (the processes are found next to zcoach, not on the PATH).
+        let empty = dir.join("empty-path");
+        std::fs::create_dir_all(&empty).unwrap();
+        let mut command = Command::new(bin("zcoach"));
+        command
+            .args(["up", "--input", "keyboard", "--study"])
+            .arg(&study)
+            .args(["--session", &session, "--participant", "P-01", "--out"])
+            .arg(&dir)
+            .env("PATH", &empty)
+            .stdin(Stdio::from(pty.slave.try_clone().unwrap()))
+            .stdout(Stdio::from(pty.slave.try_clone().unwrap()))
+            .stderr(Stdio::from(pty.slave.try_clone().unwrap()));
+        // SAFETY: only async-signal-safe calls between fork and exec.
+        unsafe {
+            command.pre_exec(|| {
+                if libc::setsid() < 0 || libc::ioctl(0, libc::TIOCSCTTY as _, 0) < 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let child = command.spawn().expect("zcoach up starts");
+        drop(pty.slave);
+        let terminal = std::fs::File::from(pty.master);
+        // What the session prints to its terminal, as the terminal receives it; the
+        // terminal's answers to the keyboard protocol's query.
+        let mut reader = terminal.try_clone().unwrap();
+        let mut answer = terminal.try_clone().unwrap();
+        let screen = Arc::new(Mutex::new(Vec::new()));
+        let sink = screen.clone();
+        std::thread::spawn(move || {
+            let mut buf = [0u8; 4096];
+            let mut asked = 0;
+            while let Ok(n @ 1..) = reader.read(&mut buf) {
+                let mut shown = sink.lock().unwrap();
+                shown.extend_from_slice(&buf[..n]);
+                let queries = shown.windows(4).filter(|w| w == b"\x1b[?u").count();
+                while asked < queries {
+                    asked += 1;
+                    let reply: &[u8] = if kitty {
+                        b"\x1b[?0u\x1b[?62;22c"
+                    } else {
+                        b"\x1b[?64;1;2;6;22c"
+                    };
+                    let _ = answer.write_all(reply);
+                }
+            }
+        });
+        Self {
+            child,
+            terminal,
+            screen,
+            dir,
+            session,
+        }
+    }
+
+    fn shown(&self) -> String {
+        String::from_utf8_lossy(&self.screen.lock().unwrap()).into_owned()
+    }
+
+    /// Running, and the status line showing the car (its speed): the ticks have started. On
+    /// a loaded machine the first status line with a speed can come a second after "running".
+    fn wait_running(&self) {
+        let deadline = Instant::now() + Duration::from_secs(120);
+        while !(self.shown().contains("running") && self.shown().contains("km/h")) {
+            assert!(
+                Instant::now() < deadline,
+                "the session did not start, or no status line with the speed: {}",
+                self.shown()
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        std::thread::sleep(Duration::from_millis(500));
+    }
+
+    fn send(&mut self, bytes: &[u8]) {
+        self.terminal.write_all(bytes).unwrap();
+    }
+
+    /// `q`, then the session's end; its exit status and what the terminal showed.
+    fn quit(mut self) -> (std::process::ExitStatus, String, Vec<u8>, Recording) {
+        self.send(b"q");
+        let deadline = Instant::now() + Duration::from_secs(120);
+        let status = loop {
+            if let Some(s) = self.child.try_wait().unwrap() {
+                break s;
+            }
+            if Instant::now() > deadline {
+                let _ = self.child.kill();
+                panic!("the session did not end on q");
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        };
+        std::thread::sleep(Duration::from_millis(200));
+        let path = self.dir.join(format!("P-01-{}.mcap", self.session));
+        let rec = Recording::read(&path).expect("finalised");
+        let bytes = self.screen.lock().unwrap().clone();
+        (status, self.shown(), bytes, rec)
+    }
+}
+
 #[test]
 fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
-    use std::sync::{Arc, Mutex};
-    let dir = scratch("keyboard");
-    let study = short_study(&dir, 30.0, 30.0, "self-practice");
-    let session = unique_session("kbd");
-    // A terminal of its own (a pseudo-terminal, no terminal program needed): `zcoach up` is
-    // the session leader with the terminal as its controlling one, as in a shell.
-    let size = nix::pty::Winsize {
-        ws_row: 30,
-        ws_col: 120,
-        ws_xpixel: 0,
-        ws_ypixel: 0,
-    };
-    let pty = nix::pty::openpty(Some(&size), None).expect("a pseudo-terminal");
-    // No rerun viewer to spawn (the processes are found next to zcoach, not on the PATH).
-    let empty = dir.join("empty-path");
-    std::fs::create_dir_all(&empty).unwrap();
-    let mut command = Command::new(bin("zcoach"));
-    command
-        .args(["up", "--input", "keyboard", "--study"])
-        .arg(&study)
-        .args(["--session", &session, "--participant", "P-01", "--out"])
-        .arg(&dir)
-        .env("PATH", &empty)
-        .stdin(Stdio::from(pty.slave.try_clone().unwrap()))
-        .stdout(Stdio::from(pty.slave.try_clone().unwrap()))
-        .stderr(Stdio::from(pty.slave.try_clone().unwrap()));
-    // SAFETY: only async-signal-safe calls between fork and exec.
-    unsafe {
-        command.pre_exec(|| {
-            if libc::setsid() < 0 || libc::ioctl(0, libc::TIOCSCTTY as _, 0) < 0 {
-                return Err(std::io::Error::last_os_error());
-            }
-            Ok(())
-        });
-    }
-    let mut child = command.spawn().expect("zcoach up starts");
-    drop(pty.slave);
-    let mut terminal = std::fs::File::from(pty.master);
-    // What the session prints to its terminal, as the terminal receives it.
-    let mut reader = terminal.try_clone().unwrap();
-    let screen = Arc::new(Mutex::new(Vec::new()));
-    let sink = screen.clone();
-    std::thread::spawn(move || {
-        let mut buf = [0u8; 4096];
-        while let Ok(n @ 1..) = reader.read(&mut buf) {
-            sink.lock().unwrap().extend_from_slice(&buf[..n]);
-        }
-    });
-    let shown = || String::from_utf8_lossy(&screen.lock().unwrap()).into_owned();
-    let deadline = Instant::now() + Duration::from_secs(120);
-    // Running, and the status line showing the car (its speed): the ticks have started. On a
-    // loaded machine the first status line with a speed can come a second after "running".
-    while !(shown().contains("running") && shown().contains("km/h")) {
-        assert!(
-            Instant::now() < deadline,
-            "the session did not start, or no status line with the speed: {}",
-            shown()
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    std::thread::sleep(Duration::from_millis(500));
+    let mut pty = PtySession::start("keyboard", false);
+    pty.wait_running();
     for name in ["Up", "Up", "Up", "Left", "Left"] {
-        terminal.write_all(key(name)).unwrap();
+        pty.send(key(name));
         std::thread::sleep(Duration::from_millis(100));
     }
     std::thread::sleep(Duration::from_millis(500));
-    terminal.write_all(key("q")).unwrap();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break s;
-        }
-        if Instant::now() > deadline {
-            let _ = child.kill();
-            panic!("the session did not end on q");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    std::thread::sleep(Duration::from_millis(200));
-    let log_text = shown();
+    let (status, log_text, bytes, rec) = pty.quit();
     // Issue 21, item 15: q is a normal stop, with the summary.
     assert_eq!(status.code(), Some(0), "{log_text}");
     assert!(
@@ -116,7 +173,6 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
     assert!(log_text.contains("keys: arrows steer"), "{log_text}");
     assert!(log_text.contains("km/h"), "no status line: {log_text}");
     // Every line starts at the left edge: raw mode left output processing on.
-    let bytes = screen.lock().unwrap().clone();
     let bare = bytes
         .windows(2)
         .filter(|w| w[1] == b'\n' && w[0] != b'\r')
@@ -134,7 +190,10 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
         log_text.contains("the viewer is not running") && log_text.contains("Rerun Viewer"),
         "without rerun the viewer is given up, the cause named: {log_text}"
     );
-    let rec = Recording::read(&dir.join(format!("P-01-{session}.mcap"))).expect("finalised");
+    assert!(
+        log_text.contains("reports key presses only"),
+        "a terminal without releases is named as such: {log_text}"
+    );
     assert!(
         rec.students
             .iter()
@@ -146,7 +205,71 @@ fn keys_typed_in_the_terminal_drive_the_car_and_q_ends_the_session() {
         (max_throttle - 0.75).abs() < 1e-12,
         "three Up presses: {max_throttle}"
     );
-    assert!(max_steer > 0.1, "two Left presses steer left: {max_steer}");
+    // Two presses of 2.8 degrees, drifting back between them.
+    assert!(
+        max_steer > 0.035 && max_steer <= 0.08 + 1e-12,
+        "two Left presses steer left: {max_steer}"
+    );
     let moving = rec.states.iter().any(|s| s.speed > 1.0);
     assert!(moving, "the car drove off");
+}
+
+/// Kitty's bytes for an arrow (`A` up, `B` down, `C` right, `D` left) pressed, repeated or
+/// released (the keyboard protocol with event types).
+fn kitty_arrow(arrow: char, event: u8) -> Vec<u8> {
+    format!("\x1b[1;1:{event}{arrow}").into_bytes()
+}
+
+/// Holds `arrow` for `held`, with the terminal's auto-repeat every 33 ms, then lets go.
+fn hold(pty: &mut PtySession, arrow: char, held: Duration) {
+    let start = Instant::now();
+    pty.send(&kitty_arrow(arrow, 1));
+    std::thread::sleep(Duration::from_millis(250));
+    while start.elapsed() < held {
+        pty.send(&kitty_arrow(arrow, 2));
+        std::thread::sleep(Duration::from_millis(33));
+    }
+    pty.send(&kitty_arrow(arrow, 3));
+}
+
+#[test]
+fn where_the_terminal_reports_releases_held_keys_drive_and_let_go() {
+    let mut pty = PtySession::start("keyboard-hold", true);
+    pty.wait_running();
+    hold(&mut pty, 'A', Duration::from_millis(1200));
+    std::thread::sleep(Duration::from_millis(600));
+    hold(&mut pty, 'D', Duration::from_millis(700));
+    std::thread::sleep(Duration::from_millis(1000));
+    let (status, log_text, _, rec) = pty.quit();
+    assert_eq!(status.code(), Some(0), "{log_text}");
+    assert!(
+        log_text.contains("reports key releases"),
+        "the hold mode is said: {log_text}"
+    );
+    let throttle: Vec<f64> = rec.students.iter().map(|s| s.throttle).collect();
+    let steer: Vec<f64> = rec.students.iter().map(|s| s.steer).collect();
+    let top = throttle.iter().copied().fold(0.0, f64::max);
+    assert_eq!(top, 1.0, "a held Up presses the throttle fully in");
+    let first_full = throttle.iter().position(|&t| t == 1.0).unwrap();
+    assert!(
+        throttle[first_full..].contains(&0.0),
+        "let go, the throttle comes back to 0"
+    );
+    let most = steer.iter().copied().fold(0.0, f64::max);
+    // 0.7 s held at 1.5 of lock a second, give or take a tick of the terminal's timing.
+    assert!(
+        (0.8..=1.0).contains(&most),
+        "a held Left turns the wheel at its rate: {most}"
+    );
+    let peak = steer.iter().position(|&s| s == most).unwrap();
+    let back = steer[peak..].iter().position(|&s| s == 0.0);
+    let back = back.expect("let go, the wheel returns to the centre");
+    // From 0.9 of lock at 2.5 a second: 0.36 s, 8 ticks at 20 Hz (and a tick or two of lag).
+    assert!(back <= 12, "{back} ticks to the centre");
+    // The wheel only moves while the key is held and on its way back: no step of 0.1.
+    let biggest_step = steer
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(0.0, f64::max);
+    assert!(biggest_step <= 0.15, "{biggest_step}");
 }

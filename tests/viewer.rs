@@ -206,3 +206,93 @@ fn the_live_benchmark_runs_without_rerun_on_the_path_writing_a_file_per_session(
     assert_eq!(with["frames_sent"], with["ticks"], "{with}");
     assert_eq!(with["frames_skipped"], 0);
 }
+
+/// A stand-in for the `rerun` binary: it notes each start in `$FAKE_RERUN_LOG`, takes half a
+/// second to listen (as the real viewer does), and says when its port is taken.
+const FAKE_RERUN: &str = r#"#!/usr/bin/env python3
+import os, socket, sys, time
+if "--version" in sys.argv:
+    print("rerun-cli 0.36.3"); sys.exit(0)
+port = int(next(a for a in sys.argv if a.startswith("--port=")).split("=")[1])
+with open(os.environ["FAKE_RERUN_LOG"], "a") as log:
+    log.write("started\n")
+time.sleep(0.5)
+s = socket.socket()
+try:
+    s.bind(("127.0.0.1", port))
+except OSError:
+    with open(os.environ["FAKE_RERUN_LOG"], "a") as log:
+        log.write("Address already in use\n")
+    sys.exit(1)
+s.listen(8)
+time.sleep(20)
+"#;
+
+#[test]
+fn two_views_that_spawn_share_one_viewer() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch("viewer-spawn-twice");
+    let fake = dir.join("fake-bin");
+    std::fs::create_dir_all(&fake).unwrap();
+    let rerun = fake.join("rerun");
+    std::fs::write(&rerun, FAKE_RERUN).unwrap();
+    std::fs::set_permissions(&rerun, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let log = dir.join("rerun-starts.log");
+    // A free port, so that no other test's viewer answers.
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+        .to_string();
+    let path = format!(
+        "{}:{}",
+        fake.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let session = unique_session("spawn2");
+    let mut viewer = Command::new(bin("zcoach-viewer"))
+        .args([
+            "--session",
+            &session,
+            "--view",
+            "spawn",
+            "--experimenter-view",
+            "spawn",
+        ])
+        .args(["--spawn-port", &port])
+        .env("PATH", path)
+        .env("FAKE_RERUN_LOG", &log)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Both views are open once the viewer says it is ready (or reports its end).
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let mut err = viewer.stderr.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut text = String::new();
+        let _ = std::io::Read::read_to_string(&mut err, &mut text);
+        let _ = tx.send(text);
+    });
+    while !std::fs::read_to_string(&log).is_ok_and(|l| l.contains("started")) {
+        assert!(Instant::now() < deadline, "no viewer was started");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    // Long enough for a second start to bind or fail.
+    std::thread::sleep(Duration::from_secs(3));
+    let _ = kill(Pid::from_raw(viewer.id() as i32), Signal::SIGTERM);
+    let _ = viewer.wait();
+    let stderr = rx.recv_timeout(Duration::from_secs(30)).unwrap_or_default();
+    let starts = std::fs::read_to_string(&log).unwrap();
+    assert_eq!(
+        starts.lines().filter(|l| *l == "started").count(),
+        1,
+        "one viewer for both views: {starts}\n{stderr}"
+    );
+    assert!(!starts.contains("Address already in use"), "{starts}");
+    assert!(
+        stderr.contains("started rerun"),
+        "the start is said: {stderr}"
+    );
+}

@@ -2,6 +2,8 @@
 //! the simulated students are the same path-tracking pilot with different human errors.
 
 pub mod calibration;
+pub mod key_person;
+pub mod keys;
 pub mod learning;
 pub mod pilot;
 pub mod student;

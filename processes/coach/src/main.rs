@@ -10,6 +10,7 @@
 //! it, keeping its own ranking beside it.
 
 mod pairs;
+mod tally;
 mod voice;
 
 use anyhow::Result;
@@ -57,7 +58,8 @@ struct Coach {
     seen: BTreeMap<u32, TrialTicks>,
     skill: Option<SkillChoice>,
     current: Option<TrialPlan>,
-    last_state: Option<SimState>,
+    /// The running trial's states, for what its end reports.
+    tally: tally::TrialTally,
     lap_time: f64,
     /// The skill the study prescribes, instead of the coach's own choice.
     prescribed: Option<Channel>,
@@ -138,6 +140,7 @@ impl Coach {
         })?;
         self.current = Some(plan);
         self.lap_time = 0.0;
+        self.tally = tally::TrialTally::default();
         self.event(tick, CoachEventKind::TrialStart, |e| e.skill = skill)?;
         Ok(true)
     }
@@ -179,7 +182,7 @@ fn run(cli: Cli) -> Result<()> {
         seen: BTreeMap::new(),
         skill: None,
         current: None,
-        last_state: None,
+        tally: tally::TrialTally::default(),
         lap_time: 0.0,
         prescribed,
     };
@@ -221,7 +224,9 @@ fn run(cli: Cli) -> Result<()> {
             if coach.protocol.informs_skill(s.trial) {
                 telemetry.push_left(s);
             }
-            coach.last_state = Some(s);
+            if coach.current.is_some_and(|p| p.trial == s.trial) {
+                coach.tally.state(&s);
+            }
             voice.state(s);
         })?;
         students.drain(|s| pairs.push_left(s))?;
@@ -253,15 +258,17 @@ fn run(cli: Cli) -> Result<()> {
                     if e.trial != plan.trial {
                         continue;
                     }
-                    let last = coach.last_state;
+                    let tally = coach.tally;
                     let lap_time = coach.lap_time;
                     let completed = !plan.practice && lap_time > 0.0;
                     coach.event(e.tick, CoachEventKind::TrialEnd, |ev| {
                         ev.lap_time = lap_time;
                         ev.completed = completed as u8;
-                        if let Some(s) = last {
-                            ev.progress = s.progress;
-                            ev.lane_invasions = s.lane_invasions;
+                        if let Some(p) = tally.progress(plan.practice) {
+                            ev.progress = p;
+                        }
+                        if let Some(n) = tally.lane_invasions() {
+                            ev.lane_invasions = n;
                         }
                     })?;
                     if !coach.start(plan.trial + 1, e.tick + 1)? {

@@ -1,11 +1,13 @@
-//! The keyboard, for trying the set without a wheel. Terminals report key presses (and their
-//! auto-repeat), not releases, so the keys step the channels instead of holding them:
+//! The keyboard, for driving the set without a wheel. Where the terminal reports key
+//! releases (the kitty keyboard protocol, see `kitty`), keys are held: a held arrow turns the
+//! wheel, which returns to the centre when let go, and a held Up or Down presses its pedal;
+//! elsewhere each press steps (core's `drivers::keys` has the rates and steps):
 //!
 //! | key | effect |
 //! | --- | --- |
-//! | Left / Right | steer 0.1 of full lock further that way; the wheel returns to centre by itself |
-//! | Up | throttle +0.25 (and brake off) |
-//! | Down | brake +0.25 (and throttle off) |
+//! | Left / Right | hold: turn the wheel that way (let go: it returns to the centre); step: 2.8 degrees a press |
+//! | Up | hold: throttle; step: a quarter more throttle (and brake off) |
+//! | Down | hold: brake; step: a quarter more brake (and throttle off) |
 //! | Space | both pedals off |
 //! | r | ask to be put back at the start (practice) |
 //! | q, Esc | end the session: a normal stop (the supervisor is told on the input's stdout, stops the set, the file is finalised, exit 0) |
@@ -14,27 +16,21 @@
 //! The input process reads `/dev/tty` in raw mode with output processing left on (so the
 //! supervisor's lines, printed to the same terminal, still start at the left edge); the
 //! supervisor keeps it in the terminal's foreground process group, switches to the real-time
-//! clock for it, and shows the keys and a status line.
+//! clock for it, and shows the keys, how they work in this terminal, and a status line.
 
 use anyhow::{Context, Result};
 use core::time::Duration;
 use crossterm::event::{self, Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use zcoach_core::control::Controls;
+use zcoach_core::drivers::keys::{DriveKey, KeyMode, Keys};
 use zcoach_schemas::SimState;
 use zcoach_schemas::codes::InputSourceCode;
 
-const STEER_STEP: f64 = 0.1;
-/// Steering returns toward the centre by this much per tick (full lock in 2.5 s).
-const STEER_RETURN: f64 = 0.02;
-const PEDAL_STEP: f64 = 0.25;
-
-/// What a key does.
+/// What a terminal key means.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Key {
-    Left,
-    Right,
-    Up,
-    Down,
+    Drive(DriveKey),
+    /// Space: both pedals off.
     Release,
     Reset,
     /// q or Esc: the driver ends the session.
@@ -43,47 +39,48 @@ pub enum Key {
     Interrupt,
 }
 
-/// The keys' effect on the command: pure, one press at a time, one tick at a time.
-#[derive(Debug, Clone, Default, PartialEq)]
+/// A key going down or coming up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stroke {
+    Down(Key),
+    Up(DriveKey),
+}
+
+/// The keys' effect on the command, one stroke at a time, one tick at a time.
+#[derive(Debug, Clone, PartialEq)]
 pub struct KeyState {
-    steer: f64,
-    throttle: f64,
-    brake: f64,
+    keys: Keys,
     reset: bool,
     quit: Option<Key>,
 }
 
 impl KeyState {
-    pub fn press(&mut self, key: Key) {
-        match key {
-            Key::Left => self.steer = (self.steer + STEER_STEP).min(1.0),
-            Key::Right => self.steer = (self.steer - STEER_STEP).max(-1.0),
-            Key::Up => {
-                self.throttle = (self.throttle + PEDAL_STEP).min(1.0);
-                self.brake = 0.0;
-            }
-            Key::Down => {
-                self.brake = (self.brake + PEDAL_STEP).min(1.0);
-                self.throttle = 0.0;
-            }
-            Key::Release => {
-                self.throttle = 0.0;
-                self.brake = 0.0;
-            }
-            Key::Reset => self.reset = true,
-            Key::Quit | Key::Interrupt => self.quit = self.quit.or(Some(key)),
+    pub fn new(mode: KeyMode) -> Self {
+        Self {
+            keys: Keys::new(mode),
+            reset: false,
+            quit: None,
         }
     }
 
-    /// The command for this tick; then the wheel moves back toward the centre.
-    pub fn tick(&mut self) -> Controls {
-        let c = Controls {
-            steer: self.steer,
-            throttle: self.throttle,
-            brake: self.brake,
-        };
-        self.steer -= self.steer.signum() * STEER_RETURN.min(self.steer.abs());
-        c
+    pub fn stroke(&mut self, stroke: Stroke) {
+        match stroke {
+            Stroke::Up(k) => self.keys.release(k),
+            Stroke::Down(Key::Drive(k)) => self.keys.press(k),
+            Stroke::Down(Key::Release) => self.keys.release_pedals(),
+            Stroke::Down(Key::Reset) => self.reset = true,
+            Stroke::Down(key @ (Key::Quit | Key::Interrupt)) => self.quit = self.quit.or(Some(key)),
+        }
+    }
+
+    /// The command for a period of `dt` seconds, the car at `speed` (m/s).
+    pub fn tick(&mut self, dt: f64, speed: f64) -> Controls {
+        self.keys.tick(dt, speed)
+    }
+
+    /// A new run: the wheel centred, the pedals up, the keys let go.
+    pub fn new_run(&mut self) {
+        self.keys.clear();
     }
 
     pub fn take_reset(&mut self) -> bool {
@@ -96,22 +93,43 @@ impl KeyState {
     }
 }
 
-/// A terminal key as a [`Key`].
-pub fn key_of(ev: &KeyEvent) -> Option<Key> {
+/// A terminal key event as a stroke: releases of the driving keys count, others are dropped.
+pub fn stroke_of(ev: &KeyEvent) -> Option<Stroke> {
+    let drive = match ev.code {
+        KeyCode::Left => Some(DriveKey::Left),
+        KeyCode::Right => Some(DriveKey::Right),
+        KeyCode::Up => Some(DriveKey::Up),
+        KeyCode::Down => Some(DriveKey::Down),
+        _ => None,
+    };
     if ev.kind == KeyEventKind::Release {
-        return None;
+        return drive.map(Stroke::Up);
     }
-    Some(match ev.code {
-        KeyCode::Left => Key::Left,
-        KeyCode::Right => Key::Right,
-        KeyCode::Up => Key::Up,
-        KeyCode::Down => Key::Down,
+    if let Some(k) = drive {
+        return Some(Stroke::Down(Key::Drive(k)));
+    }
+    Some(Stroke::Down(match ev.code {
         KeyCode::Char(' ') => Key::Release,
         KeyCode::Char('r') | KeyCode::Char('R') => Key::Reset,
         KeyCode::Char('c') if ev.modifiers.contains(KeyModifiers::CONTROL) => Key::Interrupt,
         KeyCode::Char('q') | KeyCode::Esc => Key::Quit,
         _ => return None,
-    })
+    }))
+}
+
+/// What the driver is told about the keys in this terminal.
+pub fn mode_words(mode: KeyMode) -> &'static str {
+    match mode {
+        KeyMode::Hold => {
+            "this terminal reports key releases: hold the arrows to steer and drive, let go \
+             and the wheel returns to the centre"
+        }
+        KeyMode::Step => {
+            "this terminal reports key presses only (kitty, foot, WezTerm, Ghostty and recent \
+             Alacritty report releases): each press turns the wheel 2.8 degrees or adds a \
+             quarter of a pedal, the wheel drifts back by itself, space lets the pedals go"
+        }
+    }
 }
 
 /// Raw mode switches output processing off, so a line feed stops moving to the left edge and
@@ -135,26 +153,40 @@ fn keep_output_processing() {
 pub struct Keyboard {
     state: KeyState,
     quit_sent: bool,
+    period: f64,
+    /// Key releases switched on in the terminal (hold mode), undone when dropped.
+    _releases: Option<super::kitty::Releases>,
 }
 
 impl Keyboard {
-    pub fn open() -> Result<Self> {
+    /// The terminal in raw mode, asked for key releases; `period` is the control period (s).
+    pub fn open(period: f64) -> Result<Self> {
         crossterm::terminal::enable_raw_mode()
             .context("keyboard input needs a terminal (/dev/tty) to read from")?;
         keep_output_processing();
+        let releases = super::kitty::enable();
+        let mode = if releases.is_some() {
+            KeyMode::Hold
+        } else {
+            KeyMode::Step
+        };
         zcoach_runtime::elog!("keyboard: {}", zcoach_runtime::args::KEYBOARD_KEYS);
+        // To the terminal, through the supervisor (this process's stderr is its log).
+        zcoach_runtime::ready::announce_words(&format!("keyboard: {}", mode_words(mode)));
         Ok(Self {
-            state: KeyState::default(),
+            state: KeyState::new(mode),
             quit_sent: false,
+            period,
+            _releases: releases,
         })
     }
 
     fn poll(&mut self) {
         while event::poll(Duration::ZERO).unwrap_or(false) {
             if let Ok(Event::Key(k)) = event::read()
-                && let Some(key) = key_of(&k)
+                && let Some(stroke) = stroke_of(&k)
             {
-                self.state.press(key);
+                self.state.stroke(stroke);
             }
         }
         if let Some(key) = self.state.quit().filter(|_| !self.quit_sent) {
@@ -185,12 +217,12 @@ impl super::sources::Source for Keyboard {
     }
 
     fn new_run(&mut self) {
-        self.state = KeyState::default();
+        self.state.new_run();
     }
 
-    fn command(&mut self, _state: &SimState) -> Controls {
+    fn command(&mut self, state: &SimState) -> Controls {
         self.poll();
-        self.state.tick()
+        self.state.tick(self.period, state.speed)
     }
 
     fn reset_request(&mut self) -> bool {
@@ -202,50 +234,54 @@ impl super::sources::Source for Keyboard {
 mod tests {
     use super::*;
 
+    fn key(code: KeyCode, kind: KeyEventKind) -> KeyEvent {
+        let mut k = KeyEvent::new(code, KeyModifiers::NONE);
+        k.kind = kind;
+        k
+    }
+
     #[test]
-    fn keys_step_the_channels_and_the_wheel_recentres() {
-        let mut k = KeyState::default();
-        k.press(Key::Up);
-        k.press(Key::Up);
-        k.press(Key::Left);
-        let c = k.tick();
-        assert_eq!((c.throttle, c.brake), (0.5, 0.0));
-        assert!((c.steer - 0.1).abs() < 1e-12, "left is positive");
-        // Five ticks later the wheel is back in the centre, the throttle held.
-        let c = (0..5).map(|_| k.tick()).last().unwrap();
-        assert!(c.steer.abs() < 1e-12, "{}", c.steer);
-        assert_eq!(c.throttle, 0.5);
-        k.press(Key::Down);
-        let c = k.tick();
-        assert_eq!((c.throttle, c.brake), (0.0, 0.25));
-        for _ in 0..20 {
-            k.press(Key::Right);
+    fn held_keys_drive_and_releases_let_go() {
+        let mut k = KeyState::new(KeyMode::Hold);
+        for ev in [
+            key(KeyCode::Left, KeyEventKind::Press),
+            key(KeyCode::Left, KeyEventKind::Repeat),
+            key(KeyCode::Up, KeyEventKind::Press),
+        ] {
+            k.stroke(stroke_of(&ev).unwrap());
         }
-        assert_eq!(k.tick().steer, -1.0, "clamped at full lock");
-        k.press(Key::Release);
-        assert_eq!(k.tick().brake, 0.0);
-        k.press(Key::Reset);
+        let c = k.tick(0.2, 0.0);
+        assert!(c.steer > 0.0 && c.throttle > 0.0, "{c:?}");
+        k.stroke(stroke_of(&key(KeyCode::Left, KeyEventKind::Release)).unwrap());
+        k.stroke(stroke_of(&key(KeyCode::Up, KeyEventKind::Release)).unwrap());
+        let c = k.tick(0.5, 0.0);
+        assert_eq!((c.steer, c.throttle), (0.0, 0.0), "let go: back to rest");
+        k.stroke(Stroke::Down(Key::Reset));
         assert!(k.take_reset());
         assert!(!k.take_reset(), "a reset request is taken once");
     }
 
     #[test]
-    fn terminal_keys_map_and_releases_are_ignored() {
+    fn terminal_keys_map_and_only_driving_keys_release() {
         let ctrl_c = KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL);
-        assert_eq!(key_of(&ctrl_c), Some(Key::Interrupt));
+        assert_eq!(stroke_of(&ctrl_c), Some(Stroke::Down(Key::Interrupt)));
         let q = KeyEvent::new(KeyCode::Char('q'), KeyModifiers::NONE);
-        assert_eq!(key_of(&q), Some(Key::Quit));
-        let mut k = KeyState::default();
-        k.press(Key::Quit);
-        k.press(Key::Interrupt);
+        assert_eq!(stroke_of(&q), Some(Stroke::Down(Key::Quit)));
+        let mut k = KeyState::new(KeyMode::Step);
+        k.stroke(Stroke::Down(Key::Quit));
+        k.stroke(Stroke::Down(Key::Interrupt));
         assert_eq!(k.quit(), Some(Key::Quit), "the first request counts");
         assert_eq!(
-            key_of(&KeyEvent::new(KeyCode::Char('c'), KeyModifiers::NONE)),
+            stroke_of(&KeyEvent::new(KeyCode::Char('c'), KeyModifiers::NONE)),
             None
         );
-        let mut up = KeyEvent::new(KeyCode::Up, KeyModifiers::NONE);
-        assert_eq!(key_of(&up), Some(Key::Up));
-        up.kind = KeyEventKind::Release;
-        assert_eq!(key_of(&up), None);
+        assert_eq!(
+            stroke_of(&key(KeyCode::Up, KeyEventKind::Release)),
+            Some(Stroke::Up(DriveKey::Up))
+        );
+        assert_eq!(
+            stroke_of(&key(KeyCode::Char('q'), KeyEventKind::Release)),
+            None
+        );
     }
 }

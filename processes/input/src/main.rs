@@ -5,6 +5,7 @@
 mod evdev;
 mod gamepad;
 mod keyboard;
+mod kitty;
 mod lessons;
 mod sources;
 
@@ -104,7 +105,9 @@ fn run(cli: Cli) -> Result<()> {
             Some(path) => Box::new(gamepad::Gamepad::open(path)?),
             None => bail!("--source gamepad needs --mapping FILE.toml (see config/input/)"),
         },
-        (SourceKind::Keyboard, _) => Box::new(keyboard::Keyboard::open()?),
+        (SourceKind::Keyboard, _) => {
+            Box::new(keyboard::Keyboard::open(cli.common.control_period()?)?)
+        }
     };
     let bus = Bus::new(&cli.common.session, "input")?;
     let states: Subscriber<SimState> = bus.subscriber()?;

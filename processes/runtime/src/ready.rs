@@ -70,6 +70,22 @@ pub fn announce_driver_end() {
     let _ = out.flush();
 }
 
+/// The prefix of words a process has for the person at the terminal (the keyboard's mode,
+/// say): its stderr is its log, so the supervisor shows them.
+pub const WORDS_PREFIX: &str = "SAY";
+
+/// Prints `SAY <words>` on stdout (one line).
+pub fn announce_words(words: &str) {
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{WORDS_PREFIX} {}", words.replace('\n', " "));
+    let _ = out.flush();
+}
+
+/// The words of a `SAY` line.
+pub fn words_of(line: &str) -> Option<&str> {
+    line.strip_prefix(WORDS_PREFIX)?.strip_prefix(' ')
+}
+
 /// `eprintln!` that cannot panic: a process's stderr is its log file, which may be on a disk
 /// that is full, and a failed log line must not turn an error being reported into a panic.
 #[macro_export]

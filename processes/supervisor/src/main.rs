@@ -68,6 +68,8 @@ struct Supervisor {
     /// Every recording file of the session: the first, then one per logger restart.
     outputs: Vec<PathBuf>,
     max_restarts: u32,
+    /// Words the processes have for the person at the terminal, not yet shown.
+    words: Vec<String>,
 }
 
 impl Supervisor {
@@ -118,6 +120,8 @@ impl Supervisor {
                 self.proc_mut(line.process).ready = true;
             } else if let Some(e) = fatal_text(&line.text) {
                 self.proc_mut(line.process).fatal = Some(e.to_string());
+            } else if let Some(words) = zcoach_runtime::ready::words_of(&line.text) {
+                self.words.push(words.to_string());
             } else if line.process == ProcessCode::Input
                 && line.text == zcoach_runtime::ready::DRIVER_END
             {
@@ -302,6 +306,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         output: output.clone(),
         outputs: vec![output.clone()],
         max_restarts: cli.max_restarts,
+        words: Vec::new(),
     };
     if plan.keyboard {
         // It reads the terminal, so it stays in the terminal's foreground process group.

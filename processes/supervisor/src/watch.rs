@@ -66,6 +66,9 @@ impl Supervisor {
                 return Ok(Outcome::EndedByDriver);
             }
             self.take_lines();
+            for words in std::mem::take(&mut self.words) {
+                say(bar, format!("zcoach-supervisor: {words}"));
+            }
             let _ = self.system.update_connections();
             self.update_status();
             let restarts: u32 = self.procs.iter().map(|p| p.restarts).sum();

@@ -10,6 +10,7 @@
 
 mod lag;
 mod mailbox;
+mod spawn;
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
@@ -70,6 +71,9 @@ struct Cli {
     /// driver"), or in assisted trials only.
     #[arg(long, value_enum, default_value = "always")]
     expert_line: ExpertLine,
+    /// The port of the viewer `spawn` starts (one viewer, with both views when both spawn).
+    #[arg(long, default_value_t = 9876)]
+    spawn_port: u16,
 }
 
 /// When the expert's line is shown.
@@ -119,13 +123,21 @@ fn successor_file(path: &std::path::Path) -> PathBuf {
         .expect("a free name")
 }
 
-fn open(sink: &ViewSink, layout: Layout, session: &str) -> Result<rerun::RecordingStream> {
+fn open(
+    sink: &ViewSink,
+    layout: Layout,
+    session: &str,
+    spawner: &mut spawn::Spawner,
+) -> Result<rerun::RecordingStream> {
     let app = layout.application();
     let builder = rerun::RecordingStreamBuilder::new(app).recording_id(format!("{app}:{session}"));
     Ok(match sink {
-        ViewSink::Spawn => builder.spawn().context(
-            "cannot start the rerun viewer (is `rerun` on the PATH? pip install rerun-sdk)",
-        )?,
+        ViewSink::Spawn => {
+            let url = spawner.url()?;
+            builder
+                .connect_grpc_opts(url.clone())
+                .with_context(|| format!("cannot connect to the viewer at {url}"))?
+        }
         ViewSink::Connect(url) => builder
             .connect_grpc_opts(url.clone())
             .with_context(|| format!("cannot connect to {url}"))?,
@@ -249,12 +261,13 @@ fn start_output(
     session: &str,
     scene: Arc<Scene>,
     (tick_times, realtime): (bool, bool),
+    spawner: &mut spawn::Spawner,
 ) -> Result<Output> {
     let sink = match ViewSink::parse(flag(layout), view)? {
         ViewSink::File(p) if resume && p.exists() => ViewSink::File(successor_file(&p)),
         other => other,
     };
-    let rec = open(&sink, layout, session)?;
+    let rec = open(&sink, layout, session, spawner)?;
     let keep_all = matches!(sink, ViewSink::File(_));
     let mailbox: Arc<Mailbox<LiveFrame, Note>> = Arc::new(Mailbox::new(keep_all));
     let thread = {
@@ -325,6 +338,7 @@ fn run(cli: Cli) -> Result<()> {
     if wanted.is_empty() {
         wanted.push((Layout::Driver, "spawn"));
     }
+    let mut spawner = spawn::Spawner::new(cli.spawn_port);
     let outputs = wanted
         .into_iter()
         .map(|(layout, view)| {
@@ -335,6 +349,7 @@ fn run(cli: Cli) -> Result<()> {
                 &cli.common.session,
                 scene.clone(),
                 (cli.tick_times, cli.poll_ms.is_some()),
+                &mut spawner,
             )
         })
         .collect::<Result<Vec<_>>>()?;
