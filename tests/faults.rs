@@ -12,8 +12,11 @@ use zcoach_system_tests::*;
 /// Five times the 120 s protocol, which was over 3 s after "running" on this VM, so that a
 /// fault injected seconds after "running" lands mid-session (the session is running only once
 /// the coach is ready, so the ticks start at once).
+/// Long enough in ticks, whoever the participant is, for the faults to land while it runs:
+/// the practice trial alone is 24,000 ticks (a quick student finishes the lap trials in a
+/// few thousand, and P-02 became one when the student's profile got a stream of its own).
 fn long_study(dir: &std::path::Path) -> std::path::PathBuf {
-    short_study(dir, 600.0, 300.0, "self-practice")
+    short_study(dir, 600.0, 1200.0, "self-practice")
 }
 
 fn start_long(tag: &str) -> (Up, std::path::PathBuf) {

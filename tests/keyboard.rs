@@ -39,9 +39,14 @@ struct PtySession {
 
 impl PtySession {
     fn start(tag: &str, kitty: bool) -> Self {
+        Self::start_study(tag, kitty, (30.0, 30.0, "self-practice"))
+    }
+
+    /// With a study of `(time limit, practice, stage 4)`.
+    fn start_study(tag: &str, kitty: bool, study: (f64, f64, &str)) -> Self {
         use std::sync::{Arc, Mutex};
         let dir = scratch(tag);
-        let study = short_study(&dir, 30.0, 30.0, "self-practice");
+        let study = short_study(&dir, study.0, study.1, study.2);
         let session = unique_session(tag);
         let size = nix::pty::Winsize {
             ws_row: 30,
@@ -112,18 +117,35 @@ impl PtySession {
         String::from_utf8_lossy(&self.screen.lock().unwrap()).into_owned()
     }
 
-    /// Running, and the status line showing the car (its speed): the ticks have started. On
-    /// a loaded machine the first status line with a speed can come a second after "running".
-    fn wait_running(&self) {
+    /// Waits until the terminal shows `needle` at least `times` times.
+    fn wait_for(&self, needle: &str, times: usize) {
         let deadline = Instant::now() + Duration::from_secs(120);
-        while !(self.shown().contains("running") && self.shown().contains("km/h")) {
+        while self.shown().matches(needle).count() < times {
             assert!(
                 Instant::now() < deadline,
-                "the session did not start, or no status line with the speed: {}",
+                "no {needle:?} ({times} times) on the terminal: {}",
                 self.shown()
             );
             std::thread::sleep(Duration::from_millis(50));
         }
+    }
+
+    /// Trial `n`'s gate is shown; the driver reads it, presses Enter, and the countdown runs
+    /// to the go.
+    fn open_gate(&mut self, n: usize) {
+        self.wait_for(&format!("── trial {n} of"), 1);
+        std::thread::sleep(Duration::from_millis(300));
+        self.send(b"\r");
+        self.wait_for("Go!", n);
+    }
+
+    /// Running, the first trial's gate opened, and the status line showing the car (its
+    /// speed): the ticks have started. On a loaded machine the first status line with a
+    /// speed can come a second after the go.
+    fn wait_running(&mut self) {
+        self.wait_for("running", 1);
+        self.open_gate(1);
+        self.wait_for("km/h", 1);
         std::thread::sleep(Duration::from_millis(500));
     }
 
@@ -134,6 +156,12 @@ impl PtySession {
     /// `q`, then the session's end; its exit status and what the terminal showed.
     fn quit(mut self) -> (std::process::ExitStatus, String, Vec<u8>, Recording) {
         self.send(b"q");
+        self.end()
+    }
+
+    /// The session's end (by itself or after `q`): its exit status, what the terminal
+    /// showed, and the recording.
+    fn end(mut self) -> (std::process::ExitStatus, String, Vec<u8>, Recording) {
         let deadline = Instant::now() + Duration::from_secs(120);
         let status = loop {
             if let Some(s) = self.child.try_wait().unwrap() {
@@ -272,4 +300,129 @@ fn where_the_terminal_reports_releases_held_keys_drive_and_let_go() {
         .map(|w| (w[1] - w[0]).abs())
         .fold(0.0, f64::max);
     assert!(biggest_step <= 0.15, "{biggest_step}");
+}
+
+/// The experimenter's `zcoach session NAME ...` in a second terminal.
+fn experimenter(session: &str, args: &[&str]) -> String {
+    let out = Command::new(bin("zcoach"))
+        .args(["session", session])
+        .args(args)
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "zcoach session {args:?}: {text}");
+    text
+}
+
+#[test]
+fn a_person_meets_every_trial_at_a_gate_with_plain_words_and_its_result() {
+    use zcoach_schemas::codes::{ByCode, GateKind};
+    use zcoach_schemas::text::unpack;
+    // Five trials of 6 s (practice 6 s): the whole protocol, each trial behind a gate.
+    let mut pty = PtySession::start_study("gates", true, (6.0, 6.0, "self-practice"));
+    let session = pty.session.clone();
+    pty.wait_for("running", 1);
+    for n in 1..=5 {
+        pty.wait_for(&format!("── trial {n} of 5 ──"), 1);
+        // The car waits at the gate: no tick runs until someone starts the trial.
+        std::thread::sleep(Duration::from_millis(700));
+        if n == 2 {
+            // The experimenter writes a note and starts this one from a second terminal.
+            let said = experimenter(&session, &["note", "participant adjusted the seat"]);
+            assert!(said.contains("note sent"), "{said}");
+            pty.wait_for(
+                "note recorded (experimenter): participant adjusted the seat",
+                1,
+            );
+            assert!(experimenter(&session, &["start"]).contains("start sent"));
+        } else {
+            pty.send(b"\r");
+        }
+        pty.wait_for("Go!", n);
+        hold(&mut pty, 'A', Duration::from_millis(1500));
+        pty.wait_for("Lane invasions:", n);
+    }
+    let (status, shown, _, rec) = pty.end();
+    assert_eq!(status.code(), Some(0), "{shown}");
+    // The words a driver reads, on the terminal: the stage, the assistance, the time, the
+    // start, the countdown, the result, the end.
+    for words in [
+        "First, drive on your own",
+        "You drive alone.",
+        "Drive one lap. You have 6 seconds.",
+        "Practise on your own: nobody helps you.",
+        "After each run the car is put back at the start line.",
+        "Press Enter when you are ready",
+        "3 ...",
+        "started by the driver after",
+        "started by the experimenter after",
+        "You drove",
+        "Practice over: your best run reached",
+        "That was the last drive. Thank you!",
+        "session summary",
+    ] {
+        assert!(
+            shown.contains(words),
+            "no {words:?} on the terminal: {shown}"
+        );
+    }
+    assert!(
+        shown.contains("The car steers, brakes and accelerates with you.")
+            || shown.contains("The car helps you a little"),
+        "stage 2's assistance in words: {shown}"
+    );
+    // The driver's words hold no jargon (the summary after the session is the experimenter's).
+    let during = shown.split("session summary").next().unwrap_or_default();
+    assert!(
+        !during.contains("strong-sa") && !during.contains("stage 2 ·"),
+        "no jargon for the driver: {during}"
+    );
+    // All of it recorded.
+    let kinds = |k: GateKind| rec.gates.iter().filter(|g| g.kind == k.code()).count();
+    assert_eq!(kinds(GateKind::Briefing), 5);
+    assert_eq!(kinds(GateKind::Started), 5);
+    assert_eq!(kinds(GateKind::Countdown), 15);
+    assert_eq!(kinds(GateKind::Go), 5);
+    assert_eq!(kinds(GateKind::Result), 5);
+    let note = rec
+        .gates
+        .iter()
+        .find(|g| g.kind == GateKind::Note.code())
+        .expect("the note");
+    assert_eq!(unpack(&note.text), "participant adjusted the seat");
+    assert_eq!(note.by, ByCode::Experimenter.code());
+    let starts: Vec<_> = rec
+        .gates
+        .iter()
+        .filter(|g| g.kind == GateKind::Started.code())
+        .collect();
+    assert_eq!(
+        starts[1].by,
+        ByCode::Experimenter.code(),
+        "trial 2 by the experimenter"
+    );
+    assert!(
+        starts
+            .iter()
+            .enumerate()
+            .all(|(i, g)| i == 1 || g.by == ByCode::Driver.code())
+    );
+    assert!(
+        starts.iter().all(|g| g.wait_s >= 0.6),
+        "each waited at its gate: {starts:?}"
+    );
+    let briefing = rec
+        .gates
+        .iter()
+        .find(|g| g.kind == GateKind::Briefing.code())
+        .unwrap();
+    assert!(unpack(&briefing.text).contains("You drive alone."));
+    assert!(rec.requests.iter().any(|r| r.by == ByCode::Driver.code()));
+    // The trials' ticks follow on: a gate holds the clock, it does not open a gap.
+    let (first, _) = contiguous(rec.states.iter().map(|s| s.tick)).expect("no gap in sim/state");
+    assert_eq!(first, 0);
 }

@@ -121,6 +121,46 @@ codes! {
 }
 
 codes! {
+    /// What a `session/control` request asks.
+    ControlKind {
+        Start = 0 => "start",
+        Pause = 1 => "pause",
+        Resume = 2 => "resume",
+        Redo = 3 => "redo",
+        Note = 4 => "note",
+        End = 5 => "end",
+    }
+}
+
+codes! {
+    /// Who asked.
+    ByCode {
+        Driver = 0 => "driver",
+        Experimenter = 1 => "experimenter",
+        Coach = 255 => "coach",
+    }
+}
+
+codes! {
+    /// What a `coach/gate` event records.
+    GateKind {
+        /// The trial is announced; the car waits for the start. Text: what the driver is told.
+        Briefing = 0 => "briefing",
+        /// The start was pressed (by whom, after how long).
+        Started = 1 => "started",
+        Countdown = 2 => "countdown",
+        /// The trial's command is out: the car may go.
+        Go = 3 => "go",
+        /// The trial is over. Text: what the driver is told of it.
+        Result = 4 => "result",
+        Note = 5 => "note",
+        Paused = 6 => "paused",
+        Resumed = 7 => "resumed",
+        Redone = 8 => "redone",
+    }
+}
+
+codes! {
     /// What a `system/event` reports (supervisor and logger).
     SystemEventKind {
         ProcessStarted = 0 => "process-started",

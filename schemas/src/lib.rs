@@ -20,6 +20,7 @@ pub mod coach;
 pub mod codes;
 pub mod input;
 pub mod sa;
+pub mod session;
 pub mod sim;
 pub mod system;
 pub mod text;
@@ -28,6 +29,7 @@ pub mod topics;
 pub use coach::{CoachCommand, CoachEvent, CoachFeedback};
 pub use input::{StudentInput, StudentTruth};
 pub use sa::{AgentCommand, AppliedCommand};
+pub use session::{ControlRequest, GateEvent};
 pub use sim::{SimEvent, SimState};
 pub use system::SystemEvent;
 
@@ -73,6 +75,8 @@ pub fn schema_name_of(topic: &str) -> Option<&'static str> {
         (CoachEvent::TOPIC, CoachEvent::SCHEMA_NAME),
         (CoachFeedback::TOPIC, CoachFeedback::SCHEMA_NAME),
         (SystemEvent::TOPIC, SystemEvent::SCHEMA_NAME),
+        (ControlRequest::TOPIC, ControlRequest::SCHEMA_NAME),
+        (GateEvent::TOPIC, GateEvent::SCHEMA_NAME),
     ]
     .into_iter()
     .find(|(t, _)| *t == topic)

@@ -10,6 +10,8 @@ pub const COACH_COMMAND: &str = "coach/command";
 pub const COACH_EVENT: &str = "coach/event";
 pub const COACH_FEEDBACK: &str = "coach/feedback";
 pub const SYSTEM_EVENT: &str = "system/event";
+pub const SESSION_CONTROL: &str = "session/control";
+pub const COACH_GATE: &str = "coach/gate";
 
 /// Every topic, for the logger and for checks that none is forgotten.
 pub const ALL: [&str; 10] = [
@@ -25,6 +27,10 @@ pub const ALL: [&str; 10] = [
     SYSTEM_EVENT,
 ];
 
+/// The topics of a session with gates (a person at the wheel in real time): recorded only
+/// there, so that every other session's recording is what it was.
+pub const GATED: [&str; 2] = [SESSION_CONTROL, COACH_GATE];
+
 /// Topics with one message per sim tick: their ticks must be contiguous in a recording.
 pub const PER_TICK: [&str; 4] = [SIM_STATE, INPUT_STUDENT, SA_AGENT, SA_APPLIED];
 
@@ -38,5 +44,6 @@ mod tests {
         assert_eq!(all.len(), super::ALL.len());
         assert!(super::ALL.iter().all(|t| t.contains('/')));
         assert!(super::PER_TICK.iter().all(|t| super::ALL.contains(t)));
+        assert!(super::GATED.iter().all(|t| !super::ALL.contains(t)));
     }
 }

@@ -450,6 +450,45 @@ fn system_event() {
 }
 
 #[test]
+fn control_request() {
+    let mut m: ControlRequest = bytemuck::Zeroable::zeroed();
+    m.tick = 3;
+    m.kind = 4;
+    m.by = 1;
+    m.text[..4].copy_from_slice(b"note");
+    Cdr::new(ControlRequest::SCHEMA)
+        .one("tick", V::U64(m.tick))
+        .one("kind", V::U8(m.kind))
+        .one("by", V::U8(m.by))
+        .bytes("reserved", &m.reserved)
+        .bytes("text", &m.text)
+        .finish(&m);
+}
+
+#[test]
+fn gate_event() {
+    let mut m: GateEvent = bytemuck::Zeroable::zeroed();
+    m.tick = 7200;
+    m.wait_s = f(2);
+    m.trial = 3;
+    m.kind = 1;
+    m.by = 0;
+    m.stage = 2;
+    m.count = 3;
+    m.text[..3].copy_from_slice(b"Go!");
+    Cdr::new(GateEvent::SCHEMA)
+        .one("tick", V::U64(m.tick))
+        .one("wait_s", V::F64(m.wait_s))
+        .one("trial", V::U32(m.trial))
+        .one("kind", V::U8(m.kind))
+        .one("by", V::U8(m.by))
+        .one("stage", V::U8(m.stage))
+        .one("count", V::U8(m.count))
+        .bytes("text", &m.text)
+        .finish(&m);
+}
+
+#[test]
 fn student_truth() {
     let m = StudentTruth {
         tick: 40,
@@ -498,6 +537,8 @@ fn schema_names_are_ros2_style_and_unique() {
         CoachEvent::SCHEMA_NAME,
         CoachFeedback::SCHEMA_NAME,
         SystemEvent::SCHEMA_NAME,
+        ControlRequest::SCHEMA_NAME,
+        GateEvent::SCHEMA_NAME,
     ];
     let mut sorted = names.to_vec();
     sorted.sort();

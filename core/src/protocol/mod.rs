@@ -6,6 +6,7 @@
 //! config, participant and seed give the same trials in either.
 
 mod allocation;
+pub mod briefing;
 pub mod channel_score;
 mod clock;
 mod config;

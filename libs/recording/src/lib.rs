@@ -34,6 +34,10 @@ pub struct Recording {
     pub coach_events: Vec<CoachEvent>,
     pub feedback: Vec<CoachFeedback>,
     pub system_events: Vec<SystemEvent>,
+    /// A session with gates (a person at the wheel): the requests of the driver and the
+    /// experimenter, and what the coach did at each trial's gate. Empty otherwise.
+    pub requests: Vec<ControlRequest>,
+    pub gates: Vec<GateEvent>,
     /// Channels by topic: (schema name, schema encoding, message encoding).
     pub channels: BTreeMap<String, (String, String, String)>,
     pub metadata: BTreeMap<String, BTreeMap<String, String>>,
@@ -148,6 +152,8 @@ impl Recording {
             topics::COACH_EVENT => push(&mut r.coach_events, schema, d)?,
             topics::SYSTEM_EVENT => push(&mut r.system_events, schema, d)?,
             topics::COACH_FEEDBACK => push(&mut r.feedback, schema, d)?,
+            topics::SESSION_CONTROL => push(&mut r.requests, schema, d)?,
+            topics::COACH_GATE => push(&mut r.gates, schema, d)?,
             // Another tool's topic: listed in `channels`, not decoded.
             _ => {}
         }

@@ -9,25 +9,32 @@
 //! headless session) prescribes the skill with `--prescribed-skill`, and the coach practises
 //! it, keeping its own ranking beside it.
 
+mod gate;
 mod pairs;
 mod tally;
 mod voice;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::Parser;
 use core::time::Duration;
 use std::collections::BTreeMap;
 use std::collections::VecDeque;
 use std::process::ExitCode;
 use zcoach_core::control::Channel;
+use zcoach_core::protocol::briefing::Instructions;
 use zcoach_core::protocol::channel_score::TrialTicks;
 use zcoach_core::protocol::{Chooser, Protocol, SkillChoice, SkillRanker, StageTicks, TrialPlan};
 use zcoach_core::session::skill_ranker;
 use zcoach_runtime::convert::{channel_code, coach_tick, condition_code, mode_code};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::coach::FEEDBACK_TEXT_LEN;
-use zcoach_schemas::codes::{CoachEventKind, ConditionCode, NO_CHANNEL, SimEventKind};
-use zcoach_schemas::{AgentCommand, CoachCommand, CoachEvent, SimEvent, SimState, StudentInput};
+use zcoach_schemas::codes::{
+    ByCode, CoachEventKind, ConditionCode, ControlKind, GateKind, NO_CHANNEL, SimEventKind,
+};
+use zcoach_schemas::{
+    AgentCommand, CoachCommand, CoachEvent, ControlRequest, GateEvent, SimEvent, SimState,
+    StudentInput,
+};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -45,6 +52,49 @@ struct Cli {
     /// out); the coach's own ranking is still published beside it.
     #[arg(long, value_parser = ["steer", "throttle", "brake"])]
     prescribed_skill: Option<String>,
+    /// A person drives in real time: each trial waits at a gate (briefing, start, countdown)
+    /// and its result is said after it (`coach/gate`; starts on `session/control`).
+    #[arg(long)]
+    gates: bool,
+    /// The instructions file (TOML) the gates' words come from; the shipped English one
+    /// (config/instructions/en.toml) without it.
+    #[arg(long, requires = "gates")]
+    instructions: Option<std::path::PathBuf>,
+}
+
+/// The gates of a session with a person at the wheel.
+struct Gated {
+    gate: gate::Gate,
+    /// The announced trial's command, sent when its gate opens.
+    pending: Option<CoachCommand>,
+    requests: Subscriber<ControlRequest>,
+    events: Publisher<GateEvent>,
+}
+
+impl Gated {
+    fn say(&mut self, tick: u64, plan: Option<&TrialPlan>, said: gate::Said) -> Result<()> {
+        let mut e: GateEvent = bytemuck::Zeroable::zeroed();
+        e.tick = tick;
+        e.wait_s = said.wait_s;
+        e.kind = said.kind.code();
+        e.by = said.by.code();
+        e.count = said.count;
+        if let Some(p) = plan {
+            e.trial = p.trial;
+            e.stage = p.stage.number();
+        }
+        if said.text.len() > zcoach_schemas::session::GATE_TEXT_LEN {
+            zcoach_runtime::elog!(
+                "zcoach-coach: a {} of {} bytes is cut to {} in the recording: shorten the \
+                 instructions file's sentences",
+                said.kind.name(),
+                said.text.len(),
+                zcoach_schemas::session::GATE_TEXT_LEN
+            );
+        }
+        e.text = zcoach_schemas::text::pack_lossy(&said.text);
+        self.events.send(&e)
+    }
 }
 
 struct Coach {
@@ -63,6 +113,8 @@ struct Coach {
     lap_time: f64,
     /// The skill the study prescribes, instead of the coach's own choice.
     prescribed: Option<Channel>,
+    /// With a person at the wheel in real time: the gates.
+    gated: Option<Gated>,
 }
 
 impl Coach {
@@ -121,7 +173,7 @@ impl Coach {
         };
         let alphas = plan.mode.alphas();
         let (mode, skill) = mode_code(plan.mode);
-        self.commands.send(&CoachCommand {
+        let command = CoachCommand {
             tick,
             time_limit: plan.time_limit,
             alpha_steer: alphas.steer,
@@ -137,12 +189,89 @@ impl Coach {
             finished: 0,
             reserved: [0; 2],
             participant: self.participant,
-        })?;
+        };
         self.current = Some(plan);
         self.lap_time = 0.0;
         self.tally = tally::TrialTally::default();
-        self.event(tick, CoachEventKind::TrialStart, |e| e.skill = skill)?;
+        if let Some(g) = self.gated.as_mut() {
+            let said = g.gate.announce(&plan, std::time::Instant::now());
+            g.pending = Some(command);
+            g.say(tick, Some(&plan), said)?;
+            return Ok(true);
+        }
+        self.go(command)
+    }
+
+    /// Sends a trial's command: the trial starts.
+    fn go(&mut self, command: CoachCommand) -> Result<bool> {
+        self.commands.send(&command)?;
+        self.event(command.tick, CoachEventKind::TrialStart, |e| {
+            e.skill = command.skill
+        })?;
         Ok(true)
+    }
+
+    /// The gates' requests and clock: a start begins the countdown, the go sends the command.
+    fn run_gates(&mut self) -> Result<()> {
+        let Some(g) = self.gated.as_mut() else {
+            return Ok(());
+        };
+        let now = std::time::Instant::now();
+        let mut requests = Vec::new();
+        g.requests.drain(|r| requests.push(r))?;
+        let plan = self.current;
+        let tick = g.pending.map_or(0, |c| c.tick);
+        for r in requests {
+            let (Some(kind), Some(by)) = (ControlKind::from_code(r.kind), ByCode::from_code(r.by))
+            else {
+                zcoach_runtime::elog!("zcoach-coach: a request of unknown kind {} ignored", r.kind);
+                continue;
+            };
+            let text = zcoach_schemas::text::unpack(&r.text);
+            for said in g.gate.request(kind, by, &text, now) {
+                g.say(tick, plan.as_ref(), said)?;
+            }
+        }
+        let (said, open) = g.gate.poll(now);
+        if let Some(said) = said {
+            g.say(tick, plan.as_ref(), said)?;
+        }
+        if open && let Some(command) = g.pending.take() {
+            self.go(command)?;
+        }
+        Ok(())
+    }
+
+    /// With gates: what the driver is told of the trial just over.
+    fn say_result(
+        &mut self,
+        tick: u64,
+        plan: &TrialPlan,
+        lap_time: f64,
+        completed: bool,
+    ) -> Result<()> {
+        let last = plan.trial + 1 >= self.protocol.trial_count();
+        let Some(g) = self.gated.as_mut() else {
+            return Ok(());
+        };
+        let result = zcoach_core::protocol::briefing::TrialResult {
+            practice: plan.practice,
+            lap_time: completed.then_some(lap_time),
+            progress: self.tally.progress(plan.practice).unwrap_or(0.0),
+            lane_invasions: self.tally.lane_invasions().unwrap_or(0),
+        };
+        let mut lines = g.gate.words().after(&result);
+        if last {
+            lines.push(g.gate.words().thanks.clone());
+        }
+        let said = gate::Said {
+            kind: GateKind::Result,
+            by: ByCode::Coach,
+            wait_s: 0.0,
+            count: 0,
+            text: lines.join("\n"),
+        };
+        g.say(tick, Some(plan), said)
     }
 }
 
@@ -172,6 +301,25 @@ fn run(cli: Cli) -> Result<()> {
     }
     let car = cli.common.car()?;
     let ranker = skill_ranker(&track, &car, &config, skills);
+    let gated = if cli.gates {
+        let words = match &cli.instructions {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("cannot read {}", path.display()))?;
+                Instructions::parse(&text)
+                    .map_err(|e| anyhow::anyhow!("instructions {}: {e}", path.display()))?
+            }
+            None => Instructions::default(),
+        };
+        Some(Gated {
+            gate: gate::Gate::new(words),
+            pending: None,
+            requests: bus.subscriber()?,
+            events: bus.publisher()?,
+        })
+    } else {
+        None
+    };
     let mut coach = Coach {
         condition: condition_code(protocol.condition()),
         protocol,
@@ -185,6 +333,7 @@ fn run(cli: Cli) -> Result<()> {
         tally: tally::TrialTally::default(),
         lap_time: 0.0,
         prescribed,
+        gated,
     };
     ready::announce("coach");
     if !coach.start(0, 0)? {
@@ -214,6 +363,9 @@ fn run(cli: Cli) -> Result<()> {
             // Hands the history to a restarted subscriber (SA, logger).
             coach.commands.update_connections()?;
             coach.events.update_connections()?;
+            if let Some(g) = coach.gated.as_mut() {
+                g.events.update_connections()?;
+            }
             voice.update_connections()?;
         }
         // Events first: every state the sim published before an event is already queued
@@ -242,6 +394,7 @@ fn run(cli: Cli) -> Result<()> {
             coach.seen.entry(state.trial).or_default().push(tick);
         }
         voice.flush()?;
+        coach.run_gates()?;
         while let Some(e) = pending.front().copied() {
             let seen_through =
                 !coach.protocol.informs_skill(e.trial) || telemetry.complete_through(e.tick);
@@ -271,6 +424,7 @@ fn run(cli: Cli) -> Result<()> {
                             ev.lane_invasions = n;
                         }
                     })?;
+                    coach.say_result(e.tick, &plan, lap_time, completed)?;
                     if !coach.start(plan.trial + 1, e.tick + 1)? {
                         return Ok(Flow::Stop);
                     }

@@ -10,6 +10,7 @@
 //! | Down | hold: brake; step: a quarter more brake (and throttle off) |
 //! | Space | both pedals off |
 //! | r | ask to be put back at the start (practice) |
+//! | Enter | ready: start the trial waiting at its gate |
 //! | q, Esc | end the session: a normal stop (the supervisor is told on the input's stdout, stops the set, the file is finalised, exit 0) |
 //! | Ctrl-C | interrupt, as Ctrl-C anywhere (SIGINT to the supervisor, exit 130) |
 //!
@@ -33,6 +34,8 @@ pub enum Key {
     /// Space: both pedals off.
     Release,
     Reset,
+    /// Enter: the driver is ready (a trial's gate opens).
+    Start,
     /// q or Esc: the driver ends the session.
     Quit,
     /// Ctrl-C (raw mode turns it into a key).
@@ -51,6 +54,7 @@ pub enum Stroke {
 pub struct KeyState {
     keys: Keys,
     reset: bool,
+    start: bool,
     quit: Option<Key>,
 }
 
@@ -59,6 +63,7 @@ impl KeyState {
         Self {
             keys: Keys::new(mode),
             reset: false,
+            start: false,
             quit: None,
         }
     }
@@ -69,6 +74,7 @@ impl KeyState {
             Stroke::Down(Key::Drive(k)) => self.keys.press(k),
             Stroke::Down(Key::Release) => self.keys.release_pedals(),
             Stroke::Down(Key::Reset) => self.reset = true,
+            Stroke::Down(Key::Start) => self.start = true,
             Stroke::Down(key @ (Key::Quit | Key::Interrupt)) => self.quit = self.quit.or(Some(key)),
         }
     }
@@ -85,6 +91,10 @@ impl KeyState {
 
     pub fn take_reset(&mut self) -> bool {
         std::mem::take(&mut self.reset)
+    }
+
+    pub fn take_start(&mut self) -> bool {
+        std::mem::take(&mut self.start)
     }
 
     /// How the driver asked to end, if they did (the first request counts).
@@ -111,6 +121,7 @@ pub fn stroke_of(ev: &KeyEvent) -> Option<Stroke> {
     Some(Stroke::Down(match ev.code {
         KeyCode::Char(' ') => Key::Release,
         KeyCode::Char('r') | KeyCode::Char('R') => Key::Reset,
+        KeyCode::Enter => Key::Start,
         KeyCode::Char('c') if ev.modifiers.contains(KeyModifiers::CONTROL) => Key::Interrupt,
         KeyCode::Char('q') | KeyCode::Esc => Key::Quit,
         _ => return None,
@@ -228,6 +239,11 @@ impl super::sources::Source for Keyboard {
     fn reset_request(&mut self) -> bool {
         self.state.take_reset()
     }
+
+    fn start_request(&mut self) -> bool {
+        self.poll();
+        self.state.take_start()
+    }
 }
 
 #[cfg(test)]
@@ -259,6 +275,9 @@ mod tests {
         k.stroke(Stroke::Down(Key::Reset));
         assert!(k.take_reset());
         assert!(!k.take_reset(), "a reset request is taken once");
+        let enter = KeyEvent::new(KeyCode::Enter, KeyModifiers::NONE);
+        k.stroke(stroke_of(&enter).unwrap());
+        assert!(k.take_start() && !k.take_start(), "Enter starts, once");
     }
 
     #[test]

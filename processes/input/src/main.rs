@@ -19,7 +19,10 @@ use std::process::ExitCode;
 use zcoach_runtime::convert::student_truth;
 use zcoach_runtime::resume::states_to_skip;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
-use zcoach_schemas::{AppliedCommand, CoachCommand, SimState, StudentInput, StudentTruth};
+use zcoach_schemas::codes::{ByCode, ControlKind};
+use zcoach_schemas::{
+    AppliedCommand, CoachCommand, ControlRequest, SimState, StudentInput, StudentTruth,
+};
 
 /// Where the commands come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -57,6 +60,10 @@ struct Cli {
     /// Print the events of every connected controller (to write a mapping), then exit on Ctrl-C.
     #[arg(long)]
     probe: bool,
+    /// A session with gates: the driver's start (Enter, or the mapping's start button) is
+    /// sent on `session/control`.
+    #[arg(long)]
+    gates: bool,
 }
 
 /// `--probe`: every axis and button event, with the evdev code a mapping file names.
@@ -117,6 +124,12 @@ fn run(cli: Cli) -> Result<()> {
     let mut lessons = Lessons::default();
     let mut out: Publisher<StudentInput> = bus.publisher()?;
     let mut truth: Publisher<StudentTruth> = bus.publisher()?;
+    let mut control: Option<Publisher<ControlRequest>> = if cli.gates {
+        Some(bus.publisher()?)
+    } else {
+        None
+    };
+    let mut requests_sent = 0u64;
     ready::announce("input");
     let mut current: Option<(u32, u32)> = None;
     let mut first = true;
@@ -159,6 +172,21 @@ fn run(cli: Cli) -> Result<()> {
                     reset_request,
                     reserved: [0; 2],
                 })?;
+            }
+            if let Some(control) = control.as_mut() {
+                if source.start_request() {
+                    requests_sent += 1;
+                    control.send(&ControlRequest {
+                        tick: requests_sent,
+                        kind: ControlKind::Start.code(),
+                        by: ByCode::Driver.code(),
+                        reserved: [0; 6],
+                        text: [0; zcoach_schemas::session::NOTE_LEN],
+                    })?;
+                }
+                if wake == Wake::Idle {
+                    control.update_connections()?;
+                }
             }
             if wake == Wake::Idle {
                 out.update_connections()?;

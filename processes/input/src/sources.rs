@@ -35,6 +35,11 @@ pub trait Source {
     fn reset_request(&mut self) -> bool {
         false
     }
+    /// Whether the driver, since the last call, said they are ready (a trial's gate); asked
+    /// on every wake-up, also between trials when no state comes.
+    fn start_request(&mut self) -> bool {
+        false
+    }
     /// A line for the log when the process ends.
     fn report(&self) -> String {
         String::new()

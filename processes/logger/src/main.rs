@@ -40,8 +40,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::{
-    AgentCommand, AppliedCommand, CoachCommand, CoachEvent, CoachFeedback, Message, SimEvent,
-    SimState, StudentInput, StudentTruth, SystemEvent,
+    AgentCommand, AppliedCommand, CoachCommand, CoachEvent, CoachFeedback, ControlRequest,
+    GateEvent, Message, SimEvent, SimState, StudentInput, StudentTruth, SystemEvent,
 };
 
 #[derive(Parser, Debug)]
@@ -64,6 +64,10 @@ struct Cli {
     /// "lockstep" or "realtime", for the metadata.
     #[arg(long, default_value = "lockstep")]
     clock: String,
+    /// A session with gates (a person at the wheel): record `session/control` and
+    /// `coach/gate` too.
+    #[arg(long)]
+    gates: bool,
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -112,11 +116,20 @@ fn record(
     let coach_event: Subscriber<CoachEvent> = bus.subscriber_with_buffer(buffer)?;
     let feedback: Subscriber<CoachFeedback> = bus.subscriber_with_buffer(buffer)?;
     let system: Subscriber<SystemEvent> = bus.subscriber_with_buffer(buffer)?;
+    let gated: Option<(Subscriber<ControlRequest>, Subscriber<GateEvent>)> = if cli.gates {
+        rec.add_gated()?;
+        Some((
+            bus.subscriber_with_buffer(buffer)?,
+            bus.subscriber_with_buffer(buffer)?,
+        ))
+    } else {
+        None
+    };
     ready::announce("logger");
     let flush_every = Duration::from_millis(cli.flush_ms.max(1));
     let mut last_flush = Instant::now();
     let mut flushed_through = 0u64;
-    let listeners = [
+    let mut listeners = vec![
         state.listener(),
         sim_event.listener(),
         student.listener(),
@@ -128,6 +141,9 @@ fn record(
         feedback.listener(),
         system.listener(),
     ];
+    if let Some((requests, gates)) = &gated {
+        listeners.extend([requests.listener(), gates.listener()]);
+    }
     let drain_all = |rec: &mut recorder::Recorder| -> Result<bool> {
         let mut finished = false;
         fn take<M: Message>(rec: &mut recorder::Recorder, sub: &Subscriber<M>) -> Result<()> {
@@ -145,6 +161,10 @@ fn record(
         take(rec, &coach_event)?;
         take(rec, &feedback)?;
         take(rec, &system)?;
+        if let Some((requests, gates)) = &gated {
+            take(rec, requests)?;
+            take(rec, gates)?;
+        }
         while let Some(c) = command.receive()? {
             finished |= c.finished == 1;
             rec.write_command(&c)?;

@@ -178,6 +178,13 @@ impl Recorder {
         })
     }
 
+    /// The channels of a session with gates (`topics::GATED`): added only there, so that
+    /// every other recording keeps its bytes.
+    pub fn add_gated(&mut self) -> Result<()> {
+        self.add::<zcoach_schemas::ControlRequest>()?;
+        self.add::<zcoach_schemas::GateEvent>()
+    }
+
     fn add<M: Message>(&mut self) -> Result<()> {
         let schema = self.w(|w| w.add_schema(M::SCHEMA_NAME, "ros2msg", M::SCHEMA.as_bytes()))?;
         let id = self.w(|w| w.add_channel(schema, M::TOPIC, "cdr", &BTreeMap::new()))?;

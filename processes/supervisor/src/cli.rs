@@ -55,6 +55,15 @@ pub struct Cli {
     /// Restarts allowed per process before the session fails.
     #[arg(long, default_value_t = 3)]
     pub max_restarts: u32,
+    /// Gates before each trial (the briefing, a start by the driver's Enter or `zcoach
+    /// session NAME start`, a 3-2-1 countdown) and the result after it: `auto` (on when a
+    /// person drives), `on` (real time only), `off`.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "on", "off"])]
+    pub gates: String,
+    /// The words of the gates: an instructions file (TOML; see config/instructions/en.toml,
+    /// the default).
+    #[arg(long)]
+    pub instructions: Option<PathBuf>,
     /// Seconds to wait for every process to say it is ready.
     #[arg(long, default_value_t = 120)]
     pub ready_timeout: u64,

@@ -177,6 +177,14 @@ pub fn process_set(cli: &Cli, plan: &Plan, log_dir: &Path) -> Vec<Proc> {
     let mut input_args = common.clone();
     input_args.extend(plan.input_source.iter().cloned());
     let mut coach_args = common.clone();
+    if plan.gates {
+        logger_args.push("--gates".to_string());
+        input_args.push("--gates".to_string());
+        coach_args.push("--gates".to_string());
+        if let Some(path) = &cli.instructions {
+            coach_args.extend(["--instructions".to_string(), path.display().to_string()]);
+        }
+    }
     if let Some(path) = &cli.skills {
         coach_args.extend(["--skills".to_string(), path.display().to_string()]);
     }

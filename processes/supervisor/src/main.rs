@@ -9,6 +9,7 @@
 
 mod children;
 mod cli;
+mod gates;
 mod launch;
 mod preflight;
 mod stop;
@@ -70,6 +71,10 @@ struct Supervisor {
     max_restarts: u32,
     /// Words the processes have for the person at the terminal, not yet shown.
     words: Vec<String>,
+    /// A session with gates: what the driver is told, on the terminal.
+    gates: Option<gates::GateWatch>,
+    /// The running trial's time limit (s) and first tick, for the time left.
+    limit: Option<(f64, u64)>,
 }
 
 impl Supervisor {
@@ -307,7 +312,19 @@ fn run(cli: Cli) -> Result<ExitCode> {
         outputs: vec![output.clone()],
         max_restarts: cli.max_restarts,
         words: Vec::new(),
+        gates: None,
+        limit: None,
     };
+    if plan.gates {
+        let config = cli.common.study()?;
+        let trials =
+            zcoach_core::protocol::Protocol::new(&config, &cli.common.participant)?.trial_count();
+        sup.gates = Some(gates::GateWatch::new(
+            sup.bus.subscriber()?,
+            &cli.common.session,
+            trials,
+        ));
+    }
     if plan.keyboard {
         // It reads the terminal, so it stays in the terminal's foreground process group.
         sup.proc_mut(ProcessCode::Input).own_group = false;

@@ -26,6 +26,8 @@ pub struct Plan {
     pub output: PathBuf,
     /// The skill an oracle or random study prescribes to the coach.
     pub prescribed_skill: Option<Channel>,
+    /// Each trial waits at a gate (a person at the wheel, in real time).
+    pub gates: bool,
 }
 
 impl Plan {
@@ -55,6 +57,26 @@ impl Plan {
         let human = cli.input == "keyboard" || cli.input.starts_with("gamepad:");
         let keyboard = cli.input == "keyboard";
         let realtime = cli.realtime || human;
+        let gates = match cli.gates.as_str() {
+            "on" if !realtime => {
+                bail!("--gates on needs the real-time clock (--realtime, or a person driving)")
+            }
+            "on" => true,
+            "auto" => human,
+            _ => false,
+        };
+        if let Some(path) = &cli.instructions {
+            if !gates {
+                bail!(
+                    "--instructions {}: the session has no gates (--gates on)",
+                    path.display()
+                );
+            }
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read --instructions {}", path.display()))?;
+            zcoach_core::protocol::briefing::Instructions::parse(&text)
+                .map_err(|e| anyhow::anyhow!("--instructions {}: {e}", path.display()))?;
+        }
         if human && !cli.realtime {
             zcoach_runtime::elog!(
                 "zcoach-supervisor: {} input drives in real time ({} Hz)",
@@ -118,6 +140,7 @@ impl Plan {
             realtime,
             bin_dir,
             output,
+            gates,
         })
     }
 }

@@ -31,7 +31,18 @@ impl Supervisor {
             }
         }
         let trials = &mut self.trials;
-        let _ = self.commands.drain(|c| trials.command(&c));
+        let limit = &mut self.limit;
+        let _ = self.commands.drain(|c| {
+            trials.command(&c);
+            *limit = (c.finished == 0).then_some((c.time_limit, c.tick));
+        });
+        if let Some(g) = self.gates.as_mut() {
+            let shown = g.take();
+            self.words.extend(shown.lines);
+            if let Some(status) = shown.status {
+                self.status = status;
+            }
+        }
         let mut events = Vec::new();
         let _ = self.coach_events.drain(|e| events.push(e));
         for e in &events {
@@ -40,7 +51,8 @@ impl Supervisor {
         for e in events {
             self.last_tick = self.last_tick.max(e.tick);
             match CoachEventKind::from_code(e.kind) {
-                Some(CoachEventKind::TrialStart) => {
+                // With gates the status is the gates' (in a driver's words).
+                Some(CoachEventKind::TrialStart) if self.gates.is_none() => {
                     self.status = format!("stage {} · trial {}", e.stage, e.trial + 1)
                 }
                 Some(CoachEventKind::SkillChosen) => {
@@ -73,8 +85,16 @@ impl Supervisor {
             self.update_status();
             let restarts: u32 = self.procs.iter().map(|p| p.restarts).sum();
             let car = self.car.map_or_else(String::new, |(speed, t)| {
+                // The trial's time, not the run's: a practice trial is many runs.
+                let left = match (self.gates.is_some(), self.limit) {
+                    (true, Some((limit, first))) => {
+                        let elapsed = self.last_tick.saturating_sub(first) as f64 * self.period;
+                        format!(" · {}", crate::gates::time_left(limit, elapsed))
+                    }
+                    _ => String::new(),
+                };
                 format!(
-                    " · {:.0} km/h · {}",
+                    " · {:.0} km/h · {}{left}",
                     speed * 3.6,
                     zcoach_core::lap_clock::lap_clock(t)
                 )

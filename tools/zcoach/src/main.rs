@@ -25,6 +25,7 @@ mod recording;
 mod rerun_cmd;
 mod rrd_file;
 mod segments_cmd;
+mod session_cmd;
 mod student_cmd;
 mod study;
 mod track_cmd;
@@ -74,6 +75,9 @@ enum Command {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         args: Vec<String>,
     },
+    /// The experimenter's controls of a running session, from a second terminal: start the
+    /// trial waiting at its gate, write a note into the recording.
+    Session(session_cmd::SessionArgs),
     /// Table II's per-trial metrics and stage consistency from session recordings.
     Metrics(metrics_cmd::MetricsArgs),
     /// Where each trial lost time against the expert, corner by corner, and doing what.
@@ -143,6 +147,7 @@ fn main() -> ExitCode {
         Command::Spectrum(args) => calc_cmd::spectrum_run(args),
         Command::Expert { command } => expert_cmd::run(command),
         Command::Up { args } => up::run(&args),
+        Command::Session(args) => session_cmd::run(args),
         Command::Mcap { command } => mcap_cmd::run(command),
         Command::Metrics(args) => metrics_cmd::run(args),
         Command::Corners(args) => corners_cmd::run(args),
