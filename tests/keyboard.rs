@@ -39,11 +39,11 @@ struct PtySession {
 
 impl PtySession {
     fn start(tag: &str, kitty: bool) -> Self {
-        Self::start_study(tag, kitty, (30.0, 30.0, "self-practice"))
+        Self::start_study(tag, kitty, (30.0, 30.0, "self-practice"), &[])
     }
 
-    /// With a study of `(time limit, practice, stage 4)`.
-    fn start_study(tag: &str, kitty: bool, study: (f64, f64, &str)) -> Self {
+    /// With a study of `(time limit, practice, stage 4)` and more arguments for `zcoach up`.
+    fn start_study(tag: &str, kitty: bool, study: (f64, f64, &str), extra: &[&str]) -> Self {
         use std::sync::{Arc, Mutex};
         let dir = scratch(tag);
         let study = short_study(&dir, study.0, study.1, study.2);
@@ -64,6 +64,11 @@ impl PtySession {
             .arg(&study)
             .args(["--session", &session, "--participant", "P-01", "--out"])
             .arg(&dir)
+            .args(
+                extra
+                    .iter()
+                    .map(|a| a.replace("{dir}", &dir.display().to_string())),
+            )
             .env("PATH", &empty)
             .stdin(Stdio::from(pty.slave.try_clone().unwrap()))
             .stdout(Stdio::from(pty.slave.try_clone().unwrap()))
@@ -323,8 +328,15 @@ fn a_person_meets_every_trial_at_a_gate_with_plain_words_and_its_result() {
     use zcoach_schemas::codes::{ByCode, GateKind};
     use zcoach_schemas::text::unpack;
     // Five trials of 6 s (practice 6 s): the whole protocol, each trial behind a gate.
-    let mut pty = PtySession::start_study("gates", true, (6.0, 6.0, "self-practice"));
+    // The driver's view to a file: the viewer draws the gates too ({dir}: the scratch dir).
+    let mut pty = PtySession::start_study(
+        "gates",
+        true,
+        (6.0, 6.0, "self-practice"),
+        &["--view", "{dir}/driver.rrd"],
+    );
     let session = pty.session.clone();
+    let pty_dir = pty.dir.clone();
     pty.wait_for("running", 1);
     for n in 1..=5 {
         pty.wait_for(&format!("── trial {n} of 5 ──"), 1);
@@ -422,6 +434,13 @@ fn a_person_meets_every_trial_at_a_gate_with_plain_words_and_its_result() {
         .unwrap();
     assert!(unpack(&briefing.text).contains("You drive alone."));
     assert!(rec.requests.iter().any(|r| r.by == ByCode::Driver.code()));
+    let rrd = pty_dir.join("driver.rrd");
+    let size = std::fs::metadata(&rrd).map(|m| m.len()).unwrap_or(0);
+    assert!(size > 10_000, "the driver's view was written: {size} bytes");
+    let viewer_log =
+        std::fs::read_to_string(pty_dir.join("logs").join(&session).join("viewer.log"))
+            .unwrap_or_default();
+    assert!(!viewer_log.contains("error"), "{viewer_log}");
     // The trials' ticks follow on: a gate holds the clock, it does not open a gap.
     let (first, _) = contiguous(rec.states.iter().map(|s| s.tick)).expect("no gap in sim/state");
     assert_eq!(first, 0);

@@ -214,6 +214,8 @@ import os, socket, sys, time
 if "--version" in sys.argv:
     print("rerun-cli 0.36.3"); sys.exit(0)
 port = int(next(a for a in sys.argv if a.startswith("--port=")).split("=")[1])
+# Let go of the viewer's stderr, which the test reads to its end.
+os.close(1); os.close(2)
 with open(os.environ["FAKE_RERUN_LOG"], "a") as log:
     log.write("started\n")
 time.sleep(0.5)

@@ -153,6 +153,28 @@ pub fn mode_code(m: Mode) -> (ModeCode, u8) {
     }
 }
 
+/// A command's mode, back from its wire codes (`None` for a code this build does not know).
+pub fn mode_of(cmd: &CoachCommand) -> Option<Mode> {
+    let channel = match ChannelCode::from_code(cmd.skill) {
+        Some(ChannelCode::Steer) => Some(Channel::Steer),
+        Some(ChannelCode::Throttle) => Some(Channel::Throttle),
+        Some(ChannelCode::Brake) => Some(Channel::Brake),
+        None => None,
+    };
+    Some(match ModeCode::from_code(cmd.mode)? {
+        ModeCode::Baseline => Mode::Baseline,
+        ModeCode::StrongSa => Mode::StrongSa,
+        ModeCode::WeakSa => Mode::WeakSa,
+        ModeCode::SkillSa => Mode::SkillSa(channel?),
+        ModeCode::SelfPractice => Mode::SelfPractice,
+        ModeCode::Custom => Mode::Custom(Alphas {
+            steer: cmd.alpha_steer,
+            throttle: cmd.alpha_throttle,
+            brake: cmd.alpha_brake,
+        }),
+    })
+}
+
 pub fn condition_code(c: Condition) -> ConditionCode {
     match (c.stage2, c.stage4) {
         (Stage2Mode::StrongSa, Stage4Mode::SelfPractice) => ConditionCode::StrongSelfPractice,

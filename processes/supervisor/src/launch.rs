@@ -233,6 +233,12 @@ fn viewer_args(cli: &Cli, plan: &Plan, log_dir: &Path, common: Vec<String>) -> O
     if plan.realtime {
         args.extend(["--poll-ms".to_string(), VIEWER_POLL_MS.to_string()]);
     }
+    if plan.gates {
+        args.push("--gates".to_string());
+        if let Some(path) = &cli.instructions {
+            args.extend(["--instructions".to_string(), path.display().to_string()]);
+        }
+    }
     if let Some(view) = &driver_view {
         args.extend(["--view".to_string(), view.clone()]);
     }

@@ -34,8 +34,8 @@ use zcoach_runtime::view_sink::ViewSink;
 use zcoach_runtime::{Bus, CommonArgs, Flow, Subscriber, ready, run_event_loop};
 use zcoach_schemas::codes::CoachEventKind;
 use zcoach_schemas::{
-    AgentCommand, AppliedCommand, CoachCommand, CoachEvent, CoachFeedback, SimEvent, SimState,
-    StudentInput, SystemEvent, text,
+    AgentCommand, AppliedCommand, CoachCommand, CoachEvent, CoachFeedback, GateEvent, SimEvent,
+    SimState, StudentInput, SystemEvent, text,
 };
 
 #[derive(Parser, Debug)]
@@ -74,6 +74,13 @@ struct Cli {
     /// The port of the viewer `spawn` starts (one viewer, with both views when both spawn).
     #[arg(long, default_value_t = 9876)]
     spawn_port: u16,
+    /// A session with gates (a person at the wheel): the driver's dashboard shows each
+    /// trial's briefing, countdown and result (`coach/gate`).
+    #[arg(long)]
+    gates: bool,
+    /// The instructions file whose words the driver's labels use (with --gates).
+    #[arg(long, requires = "gates")]
+    instructions: Option<PathBuf>,
 }
 
 /// When the expert's line is shown.
@@ -163,6 +170,8 @@ enum Note {
     Said(u64, String),
     Event(u64, Level, String),
     Zpd(u64, [f64; 3]),
+    /// What happened at a trial's gate (a session with a person at the wheel).
+    Gate(GateEvent),
 }
 
 /// How long a live viewer is given to take the last frames at the end.
@@ -183,6 +192,8 @@ struct Scene {
     expert: Vec<Vec2>,
     splits: ExpertSplits,
     period: f64,
+    /// With gates: the session's number of trials, for "trial 3 of 8".
+    trials: Option<u32>,
 }
 
 /// Logs what comes through `mailbox` to `rec` until the session's end, then flushes: frames
@@ -235,6 +246,7 @@ fn stream(
             }
             Item::Note(Note::Event(tick, level, t)) => view.event(tick, level, &t)?,
             Item::Note(Note::Zpd(tick, z)) => view.zpd(tick, z)?,
+            Item::Note(Note::Gate(e)) => view.gate(&e, s.trials)?,
             Item::End => break,
         }
     }
@@ -321,12 +333,29 @@ fn run(cli: Cli) -> Result<()> {
             params,
         )
     });
+    // With gates: the session's trials and the instructions' words for the driver's labels.
+    let gated = if cli.gates {
+        let protocol = zcoach_core::protocol::Protocol::new(&config, &cli.common.participant)?;
+        let words = match &cli.instructions {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("cannot read {}", path.display()))?;
+                zcoach_core::protocol::briefing::Instructions::parse(&text)
+                    .map_err(|e| anyhow::anyhow!("instructions {}: {e}", path.display()))?
+            }
+            None => zcoach_core::protocol::briefing::Instructions::default(),
+        };
+        Some((protocol.trial_count(), words))
+    } else {
+        None
+    };
     let scene = Arc::new(Scene {
         corners,
         splits: ExpertSplits::from_lap(&lap),
         track,
         expert,
         period: car.control_period,
+        trials: gated.as_ref().map(|(n, _)| *n),
     });
     let mut wanted = Vec::new();
     if let Some(v) = &cli.view {
@@ -368,6 +397,10 @@ fn run(cli: Cli) -> Result<()> {
     let coach_events: Subscriber<CoachEvent> = bus.subscriber()?;
     let sim_events: Subscriber<SimEvent> = bus.subscriber()?;
     let system_events: Subscriber<SystemEvent> = bus.subscriber()?;
+    let gate_events: Option<Subscriber<GateEvent>> = match gated {
+        Some(_) => Some(bus.subscriber()?),
+        None => None,
+    };
     ready::announce("viewer");
     if cli.resume {
         put(Item::Note(Note::Event(
@@ -407,7 +440,13 @@ fn run(cli: Cli) -> Result<()> {
             finished |= c.finished == 1;
             trials.command(&c);
             if let (0, Some(t)) = (c.finished, trials.trials.get(&c.trial)) {
-                let label = trials.label(c.trial);
+                // A person at the wheel reads plain words: which trial, how the car helps.
+                let label = match (&gated, zcoach_runtime::convert::mode_of(&c)) {
+                    (Some((n, words)), Some(mode)) => {
+                        format!("trial {} of {n} · {}", c.trial + 1, words.assistance(mode))
+                    }
+                    _ => trials.label(c.trial),
+                };
                 let line = cli.expert_line == ExpertLine::Always || t.assisted();
                 put(Item::Note(Note::Trial(c, label, line)));
                 let line = events::trial_start(&trials, c.trial);
@@ -466,6 +505,9 @@ fn run(cli: Cli) -> Result<()> {
             let (level, line) = events::system_event(&e);
             put(Item::Note(Note::Event(e.tick, level, line)));
         })?;
+        if let Some(g) = &gate_events {
+            g.drain(|e| put(Item::Note(Note::Gate(e))))?;
+        }
         // Ticks come in order: every pending frame but the newest is complete, and the
         // newest once its applied command is in (or the session is over).
         let newest = pending.keys().next_back().copied().unwrap_or(0);

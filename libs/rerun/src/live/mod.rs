@@ -24,7 +24,10 @@ use world::World;
 use zcoach_core::corners::CornerWatch;
 use zcoach_core::expert::splits::ExpertSplits;
 use zcoach_core::geom::Vec2;
-use zcoach_schemas::{AgentCommand, AppliedCommand, CoachCommand, SimState, StudentInput};
+use zcoach_schemas::codes::GateKind;
+use zcoach_schemas::{
+    AgentCommand, AppliedCommand, CoachCommand, GateEvent, SimState, StudentInput,
+};
 
 /// One tick as the viewer shows it: the state and the three commands answering it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,6 +70,22 @@ pub fn dashboard_text(
     )
 }
 
+/// The driver's dashboard at a trial's gate (a session with a person at the wheel): the
+/// briefing while the car waits, the countdown's number, the go, the trial's result.
+/// `None` for a gate event the driver is not shown (who started, a note).
+pub fn gate_text(e: &GateEvent, trials: Option<u32>) -> Option<String> {
+    let text = zcoach_schemas::text::unpack(&e.text);
+    let of = trials.map_or(String::new(), |n| format!(" of {n}"));
+    let lines = |t: &str| t.lines().collect::<Vec<_>>().join("\n\n");
+    Some(match GateKind::from_code(e.kind)? {
+        GateKind::Briefing => format!("# Trial {}{of}\n\n{}", e.trial + 1, lines(&text)),
+        GateKind::Countdown => format!("# {}", e.count),
+        GateKind::Go => format!("# {text}"),
+        GateKind::Result => format!("# Trial {}{of}\n\n{}", e.trial + 1, lines(&text)),
+        _ => return None,
+    })
+}
+
 /// How many of the coach's lines the driver's panel keeps (the newest first).
 pub const COACH_LINES: usize = 3;
 
@@ -103,6 +122,8 @@ pub struct LiveView<'r> {
     said: Vec<(f64, String)>,
     /// The corners as they are driven (with an expert reference lap).
     corners: Option<LiveCorners>,
+    /// The trial's time limit (s) and first tick: the dashboard's time left.
+    limit: Option<(f64, u64)>,
 }
 
 impl<'r> LiveView<'r> {
@@ -153,6 +174,7 @@ impl<'r> LiveView<'r> {
             last_lap: None,
             said: Vec::new(),
             corners,
+            limit: None,
         })
     }
 
@@ -225,12 +247,21 @@ impl<'r> LiveView<'r> {
     }
 
     fn dashboard(&self, s: &SimState, run_time: f64, behind: Option<f64>) -> rerun::TextDocument {
+        // The trial's time (a practice trial is many runs), as a clock a driver reads.
+        let trial = match self.limit {
+            Some((limit, first)) => {
+                let elapsed = s.tick.saturating_sub(first) as f64 * self.period;
+                let left = (limit - elapsed).max(0.0).ceil() as u64;
+                format!("{} · {}:{:02} left", self.trial, left / 60, left % 60)
+            }
+            None => self.trial.clone(),
+        };
         rerun::TextDocument::from_markdown(dashboard_text(
             s,
             run_time,
             behind,
             self.last_lap,
-            &self.trial,
+            &trial,
             self.corners.as_ref().and_then(|c| c.dashboard_line()),
         ))
     }
@@ -256,6 +287,7 @@ impl<'r> LiveView<'r> {
         self.rec.log(PATH, &rerun::Clear::flat())?;
         self.path.clear();
         self.trial = label.to_string();
+        self.limit = Some((c.time_limit, c.tick));
         let participant = zcoach_schemas::text::unpack(&c.participant);
         self.rec.log(
             "live/trial",
@@ -291,6 +323,32 @@ impl<'r> LiveView<'r> {
     }
 
     /// A line of the experimenter's event log at `tick`.
+    /// A gate event: the driver's dashboard shows it (the briefing, the countdown, the go,
+    /// the result); the event log says what happened, with what the driver was told.
+    pub fn gate(&mut self, e: &GateEvent, trials: Option<u32>) -> Result<()> {
+        if let Some(text) = gate_text(e, trials) {
+            self.at(e.tick);
+            self.rec
+                .log("live/dashboard", &rerun::TextDocument::from_markdown(text))?;
+        }
+        let said = zcoach_schemas::text::unpack(&e.text).replace('\n', " ");
+        let kind = GateKind::from_code(e.kind).map_or("gate", |k| k.name());
+        let by = zcoach_schemas::codes::ByCode::from_code(e.by).map_or("?", |b| b.name());
+        let line = match GateKind::from_code(e.kind) {
+            Some(GateKind::Started) => {
+                format!(
+                    "trial {}: started by the {by} after {:.0} s at its gate",
+                    e.trial + 1,
+                    e.wait_s
+                )
+            }
+            Some(GateKind::Countdown | GateKind::Go) => return Ok(()),
+            Some(GateKind::Note) => format!("note ({by}): {said}"),
+            _ => format!("trial {} {kind}: {said}", e.trial + 1),
+        };
+        self.event(e.tick, Level::Info, &line)
+    }
+
     pub fn event(&self, tick: u64, level: Level, text: &str) -> Result<()> {
         self.at(tick);
         self.rec.log(
@@ -349,5 +407,24 @@ mod tests {
         );
         let top = SimState { gear: 5, ..s };
         assert!(dashboard_text(&top, 0.0, None, Some(90.0), "", None).contains("gear 6"));
+    }
+
+    #[test]
+    fn the_driver_reads_the_gate_in_words_and_the_countdown_in_numbers() {
+        let mut e: GateEvent = bytemuck::Zeroable::zeroed();
+        e.trial = 2;
+        e.kind = GateKind::Briefing.code();
+        e.text = zcoach_schemas::text::pack_lossy("You drive alone.\nPress Enter.");
+        let shown = gate_text(&e, Some(8)).unwrap();
+        assert_eq!(shown, "# Trial 3 of 8\n\nYou drive alone.\n\nPress Enter.");
+        e.kind = GateKind::Countdown.code();
+        e.count = 2;
+        assert_eq!(gate_text(&e, Some(8)).unwrap(), "# 2");
+        e.kind = GateKind::Started.code();
+        assert_eq!(
+            gate_text(&e, Some(8)),
+            None,
+            "who started is the experimenter's"
+        );
     }
 }
