@@ -17,6 +17,9 @@ pub struct TickEvents {
     pub lane_invasion: bool,
     /// How far the car's centre is beyond the lane edge (m), 0 inside.
     pub off_track: f64,
+    /// The car was put back on the track at this tick, after this many seconds off it
+    /// (`recover_off_track`).
+    pub recovered: Option<f64>,
 }
 
 /// Follows one car around the lap.

@@ -18,6 +18,19 @@ pub struct Sim<'t> {
     s: f64,
     d: f64,
     events: TickEvents,
+    recovery: Option<Recovery>,
+}
+
+/// Putting a car that left the track back on it: after `after` seconds off the track, at the
+/// lane centre of the station where it left, at rest, facing the way of travel. The trial's
+/// clock runs on (the time lost stays in the trial); the lap's progress is the best reached.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Recovery {
+    after: f64,
+    /// The station of the last tick on the track.
+    last_on: f64,
+    /// Seconds off the track so far.
+    off_for: f64,
 }
 
 impl<'t> Sim<'t> {
@@ -35,7 +48,18 @@ impl<'t> Sim<'t> {
             s: proj.s,
             d: proj.d,
             events: TickEvents::default(),
+            recovery: None,
         }
+    }
+
+    /// Puts the car back on the track after `after` seconds off it (`None`: never).
+    pub fn with_recovery(mut self, after: Option<f64>) -> Self {
+        self.recovery = after.map(|after| Recovery {
+            after,
+            last_on: self.s,
+            off_for: 0.0,
+        });
+        self
     }
 
     pub fn track(&self) -> &'t Track {
@@ -105,6 +129,7 @@ impl<'t> Sim<'t> {
     }
 
     /// Applies one command for one control period; returns the command after the input guard.
+    /// With [`Sim::with_recovery`], a car off the track too long is put back afterwards.
     pub fn step(&mut self, controls: Controls) -> Controls {
         let ground = self.ground();
         let before = self.vehicle.state().position();
@@ -123,6 +148,35 @@ impl<'t> Sim<'t> {
             half_width,
             (after - before).norm(),
         );
+        self.recover();
         applied
+    }
+
+    /// After a tick: counts the time off the track and, past the limit, puts the car back.
+    fn recover(&mut self) {
+        let dt = self.vehicle.params().control_period;
+        let Some(r) = self.recovery.as_mut() else {
+            return;
+        };
+        if self.events.off_track <= 0.0 {
+            r.last_on = self.s;
+            r.off_for = 0.0;
+            return;
+        }
+        r.off_for += dt;
+        if r.off_for < r.after - 1e-9 {
+            return;
+        }
+        let (station, off_for) = (r.last_on, r.off_for);
+        r.off_for = 0.0;
+        let pose = self.track.pose_at(station);
+        let params = self.vehicle.params().clone();
+        self.vehicle = Vehicle::new(params, VehicleState::at_rest(pose.point, pose.heading));
+        let proj = self.track.project(pose.point, self.hint);
+        self.hint = Some(proj.segment);
+        self.s = proj.s;
+        self.d = proj.d;
+        self.events.off_track = 0.0;
+        self.events.recovered = Some(off_for);
     }
 }

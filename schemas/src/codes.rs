@@ -92,6 +92,8 @@ codes! {
         Lap = 4 => "lap",
         /// The trial is over (reason in `reason`); the sim waits for the next command.
         TrialOver = 5 => "trial-over",
+        /// The car was put back on the track where it left it (value: seconds off it).
+        Recovered = 6 => "recovered",
     }
 }
 

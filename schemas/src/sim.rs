@@ -108,7 +108,7 @@ message!(
     topics::SIM_EVENT,
     "SimEvent",
     "# Something the simulator detected (Z-COACH sim/event)
-# kind: 0 lane-invasion, 1 off-track-start, 2 off-track-end, 3 reset, 4 lap, 5 trial-over
+# kind: 0 lane-invasion, 1 off-track-start, 2 off-track-end, 3 reset, 4 lap, 5 trial-over, 6 recovered (value: seconds off the track)
 # reason: 0 none, 1 lap-complete, 2 time-limit, 3 practice-over, 4 stuck, 5 reset-requested, 6 off-track
 uint64 tick
 float64 value

@@ -177,6 +177,11 @@ pub struct StudyConfig {
     pub stuck_time: f64,
     /// Practice: a run is reset when the car is this far beyond the lane edge (m).
     pub reset_off_track: f64,
+    /// Put the car back on the track where it left it after this long off it (s); absent:
+    /// never (the simulated protocol's default; a session with a person at the wheel puts it
+    /// back after [`PERSON_RECOVERY_S`] unless the study file says otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recover_off_track: Option<f64>,
     /// How the simulated students learn (`[learning]`, `model = "none" | "practice" |
     /// "proximal"` with its parameters; see `drivers::learning`). Human participants learn
     /// as they do.
@@ -201,6 +206,7 @@ impl Default for StudyConfig {
             randomisation: Randomisation::Simple,
             stuck_time: 10.0,
             reset_off_track: 15.0,
+            recover_off_track: None,
             learning: LearningModel::default(),
             coach: Chooser::Coach,
             score: Score::Channel,
@@ -224,6 +230,9 @@ pub const MAX_TIME_LIMIT: f64 = 3600.0;
 pub const MAX_PRACTICE: f64 = 4.0 * 3600.0;
 /// Farthest off-track reset distance (m).
 pub const MAX_RESET_OFF_TRACK: f64 = 1000.0;
+/// Seconds off the track after which a person's car is put back where it left the track,
+/// unless the study file sets `recover_off_track`.
+pub const PERSON_RECOVERY_S: f64 = 3.0;
 
 impl StudyConfig {
     /// Checks the values serde cannot: positive durations within bounds, non-empty choices,
@@ -256,6 +265,9 @@ impl StudyConfig {
             MAX_RESET_OFF_TRACK,
             "metres",
         )?;
+        if let Some(after) = self.recover_off_track {
+            within("recover_off_track", after, MAX_TIME_LIMIT, "seconds")?;
+        }
         if self.stage2.is_empty() {
             return Err(ConfigError {
                 field: "stage2",

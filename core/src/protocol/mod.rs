@@ -18,8 +18,8 @@ mod zpd;
 pub use allocation::{AllocationError, condition, sequence_number};
 pub use clock::{EndReason, TickOutcome, TrialClock};
 pub use config::{
-    Chooser, ConfigError, MAX_BLOCK, Randomisation, Score, Stage2Mode, Stage4Mode, StageTrials,
-    StudyConfig, shown,
+    Chooser, ConfigError, MAX_BLOCK, PERSON_RECOVERY_S, Randomisation, Score, Stage2Mode,
+    Stage4Mode, StageTrials, StudyConfig, shown,
 };
 pub use default_skills::{
     DEFAULT_SKILLS_JSON, THUNDERHILL_SKILLS_JSON, default_skills, default_skills_for,

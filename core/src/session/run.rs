@@ -85,7 +85,7 @@ pub fn run_session(
         let profile_at_start = *student.profile();
         let mut run = 0u32;
         let mut lap_time = None;
-        let mut sim = Sim::new(track, car.clone(), START_S);
+        let mut sim = Sim::new(track, car.clone(), START_S).with_recovery(config.recover_off_track);
         student.reset();
         agent.reset();
         let reason = loop {
@@ -128,7 +128,8 @@ pub fn run_session(
                     sim.step(blended.applied);
                 }
                 TickOutcome::Reset(_) => {
-                    sim = Sim::new(track, car.clone(), START_S);
+                    sim = Sim::new(track, car.clone(), START_S)
+                        .with_recovery(config.recover_off_track);
                     student.end_run();
                     student.reset();
                     agent.reset();

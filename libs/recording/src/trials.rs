@@ -26,6 +26,8 @@ pub struct Trial {
     pub invasions: u32,
     /// Why the sim ended the trial (its trial-over event).
     pub end_reason: Option<EndReason>,
+    /// Times the car was put back on the track (`recover_off_track`).
+    pub recoveries: u32,
 }
 
 impl Trial {
@@ -45,13 +47,18 @@ impl Trial {
             .filter(|r| *r != EndReason::LapComplete)
             .map(|r| format!(" ({})", r.name()))
             .unwrap_or_default();
-        match (self.lap_time, self.progress) {
+        let how = match (self.lap_time, self.progress) {
             (Some(lap), _) => format!("lap {lap:.2} s"),
             (None, Some(p)) if self.practice => {
                 format!("practice, best {:.1} % of the lap{why}", p * 100.0)
             }
             (None, Some(p)) => format!("not finished: {:.1} % of the lap{why}", p * 100.0),
             (None, None) => "did not end".to_string(),
+        };
+        match self.recoveries {
+            0 => how,
+            1 => format!("{how}, put back on the track once"),
+            n => format!("{how}, put back on the track {n} times"),
         }
     }
 }
@@ -143,8 +150,14 @@ impl TrialLog {
 
     /// The sim's trial-over event says why a trial ended.
     pub fn sim_event(&mut self, e: &SimEvent) {
-        if SimEventKind::from_code(e.kind) == Some(SimEventKind::TrialOver) {
-            self.trials.entry(e.trial).or_default().end_reason = EndReason::from_code(e.reason);
+        match SimEventKind::from_code(e.kind) {
+            Some(SimEventKind::TrialOver) => {
+                self.trials.entry(e.trial).or_default().end_reason = EndReason::from_code(e.reason);
+            }
+            Some(SimEventKind::Recovered) => {
+                self.trials.entry(e.trial).or_default().recoveries += 1
+            }
+            _ => {}
         }
     }
 
@@ -194,6 +207,12 @@ mod tests {
         assert_eq!(t.mode, "skill-sa (brake)");
         assert!(t.assisted());
         assert_eq!(t.result(), "not finished: 14.7 % of the lap (time-limit)");
+        let mut back = t.clone();
+        back.recoveries = 2;
+        assert_eq!(
+            back.result(),
+            "not finished: 14.7 % of the lap (time-limit), put back on the track 2 times"
+        );
         assert_eq!(log.label(2), "trial 3 · stage 4 · skill-sa (brake)");
         assert_eq!(log.label(7), "trial 8");
         assert_eq!(log.short_label(2), "trial 3 (skill-sa (brake))");

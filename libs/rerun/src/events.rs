@@ -114,6 +114,13 @@ pub fn sim_event(e: &SimEvent, s: Option<f64>) -> Option<(Level, String)> {
             Level::Info,
             format!("lap completed in {:.2} s (trial {trial})", e.value),
         ),
+        Some(SimEventKind::Recovered) => (
+            Level::Warn,
+            format!(
+                "put back on the track where it left it after {:.1} s off it (trial {trial})",
+                e.value
+            ),
+        ),
         Some(SimEventKind::TrialOver) => return None,
         None => (Level::Debug, format!("sim event of kind {}", e.kind)),
     })

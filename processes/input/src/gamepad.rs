@@ -87,6 +87,9 @@ pub struct GamepadConfig {
     /// Button that asks to be put back at the start during practice.
     #[serde(default)]
     pub reset_button: Option<String>,
+    /// Button that says the driver is ready: the trial waiting at its gate starts.
+    #[serde(default)]
+    pub start_button: Option<String>,
 }
 
 /// One channel's mapping from a normalised axis value.
@@ -156,6 +159,7 @@ pub struct Mapping {
     pub throttle: AxisMap,
     pub brake: AxisMap,
     pub reset: Option<u32>,
+    pub start: Option<u32>,
     pub device: Option<String>,
 }
 
@@ -164,21 +168,26 @@ impl Mapping {
         let c: GamepadConfig =
             toml::from_str(text).map_err(|e| anyhow::anyhow!("input mapping {source}: {e}"))?;
         let m = (|| -> Result<Self> {
-            let reset = match &c.reset_button {
-                Some(name) => Some(
-                    evdev_code(name)
-                        .filter(|code| code >> 16 == EV_KEY)
-                        .with_context(|| {
-                            format!("reset_button \"{name}\" is not an evdev BTN_ name")
-                        })?,
-                ),
-                None => None,
+            let button = |key: &str, name: &Option<String>| -> Result<Option<u32>> {
+                name.as_ref()
+                    .map(|name| {
+                        evdev_code(name)
+                            .filter(|code| code >> 16 == EV_KEY)
+                            .with_context(|| format!("{key} \"{name}\" is not an evdev BTN_ name"))
+                    })
+                    .transpose()
             };
+            let reset = button("reset_button", &c.reset_button)?;
+            let start = button("start_button", &c.start_button)?;
+            if reset.is_some() && reset == start {
+                bail!("start_button and reset_button are the same button");
+            }
             Ok(Self {
                 steer: AxisMap::new(&c.steer, "steer")?,
                 throttle: AxisMap::new(&c.throttle, "throttle")?,
                 brake: AxisMap::new(&c.brake, "brake")?,
                 reset,
+                start,
                 device: c.device.clone(),
             })
         })()
@@ -211,6 +220,7 @@ pub struct Gamepad {
     mapping: Mapping,
     axes: HashMap<u32, f64>,
     reset_pressed: bool,
+    start_pressed: bool,
 }
 
 /// The controllers this process can read, or why there are none.
@@ -250,19 +260,22 @@ impl Gamepad {
             mapping,
             axes: HashMap::new(),
             reset_pressed: false,
+            start_pressed: false,
         })
     }
 
     fn poll(&mut self) {
-        let (axes, reset, pressed) = (&mut self.axes, self.mapping.reset, &mut self.reset_pressed);
+        let (axes, reset, start) = (&mut self.axes, self.mapping.reset, self.mapping.start);
+        let (reset_pressed, start_pressed) = (&mut self.reset_pressed, &mut self.start_pressed);
         let read = self.device.poll(|e| match e {
             Event::Axis { code, value } => {
                 axes.insert((EV_ABS << 16) | u32::from(code), value);
             }
-            Event::Pressed { code } if Some((EV_KEY << 16) | u32::from(code)) == reset => {
-                *pressed = true;
+            Event::Pressed { code } => {
+                let key = Some((EV_KEY << 16) | u32::from(code));
+                *reset_pressed |= key == reset;
+                *start_pressed |= key == start;
             }
-            Event::Pressed { .. } => {}
         });
         if let Err(e) = read {
             // A device unplugged mid-session: the last values hold, the log says why.
@@ -285,6 +298,11 @@ impl super::sources::Source for Gamepad {
 
     fn reset_request(&mut self) -> bool {
         std::mem::take(&mut self.reset_pressed)
+    }
+
+    fn start_request(&mut self) -> bool {
+        self.poll();
+        std::mem::take(&mut self.start_pressed)
     }
 }
 
@@ -319,6 +337,23 @@ mod tests {
         axes.insert(m.steer.code, 1.0);
         assert_eq!(m.controls(&axes).steer, -1.0);
         assert!(m.reset.is_some());
+        assert!(
+            m.start.is_some() && m.start != m.reset,
+            "a start button of its own"
+        );
+    }
+
+    #[test]
+    fn a_start_button_that_is_not_a_button_or_is_the_reset_is_refused() {
+        let bad = G29.replace("start_button = \"BTN_START\"", "start_button = \"ABS_X\"");
+        let e = Mapping::parse("g29.toml", &bad).unwrap_err().to_string();
+        assert!(e.contains("start_button \"ABS_X\""), "{e}");
+        let same = G29.replace(
+            "start_button = \"BTN_START\"",
+            "start_button = \"BTN_SELECT\"",
+        );
+        let e = Mapping::parse("g29.toml", &same).unwrap_err().to_string();
+        assert!(e.contains("the same button"), "{e}");
     }
 
     #[test]

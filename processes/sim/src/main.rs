@@ -36,6 +36,10 @@ struct Cli {
     /// lag in `zcoach-bench live`).
     #[arg(long, requires = "stats")]
     tick_times: bool,
+    /// Put a car off the track back on it after this many seconds, where the study file does
+    /// not say (the supervisor's choice when a person drives).
+    #[arg(long)]
+    recover_off_track: Option<f64>,
 }
 
 /// Wall time of one trial.
@@ -89,6 +93,8 @@ struct Running<'t> {
 
 struct SimProcess<'t> {
     track: &'t Track,
+    /// Seconds off the track before the car is put back (`None`: never).
+    recovery: Option<f64>,
     car: VehicleParams,
     config: StudyConfig,
     states: Publisher<SimState>,
@@ -179,6 +185,16 @@ impl<'t> SimProcess<'t> {
                 0.0,
             )?;
         }
+        if let Some(off_for) = ev.recovered {
+            self.event(
+                tick,
+                trial,
+                run,
+                SimEventKind::Recovered,
+                WireReason::None,
+                off_for,
+            )?;
+        }
         if now_off && !was_off {
             self.event(
                 tick,
@@ -223,7 +239,7 @@ impl<'t> SimProcess<'t> {
             }
             self.running = Some(Running {
                 command: cmd,
-                sim: Sim::new(self.track, self.car.clone(), START_S),
+                sim: Sim::new(self.track, self.car.clone(), START_S).with_recovery(self.recovery),
                 clock: TrialClock::new(
                     cmd.time_limit,
                     cmd.practice == 1,
@@ -264,7 +280,8 @@ impl<'t> SimProcess<'t> {
                 self.publish_state()
             }
             TickOutcome::Reset(reason) => {
-                r.sim = Sim::new(self.track, self.car.clone(), START_S);
+                r.sim =
+                    Sim::new(self.track, self.car.clone(), START_S).with_recovery(self.recovery);
                 r.run += 1;
                 r.off_track = false;
                 let run = r.run;
@@ -307,8 +324,13 @@ fn run(cli: Cli) -> Result<()> {
     let bus = Bus::new(&cli.common.session, "sim")?;
     let applied_sub: Subscriber<AppliedCommand> = bus.subscriber()?;
     let command_sub: Subscriber<CoachCommand> = bus.subscriber()?;
+    let recovery = config.recover_off_track.or(cli.recover_off_track);
+    if let Some(after) = recovery.filter(|a| !(a.is_finite() && *a > 0.0)) {
+        anyhow::bail!("--recover-off-track {after}: give a positive number of seconds");
+    }
     let mut p = SimProcess {
         track: &track,
+        recovery,
         car,
         config,
         states: bus.publisher()?,

@@ -162,6 +162,14 @@ pub fn process_set(cli: &Cli, plan: &Plan, log_dir: &Path) -> Vec<Proc> {
     if plan.realtime {
         sim_args.push("--realtime".to_string());
     }
+    if plan.human {
+        // A person is brought back onto the track (the study file's `recover_off_track`,
+        // when it has one, comes first).
+        sim_args.extend([
+            "--recover-off-track".to_string(),
+            zcoach_core::protocol::PERSON_RECOVERY_S.to_string(),
+        ]);
+    }
     if cli.tick_times {
         sim_args.push("--tick-times".to_string());
     }

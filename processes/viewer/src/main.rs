@@ -170,8 +170,9 @@ enum Note {
     Said(u64, String),
     Event(u64, Level, String),
     Zpd(u64, [f64; 3]),
-    /// What happened at a trial's gate (a session with a person at the wheel).
-    Gate(GateEvent),
+    /// What happened at a trial's gate (a session with a person at the wheel); boxed, its
+    /// text is large beside the other notes.
+    Gate(Box<GateEvent>),
 }
 
 /// How long a live viewer is given to take the last frames at the end.
@@ -506,7 +507,7 @@ fn run(cli: Cli) -> Result<()> {
             put(Item::Note(Note::Event(e.tick, level, line)));
         })?;
         if let Some(g) = &gate_events {
-            g.drain(|e| put(Item::Note(Note::Gate(e))))?;
+            g.drain(|e| put(Item::Note(Note::Gate(Box::new(e)))))?;
         }
         // Ticks come in order: every pending frame but the newest is complete, and the
         // newest once its applied command is in (or the session is over).
