@@ -355,6 +355,15 @@ fn a_person_meets_every_trial_at_a_gate_with_plain_words_and_its_result() {
             pty.send(b"\r");
         }
         pty.wait_for("Go!", n);
+        if n == 3 {
+            // The experimenter pauses the trial for a second and a half, then resumes it.
+            std::thread::sleep(Duration::from_millis(500));
+            assert!(experimenter(&session, &["pause"]).contains("pause sent"));
+            pty.wait_for("paused by the experimenter: the car is held", 1);
+            std::thread::sleep(Duration::from_millis(1500));
+            assert!(experimenter(&session, &["resume"]).contains("resume sent"));
+            pty.wait_for("resumed by the experimenter after", 1);
+        }
         hold(&mut pty, 'A', Duration::from_millis(1500));
         pty.wait_for("Lane invasions:", n);
     }

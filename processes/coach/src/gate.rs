@@ -44,12 +44,16 @@ enum State {
     Waiting { since: Instant },
     /// Started; `left` seconds to go, the next at `next`.
     Counting { next: Instant, left: u8 },
+    /// The trial under way is paused (the sim holds its clock) since then.
+    Paused { since: Instant },
 }
 
 /// The gate of the trial about to run.
 pub struct Gate {
     words: Instructions,
     state: State,
+    /// A trial is under way (its gate opened, its end not yet seen).
+    running: bool,
 }
 
 impl Gate {
@@ -57,6 +61,16 @@ impl Gate {
         Self {
             words,
             state: State::Open,
+            running: false,
+        }
+    }
+
+    /// The trial under way is over (a paused one ends paused only if the sim said so: it
+    /// holds the clock, so it cannot).
+    pub fn trial_over(&mut self) {
+        self.running = false;
+        if matches!(self.state, State::Paused { .. }) {
+            self.state = State::Open;
         }
     }
 
@@ -67,6 +81,7 @@ impl Gate {
     /// Announces `plan`: the briefing the driver reads while the car waits.
     pub fn announce(&mut self, plan: &TrialPlan, now: Instant) -> Said {
         self.state = State::Waiting { since: now };
+        self.running = false;
         Said::coach(GateKind::Briefing, self.words.before(plan).join("\n"))
     }
 
@@ -103,6 +118,22 @@ impl Gate {
                 by,
                 ..Said::coach(GateKind::Note, text.to_string())
             }],
+            // A trial under way (its gate open) can be paused, and a paused one resumed.
+            (ControlKind::Pause, State::Open) if self.running => {
+                self.state = State::Paused { since: now };
+                vec![Said {
+                    by,
+                    ..Said::coach(GateKind::Paused, String::new())
+                }]
+            }
+            (ControlKind::Resume, State::Paused { since }) => {
+                self.state = State::Open;
+                vec![Said {
+                    by,
+                    wait_s: now.duration_since(since).as_secs_f64(),
+                    ..Said::coach(GateKind::Resumed, String::new())
+                }]
+            }
             _ => Vec::new(),
         }
     }
@@ -118,6 +149,7 @@ impl Gate {
         }
         if left == 0 {
             self.state = State::Open;
+            self.running = true;
             return (Some(Said::coach(GateKind::Go, self.words.go.clone())), true);
         }
         self.state = State::Counting {

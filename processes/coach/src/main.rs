@@ -220,7 +220,8 @@ impl Coach {
         let mut requests = Vec::new();
         g.requests.drain(|r| requests.push(r))?;
         let plan = self.current;
-        let tick = g.pending.map_or(0, |c| c.tick);
+        // The announced trial's first tick; a pause or a note during a trial: the newest.
+        let tick = g.pending.map_or(self.tally.last_tick(), |c| c.tick);
         for r in requests {
             let (Some(kind), Some(by)) = (ControlKind::from_code(r.kind), ByCode::from_code(r.by))
             else {
@@ -425,6 +426,9 @@ fn run(cli: Cli) -> Result<()> {
                         }
                     })?;
                     coach.say_result(e.tick, &plan, lap_time, completed)?;
+                    if let Some(g) = coach.gated.as_mut() {
+                        g.gate.trial_over();
+                    }
                     if !coach.start(plan.trial + 1, e.tick + 1)? {
                         return Ok(Flow::Stop);
                     }

@@ -35,6 +35,11 @@ impl TrialTally {
         })
     }
 
+    /// The newest state's tick (0 before the first).
+    pub fn last_tick(&self) -> u64 {
+        self.last.map_or(0, |s| s.tick)
+    }
+
     /// Lane invasions over the whole trial, every run's.
     pub fn lane_invasions(&self) -> Option<u32> {
         self.last

@@ -18,8 +18,10 @@ use zcoach_core::vehicle::VehicleParams;
 use zcoach_runtime::convert::{applied_controls, end_reason_code, put_vehicle_state};
 use zcoach_runtime::timing::{LatencySummary, TickTime, monotonic_ns};
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
-use zcoach_schemas::codes::{EndReason as WireReason, ProcessCode, SimEventKind, SystemEventKind};
-use zcoach_schemas::{AppliedCommand, CoachCommand, SimEvent, SimState, SystemEvent};
+use zcoach_schemas::codes::{
+    EndReason as WireReason, GateKind, ProcessCode, SimEventKind, SystemEventKind,
+};
+use zcoach_schemas::{AppliedCommand, CoachCommand, GateEvent, SimEvent, SimState, SystemEvent};
 
 #[derive(Parser, Debug)]
 #[command(name = "zcoach-sim", about = "Z-COACH simulator process")]
@@ -40,6 +42,10 @@ struct Cli {
     /// not say (the supervisor's choice when a person drives).
     #[arg(long)]
     recover_off_track: Option<f64>,
+    /// A session with gates: the coach's pause holds the clock until its resume
+    /// (`coach/gate`).
+    #[arg(long)]
+    gates: bool,
 }
 
 /// Wall time of one trial.
@@ -362,8 +368,22 @@ fn run(cli: Cli) -> Result<()> {
     // recorded, so that a trial a person drove through a frozen car can be told apart.
     let mut system: Publisher<SystemEvent> = bus.publisher()?;
     let mut last_interval: Option<Instant> = None;
+    // With gates: the experimenter's pause holds the clock (no tick runs) until the resume.
+    let gate_sub: Option<Subscriber<GateEvent>> = if cli.gates {
+        Some(bus.subscriber()?)
+    } else {
+        None
+    };
+    let mut paused = false;
     let end = run_event_loop(&listeners, interval, Duration::from_millis(50), |wake| {
         command_sub.drain(|c| p.commands.push_back(c))?;
+        if let Some(g) = &gate_sub {
+            g.drain(|e| match GateKind::from_code(e.kind) {
+                Some(GateKind::Paused) => paused = true,
+                Some(GateKind::Resumed) => paused = false,
+                _ => {}
+            })?;
+        }
         if wake == Wake::Idle {
             p.states.update_connections()?;
             p.events.update_connections()?;
@@ -386,7 +406,10 @@ fn run(cli: Cli) -> Result<()> {
                     .push(published_at.elapsed().as_nanos() as u64);
             }
         })?;
-        if cli.realtime {
+        if paused {
+            // Held: the awaited command waits, and the pause is no stall.
+            last_interval = None;
+        } else if cli.realtime {
             if wake == Wake::Interval {
                 let now = Instant::now();
                 if let (Some(before), Some(period)) = (last_interval, interval) {

@@ -71,6 +71,23 @@ impl GateWatch {
                 shown.lines.extend(text.lines().map(|l| format!("   {l}")));
             }
             Some(GateKind::Note) => shown.lines.push(format!("   note recorded ({by}): {text}")),
+            Some(GateKind::Paused) => {
+                shown
+                    .lines
+                    .push(format!("   paused by the {by}: the car is held"));
+                shown.status = Some(format!(
+                    "trial {} of {} · paused (zcoach session {} resume)",
+                    e.trial + 1,
+                    self.trials,
+                    self.session
+                ));
+            }
+            Some(GateKind::Resumed) => {
+                shown
+                    .lines
+                    .push(format!("   resumed by the {by} after {:.0} s", e.wait_s));
+                shown.status = Some(format!("trial {} of {}", e.trial + 1, self.trials));
+            }
             Some(kind) => shown.lines.push(format!("   {}", kind.name())),
             None => {}
         }

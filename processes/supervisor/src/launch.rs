@@ -186,6 +186,7 @@ pub fn process_set(cli: &Cli, plan: &Plan, log_dir: &Path) -> Vec<Proc> {
     input_args.extend(plan.input_source.iter().cloned());
     let mut coach_args = common.clone();
     if plan.gates {
+        sim_args.push("--gates".to_string());
         logger_args.push("--gates".to_string());
         input_args.push("--gates".to_string());
         coach_args.push("--gates".to_string());

@@ -152,6 +152,12 @@ impl Supervisor {
                 }
                 if hopeless || !restartable(code) || self.procs[i].restarts >= self.max_restarts {
                     self.system_event(SystemEventKind::ProcessFailed, i, status_value(&status));
+                    if code == ProcessCode::Logger {
+                        // No successor comes: its dead ports go now, so that a producer
+                        // blocked on its full buffer is released and stops when asked (it
+                        // was killed after 5 s when the disk filled on a loaded machine).
+                        self.bus.clean_dead_nodes();
+                    }
                     let why = if storage {
                         " (it cannot write the recording)"
                     } else if hopeless {

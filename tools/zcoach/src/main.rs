@@ -76,7 +76,7 @@ enum Command {
         args: Vec<String>,
     },
     /// The experimenter's controls of a running session, from a second terminal: start the
-    /// trial waiting at its gate, write a note into the recording.
+    /// trial waiting at its gate, pause and resume a trial, write a note into the recording.
     Session(session_cmd::SessionArgs),
     /// Table II's per-trial metrics and stage consistency from session recordings.
     Metrics(metrics_cmd::MetricsArgs),

@@ -1,6 +1,7 @@
 //! `zcoach session NAME ...`: the experimenter's controls of a running session, from a
 //! second terminal, over the session's own iceoryx2 services (`session/control`): start the
-//! trial waiting at its gate, or type a note into the recording. What the coach made of it
+//! trial waiting at its gate, pause and resume the trial under way, or type a note into the
+//! recording. What the coach made of it
 //! shows on the session's terminal and in the recording (`coach/gate`).
 
 use anyhow::{Result, bail};
@@ -23,6 +24,10 @@ pub struct SessionArgs {
 enum Action {
     /// Start the trial waiting at its gate (the countdown follows).
     Start,
+    /// Pause the trial under way: the car is held and the trial's clock stops.
+    Pause,
+    /// Resume the paused trial.
+    Resume,
     /// Write a note into the recording (up to 127 bytes of UTF-8).
     Note {
         /// The note's text.
@@ -45,6 +50,8 @@ pub fn run(args: SessionArgs) -> Result<()> {
     }
     let (kind, text) = match &args.action {
         Action::Start => (ControlKind::Start, ""),
+        Action::Pause => (ControlKind::Pause, ""),
+        Action::Resume => (ControlKind::Resume, ""),
         Action::Note { text } => (ControlKind::Note, text.as_str()),
     };
     if text.len() >= NOTE_LEN {
