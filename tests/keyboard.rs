@@ -454,3 +454,77 @@ fn a_person_meets_every_trial_at_a_gate_with_plain_words_and_its_result() {
     let (first, _) = contiguous(rec.states.iter().map(|s| s.tick)).expect("no gap in sim/state");
     assert_eq!(first, 0);
 }
+
+/// p50 and p99 of `v` (nearest rank).
+fn percentiles(mut v: Vec<f64>) -> (f64, f64) {
+    v.sort_by(f64::total_cmp);
+    let at = |q: f64| v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
+    (at(0.5), at(0.99))
+}
+
+/// The latency from a key press, as the terminal sends it, to the command it changes, at 20
+/// and 60 Hz: 60 Up presses and Space releases, 150-196 ms apart, typed into the session's
+/// terminal; each press's time (monotonic clock) against the publish time of the first state
+/// whose command shows it (the sim's `--tick-times`), plus the median state -> applied loop
+/// latency of that run. A measurement, not a check: run it with
+/// `cargo test -p zcoach-system-tests --test keyboard key_press_latency -- --ignored --nocapture`.
+#[test]
+#[ignore = "a measurement (README, keyboard): run it by name with --ignored"]
+fn key_press_latency() {
+    for rate in ["20", "60"] {
+        let mut pty = PtySession::start_study(
+            &format!("latency-{rate}"),
+            false,
+            (60.0, 10.0, "self-practice"),
+            &["--rate", rate, "--tick-times", "--gates", "off"],
+        );
+        pty.wait_for("km/h", 1);
+        std::thread::sleep(Duration::from_millis(500));
+        let mut sent = Vec::new();
+        for k in 0..60 {
+            let key: &[u8] = if k % 2 == 0 { b"\x1b[A" } else { b" " };
+            sent.push((k % 2 == 0, zcoach_runtime::timing::monotonic_ns()));
+            pty.send(key);
+            // Spaced out of step with the ticks, so that presses fall at every phase of one.
+            std::thread::sleep(Duration::from_millis(150 + (k * 13 % 47)));
+        }
+        let (dir, session) = (pty.dir.clone(), pty.session.clone());
+        let (status, shown, _, rec) = pty.quit();
+        assert_eq!(status.code(), Some(0), "{shown}");
+        let stats: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("logs").join(&session).join("sim-stats.json"))
+                .unwrap(),
+        )
+        .unwrap();
+        let published: std::collections::BTreeMap<u64, u64> = stats["state_published_ns"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| (p[0].as_u64().unwrap(), p[1].as_u64().unwrap()))
+            .collect();
+        let loop_us = stats["loop_latency"]["p50_us"].as_f64().unwrap();
+        // Each press: the first tick published after it whose throttle shows it (Up: on,
+        // Space: off).
+        let mut latencies = Vec::new();
+        for (up, at) in sent {
+            let shows = rec.students.iter().find(|s| {
+                published.get(&s.tick).is_some_and(|&ns| ns >= at) && ((s.throttle > 0.0) == up)
+            });
+            if let Some(s) = shows {
+                latencies.push((published[&s.tick] - at) as f64 / 1e6 + loop_us / 1e3);
+            }
+        }
+        assert!(
+            latencies.len() >= 55,
+            "{} of 60 presses found",
+            latencies.len()
+        );
+        let (p50, p99) = percentiles(latencies.clone());
+        let period_ms = 1000.0 / rate.parse::<f64>().unwrap();
+        println!(
+            "{rate} Hz: key press -> applied command p50 {p50:.1} ms, p99 {p99:.1} ms over {} \
+             presses (a tick is {period_ms:.1} ms; the state -> applied loop {loop_us:.0} us)",
+            latencies.len()
+        );
+    }
+}
