@@ -21,6 +21,7 @@ mod output;
 mod paper;
 mod population_cmd;
 mod progress;
+mod questionnaire_cmd;
 mod recording;
 mod rerun_cmd;
 mod rrd_file;
@@ -78,6 +79,9 @@ enum Command {
     /// The experimenter's controls of a running session, from a second terminal: start the
     /// trial waiting at its gate, pause and resume a trial, write a note into the recording.
     Session(session_cmd::SessionArgs),
+    /// The post-study questionnaire, asked in the terminal and stored beside the recording
+    /// (resumable; the paper's 14 items unless --form).
+    Questionnaire(questionnaire_cmd::QuestionnaireArgs),
     /// Table II's per-trial metrics and stage consistency from session recordings.
     Metrics(metrics_cmd::MetricsArgs),
     /// Where each trial lost time against the expert, corner by corner, and doing what.
@@ -148,6 +152,7 @@ fn main() -> ExitCode {
         Command::Expert { command } => expert_cmd::run(command),
         Command::Up { args } => up::run(&args),
         Command::Session(args) => session_cmd::run(args),
+        Command::Questionnaire(args) => questionnaire_cmd::run(args),
         Command::Mcap { command } => mcap_cmd::run(command),
         Command::Metrics(args) => metrics_cmd::run(args),
         Command::Corners(args) => corners_cmd::run(args),

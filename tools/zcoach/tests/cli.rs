@@ -514,3 +514,79 @@ fn up_help_names_the_command_the_user_typed() {
     assert!(text.contains("Usage: zcoach up"), "{text}");
     assert!(!text.contains("zcoach-supervisor"), "{text}");
 }
+
+/// `zcoach questionnaire` with `input` on standard input.
+fn questionnaire(recording: &std::path::Path, input: &str) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_zcoach"))
+        .arg("questionnaire")
+        .arg(recording)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn the_questionnaire_is_asked_kept_answer_by_answer_resumed_and_never_overwritten() {
+    let sample = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../recordings/sample/P-05-sample.mcap");
+    let dir = std::env::temp_dir().join(format!("zcoach-questionnaire-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rec = dir.join("P-05-sample.mcap");
+    std::fs::copy(&sample, &rec).unwrap();
+    let answers = dir.join("P-05-sample.answers.json");
+    let _ = std::fs::remove_file(&answers);
+    // Interrupted after five items, one typed wrong first: what was answered is kept.
+    let o = questionnaire(&rec, "P-05\nmaybe\nyes\nno\nno\n6\n");
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("5 of 14 answered") && err.contains("again"),
+        "{err}"
+    );
+    let shown = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        shown.contains("(answer yes or no)"),
+        "a wrong answer is asked again: {shown}"
+    );
+    let kept: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&answers).unwrap()).unwrap();
+    assert_eq!(kept["answers"].as_object().unwrap().len(), 5);
+    assert_eq!(kept["answers"]["licence"], true);
+    assert_eq!(kept["participant"], "P-05");
+    assert_eq!(kept["complete"], false);
+    // The rest, from where it stopped.
+    let rest = "3\nthe car steered with me\n4\n2\n5\n4\nbraking runs\nbrake earlier\nnone\n";
+    let o = questionnaire(&rec, rest);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let done: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&answers).unwrap()).unwrap();
+    assert_eq!(done["answers"].as_object().unwrap().len(), 14);
+    assert_eq!(done["complete"], true);
+    assert_eq!(done["answers"]["assistance_helpful"], 4.0);
+    assert_eq!(done["answers"]["learned"], "brake earlier");
+    // Answered: never again over it; and a file changed by hand is refused by its digest.
+    let o = questionnaire(&rec, "x\n");
+    assert!(
+        !o.status.success() && stderr(&o).contains("answered already"),
+        "{}",
+        stderr(&o)
+    );
+    let before = std::fs::read_to_string(&answers).unwrap();
+    std::fs::write(&answers, before.replace("brake earlier", "brake later")).unwrap();
+    let o = questionnaire(&rec, "x\n");
+    assert!(
+        stderr(&o).contains("digest does not match"),
+        "{}",
+        stderr(&o)
+    );
+}
