@@ -190,11 +190,9 @@ pub fn report(
     let period = world.period;
     let expert = expert_paths(&world.demonstrations, resample_period);
     let participant = rec
-        .metadata
-        .get("session")
-        .and_then(|m| m.get("participant"))
-        .cloned()
-        .unwrap_or_default();
+        .meta("session", "participant")
+        .unwrap_or_default()
+        .to_string();
     let mut by_trial: BTreeMap<u32, Vec<SimState>> = BTreeMap::new();
     for s in rec.states.iter().copied() {
         by_trial.entry(s.trial).or_default().push(s);

@@ -79,11 +79,9 @@ pub fn run(args: QuestionnaireArgs) -> Result<()> {
     let form_sha256 = hex(&Sha256::digest(form_text.as_bytes()));
     let rec = zcoach_recording::Recording::read(&args.recording)?;
     let participant = rec
-        .metadata
-        .get("session")
-        .and_then(|m| m.get("participant"))
-        .cloned()
-        .unwrap_or_default();
+        .meta("session", "participant")
+        .unwrap_or_default()
+        .to_string();
     let path = answers_path(&args.recording);
     let mut answers = if path.exists() {
         let text = std::fs::read_to_string(&path)
