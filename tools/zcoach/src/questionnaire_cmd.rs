@@ -12,7 +12,7 @@ use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
-use zcoach_core::protocol::questionnaire::{Answer, Form};
+use zcoach_core::protocol::questionnaire::{Answer, Form, Kind};
 
 #[derive(Args)]
 pub struct QuestionnaireArgs {
@@ -126,14 +126,14 @@ pub fn run(args: QuestionnaireArgs) -> Result<()> {
         }
         loop {
             let hint = match &item.kind {
-                zcoach_core::protocol::questionnaire::Kind::YesNo => " [yes/no]".to_string(),
-                zcoach_core::protocol::questionnaire::Kind::Number { min, max } => {
+                Kind::YesNo => " [yes/no]".to_string(),
+                Kind::Number { min, max } => {
                     format!(" [{min} to {max}]")
                 }
-                zcoach_core::protocol::questionnaire::Kind::Scale { low, high } => {
+                Kind::Scale { low, high } => {
                     format!(" [1 = {low} ... 5 = {high}]")
                 }
-                zcoach_core::protocol::questionnaire::Kind::Text => String::new(),
+                Kind::Text => String::new(),
             };
             write!(out, "{}. {}{hint} ", k + 1, item.question)?;
             out.flush()?;
