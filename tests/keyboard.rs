@@ -338,6 +338,8 @@ fn a_person_meets_every_trial_at_a_gate_with_plain_words_and_its_result() {
     let session = pty.session.clone();
     let pty_dir = pty.dir.clone();
     pty.wait_for("running", 1);
+    // Gates opened so far (a redo opens its trial's gate again).
+    let mut gos = 0;
     for n in 1..=5 {
         pty.wait_for(&format!("── trial {n} of 5 ──"), 1);
         // The car waits at the gate: no tick runs until someone starts the trial.
@@ -354,7 +356,8 @@ fn a_person_meets_every_trial_at_a_gate_with_plain_words_and_its_result() {
         } else {
             pty.send(b"\r");
         }
-        pty.wait_for("Go!", n);
+        gos += 1;
+        pty.wait_for("Go!", gos);
         if n == 3 {
             // The experimenter pauses the trial for a second and a half, then resumes it.
             std::thread::sleep(Duration::from_millis(500));
@@ -364,8 +367,43 @@ fn a_person_meets_every_trial_at_a_gate_with_plain_words_and_its_result() {
             assert!(experimenter(&session, &["resume"]).contains("resume sent"));
             pty.wait_for("resumed by the experimenter after", 1);
         }
+        if n == 4 {
+            // The practice goes wrong: the experimenter redoes it. It is announced again.
+            std::thread::sleep(Duration::from_millis(800));
+            assert!(experimenter(&session, &["redo"]).contains("redo sent"));
+            pty.wait_for("redone by the experimenter", 1);
+            pty.wait_for("── trial 4 of 5 ──", 2);
+            std::thread::sleep(Duration::from_millis(300));
+            pty.send(b"\r");
+            gos += 1;
+            pty.wait_for("Go!", gos);
+        }
         hold(&mut pty, 'A', Duration::from_millis(1500));
         pty.wait_for("Lane invasions:", n);
+    }
+    // The session over, the post-study questionnaire is asked on the same terminal.
+    pty.wait_for("Racecar Driving Questionnaire (14 questions)", 1);
+    for (k, answer) in [
+        "P-01",
+        "yes",
+        "no",
+        "no",
+        "5",
+        "2",
+        "The car steered with me",
+        "4",
+        "2",
+        "5",
+        "3",
+        "I braked later each run",
+        "Brake before the turn",
+        "none",
+    ]
+    .iter()
+    .enumerate()
+    {
+        pty.wait_for(&format!("{}. ", k + 1), 1);
+        pty.send(format!("{answer}\r").as_bytes());
     }
     let (status, shown, _, rec) = pty.end();
     assert_eq!(status.code(), Some(0), "{shown}");
@@ -404,11 +442,44 @@ fn a_person_meets_every_trial_at_a_gate_with_plain_words_and_its_result() {
     );
     // All of it recorded.
     let kinds = |k: GateKind| rec.gates.iter().filter(|g| g.kind == k.code()).count();
-    assert_eq!(kinds(GateKind::Briefing), 5);
-    assert_eq!(kinds(GateKind::Started), 5);
-    assert_eq!(kinds(GateKind::Countdown), 15);
-    assert_eq!(kinds(GateKind::Go), 5);
+    // Trial 4 twice: once redone, once driven.
+    assert_eq!(kinds(GateKind::Briefing), 6);
+    assert_eq!(kinds(GateKind::Started), 6);
+    assert_eq!(kinds(GateKind::Countdown), 18);
+    assert_eq!(kinds(GateKind::Go), 6);
     assert_eq!(kinds(GateKind::Result), 5);
+    assert_eq!(kinds(GateKind::Redone), 1);
+    // The redone attempt is kept in the file and set aside by the reader: the analyses read
+    // the redo.
+    assert_eq!(rec.redone.len(), 1, "{:?}", rec.redone);
+    let attempt = &rec.redone[0];
+    assert_eq!(attempt.trial, 3);
+    assert!(attempt.states > 5, "it ran before the redo: {attempt:?}");
+    let kept = rec.states.iter().filter(|s| s.trial == 3).map(|s| s.tick);
+    assert!(
+        kept.clone().min() > Some(attempt.last_tick),
+        "trial 4's states are the redo's"
+    );
+    assert_eq!(
+        rec.coach_events
+            .iter()
+            .filter(|e| e.trial == 3 && e.kind == 0)
+            .count(),
+        1,
+        "one trial start of trial 4 for the analyses"
+    );
+    assert!(shown.contains("redone by the experimenter"), "{shown}");
+    // The answers, beside the recording.
+    let answers = pty_dir.join(format!("P-01-{session}.answers.json"));
+    let answers: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&answers).expect("the answers file"))
+            .unwrap();
+    assert_eq!(answers["complete"], true, "{answers}");
+    assert_eq!(answers["answers"]["assistance_helpful"], 4.0, "{answers}");
+    assert_eq!(
+        answers["answers"]["practice_use"],
+        "I braked later each run"
+    );
     let note = rec
         .gates
         .iter()
@@ -450,8 +521,16 @@ fn a_person_meets_every_trial_at_a_gate_with_plain_words_and_its_result() {
         std::fs::read_to_string(pty_dir.join("logs").join(&session).join("viewer.log"))
             .unwrap_or_default();
     assert!(!viewer_log.contains("error"), "{viewer_log}");
-    // The trials' ticks follow on: a gate holds the clock, it does not open a gap.
-    let (first, _) = contiguous(rec.states.iter().map(|s| s.tick)).expect("no gap in sim/state");
+    // The trials' ticks follow on, the redone attempt's with them: a gate holds the clock,
+    // it does not open a gap.
+    let mut ticks: Vec<u64> = rec
+        .states
+        .iter()
+        .chain(&rec.redone_states)
+        .map(|s| s.tick)
+        .collect();
+    ticks.sort_unstable();
+    let (first, _) = contiguous(ticks).expect("no gap in sim/state");
     assert_eq!(first, 0);
 }
 

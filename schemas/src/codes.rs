@@ -108,6 +108,9 @@ codes! {
         ResetRequested = 5 => "reset-requested",
         /// Practice: the car went too far beyond the lane edge.
         OffTrack = 6 => "off-track",
+        /// The experimenter redid the trial: this attempt was set aside and the trial runs
+        /// again under the same number.
+        Redone = 7 => "redone",
     }
 }
 

@@ -109,7 +109,7 @@ message!(
     "SimEvent",
     "# Something the simulator detected (Z-COACH sim/event)
 # kind: 0 lane-invasion, 1 off-track-start, 2 off-track-end, 3 reset, 4 lap, 5 trial-over, 6 recovered (value: seconds off the track)
-# reason: 0 none, 1 lap-complete, 2 time-limit, 3 practice-over, 4 stuck, 5 reset-requested, 6 off-track
+# reason: 0 none, 1 lap-complete, 2 time-limit, 3 practice-over, 4 stuck, 5 reset-requested, 6 off-track, 7 redone
 uint64 tick
 float64 value
 uint32 trial

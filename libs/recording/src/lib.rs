@@ -9,6 +9,7 @@
 pub mod copy;
 pub mod laps;
 pub mod order;
+pub mod redone;
 pub mod scan;
 pub mod trials;
 pub mod viz;
@@ -42,6 +43,11 @@ pub struct Recording {
     pub channels: BTreeMap<String, (String, String, String)>,
     pub metadata: BTreeMap<String, BTreeMap<String, String>>,
     pub attachments: BTreeMap<String, Vec<u8>>,
+    /// Attempts of trials the experimenter redid, set aside: their messages are not in the
+    /// lists above (the file keeps them), so every analysis reads the attempt that counts.
+    pub redone: Vec<redone::RedoneAttempt>,
+    /// The set-aside attempts' `sim/state`, for a view that shows them.
+    pub redone_states: Vec<SimState>,
     /// Log time of every message, in file order, with its topic.
     pub log_times: Vec<(String, u64)>,
 }
@@ -114,6 +120,7 @@ impl Recording {
         if r.states.is_empty() {
             bail!("no sim/state messages: not a Z-COACH session recording");
         }
+        r.set_aside_redone();
         Ok(r)
     }
 

@@ -28,6 +28,8 @@ pub struct Trial {
     pub end_reason: Option<EndReason>,
     /// Times the car was put back on the track (`recover_off_track`).
     pub recoveries: u32,
+    /// Earlier attempts the experimenter redid (set aside: this trial is the last attempt).
+    pub redos: u32,
 }
 
 impl Trial {
@@ -55,10 +57,15 @@ impl Trial {
             (None, Some(p)) => format!("not finished: {:.1} % of the lap{why}", p * 100.0),
             (None, None) => "did not end".to_string(),
         };
-        match self.recoveries {
+        let how = match self.recoveries {
             0 => how,
             1 => format!("{how}, put back on the track once"),
             n => format!("{how}, put back on the track {n} times"),
+        };
+        match self.redos {
+            0 => how,
+            1 => format!("{how} (redone once)"),
+            n => format!("{how} (redone {n} times)"),
         }
     }
 }
@@ -113,6 +120,14 @@ impl TrialLog {
         log
     }
 
+    /// Marks the trials a recording's reader found redone (their earlier attempts set aside).
+    pub fn with_redone(mut self, redone: &[crate::redone::RedoneAttempt]) -> Self {
+        for a in redone {
+            self.trials.entry(a.trial).or_default().redos += 1;
+        }
+        self
+    }
+
     pub fn command(&mut self, c: &CoachCommand) {
         if c.finished == 1 {
             return;
@@ -152,7 +167,16 @@ impl TrialLog {
     pub fn sim_event(&mut self, e: &SimEvent) {
         match SimEventKind::from_code(e.kind) {
             Some(SimEventKind::TrialOver) => {
-                self.trials.entry(e.trial).or_default().end_reason = EndReason::from_code(e.reason);
+                let t = self.trials.entry(e.trial).or_default();
+                match EndReason::from_code(e.reason) {
+                    // What the attempt did is not the trial's: the redo's is.
+                    Some(EndReason::Redone) => {
+                        t.redos += 1;
+                        t.recoveries = 0;
+                        t.end_reason = None;
+                    }
+                    reason => t.end_reason = reason,
+                }
             }
             Some(SimEventKind::Recovered) => {
                 self.trials.entry(e.trial).or_default().recoveries += 1
@@ -216,6 +240,19 @@ mod tests {
         assert_eq!(log.label(2), "trial 3 · stage 4 · skill-sa (brake)");
         assert_eq!(log.label(7), "trial 8");
         assert_eq!(log.short_label(2), "trial 3 (skill-sa (brake))");
+        let mut redone = s;
+        redone.reason = EndReason::Redone.code();
+        let mut live = TrialLog::default();
+        live.sim_event(&redone);
+        live.sim_event(&s);
+        assert_eq!(live.trials[&2].redos, 1);
+        assert_eq!(live.trials[&2].end_reason, Some(EndReason::TimeLimit));
+        back.recoveries = 0;
+        back.redos = 1;
+        assert_eq!(
+            back.result(),
+            "not finished: 14.7 % of the lap (time-limit) (redone once)"
+        );
         c.mode = ModeCode::Baseline.code();
         let log = TrialLog::of(&[c], &[], &[]);
         assert!(!log.trials[&2].assisted());

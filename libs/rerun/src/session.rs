@@ -303,7 +303,8 @@ pub fn log_session(
         &recording.commands,
         &recording.coach_events,
         &recording.sim_events,
-    );
+    )
+    .with_redone(&recording.redone);
     log_map(rec, recording, &trials, extras, &key)?;
     log_series(rec, recording, extras.period, &key)?;
 

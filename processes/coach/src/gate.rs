@@ -126,6 +126,16 @@ impl Gate {
                     ..Said::coach(GateKind::Paused, String::new())
                 }]
             }
+            // The trial under way (or paused) is done again: the sim ends it, and the coach
+            // announces it anew.
+            (ControlKind::Redo, State::Open | State::Paused { .. }) if self.running => {
+                self.state = State::Open;
+                self.running = false;
+                vec![Said {
+                    by,
+                    ..Said::coach(GateKind::Redone, String::new())
+                }]
+            }
             (ControlKind::Resume, State::Paused { since }) => {
                 self.state = State::Open;
                 vec![Said {
@@ -219,6 +229,24 @@ mod tests {
             g.request(ControlKind::Start, ByCode::Driver, "", at(5))
                 .is_empty(),
             "no trial waits"
+        );
+        let paused = g.request(ControlKind::Pause, ByCode::Experimenter, "", at(6));
+        assert_eq!(paused[0].kind, GateKind::Paused);
+        let redone = g.request(ControlKind::Redo, ByCode::Experimenter, "", at(7));
+        assert_eq!(
+            redone[0].kind,
+            GateKind::Redone,
+            "a paused trial can be redone"
+        );
+        assert!(
+            g.request(ControlKind::Redo, ByCode::Experimenter, "", at(8))
+                .is_empty(),
+            "once: no trial is under way until it is announced again"
+        );
+        assert!(
+            g.request(ControlKind::Resume, ByCode::Experimenter, "", at(8))
+                .is_empty(),
+            "the redo ended the pause"
         );
     }
 }

@@ -29,7 +29,8 @@ use zcoach_runtime::convert::{channel_code, coach_tick, condition_code, mode_cod
 use zcoach_runtime::{Bus, CommonArgs, Flow, Publisher, Subscriber, Wake, ready, run_event_loop};
 use zcoach_schemas::coach::FEEDBACK_TEXT_LEN;
 use zcoach_schemas::codes::{
-    ByCode, CoachEventKind, ConditionCode, ControlKind, GateKind, NO_CHANNEL, SimEventKind,
+    ByCode, CoachEventKind, ConditionCode, ControlKind, EndReason, GateKind, NO_CHANNEL,
+    SimEventKind,
 };
 use zcoach_schemas::{
     AgentCommand, CoachCommand, CoachEvent, ControlRequest, GateEvent, SimEvent, SimState,
@@ -410,6 +411,17 @@ fn run(cli: Cli) -> Result<()> {
                 Some(SimEventKind::TrialOver) => {
                     let Some(plan) = coach.current else { continue };
                     if e.trial != plan.trial {
+                        continue;
+                    }
+                    if EndReason::from_code(e.reason) == Some(EndReason::Redone) {
+                        // The experimenter's redo: the attempt is set aside (the recording
+                        // keeps it, the analyses read the redo) and the trial is announced
+                        // again under its number.
+                        coach.seen.remove(&plan.trial);
+                        if let Some(g) = coach.gated.as_mut() {
+                            g.gate.trial_over();
+                        }
+                        coach.start(plan.trial, e.tick + 1)?;
                         continue;
                     }
                     let tally = coach.tally;

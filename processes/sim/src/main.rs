@@ -42,8 +42,8 @@ struct Cli {
     /// not say (the supervisor's choice when a person drives).
     #[arg(long)]
     recover_off_track: Option<f64>,
-    /// A session with gates: the coach's pause holds the clock until its resume
-    /// (`coach/gate`).
+    /// A session with gates: the coach's pause holds the clock until its resume, and its
+    /// redo ends the trial under way (`coach/gate`).
     #[arg(long)]
     gates: bool,
 }
@@ -266,6 +266,27 @@ impl<'t> SimProcess<'t> {
         Ok(true)
     }
 
+    /// The experimenter's redo of `trial`: if it is the one running, it ends now (its last
+    /// state is the one published) with a trial-over of reason `redone`, and the coach
+    /// announces it again under the same number. Returns whether it ended.
+    fn redo(&mut self, trial: u32) -> Result<bool> {
+        let Some(r) = self.running.as_ref().filter(|r| r.command.trial == trial) else {
+            return Ok(false);
+        };
+        let (run, time, last) = (r.run, r.sim.time(), self.tick);
+        self.running = None;
+        self.tick += 1;
+        self.event(
+            last,
+            trial,
+            run,
+            SimEventKind::TrialOver,
+            WireReason::Redone,
+            time,
+        )?;
+        Ok(true)
+    }
+
     /// Applies the command for the awaited tick (or, `late`, the held one) and moves on.
     fn advance(&mut self, applied: AppliedCommand, late: bool) -> Result<()> {
         let r = self.running.as_mut().expect("a running trial");
@@ -368,7 +389,8 @@ fn run(cli: Cli) -> Result<()> {
     // recorded, so that a trial a person drove through a frozen car can be told apart.
     let mut system: Publisher<SystemEvent> = bus.publisher()?;
     let mut last_interval: Option<Instant> = None;
-    // With gates: the experimenter's pause holds the clock (no tick runs) until the resume.
+    // With gates: the experimenter's pause holds the clock (no tick runs) until the resume;
+    // a redo ends the trial under way at once.
     let gate_sub: Option<Subscriber<GateEvent>> = if cli.gates {
         Some(bus.subscriber()?)
     } else {
@@ -378,11 +400,20 @@ fn run(cli: Cli) -> Result<()> {
     let end = run_event_loop(&listeners, interval, Duration::from_millis(50), |wake| {
         command_sub.drain(|c| p.commands.push_back(c))?;
         if let Some(g) = &gate_sub {
+            let mut redo = None;
             g.drain(|e| match GateKind::from_code(e.kind) {
                 Some(GateKind::Paused) => paused = true,
                 Some(GateKind::Resumed) => paused = false,
+                Some(GateKind::Redone) => redo = Some(e.trial),
                 _ => {}
             })?;
+            if let Some(trial) = redo
+                && p.redo(trial)?
+            {
+                paused = false;
+                // The command awaited for the attempt's last tick is not the redo's.
+                pending = None;
+            }
         }
         if wake == Wake::Idle {
             p.states.update_connections()?;

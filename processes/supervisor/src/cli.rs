@@ -64,6 +64,15 @@ pub struct Cli {
     /// the default).
     #[arg(long)]
     pub instructions: Option<PathBuf>,
+    /// The post-study questionnaire, asked on this terminal when the session ends (by
+    /// `zcoach questionnaire`, answers beside the recording): `auto` (when a person drove
+    /// with gates and this is a terminal), `on`, `off`.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "on", "off"])]
+    pub questionnaire: String,
+    /// The questionnaire's form (TOML; see config/questionnaires/racecar-driving.toml, the
+    /// default).
+    #[arg(long)]
+    pub form: Option<PathBuf>,
     /// Seconds to wait for every process to say it is ready.
     #[arg(long, default_value_t = 120)]
     pub ready_timeout: u64,

@@ -88,7 +88,12 @@ impl GateWatch {
                     .push(format!("   resumed by the {by} after {:.0} s", e.wait_s));
                 shown.status = Some(format!("trial {} of {}", e.trial + 1, self.trials));
             }
-            Some(kind) => shown.lines.push(format!("   {}", kind.name())),
+            Some(GateKind::Redone) => {
+                shown.lines.push(format!(
+                    "   redone by the {by}: this attempt is kept, marked as redone; the trial \
+                     runs again"
+                ));
+            }
             None => {}
         }
     }

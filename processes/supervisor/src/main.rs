@@ -12,6 +12,7 @@ mod cli;
 mod gates;
 mod launch;
 mod preflight;
+mod questionnaire;
 mod stop;
 mod summary;
 mod watch;
@@ -411,6 +412,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
         zcoach_runtime::elog!("zcoach-supervisor: session complete: {}", sup.files());
     } else {
         zcoach_runtime::elog!("zcoach-supervisor: recording: {}", sup.files());
+    }
+    if code == ExitCode::SUCCESS && questionnaire::wanted(&cli, plan.gates) {
+        questionnaire::ask(&plan.bin_dir, &sup.first_file(), cli.form.as_deref());
     }
     Ok(code)
 }

@@ -77,6 +77,12 @@ impl Plan {
             zcoach_core::protocol::briefing::Instructions::parse(&text)
                 .map_err(|e| anyhow::anyhow!("--instructions {}: {e}", path.display()))?;
         }
+        if let Some(path) = &cli.form {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read --form {}", path.display()))?;
+            zcoach_core::protocol::questionnaire::Form::parse(&text)
+                .map_err(|e| anyhow::anyhow!("--form {}: {e}", path.display()))?;
+        }
         if human && !cli.realtime {
             zcoach_runtime::elog!(
                 "zcoach-supervisor: {} input drives in real time ({} Hz)",

@@ -137,7 +137,8 @@ pub struct TrialSpan {
     pub last_tick: Option<u64>,
 }
 
-/// The trials in `coach/event`, in order.
+/// The trials in `coach/event`, in order. A trial the experimenter redid started twice: its
+/// last start is the attempt that counts, and replaces the earlier span.
 pub fn trial_spans(coach_events: &RecordBatch) -> Result<Vec<TrialSpan>> {
     let col = |name: &str| {
         coach_events
@@ -156,11 +157,14 @@ pub fn trial_spans(coach_events: &RecordBatch) -> Result<Vec<TrialSpan>> {
     let mut spans: Vec<TrialSpan> = Vec::new();
     for i in 0..coach_events.num_rows() {
         match kind.is_valid(i).then(|| kind.value(i)) {
-            Some("trial-start") => spans.push(TrialSpan {
-                trial: trial.value(i),
-                first_tick: tick.value(i),
-                last_tick: None,
-            }),
+            Some("trial-start") => {
+                spans.retain(|s| s.trial != trial.value(i));
+                spans.push(TrialSpan {
+                    trial: trial.value(i),
+                    first_tick: tick.value(i),
+                    last_tick: None,
+                })
+            }
             Some("trial-end") => {
                 if let Some(s) = spans.iter_mut().rev().find(|s| s.trial == trial.value(i)) {
                     s.last_tick = Some(tick.value(i));

@@ -1,6 +1,6 @@
 //! `zcoach session NAME ...`: the experimenter's controls of a running session, from a
 //! second terminal, over the session's own iceoryx2 services (`session/control`): start the
-//! trial waiting at its gate, pause and resume the trial under way, or type a note into the
+//! trial waiting at its gate, pause, resume or redo the trial under way, or type a note into the
 //! recording. What the coach made of it
 //! shows on the session's terminal and in the recording (`coach/gate`).
 
@@ -28,6 +28,9 @@ enum Action {
     Pause,
     /// Resume the paused trial.
     Resume,
+    /// Do the trial under way again: this attempt is kept in the recording, marked as
+    /// redone, and the analyses read the new one. The trial waits at its gate again.
+    Redo,
     /// Write a note into the recording (up to 127 bytes of UTF-8).
     Note {
         /// The note's text.
@@ -52,6 +55,7 @@ pub fn run(args: SessionArgs) -> Result<()> {
         Action::Start => (ControlKind::Start, ""),
         Action::Pause => (ControlKind::Pause, ""),
         Action::Resume => (ControlKind::Resume, ""),
+        Action::Redo => (ControlKind::Redo, ""),
         Action::Note { text } => (ControlKind::Note, text.as_str()),
     };
     if text.len() >= NOTE_LEN {

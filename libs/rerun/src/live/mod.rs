@@ -344,6 +344,11 @@ impl<'r> LiveView<'r> {
             }
             Some(GateKind::Countdown | GateKind::Go) => return Ok(()),
             Some(GateKind::Note) => format!("note ({by}): {said}"),
+            Some(GateKind::Redone) => format!(
+                "trial {}: redone by the {by} (this attempt is kept, marked; the analyses read \
+                 the next)",
+                e.trial + 1
+            ),
             _ => format!("trial {} {kind}: {said}", e.trial + 1),
         };
         self.event(e.tick, Level::Info, &line)

@@ -76,7 +76,8 @@ pub fn file_corners(
     let world = crate::recording::world(&rec, file, track)?;
     same_track.check(file, &world.track)?;
     let expert = world.reference_lap()?;
-    let log = TrialLog::of(&rec.commands, &rec.coach_events, &rec.sim_events);
+    let log =
+        TrialLog::of(&rec.commands, &rec.coach_events, &rec.sim_events).with_redone(&rec.redone);
     let params = FinderParams::default();
     let laps = zcoach_recording::laps::trial_laps(&rec, world.period, world.track.length());
     if let Some(n) = only
