@@ -3,6 +3,7 @@
 pub mod baseline;
 pub mod dtw;
 pub mod metrics;
+pub mod ratings;
 pub mod report;
 pub mod spectrum;
 pub mod stats;

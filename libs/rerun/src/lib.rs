@@ -63,6 +63,7 @@ pub mod controls;
 pub mod events;
 pub mod live;
 pub mod plot;
+pub mod review;
 pub mod scenery;
 pub mod session;
 pub mod spectra;

@@ -49,6 +49,8 @@ pub fn run(args: DemoArgs) -> Result<()> {
         },
         skills: None,
         rrd: None,
+        rankings: None,
+        key: None,
     }))?;
     println!();
     let first = crate::study::run::recording_of(&args.dir, 1);

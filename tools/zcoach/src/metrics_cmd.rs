@@ -79,6 +79,10 @@ pub struct SkillAgainstTruth {
     /// Who chose (`coach`, `oracle`, `random`: the study's `coach` setting).
     pub chooser: &'static str,
     pub chosen: Option<u8>,
+    /// Whether the participant has a truth (a simulated student): then `best` and
+    /// `weakest` are the learning model's best skill and the weakest channel at stage 4;
+    /// for a person both are `NO_CHANNEL`.
+    pub truth: bool,
     pub best: u8,
     pub weakest: u8,
     /// eq. 3 recomputed from the recording with the report's skills file, for every
@@ -93,8 +97,9 @@ pub struct SkillAgainstTruth {
     pub channel_ablation: Option<u8>,
 }
 
-/// The truth of a recording at stage 4 and the coach's choice: `None` for a person (no
-/// `input/truth`) or a session that never reached stage 4.
+/// The coach's choice and the choices recomputed offline, with the truth at stage 4 where
+/// the participant is a simulated student (a person has no `input/truth`); `None` for a
+/// session that never reached stage 4.
 fn skill_against_truth(
     rec: &zcoach_recording::Recording,
     skills: Option<&SkillsFile>,
@@ -113,7 +118,7 @@ fn skill_against_truth(
     let truth = rec
         .truths
         .iter()
-        .find(|t| t.trial == stage4.trial && t.run == 0)?;
+        .find(|t| t.trial == stage4.trial && t.run == 0);
     // eq. 3 and its ablation only when asked for (a skills file), from the stage 1-3 paths.
     let code = |c: SkillChoice| zcoach_runtime::convert::channel_code(c.skill);
     let (zpd_choice, ablation) = skills
@@ -143,8 +148,9 @@ fn skill_against_truth(
     Some(SkillAgainstTruth {
         chooser,
         chosen,
-        best: truth.best_skill,
-        weakest: truth.weakest,
+        truth: truth.is_some(),
+        best: truth.map_or(zcoach_schemas::codes::NO_CHANNEL, |t| t.best_skill),
+        weakest: truth.map_or(zcoach_schemas::codes::NO_CHANNEL, |t| t.weakest),
         zpd: zpd_choice,
         ablation,
         channel,

@@ -28,15 +28,15 @@ const FORMAT: &str = "zcoach-answers/1";
 
 /// What `NAME.answers.json` holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct Answers {
+pub struct Answers {
     format: String,
-    form: String,
+    pub form: String,
     /// SHA-256 of the form's text: answers are read back against the form they answered.
     form_sha256: String,
     recording: String,
-    participant: String,
-    answers: BTreeMap<String, Answer>,
-    complete: bool,
+    pub participant: String,
+    pub answers: BTreeMap<String, Answer>,
+    pub complete: bool,
     /// SHA-256 of this file's JSON with this field empty.
     sha256: String,
 }
@@ -68,6 +68,26 @@ pub fn answers_path(recording: &Path) -> PathBuf {
     recording.with_extension("answers.json")
 }
 
+/// The answers kept beside `recording`, if there are any; a file that is not an answers file,
+/// or whose digest does not match its contents, is an error naming it.
+pub fn read_answers(recording: &Path) -> Result<Option<Answers>> {
+    let path = answers_path(recording);
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let a: Answers = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not an answers file", path.display()))?;
+    if a.format != FORMAT || a.sha256 != a.digest() {
+        bail!(
+            "{}: its digest does not match its contents (changed by hand?)",
+            path.display()
+        );
+    }
+    Ok(Some(a))
+}
+
 pub fn run(args: QuestionnaireArgs) -> Result<()> {
     let form_text = match &args.form {
         Some(p) => {
@@ -83,17 +103,7 @@ pub fn run(args: QuestionnaireArgs) -> Result<()> {
         .unwrap_or_default()
         .to_string();
     let path = answers_path(&args.recording);
-    let mut answers = if path.exists() {
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
-        let a: Answers = serde_json::from_str(&text)
-            .with_context(|| format!("{}: not an answers file", path.display()))?;
-        if a.format != FORMAT || a.sha256 != a.digest() {
-            bail!(
-                "{}: its digest does not match its contents (changed by hand?)",
-                path.display()
-            );
-        }
+    let mut answers = if let Some(a) = read_answers(&args.recording)? {
         if a.form_sha256 != form_sha256 {
             bail!("{}: answers a different form than this one", path.display());
         }

@@ -36,6 +36,10 @@ pub(crate) struct ChoiceRow {
 }
 
 pub(crate) fn truth_agreement(skills: &[(String, SkillAgainstTruth)]) -> Vec<Agreement> {
+    // People have no truth to agree with.
+    let skills: Vec<(String, SkillAgainstTruth)> =
+        skills.iter().filter(|(_, s)| s.truth).cloned().collect();
+    let skills = skills.as_slice();
     let mut rows: Vec<Agreement> = Vec::new();
     let mut add = |chooser: String, chosen: u8, s: &SkillAgainstTruth| {
         let i = match rows.iter().position(|a| a.chooser == chooser) {

@@ -1,12 +1,17 @@
 //! `zcoach study ...`: a study of simulated participants run (`run`), its Table II from the
 //! recordings (`report`), and the paper's design repeated over seeds and learning hypotheses
-//! (`power`); each of them cut into shards for many machines (`shard`, issue 24).
+//! (`power`); each of them cut into shards for many machines (`shard`); and a study with
+//! people: the questionnaire's Fig. 5 (`people`), a human coach's review set and rankings
+//! (`review`, `rankings`: Fig. 4).
 
 mod agreement;
 pub mod baseline;
 mod lock;
+mod people;
 pub mod power;
+mod rankings;
 pub mod report;
+pub mod review;
 pub mod run;
 pub mod shard;
 
@@ -22,6 +27,9 @@ pub enum StudyCommand {
     Report(ReportArgs),
     /// Repeated studies per learning model and size: false positives and power.
     Power(power::PowerArgs),
+    /// A blinded review set for a human coach (Fig. 4): stages 1-3 of each participant under
+    /// a code, a rankings sheet to fill in, and the key kept apart.
+    Review(review::ReviewArgs),
 }
 
 /// The files in `dir` whose names `keep` takes, in name order (recordings, shard manifests,
@@ -45,5 +53,6 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
         StudyCommand::Run(args) => run::run(args),
         StudyCommand::Power(args) => power::run(args),
         StudyCommand::Report(args) => report::run(args),
+        StudyCommand::Review(args) => review::run(args),
     }
 }

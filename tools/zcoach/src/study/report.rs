@@ -32,6 +32,13 @@ pub struct ReportArgs {
     /// the truth, Table II); an existing file is never overwritten.
     #[arg(long)]
     pub(crate) rrd: Option<PathBuf>,
+    /// A human coach's filled rankings sheet (of `zcoach study review`), for Fig. 4: each
+    /// chooser's first skill against the coach's.
+    #[arg(long, requires = "key")]
+    pub(crate) rankings: Option<PathBuf>,
+    /// The review set's key (code -> recording), kept by the experimenter.
+    #[arg(long, requires = "rankings")]
+    pub(crate) key: Option<PathBuf>,
 }
 
 pub const SELF: &str = "self-practice";
@@ -196,7 +203,7 @@ fn compare_with_paper(rows: &[zcoach_core::analysis::report::TableRow]) -> Vec<P
 }
 
 /// `k/n = p % [low, high]` with the Wilson score interval at 95 %.
-fn share(k: usize, n: usize) -> String {
+pub(crate) fn share(k: usize, n: usize) -> String {
     let Some((low, high)) = zcoach_core::analysis::stats::wilson(k, n) else {
         return "-".into();
     };
@@ -277,7 +284,9 @@ pub fn run(args: ReportArgs) -> Result<()> {
         .as_ref()
         .map_or(PaperSkills::Shipped, PaperSkills::Given);
     let processed = crate::each_file::each_file(&list, "measuring", |f| {
-        report(f, args.resample, None, paper_skills, true).map(|r| {
+        let r = report(f, args.resample, None, paper_skills, true)?;
+        let answers = super::people::answered(f, &r.condition)?;
+        Ok(answers).map(|answers| {
             let stage2 = crate::metrics_cmd::condition_parts(&r.condition)
                 .0
                 .to_string();
@@ -291,12 +300,20 @@ pub fn run(args: ReportArgs) -> Result<()> {
                 choice,
                 stage_means(&r),
                 super::baseline::unit(&r),
+                answers,
             )
         })
     });
+    let answered: Vec<super::people::Answered> = processed
+        .done
+        .iter()
+        .filter_map(|(.., a)| a.clone())
+        .collect();
+    let ratings: Vec<_> = answered.iter().filter_map(|a| a.ratings.clone()).collect();
+    let figure5 = zcoach_core::analysis::ratings::figure5(&ratings);
     let participants: Vec<ParticipantChange> =
         processed.done.iter().map(|(c, ..)| c.clone()).collect();
-    let units: Vec<_> = processed.done.iter().map(|(.., u)| u.clone()).collect();
+    let units: Vec<_> = processed.done.iter().map(|(.., u, _)| u.clone()).collect();
     let baseline = baseline_table(&units, SELF, COACH);
     let choices: Vec<ChoiceRow> = processed
         .done
@@ -311,10 +328,18 @@ pub fn run(args: ReportArgs) -> Result<()> {
         &processed
             .done
             .iter()
-            .map(|(c, _, m, _)| (c.condition.clone(), m.clone()))
+            .map(|(c, _, m, ..)| (c.condition.clone(), m.clone()))
             .collect::<Vec<_>>(),
     );
     let agreement = truth_agreement(&skills);
+    let ranked = match (&args.rankings, &args.key) {
+        (Some(sheet), Some(key)) => Some(super::review::ranked(sheet, key, &choices)?),
+        _ => None,
+    };
+    let figure4 = ranked
+        .as_ref()
+        .map(|r| super::rankings::figure4(r))
+        .unwrap_or_default();
     let rows = table(&participants, SELF, COACH);
     let paper = compare_with_paper(&rows);
     if let Some(path) = &args.rrd {
@@ -338,7 +363,8 @@ pub fn run(args: ReportArgs) -> Result<()> {
                 .collect(),
             table_markdown: super::baseline::markdown(&baseline)
                 + "\n"
-                + &table_markdown(&rows, &paper, &agreement),
+                + &table_markdown(&rows, &paper, &agreement)
+                + &super::people::markdown(&figure5, answered.len(), processed.done.len()),
         };
         crate::rrd_file::save(path, "zcoach:study-report", |rec| {
             zcoach_rerun::log_study_report(rec, &report)
@@ -354,6 +380,11 @@ pub fn run(args: ReportArgs) -> Result<()> {
             skill_agreement: &'a [Agreement],
             skill_choices: &'a [ChoiceRow],
             learning_curves: &'a [CurvePoint],
+            /// Fig. 5 right, from the post-study questionnaire (empty when nobody answered).
+            questionnaire: &'a [zcoach_core::analysis::ratings::RatingRow],
+            /// Fig. 4, with a human coach's rankings (empty without them).
+            coach_agreement: &'a [super::rankings::CoachAgreement],
+            answers: &'a [super::people::Answered],
         }
         let out = Out {
             baseline: &baseline,
@@ -362,6 +393,9 @@ pub fn run(args: ReportArgs) -> Result<()> {
             skill_agreement: &agreement,
             skill_choices: &choices,
             learning_curves: &curves,
+            questionnaire: &figure5,
+            coach_agreement: &figure4,
+            answers: &answered,
         };
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else if args.format.csv {
@@ -505,6 +539,12 @@ pub fn run(args: ReportArgs) -> Result<()> {
                 );
             }
         }
+        if let Some(ranked) = &ranked {
+            println!();
+            super::rankings::print(&figure4, ranked.len());
+        }
+        println!();
+        super::people::print(&figure5, &answered, processed.done.len());
     }
     processed.outcome("read")
 }

@@ -223,6 +223,7 @@ fn skill_against_truth(record: &SessionRecord, config: &StudyConfig) -> Option<S
     Some(SkillAgainstTruth {
         chooser: config.coach.name(),
         chosen,
+        truth: true,
         zpd: None,
         ablation: None,
         channel: None,
