@@ -4,6 +4,8 @@
 //! The binaries are the workspace's own (`cargo build --workspace --bins` builds them; the
 //! README's test command does that before `cargo test`).
 
+pub mod pty;
+
 use anyhow::{Context, Result, bail};
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
