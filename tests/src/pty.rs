@@ -73,7 +73,7 @@ impl PtySession {
         let mut command = Command::new(bin("zcoach"));
         command
             .args(["up", "--input", "keyboard", "--study"])
-            .arg(&study)
+            .arg(study)
             .args(["--session", &session, "--participant", participant, "--out"])
             .arg(&dir)
             .args(
