@@ -163,3 +163,173 @@ fn three_people_a_review_and_the_report_of_figures_4_and_5() {
         "{report}"
     );
 }
+
+/// A G29 wheel's capture in `evemu-record`'s format, `seconds` long: pedals up and the wheel
+/// centred at first, then the throttle half in and the wheel swinging gently; the start
+/// button pressed every half second (a press with no trial waiting is ignored), the reset
+/// button every 1.3 s (outside practice it is ignored).
+fn g29_capture(seconds: f64) -> String {
+    let mut text = String::from(
+        "# EVEMU 1.3\n# Input device name: \"Logitech G29 Driving Force Racing Wheel\"\n\
+         N: Logitech G29 Driving Force Racing Wheel\nI: 0003 046d c24f 0111\n\
+         A: 00 0 65535 3 0 0\nA: 02 0 255 0 0 0\nA: 05 0 255 0 0 0\n",
+    );
+    let mut events: Vec<(f64, &str, &str, i64)> = vec![
+        (0.0, "0003", "0002", 255),
+        (0.0, "0003", "0005", 255),
+        (0.0, "0003", "0000", 32767),
+        (0.2, "0003", "0002", 120),
+    ];
+    let mut t = 0.25;
+    while t < seconds {
+        let wheel = 32767.0 + 3000.0 * (t * std::f64::consts::PI / 2.0).sin();
+        events.push((t, "0003", "0000", wheel as i64));
+        t += 0.05;
+    }
+    let mut t = 0.5;
+    while t < seconds {
+        events.push((t, "0001", "013b", 1));
+        events.push((t + 0.05, "0001", "013b", 0));
+        t += 0.5;
+    }
+    let mut t = 1.3;
+    while t < seconds {
+        events.push((t, "0001", "013a", 1));
+        events.push((t + 0.05, "0001", "013a", 0));
+        t += 1.3;
+    }
+    events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (t, kind, code, value) in events {
+        text += &format!("E: {:.6} {kind} {code} {value}\t# comment\n", 1000.0 + t);
+        text += &format!("E: {:.6} 0000 0000 0000\t# SYN_REPORT\n", 1000.0 + t);
+    }
+    text
+}
+
+#[test]
+fn a_wheel_replayed_from_its_captured_events_drives_the_gated_protocol() {
+    use std::io::Write;
+    use zcoach_schemas::codes::{ByCode, EndReason, GateKind, InputSourceCode, SimEventKind};
+    let dir = scratch("wheel");
+    let study = short_study(&dir, 3.0, 3.0, "self-practice");
+    let capture = dir.join("g29.evemu");
+    std::fs::write(&capture, g29_capture(180.0)).unwrap();
+    let mapping = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../config/input/g29.toml");
+    let session = unique_session("wheel");
+    let d = |p: &std::path::Path| p.display().to_string();
+    let mut child = Command::new(bin("zcoach"))
+        .args(["up", "--input", &format!("gamepad:{}", d(&mapping))])
+        .args(["--device", &d(&capture), "--study", &d(&study)])
+        .args([
+            "--session",
+            &session,
+            "--participant",
+            "P-01",
+            "--out",
+            &d(&dir),
+        ])
+        .args(["--no-view", "--questionnaire", "on"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The questionnaire's answers, typed ahead: read when the session is over.
+    let answers =
+        "P-01\nyes\nyes\nno\n8\n0\nit braked for me\n5\n4\n3\n2\nlaps\nlater braking\nnone\n";
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(answers.as_bytes())
+        .unwrap();
+    let lines = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
+    let sink = lines.clone();
+    let err = child.stderr.take().unwrap();
+    std::thread::spawn(move || {
+        use std::io::Read;
+        let mut err = err;
+        let mut buf = [0u8; 4096];
+        while let Ok(n @ 1..) = err.read(&mut buf) {
+            sink.lock()
+                .unwrap()
+                .push_str(&String::from_utf8_lossy(&buf[..n]));
+        }
+    });
+    let wait_for = |needle: &str, times: usize| {
+        let deadline = std::time::Instant::now() + Duration::from_secs(120);
+        while lines.lock().unwrap().matches(needle).count() < times {
+            assert!(
+                std::time::Instant::now() < deadline,
+                "no {needle:?} ({times}): {}",
+                lines.lock().unwrap()
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    };
+    let experimenter = |args: &[&str]| {
+        let out = Command::new(bin("zcoach"))
+            .args(["session", &session])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{out:?}");
+    };
+    // Trial 3: paused and resumed from a second terminal; trial 4 redone.
+    wait_for("── trial 3 of 5 ──", 1);
+    wait_for("Go!", 3);
+    experimenter(&["pause"]);
+    wait_for("paused by the experimenter", 1);
+    std::thread::sleep(Duration::from_millis(800));
+    experimenter(&["resume"]);
+    wait_for("── trial 4 of 5 ──", 1);
+    wait_for("Go!", 4);
+    std::thread::sleep(Duration::from_millis(500));
+    experimenter(&["redo"]);
+    wait_for("redone by the experimenter", 1);
+    let status = child.wait().unwrap();
+    let shown = lines.lock().unwrap().clone();
+    assert!(status.success(), "{shown}");
+    assert!(
+        shown.contains("thank you: the answers are in")
+            || dir.join(format!("P-01-{session}.answers.json")).exists(),
+        "{shown}"
+    );
+    let rec = Recording::read(&dir.join(format!("P-01-{session}.mcap"))).unwrap();
+    // The wheel drove: its source, its steering swinging, the throttle in.
+    assert!(
+        rec.students
+            .iter()
+            .all(|s| s.source == InputSourceCode::Gamepad.code())
+    );
+    let steer = |f: fn(f64, f64) -> f64, start| rec.students.iter().map(|s| s.steer).fold(start, f);
+    assert!(steer(f64::max, -1.0) > 0.05 && steer(f64::min, 1.0) < -0.05);
+    assert!(rec.students.iter().any(|s| s.throttle > 0.3));
+    // Every trial started by the wheel's start button, the driver's; the pause, the redo.
+    let kinds = |k: GateKind| rec.gates.iter().filter(|g| g.kind == k.code()).count();
+    assert_eq!(kinds(GateKind::Started), 6, "five trials and the redo");
+    assert!(
+        rec.gates
+            .iter()
+            .filter(|g| g.kind == GateKind::Started.code())
+            .all(|g| g.by == ByCode::Driver.code())
+    );
+    assert_eq!(kinds(GateKind::Paused), 1);
+    assert_eq!(kinds(GateKind::Resumed), 1);
+    assert_eq!(kinds(GateKind::Redone), 1);
+    assert_eq!(rec.redone.len(), 1);
+    // The reset button restarts a practice run.
+    assert!(
+        rec.sim_events
+            .iter()
+            .any(|e| e.kind == SimEventKind::Reset.code()
+                && e.reason == EndReason::ResetRequested.code()),
+        "the wheel's reset button reset a practice run"
+    );
+    let answers: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join(format!("P-01-{session}.answers.json"))).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(answers["complete"], true);
+    assert_eq!(answers["answers"]["assistance_helpful"], 5.0);
+}

@@ -67,6 +67,18 @@ impl Ranges {
     }
 }
 
+/// One event of `kind` as the mapping sees it (a release, a sync or another kind: none).
+pub fn decode_one(kind: u16, code: u16, value: i32, ranges: &Ranges) -> Option<Event> {
+    match kind {
+        EV_ABS => Some(Event::Axis {
+            code,
+            value: ranges.normalise(code, value),
+        }),
+        EV_KEY if value == 1 => Some(Event::Pressed { code }),
+        _ => None,
+    }
+}
+
 /// The events in `bytes` (whole `input_event` records), in order.
 pub fn decode(bytes: &[u8], ranges: &Ranges, mut each: impl FnMut(Event)) {
     const SIZE: usize = std::mem::size_of::<libc::input_event>();
@@ -74,25 +86,27 @@ pub fn decode(bytes: &[u8], ranges: &Ranges, mut each: impl FnMut(Event)) {
         // SAFETY: input_event is plain old data; any bytes are a valid value.
         let ev: libc::input_event =
             unsafe { std::ptr::read_unaligned(record.as_ptr().cast::<libc::input_event>()) };
-        match ev.type_ {
-            EV_ABS => each(Event::Axis {
-                code: ev.code,
-                value: ranges.normalise(ev.code, ev.value),
-            }),
-            EV_KEY if ev.value == 1 => each(Event::Pressed { code: ev.code }),
-            _ => {}
+        if let Some(e) = decode_one(ev.type_, ev.code, ev.value, ranges) {
+            each(e);
         }
     }
 }
 
+/// Where a device's events come from.
+enum Feed {
+    /// The kernel's event device (non-blocking reads), with the bytes of an event split
+    /// between two reads.
+    Kernel { file: File, pending: Vec<u8> },
+    /// A captured stream played back (`evemu`).
+    Replay(crate::evemu::Replay),
+}
+
 /// An opened controller.
 pub struct Device {
-    file: File,
+    feed: Feed,
     pub name: String,
     pub path: PathBuf,
     ranges: Ranges,
-    /// Bytes of an event split between two reads.
-    pending: Vec<u8>,
 }
 
 impl Device {
@@ -131,11 +145,37 @@ impl Device {
             Err(_) => path.display().to_string(),
         };
         Some(Self {
-            file,
+            feed: Feed::Kernel {
+                file,
+                pending: Vec::new(),
+            },
             name,
             path: path.to_path_buf(),
             ranges,
-            pending: Vec::new(),
+        })
+    }
+
+    /// The device at `path`: an event device (`/dev/input/eventN`), or a stream captured by
+    /// `evemu-record`, replayed in real time.
+    pub fn at(path: &Path) -> Result<Self> {
+        let mut head = [0u8; crate::evemu::MAGIC.len()];
+        let is_capture = File::open(path)
+            .and_then(|mut f| f.read_exact(&mut head))
+            .is_ok_and(|()| head == crate::evemu::MAGIC.as_bytes());
+        if is_capture {
+            let capture = crate::evemu::Capture::load(path)?;
+            return Ok(Self {
+                name: capture.name.clone(),
+                ranges: capture.ranges.clone(),
+                path: path.to_path_buf(),
+                feed: Feed::Replay(crate::evemu::Replay::new(capture)),
+            });
+        }
+        Self::open(path).with_context(|| {
+            format!(
+                "{}: not an event device with axes (nor an evemu capture)",
+                path.display()
+            )
         })
     }
 
@@ -157,18 +197,24 @@ impl Device {
     }
 
     /// The events that arrived since the last call (never blocks).
-    pub fn poll(&mut self, each: impl FnMut(Event)) -> Result<()> {
+    pub fn poll(&mut self, mut each: impl FnMut(Event)) -> Result<()> {
+        let (file, pending) = match &mut self.feed {
+            Feed::Replay(r) => {
+                r.poll(each);
+                return Ok(());
+            }
+            Feed::Kernel { file, pending } => (file, pending),
+        };
         let mut buf = [0u8; 64 * std::mem::size_of::<libc::input_event>()];
-        let mut each = each;
         loop {
-            match self.file.read(&mut buf) {
+            match file.read(&mut buf) {
                 Ok(0) => return Ok(()),
                 Ok(n) => {
-                    self.pending.extend_from_slice(&buf[..n]);
-                    let whole = self.pending.len() / std::mem::size_of::<libc::input_event>()
+                    pending.extend_from_slice(&buf[..n]);
+                    let whole = pending.len() / std::mem::size_of::<libc::input_event>()
                         * std::mem::size_of::<libc::input_event>();
-                    decode(&self.pending[..whole], &self.ranges, &mut each);
-                    self.pending.drain(..whole);
+                    decode(&pending[..whole], &self.ranges, &mut each);
+                    pending.drain(..whole);
                 }
                 Err(e) if e.kind() == ErrorKind::WouldBlock => return Ok(()),
                 Err(e) if e.kind() == ErrorKind::Interrupted => {}

@@ -236,8 +236,13 @@ pub fn connected() -> Result<Vec<Device>> {
 }
 
 impl Gamepad {
-    pub fn open(path: &Path) -> Result<Self> {
+    /// The device the mapping names among those connected, or the one at `device` (an event
+    /// device, or an evemu capture replayed).
+    pub fn open(path: &Path, device: Option<&Path>) -> Result<Self> {
         let mapping = Mapping::load(path)?;
+        if let Some(at) = device {
+            return Ok(Self::with(Device::at(at)?, mapping));
+        }
         let devices = connected()?;
         let names: Vec<String> = devices.iter().map(|d| d.name.clone()).collect();
         let device = devices
@@ -255,13 +260,17 @@ impl Gamepad {
                     names.join(", ")
                 )
             })?;
-        Ok(Self {
+        Ok(Self::with(device, mapping))
+    }
+
+    fn with(device: Device, mapping: Mapping) -> Self {
+        Self {
             device,
             mapping,
             axes: HashMap::new(),
             reset_pressed: false,
             start_pressed: false,
-        })
+        }
     }
 
     fn poll(&mut self) {

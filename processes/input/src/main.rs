@@ -3,6 +3,7 @@
 //! human errors; it sees exactly the observation an in-process driver would.
 
 mod evdev;
+mod evemu;
 mod gamepad;
 mod keyboard;
 mod kitty;
@@ -57,6 +58,11 @@ struct Cli {
     /// The axis mapping of `--source gamepad`.
     #[arg(long)]
     mapping: Option<PathBuf>,
+    /// The device of `--source gamepad`: an event device (`/dev/input/eventN`) or a stream
+    /// captured by `evemu-record`, replayed in real time; without it, the connected device
+    /// the mapping names.
+    #[arg(long, requires = "mapping")]
+    device: Option<PathBuf>,
     /// Print the events of every connected controller (to write a mapping), then exit on Ctrl-C.
     #[arg(long)]
     probe: bool,
@@ -109,7 +115,7 @@ fn run(cli: Cli) -> Result<()> {
         (SourceKind::Replay, Some(path)) => Box::new(sources::Replay::open(path)?),
         (SourceKind::Replay, None) => bail!("--source replay needs --replay FILE.mcap"),
         (SourceKind::Gamepad, _) => match &cli.mapping {
-            Some(path) => Box::new(gamepad::Gamepad::open(path)?),
+            Some(path) => Box::new(gamepad::Gamepad::open(path, cli.device.as_deref())?),
             None => bail!("--source gamepad needs --mapping FILE.toml (see config/input/)"),
         },
         (SourceKind::Keyboard, _) => {

@@ -20,6 +20,11 @@ pub struct Cli {
     /// implies the real-time clock.
     #[arg(long, default_value = "simulated")]
     pub input: String,
+    /// With `gamepad:`: the wheel or pad's event device (`/dev/input/eventN`), or a stream
+    /// captured with `evemu-record`, replayed in real time; without it, the connected device
+    /// the mapping names.
+    #[arg(long)]
+    pub device: Option<PathBuf>,
     /// Real-time clock (at --rate, 20 Hz by default) instead of lockstep.
     #[arg(long)]
     pub realtime: bool,

@@ -42,7 +42,18 @@ impl Plan {
         // The study's randomisation must place the participant (blocked: a numbered id).
         zcoach_core::protocol::condition(&study, &cli.common.participant)?;
         cli.common.control_period()?;
-        let input_source = input_source_args(&cli.input)?;
+        let mut input_source = input_source_args(&cli.input)?;
+        if let Some(device) = &cli.device {
+            if !cli.input.starts_with("gamepad:") {
+                bail!(
+                    "--device {}: a device is for --input gamepad:MAPPING.toml",
+                    device.display()
+                );
+            }
+            std::fs::metadata(device)
+                .with_context(|| format!("--device {}: cannot read it", device.display()))?;
+            input_source.extend(["--device".into(), device.display().to_string()]);
+        }
         if let Some(path) = &cli.skills {
             zcoach_runtime::args::load_skills(path, &track)?;
         }
