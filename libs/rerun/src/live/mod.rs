@@ -78,12 +78,27 @@ pub fn gate_text(e: &GateEvent, trials: Option<u32>) -> Option<String> {
     let of = trials.map_or(String::new(), |n| format!(" of {n}"));
     let lines = |t: &str| t.lines().collect::<Vec<_>>().join("\n\n");
     Some(match GateKind::from_code(e.kind)? {
-        GateKind::Briefing => format!("# Trial {}{of}\n\n{}", e.trial + 1, lines(&text)),
-        GateKind::Countdown => format!("# {}", e.count),
+        // The last line says how to start: a heading of its own, read at a glance.
+        GateKind::Briefing => {
+            let mut all: Vec<&str> = text.lines().collect();
+            let start = all.pop().map_or(String::new(), |l| format!("\n\n### {l}"));
+            format!("# Trial {}{of}\n\n{}{start}", e.trial + 1, all.join("\n\n"))
+        }
+        GateKind::Countdown => format!("# Starting in {}", e.count),
         GateKind::Go => format!("# {text}"),
         GateKind::Result => format!("# Trial {}{of}\n\n{}", e.trial + 1, lines(&text)),
         _ => return None,
     })
+}
+
+/// A briefing with the result of the trial before it, in one line above it: the next trial
+/// is announced as soon as the last one ends, and the driver reads how it went while the next
+/// one waits (a line, so that the briefing and how to start still fit a small panel).
+pub fn with_result(result: Option<&str>, briefing: &str) -> String {
+    match result {
+        Some(r) => format!("### {r}\n\n{briefing}"),
+        None => briefing.to_string(),
+    }
 }
 
 /// How many of the coach's lines the driver's panel keeps (the newest first).
@@ -124,6 +139,9 @@ pub struct LiveView<'r> {
     corners: Option<LiveCorners>,
     /// The trial's time limit (s) and first tick: the dashboard's time left.
     limit: Option<(f64, u64)>,
+    /// The last trial's result as the dashboard showed it: it stays under the next trial's
+    /// briefing (announced at once after it) until the next trial goes.
+    last_result: Option<String>,
 }
 
 impl<'r> LiveView<'r> {
@@ -175,6 +193,7 @@ impl<'r> LiveView<'r> {
             said: Vec::new(),
             corners,
             limit: None,
+            last_result: None,
         })
     }
 
@@ -326,7 +345,25 @@ impl<'r> LiveView<'r> {
     /// A gate event: the driver's dashboard shows it (the briefing, the countdown, the go,
     /// the result); the event log says what happened, with what the driver was told.
     pub fn gate(&mut self, e: &GateEvent, trials: Option<u32>) -> Result<()> {
-        if let Some(text) = gate_text(e, trials) {
+        let shown = gate_text(e, trials).map(|text| match GateKind::from_code(e.kind) {
+            Some(GateKind::Result) => {
+                let said = zcoach_schemas::text::unpack(&e.text);
+                self.last_result = Some(format!(
+                    "Trial {}: {}",
+                    e.trial + 1,
+                    said.lines().collect::<Vec<_>>().join(" ")
+                ));
+                text
+            }
+            Some(GateKind::Briefing) => with_result(self.last_result.as_deref(), &text),
+            _ => {
+                if e.kind == GateKind::Go.code() {
+                    self.last_result = None;
+                }
+                text
+            }
+        });
+        if let Some(text) = shown {
             self.at(e.tick);
             self.rec
                 .log("live/dashboard", &rerun::TextDocument::from_markdown(text))?;
@@ -421,15 +458,27 @@ mod tests {
         e.kind = GateKind::Briefing.code();
         e.text = zcoach_schemas::text::pack_lossy("You drive alone.\nPress Enter.");
         let shown = gate_text(&e, Some(8)).unwrap();
-        assert_eq!(shown, "# Trial 3 of 8\n\nYou drive alone.\n\nPress Enter.");
+        assert_eq!(
+            shown,
+            "# Trial 3 of 8\n\nYou drive alone.\n\n### Press Enter."
+        );
         e.kind = GateKind::Countdown.code();
         e.count = 2;
-        assert_eq!(gate_text(&e, Some(8)).unwrap(), "# 2");
+        assert_eq!(gate_text(&e, Some(8)).unwrap(), "# Starting in 2");
         e.kind = GateKind::Started.code();
         assert_eq!(
             gate_text(&e, Some(8)),
             None,
             "who started is the experimenter's"
+        );
+        let both = with_result(
+            Some("Trial 2: You drove 32 % of the lap. Lane invasions: 0."),
+            "# Trial 3 of 8\n\nPress Enter.",
+        );
+        assert_eq!(
+            both,
+            "### Trial 2: You drove 32 % of the lap. Lane invasions: 0.\n\n# Trial 3 of 8\n\nPress Enter.",
+            "the last trial's result in a line above the next one's briefing"
         );
     }
 }
