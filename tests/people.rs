@@ -333,3 +333,68 @@ fn a_wheel_replayed_from_its_captured_events_drives_the_gated_protocol() {
     assert_eq!(answers["complete"], true);
     assert_eq!(answers["answers"]["assistance_helpful"], 5.0);
 }
+
+#[test]
+fn study_run_with_people_runs_each_participant_after_the_experimenter_confirms() {
+    let dir = scratch("study-people");
+    let study = short_study(&dir, 3.0, 3.0, "self-practice");
+    let study_dir = dir.join("study");
+    let args: Vec<String> = [
+        "study",
+        "run",
+        &study_dir.display().to_string(),
+        "--participants",
+        "2",
+        "--people",
+        "keyboard",
+        "--assignment",
+        "study",
+        "--study",
+        &study.display().to_string(),
+    ]
+    .map(String::from)
+    .to_vec();
+    let mut pty = PtySession::run(&dir, &args, "P-01", "unused", true);
+    // The experimenter confirms P-01; the person drives every gate and answers.
+    pty.wait_for("next: P-01 (2 to go)", 1);
+    pty.send(b"\r");
+    for n in 1..=5 {
+        pty.open_gate(n);
+        pty.wait_for("Lane invasions:", n);
+    }
+    pty.wait_for("(14 questions)", 1);
+    for (k, a) in [
+        "P-01", "no", "no", "no", "1", "1", "none", "3", "3", "3", "3", "runs", "brakes", "none",
+    ]
+    .iter()
+    .enumerate()
+    {
+        pty.wait_for(&format!("{}. ", k + 1), 1);
+        pty.send(format!("{a}\r").as_bytes());
+    }
+    // Then stops before P-02: the study says what is left.
+    pty.wait_for("next: P-02 (1 to go)", 1);
+    pty.send(b"q\r");
+    pty.wait_for("stopped by the experimenter: 1 participants not run yet", 1);
+    let shown = pty.shown();
+    let files: Vec<String> = std::fs::read_dir(&study_dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        files
+            .iter()
+            .any(|f| f.starts_with("P-01-") && f.ends_with(".mcap")),
+        "{files:?} {shown}"
+    );
+    assert!(
+        files
+            .iter()
+            .any(|f| f.starts_with("P-01-") && f.ends_with(".answers.json")),
+        "{files:?}"
+    );
+    assert!(!files.iter().any(|f| f.starts_with("P-02-")), "{files:?}");
+    // The study's report reads the person's session: no truth, not an error.
+    let report = zcoach(&["study", "report", &study_dir.display().to_string()]);
+    assert!(report.contains("1 of 1 participants answered"), "{report}");
+}

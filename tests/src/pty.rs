@@ -57,9 +57,29 @@ impl PtySession {
         kitty: bool,
         extra: &[&str],
     ) -> Self {
+        let session = unique_session(tag);
+        let mut args: Vec<String> = ["up", "--input", "keyboard", "--study"]
+            .iter()
+            .map(|a| a.to_string())
+            .collect();
+        args.push(study.display().to_string());
+        args.extend(
+            ["--session", &session, "--participant", participant, "--out"].map(String::from),
+        );
+        args.push(dir.display().to_string());
+        args.extend(
+            extra
+                .iter()
+                .map(|a| a.replace("{dir}", &dir.display().to_string())),
+        );
+        Self::run(dir, &args, participant, &session, kitty)
+    }
+
+    /// `zcoach ARGS` in the terminal (a session, or a command that runs sessions).
+    pub fn run(dir: &Path, args: &[String], participant: &str, session: &str, kitty: bool) -> Self {
         use std::sync::{Arc, Mutex};
         let dir = dir.to_path_buf();
-        let session = unique_session(tag);
+        let session = session.to_string();
         let size = nix::pty::Winsize {
             ws_row: 30,
             ws_col: 120,
@@ -72,15 +92,7 @@ impl PtySession {
         std::fs::create_dir_all(&empty).unwrap();
         let mut command = Command::new(bin("zcoach"));
         command
-            .args(["up", "--input", "keyboard", "--study"])
-            .arg(study)
-            .args(["--session", &session, "--participant", participant, "--out"])
-            .arg(&dir)
-            .args(
-                extra
-                    .iter()
-                    .map(|a| a.replace("{dir}", &dir.display().to_string())),
-            )
+            .args(args)
             .env("PATH", &empty)
             .stdin(Stdio::from(pty.slave.try_clone().unwrap()))
             .stdout(Stdio::from(pty.slave.try_clone().unwrap()))

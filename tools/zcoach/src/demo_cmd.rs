@@ -38,6 +38,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
         setup: Default::default(),
         skills: None,
         shard: None,
+        people: None,
     })?;
     println!();
     crate::study::run(StudyCommand::Report(ReportArgs {

@@ -8,6 +8,7 @@ mod agreement;
 pub mod baseline;
 mod lock;
 mod people;
+mod people_run;
 pub mod power;
 mod rankings;
 pub mod report;

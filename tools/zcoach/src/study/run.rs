@@ -57,6 +57,11 @@ pub struct RunArgs {
     /// directory (a cluster's shared filesystem) or each have their own.
     #[arg(long, value_name = "K/N")]
     pub(crate) shard: Option<crate::study::shard::Shard>,
+    /// Run the participants with a person at the controls (`keyboard` or
+    /// `gamepad:MAPPING.toml`), one after another on this terminal, the experimenter
+    /// confirming each start.
+    #[arg(long, value_name = "INPUT", conflicts_with = "jobs")]
+    pub(crate) people: Option<String>,
 }
 
 /// What `study run` and `study power` are both asked: the study, its seed, who chooses, how
@@ -102,6 +107,8 @@ enum Done {
     Kept,
     Ran,
     Failed(String),
+    /// The experimenter stopped before this participant (`--people`).
+    Stopped,
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
@@ -111,7 +118,15 @@ pub fn run(args: RunArgs) -> Result<()> {
             args.participants
         );
     }
-    let base = study_config(args.jobs, &args.setup)?;
+    // A person at a time.
+    let jobs = match &args.people {
+        Some(input) => {
+            super::people_run::check_input(input)?;
+            1
+        }
+        None => args.jobs,
+    };
+    let base = study_config(jobs, &args.setup)?;
     for (flag, file) in [("--track", &args.setup.track), ("--skills", &args.skills)] {
         if let Some(f) = file.as_ref().filter(|f| !f.is_file()) {
             bail!("{flag} {}: no such file", f.display());
@@ -135,10 +150,23 @@ pub fn run(args: RunArgs) -> Result<()> {
     let prefix = session_prefix(&args.dir);
     let ids: Vec<usize> = (1..=args.participants).filter(|&i| shard.owns(i)).collect();
     let started = Instant::now();
-    let bar = crate::progress::bar(ids.len() as u64, "participants");
-    let results = crate::jobs::in_order(args.jobs, &ids, |&i| {
+    // A person's session owns the terminal: no bar over it.
+    let bar = match args.people {
+        Some(_) => indicatif::ProgressBar::hidden(),
+        None => crate::progress::bar(ids.len() as u64, "participants"),
+    };
+    let stopped = std::sync::atomic::AtomicBool::new(false);
+    let results = crate::jobs::in_order(jobs, &ids, |&i| {
         let group = &groups[group_of(args.setup.assignment, i)];
-        let done = participant(&args, &supervisor, &prefix, i, group);
+        let left = ids.iter().filter(|&&j| j >= i).count();
+        let done = if stopped.load(std::sync::atomic::Ordering::SeqCst) {
+            Done::Stopped
+        } else {
+            participant(&args, &supervisor, &prefix, i, group, left)
+        };
+        if matches!(done, Done::Stopped) {
+            stopped.store(true, std::sync::atomic::Ordering::SeqCst);
+        }
         if let Done::Failed(why) = &done {
             crate::progress::say(&bar, format!("P-{i:02}: {why}"));
         }
@@ -173,6 +201,13 @@ pub fn run(args: RunArgs) -> Result<()> {
         count(|d| matches!(d, Done::Kept)),
         failed
     );
+    let not_run = count(|d| matches!(d, Done::Stopped));
+    if not_run > 0 {
+        eprintln!(
+            "  stopped by the experimenter: {not_run} participants not run yet (the same \
+             command goes on with them)"
+        );
+    }
     eprintln!(
         "  report: zcoach study report {}; the truth: zcoach student show {}/P-01-*.mcap",
         args.dir.display(),
@@ -387,7 +422,14 @@ pub fn recording_of(dir: &Path, i: usize) -> PathBuf {
     dir.join(format!("P-{i:02}-{}-{i:02}.mcap", session_prefix(dir)))
 }
 
-fn participant(args: &RunArgs, supervisor: &Path, prefix: &str, i: usize, study: &Path) -> Done {
+fn participant(
+    args: &RunArgs,
+    supervisor: &Path,
+    prefix: &str,
+    i: usize,
+    study: &Path,
+    left: usize,
+) -> Done {
     let id = format!("P-{i:02}");
     let session = format!("{prefix}-{i:02}");
     let file = args.dir.join(format!("{id}-{session}.mcap"));
@@ -430,6 +472,13 @@ fn participant(args: &RunArgs, supervisor: &Path, prefix: &str, i: usize, study:
     for n in &notes {
         eprintln!("{id}: {n}");
     }
+    if args.people.is_some() {
+        match super::people_run::confirm(&id, left) {
+            Ok(true) => {}
+            Ok(false) => return Done::Stopped,
+            Err(e) => return Done::Failed(format!("cannot read the experimenter's answer: {e}")),
+        }
+    }
     let logs = args.dir.join("logs");
     if let Err(e) = std::fs::create_dir_all(&logs) {
         return Done::Failed(format!("cannot create {}: {e}", logs.display()));
@@ -458,6 +507,9 @@ fn participant(args: &RunArgs, supervisor: &Path, prefix: &str, i: usize, study:
     }
     if let Some(s) = &args.skills {
         cmd.arg("--skills").arg(s);
+    }
+    if let Some(input) = &args.people {
+        super::people_run::session_args(&mut cmd, input);
     }
     // The session ends with the runner, however the runner ends (SIGKILL too): the kernel
     // sends the supervisor SIGTERM, its ordered stop, when this thread's process dies.
