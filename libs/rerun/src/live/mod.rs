@@ -9,6 +9,8 @@
 //! it; its [`Layout`] picks what is on screen.
 
 pub mod corners;
+mod gates;
+pub use gates::{gate_state, gate_text, with_result};
 pub mod layout;
 pub mod world;
 
@@ -70,37 +72,6 @@ pub fn dashboard_text(
     )
 }
 
-/// The driver's dashboard at a trial's gate (a session with a person at the wheel): the
-/// briefing while the car waits, the countdown's number, the go, the trial's result.
-/// `None` for a gate event the driver is not shown (who started, a note).
-pub fn gate_text(e: &GateEvent, trials: Option<u32>) -> Option<String> {
-    let text = zcoach_schemas::text::unpack(&e.text);
-    let of = trials.map_or(String::new(), |n| format!(" of {n}"));
-    let lines = |t: &str| t.lines().collect::<Vec<_>>().join("\n\n");
-    Some(match GateKind::from_code(e.kind)? {
-        // The last line says how to start: a heading of its own, read at a glance.
-        GateKind::Briefing => {
-            let mut all: Vec<&str> = text.lines().collect();
-            let start = all.pop().map_or(String::new(), |l| format!("\n\n### {l}"));
-            format!("# Trial {}{of}\n\n{}{start}", e.trial + 1, all.join("\n\n"))
-        }
-        GateKind::Countdown => format!("# Starting in {}", e.count),
-        GateKind::Go => format!("# {text}"),
-        GateKind::Result => format!("# Trial {}{of}\n\n{}", e.trial + 1, lines(&text)),
-        _ => return None,
-    })
-}
-
-/// A briefing with the result of the trial before it, in one line above it: the next trial
-/// is announced as soon as the last one ends, and the driver reads how it went while the next
-/// one waits (a line, so that the briefing and how to start still fit a small panel).
-pub fn with_result(result: Option<&str>, briefing: &str) -> String {
-    match result {
-        Some(r) => format!("### {r}\n\n{briefing}"),
-        None => briefing.to_string(),
-    }
-}
-
 /// How many of the coach's lines the driver's panel keeps (the newest first).
 pub const COACH_LINES: usize = 3;
 
@@ -142,6 +113,9 @@ pub struct LiveView<'r> {
     /// The last trial's result as the dashboard showed it: it stays under the next trial's
     /// briefing (announced at once after it) until the next trial goes.
     last_result: Option<String>,
+    /// Who started the trial about to run, after how long: the experimenter's trial panel
+    /// says it under the trial.
+    started: Option<String>,
 }
 
 impl<'r> LiveView<'r> {
@@ -194,6 +168,7 @@ impl<'r> LiveView<'r> {
             corners,
             limit: None,
             last_result: None,
+            started: None,
         })
     }
 
@@ -312,13 +287,16 @@ impl<'r> LiveView<'r> {
             "live/trial",
             &rerun::TextDocument::from_markdown(format!(
                 "## {}\n\nparticipant {participant} · trial {} of the stage\n\n\
-                 alpha steer {:.2} · throttle {:.2} · brake {:.2}\n\ntime limit {:.0} s",
+                 alpha steer {:.2} · throttle {:.2} · brake {:.2}\n\ntime limit {:.0} s{}",
                 self.trial,
                 c.stage_trial + 1,
                 c.alpha_steer,
                 c.alpha_throttle,
                 c.alpha_brake,
-                c.time_limit
+                c.time_limit,
+                self.started
+                    .take()
+                    .map_or(String::new(), |s| format!("\n\n{s}"))
             )),
         )?;
         self.coach(c.tick, label)
@@ -367,6 +345,14 @@ impl<'r> LiveView<'r> {
             self.at(e.tick);
             self.rec
                 .log("live/dashboard", &rerun::TextDocument::from_markdown(text))?;
+        }
+        if let Some(state) = gate_state(e, trials) {
+            if e.kind == GateKind::Started.code() {
+                self.started = Some(state.clone());
+            }
+            self.at(e.tick);
+            self.rec
+                .log("live/trial", &rerun::TextDocument::from_markdown(state))?;
         }
         let said = zcoach_schemas::text::unpack(&e.text).replace('\n', " ");
         let kind = GateKind::from_code(e.kind).map_or("gate", |k| k.name());
@@ -449,36 +435,5 @@ mod tests {
         );
         let top = SimState { gear: 5, ..s };
         assert!(dashboard_text(&top, 0.0, None, Some(90.0), "", None).contains("gear 6"));
-    }
-
-    #[test]
-    fn the_driver_reads_the_gate_in_words_and_the_countdown_in_numbers() {
-        let mut e: GateEvent = bytemuck::Zeroable::zeroed();
-        e.trial = 2;
-        e.kind = GateKind::Briefing.code();
-        e.text = zcoach_schemas::text::pack_lossy("You drive alone.\nPress Enter.");
-        let shown = gate_text(&e, Some(8)).unwrap();
-        assert_eq!(
-            shown,
-            "# Trial 3 of 8\n\nYou drive alone.\n\n### Press Enter."
-        );
-        e.kind = GateKind::Countdown.code();
-        e.count = 2;
-        assert_eq!(gate_text(&e, Some(8)).unwrap(), "# Starting in 2");
-        e.kind = GateKind::Started.code();
-        assert_eq!(
-            gate_text(&e, Some(8)),
-            None,
-            "who started is the experimenter's"
-        );
-        let both = with_result(
-            Some("Trial 2: You drove 32 % of the lap. Lane invasions: 0."),
-            "# Trial 3 of 8\n\nPress Enter.",
-        );
-        assert_eq!(
-            both,
-            "### Trial 2: You drove 32 % of the lap. Lane invasions: 0.\n\n# Trial 3 of 8\n\nPress Enter.",
-            "the last trial's result in a line above the next one's briefing"
-        );
     }
 }
