@@ -49,6 +49,13 @@ fn drive_and_answer(dir: &std::path::Path, study: &std::path::Path, who: &str, r
     assert!(rec.truths.is_empty(), "a person has no truth");
 }
 
+/// `zcoach ARGS` expected to fail: what it said.
+fn zcoach_output(args: &[&str]) -> String {
+    let out = Command::new(bin("zcoach")).args(args).output().unwrap();
+    assert!(!out.status.success(), "zcoach {args:?} succeeded");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
 fn zcoach(args: &[&str]) -> String {
     let out = Command::new(bin("zcoach")).args(args).output().unwrap();
     let text = format!(
@@ -162,6 +169,56 @@ fn three_people_a_review_and_the_report_of_figures_4_and_5() {
         report.contains("P-02 learned: look further ahead"),
         "{report}"
     );
+    assert!(
+        report.contains("the coach's norms in 3 sessions: simulated novices"),
+        "{report}"
+    );
+    // The lab's own norms from its three people, and a session whose coach reads them.
+    let norms = dir.join("norms.json");
+    let said = zcoach(&["study", "norms", &d(&study_dir), "--out", &d(&norms)]);
+    assert!(said.contains("3 people of"), "{said}");
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&norms).unwrap()).unwrap();
+    assert_eq!(file["sessions"].as_array().unwrap().len(), 3);
+    assert_eq!(file["assisted"].as_array().unwrap().len(), 3);
+    let again = zcoach_output(&["study", "norms", &d(&study_dir), "--out", &d(&norms)]);
+    assert!(
+        again.contains("exists already"),
+        "never overwritten: {again}"
+    );
+    let coached = dir.join("coached");
+    let session = unique_session("normed");
+    let up = zcoach(&[
+        "up",
+        "--study",
+        &d(&study),
+        "--participant",
+        "P-04",
+        "--session",
+        &session,
+        "--out",
+        &d(&coached),
+        "--norms",
+        &d(&norms),
+    ]);
+    assert!(up.contains("the coach's norms: 3 people of"), "{up}");
+    let rec = Recording::read(&coached.join(format!("P-04-{session}.mcap"))).unwrap();
+    assert!(
+        rec.meta("run", "coach_norms")
+            .is_some_and(|n| n.starts_with("3 people of")),
+        "named in the recording"
+    );
+    assert!(rec.attachments.contains_key("norms.json"));
+    let _ = std::fs::remove_dir_all(coached.join("logs"));
+    let report = zcoach(&["study", "report", &d(&coached)]);
+    assert!(
+        report.contains("the coach's norms in 1 sessions: 3 people of"),
+        "{report}"
+    );
+    // A directory of simulated sessions only makes no norms of people.
+    let other = dir.join("n2.json");
+    let refused = zcoach_output(&["study", "norms", &d(&coached), "--out", &d(&other)]);
+    assert!(refused.contains("no people's sessions"), "{refused}");
 }
 
 /// A G29 wheel's capture in `evemu-record`'s format, `seconds` long: pedals up and the wheel

@@ -284,16 +284,29 @@ pub fn evidence(
     unassisted: &[TrialTicks],
 ) -> (Option<[f64; 3]>, Option<[f64; 3]>) {
     let n = &reference.norms;
-    let length = reference.expert.lap_length();
-    let with = mean_of(assisted.iter().map(assisted_measures))
-        .map(|m| std::array::from_fn(|z| percentile(&n.assisted[z], m[z])));
-    let alone = mean_of(
-        unassisted
-            .iter()
-            .map(|t| alone_measures(&t.lap(length), reference)),
-    )
-    .map(|m| std::array::from_fn(|z| percentile(&n.alone[z], m[z])));
+    let (with, alone) = raw_measures(reference, assisted, unassisted);
+    let with = with.map(|m| std::array::from_fn(|z| percentile(&n.assisted[z], m[z])));
+    let alone = alone.map(|m| std::array::from_fn(|z| percentile(&n.alone[z], m[z])));
     (with, alone)
+}
+
+/// A participant's measures (assisted, alone) before they are read against a cohort, each
+/// averaged over the trials: one row of a cohort's norms ([`ChannelNorms::of`]), which is
+/// what a lab's own norms are made of.
+pub fn raw_measures(
+    reference: &ChannelReference,
+    assisted: &[TrialTicks],
+    unassisted: &[TrialTicks],
+) -> (Option<[f64; 3]>, Option<[f64; 3]>) {
+    let length = reference.expert.lap_length();
+    (
+        mean_of(assisted.iter().map(assisted_measures)),
+        mean_of(
+            unassisted
+                .iter()
+                .map(|t| alone_measures(&t.lap(length), reference)),
+        ),
+    )
 }
 
 /// zpd per channel (the module's formula): `alphas` are the assisted trials' alphas (steer,

@@ -11,6 +11,7 @@ pub mod channel_score;
 mod clock;
 mod config;
 mod default_skills;
+pub mod norms;
 pub mod questionnaire;
 mod ranker;
 mod skill;

@@ -86,6 +86,15 @@ impl SkillRanker {
         }
     }
 
+    /// The channel score read against `norms` (a lab's own cohort) instead of the reference's
+    /// simulated novices; the paper's score has no norms and is unchanged.
+    pub fn with_norms(mut self, norms: super::channel_score::ChannelNorms) -> Self {
+        if let Some(r) = self.reference.as_mut() {
+            r.norms = norms;
+        }
+        self
+    }
+
     /// The paper's score from `skills`; without a file, the fallback tally against the
     /// expert's lap of `reference` (its norms are not used), or against the agent without one.
     pub fn paper(skills: Option<SkillsFile>, reference: Option<ChannelReference>) -> Self {

@@ -61,6 +61,10 @@ struct Cli {
     /// (config/instructions/en.toml) without it.
     #[arg(long, requires = "gates")]
     instructions: Option<std::path::PathBuf>,
+    /// The channel score's reference cohort from a lab's own participants (a norms file of
+    /// `zcoach study norms`), instead of the simulated novices.
+    #[arg(long)]
+    norms: Option<std::path::PathBuf>,
 }
 
 /// The gates of a session with a person at the wheel.
@@ -302,7 +306,12 @@ fn run(cli: Cli) -> Result<()> {
         );
     }
     let car = cli.common.car()?;
-    let ranker = skill_ranker(&track, &car, &config, skills);
+    let mut ranker = skill_ranker(&track, &car, &config, skills);
+    if let Some(path) = &cli.norms {
+        let (_, norms) = zcoach_runtime::args::load_norms(path)?;
+        zcoach_runtime::elog!("zcoach-coach: norms: {}", norms.describe());
+        ranker = ranker.with_norms(norms.norms());
+    }
     let gated = if cli.gates {
         let words = match &cli.instructions {
             Some(path) => {

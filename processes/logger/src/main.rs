@@ -68,6 +68,10 @@ struct Cli {
     /// `coach/gate` too.
     #[arg(long)]
     gates: bool,
+    /// The coach's norms file (a lab's own cohort): attached as `norms.json`, named in the
+    /// `run` metadata.
+    #[arg(long)]
+    norms: Option<PathBuf>,
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -99,7 +103,20 @@ fn record(
     rec: &mut recorder::Recorder,
     study_text: &str,
 ) -> Result<zcoach_runtime::LoopEnd> {
-    rec.write_start(&cli.common, &cli.input, &cli.clock, study_text)?;
+    let norms = cli
+        .norms
+        .as_deref()
+        .map(zcoach_runtime::args::load_norms)
+        .transpose()?;
+    rec.write_start(
+        &cli.common,
+        &cli.input,
+        &cli.clock,
+        study_text,
+        norms
+            .as_ref()
+            .map(|(text, n)| (text.as_str(), n.describe())),
+    )?;
     let bus = Bus::with_cleanup(&cli.common.session, "logger", !cli.resume)?;
     let buffer = if cli.resume {
         zcoach_runtime::bus::BUFFER

@@ -209,6 +209,7 @@ impl Recorder {
         input: &str,
         clock: &str,
         study: &str,
+        norms: Option<(&str, String)>,
     ) -> Result<()> {
         self.participant = args.participant.clone();
         self.session = args.session.clone();
@@ -224,7 +225,7 @@ impl Recorder {
                 metadata: versions,
             })
         })?;
-        let run = BTreeMap::from([
+        let mut run = BTreeMap::from([
             ("session".to_string(), args.session.clone()),
             ("input".to_string(), input.to_string()),
             ("clock".to_string(), clock.to_string()),
@@ -237,6 +238,11 @@ impl Recorder {
                     .unwrap_or_else(|| "embedded Z-Park".into()),
             ),
         ]);
+        // Named only when a lab's own: a recording without it used the simulated novices
+        // (and keeps its bytes).
+        if let Some((_, described)) = &norms {
+            run.insert("coach_norms".to_string(), described.clone());
+        }
         self.w(|w| {
             w.write_metadata(&Metadata {
                 name: "run".into(),
@@ -252,7 +258,17 @@ impl Recorder {
                 name: "study.toml".into(),
                 media_type: "application/toml".into(),
                 data: Cow::Borrowed(study.as_bytes()),
-            })
+            })?;
+            if let Some((text, _)) = &norms {
+                w.attach(&Attachment {
+                    log_time: 0,
+                    create_time: 0,
+                    name: "norms.json".into(),
+                    media_type: "application/json".into(),
+                    data: Cow::Borrowed(text.as_bytes()),
+                })?;
+            }
+            Ok(())
         })?;
         Ok(())
     }

@@ -81,6 +81,15 @@ pub fn load_study(path: &Path) -> Result<StudyConfig> {
     Ok(config)
 }
 
+/// A norms file for the coach (`zcoach study norms`), read and checked; its text and content.
+pub fn load_norms(path: &Path) -> Result<(String, zcoach_core::protocol::norms::NormsFile)> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read norms file {}", path.display()))?;
+    let norms = zcoach_core::protocol::norms::NormsFile::parse(&text)
+        .map_err(|e| anyhow::anyhow!("norms file {}: {e}", path.display()))?;
+    Ok((text, norms))
+}
+
 pub fn load_track(path: &Path) -> Result<Track> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read track {}", path.display()))?;

@@ -78,6 +78,10 @@ pub struct Cli {
     /// default).
     #[arg(long)]
     pub form: Option<PathBuf>,
+    /// The coach's norms from a lab's own participants (`zcoach study norms`); without it the
+    /// simulated novices.
+    #[arg(long)]
+    pub norms: Option<PathBuf>,
     /// Seconds to wait for every process to say it is ready.
     #[arg(long, default_value_t = 120)]
     pub ready_timeout: u64,

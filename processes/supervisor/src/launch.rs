@@ -197,6 +197,10 @@ pub fn process_set(cli: &Cli, plan: &Plan, log_dir: &Path) -> Vec<Proc> {
     if let Some(path) = &cli.skills {
         coach_args.extend(["--skills".to_string(), path.display().to_string()]);
     }
+    if let Some(path) = &cli.norms {
+        coach_args.extend(["--norms".to_string(), path.display().to_string()]);
+        logger_args.extend(["--norms".to_string(), path.display().to_string()]);
+    }
     if let Some(skill) = plan.prescribed_skill {
         coach_args.extend(["--prescribed-skill".to_string(), skill.name().to_string()]);
     }

@@ -408,12 +408,20 @@ fn run(cli: Cli) -> Result<ExitCode> {
     sup.update_status();
     let first = sup.first_file().display().to_string();
     zcoach_runtime::elog!("{}", summary::render(&sup.trials, &sup.files(), &first));
+    if let Some(path) = &cli.norms {
+        // Checked before the session started.
+        if let Ok((_, norms)) = zcoach_runtime::args::load_norms(path) {
+            zcoach_runtime::elog!("  the coach's norms: {}", norms.describe());
+        }
+    }
     if code == ExitCode::SUCCESS && completed {
         zcoach_runtime::elog!("zcoach-supervisor: session complete: {}", sup.files());
     } else {
         zcoach_runtime::elog!("zcoach-supervisor: recording: {}", sup.files());
     }
-    if code == ExitCode::SUCCESS && questionnaire::wanted(&cli, plan.gates) {
+    // Post-study: after a session that ran to its end (one the driver ended early with `q`
+    // is not asked; `zcoach questionnaire` asks it later if the lab wants it).
+    if completed && code == ExitCode::SUCCESS && questionnaire::wanted(&cli, plan.gates) {
         questionnaire::ask(&plan.bin_dir, &sup.first_file(), cli.form.as_deref());
     }
     Ok(code)

@@ -88,6 +88,10 @@ impl Plan {
             zcoach_core::protocol::briefing::Instructions::parse(&text)
                 .map_err(|e| anyhow::anyhow!("--instructions {}: {e}", path.display()))?;
         }
+        if let Some(path) = &cli.norms {
+            let (_, norms) = zcoach_runtime::args::load_norms(path)?;
+            zcoach_runtime::elog!("zcoach-supervisor: the coach's norms: {}", norms.describe());
+        }
         if let Some(path) = &cli.form {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read --form {}", path.display()))?;

@@ -1,4 +1,4 @@
-//! The post-study questionnaire at a person's session end: asked on the session's terminal
+//! The post-study questionnaire when a person's session has run to its end: asked on its terminal
 //! by `zcoach questionnaire` (a binary beside this one, so the supervisor links none of the
 //! analysis code), which keeps every answer beside the recording as it is given. An
 //! interrupted form loses nothing: the message says how to go on.

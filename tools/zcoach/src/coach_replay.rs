@@ -48,7 +48,7 @@ thread_local! {
 }
 
 /// The channel score's reference for a study on `world`, as the coach process builds it.
-fn reference(world: &World, config: &StudyConfig) -> Rc<ChannelReference> {
+pub(crate) fn reference(world: &World, config: &StudyConfig) -> Rc<ChannelReference> {
     let key = (
         world.track.source().to_string(),
         config.seed,
@@ -86,7 +86,16 @@ pub fn channel_choices(
     if seen.assisted.is_empty() || seen.unassisted.is_empty() {
         return None;
     }
-    let r = reference(world, config);
+    let mut r = reference(world, config);
+    // The norms the coach used, when the session had a lab's own (its attachment).
+    if let Some(norms) = rec
+        .attachment_text("norms.json")
+        .and_then(|t| zcoach_core::protocol::norms::NormsFile::parse(&t).ok())
+    {
+        let mut own = (*r).clone();
+        own.norms = norms.norms();
+        r = Rc::new(own);
+    }
     let full = zpd_by_channel(&r, seen.assisted_alphas, &seen.assisted, &seen.unassisted);
     let ablation = zpd_by_channel_ablation(&r, &seen.unassisted);
     Some((channel_code(full.skill), channel_code(ablation.skill)))

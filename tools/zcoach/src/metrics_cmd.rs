@@ -61,6 +61,9 @@ pub struct FileReport {
     /// (`analysis::baseline::TRUTH_MEASURES`); `None` for a person.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub truth_at_start: Option<BTreeMap<&'static str, f64>>,
+    /// The norms the coach read the channel score against (the recording's `run`
+    /// metadata; the simulated novices when it names none).
+    pub coach_norms: String,
 }
 
 /// The stage-2 and stage-4 parts of a recorded condition (`strong-sa/skill-sa` gives
@@ -247,6 +250,10 @@ pub fn report(
             .to_string(),
         trials,
         consistency,
+        coach_norms: rec
+            .meta("run", "coach_norms")
+            .unwrap_or(zcoach_core::protocol::norms::SIMULATED)
+            .to_string(),
         skill: skill_against_truth(
             &rec,
             skills,

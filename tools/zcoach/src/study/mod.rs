@@ -7,6 +7,7 @@
 mod agreement;
 pub mod baseline;
 mod lock;
+mod norms_cmd;
 mod people;
 mod people_run;
 pub mod power;
@@ -31,6 +32,9 @@ pub enum StudyCommand {
     /// A blinded review set for a human coach (Fig. 4): stages 1-3 of each participant under
     /// a code, a rankings sheet to fill in, and the key kept apart.
     Review(review::ReviewArgs),
+    /// The coach's norms (its channel score's reference cohort) from a lab's own
+    /// participants' sessions, for `zcoach up --norms`.
+    Norms(norms_cmd::NormsArgs),
 }
 
 /// The files in `dir` whose names `keep` takes, in name order (recordings, shard manifests,
@@ -55,5 +59,6 @@ pub fn run(cmd: StudyCommand) -> Result<()> {
         StudyCommand::Power(args) => power::run(args),
         StudyCommand::Report(args) => report::run(args),
         StudyCommand::Review(args) => review::run(args),
+        StudyCommand::Norms(args) => norms_cmd::run(args),
     }
 }

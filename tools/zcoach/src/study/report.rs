@@ -301,19 +301,29 @@ pub fn run(args: ReportArgs) -> Result<()> {
                 stage_means(&r),
                 super::baseline::unit(&r),
                 answers,
+                r.coach_norms.clone(),
             )
         })
     });
     let answered: Vec<super::people::Answered> = processed
         .done
         .iter()
-        .filter_map(|(.., a)| a.clone())
+        .filter_map(|(.., a, _)| a.clone())
         .collect();
+    // Which norms the coach read its channel score against, and in how many sessions.
+    let mut norms_used: BTreeMap<String, usize> = BTreeMap::new();
+    for (.., n) in &processed.done {
+        *norms_used.entry(n.clone()).or_default() += 1;
+    }
     let ratings: Vec<_> = answered.iter().filter_map(|a| a.ratings.clone()).collect();
     let figure5 = zcoach_core::analysis::ratings::figure5(&ratings);
     let participants: Vec<ParticipantChange> =
         processed.done.iter().map(|(c, ..)| c.clone()).collect();
-    let units: Vec<_> = processed.done.iter().map(|(.., u, _)| u.clone()).collect();
+    let units: Vec<_> = processed
+        .done
+        .iter()
+        .map(|(.., u, _, _)| u.clone())
+        .collect();
     let baseline = baseline_table(&units, SELF, COACH);
     let choices: Vec<ChoiceRow> = processed
         .done
@@ -538,6 +548,9 @@ pub fn run(args: ReportArgs) -> Result<()> {
                     share(a.weakest, a.n)
                 );
             }
+        }
+        for (norms, n) in &norms_used {
+            println!("the coach's norms in {n} sessions: {norms}");
         }
         if let Some(ranked) = &ranked {
             println!();

@@ -198,6 +198,7 @@ fn outcome(
         condition: record.condition.name(),
         trials,
         consistency,
+        coach_norms: zcoach_core::protocol::norms::SIMULATED.to_string(),
         skill,
         truth_at_start: None,
     };
