@@ -455,3 +455,49 @@ fn study_run_with_people_runs_each_participant_after_the_experimenter_confirms()
     let report = zcoach(&["study", "report", &study_dir.display().to_string()]);
     assert!(report.contains("1 of 1 participants answered"), "{report}");
 }
+
+#[test]
+fn the_experimenter_ends_a_session_from_a_second_terminal() {
+    let dir = scratch("end");
+    let study = short_study(&dir, 30.0, 30.0, "self-practice");
+    let session = unique_session("end");
+    let study_arg = study.display().to_string();
+    let mut up = Up::start(
+        &dir,
+        &session,
+        "P-01",
+        &["--study", &study_arg, "--realtime", "--gates", "on"],
+    )
+    .unwrap();
+    up.wait_for_line("── trial 1 of 5", Duration::from_secs(120))
+        .unwrap();
+    let experimenter = |what: &str| {
+        let out = Command::new(bin("zcoach"))
+            .args(["session", &session, what])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{out:?}");
+    };
+    experimenter("start");
+    up.wait_for_line("Go!", Duration::from_secs(60)).unwrap();
+    std::thread::sleep(Duration::from_secs(1));
+    let out = Command::new(bin("zcoach"))
+        .args(["session", &session, "end"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let status = up.wait(Duration::from_secs(120)).unwrap();
+    let lines = up.lines().join("\n");
+    assert!(status.success(), "{lines}");
+    assert!(
+        lines.contains("the experimenter ended the session"),
+        "{lines}"
+    );
+    let rec = Recording::read(&up.recording()).expect("finalised");
+    assert!(
+        rec.requests
+            .iter()
+            .any(|r| r.kind == zcoach_schemas::codes::ControlKind::End.code()),
+        "the end request is in the recording"
+    );
+}

@@ -267,4 +267,21 @@ fn the_corner_coach_names_the_corner_and_the_measured_fault_after_it() {
     // Said where the corner ends.
     let end = map.corners[4].end;
     assert!(w.s >= end && w.s < end + 5.0, "{w:?}");
+    // After the trial, the corner where most time went: the slowed one, as its sentence.
+    let mut coach = CornerCoach::new(track.centre(), expert.clone(), 64).unwrap();
+    for t in ticks(&expert) {
+        coach.observe(&t);
+    }
+    assert_eq!(
+        coach.most_time_in(0),
+        None,
+        "the expert loses no time anywhere"
+    );
+    let mut coach = CornerCoach::new(track.centre(), expert.clone(), 64).unwrap();
+    for t in ticks(&slowed) {
+        coach.observe(&t);
+    }
+    let most = coach.most_time_in(0).expect("a corner lost time");
+    assert!(most.starts_with("T5: ") && most.ends_with(" s"), "{most}");
+    assert_eq!(coach.most_time_in(1), None, "another trial's");
 }

@@ -10,7 +10,7 @@
 
 use super::Category;
 use crate::control::Controls;
-use crate::corners::advice::{FaultKind, spoken};
+use crate::corners::advice::{FaultKind, sentence, spoken};
 use crate::corners::{CornerMap, CornerWatch, FinderParams, LapSample, LapTrace};
 
 /// The category code of a corner debrief on `coach/feedback` (one past the passenger-seat
@@ -65,6 +65,8 @@ pub struct CornerCoach {
     watch: CornerWatch,
     run: Option<(u32, u32)>,
     max_len: usize,
+    /// The corner where the trial lost most time so far: (trial, seconds, its sentence).
+    worst: Option<(u32, f64, String)>,
 }
 
 impl CornerCoach {
@@ -80,7 +82,17 @@ impl CornerCoach {
             watch: CornerWatch::new(corners, expert, params),
             run: None,
             max_len,
+            worst: None,
         })
+    }
+
+    /// The corner where trial `trial` lost most time against the expert, as a sentence
+    /// (`T4: brakes 12 m early: +0.8 s`); `None` where no corner lost time worth saying.
+    pub fn most_time_in(&self, trial: u32) -> Option<&str> {
+        self.worst
+            .as_ref()
+            .filter(|(t, lost, _)| *t == trial && *lost > crate::corners::compare::WORTH_SAYING)
+            .map(|(_, _, said)| said.as_str())
     }
 
     /// Watches one tick; at a corner's end where a fault cost time, the debrief.
@@ -98,6 +110,16 @@ impl CornerCoach {
             steer: t.controls.steer,
             offset: t.d,
         });
+        for c in &finished {
+            let lost = c.time_lost();
+            let worse = match &self.worst {
+                Some((trial, most, _)) => *trial != t.trial || lost > *most,
+                None => true,
+            };
+            if worse {
+                self.worst = Some((t.trial, lost, sentence(c)));
+            }
+        }
         let (kind, text) = finished
             .iter()
             .rev()

@@ -37,6 +37,7 @@ pub struct Instructions {
     pub not_done: String,
     pub practice_done: String,
     pub invasions: String,
+    pub most_time: String,
     pub thanks: String,
     pub minutes: String,
     pub minute: String,
@@ -50,7 +51,7 @@ impl Default for Instructions {
 }
 
 /// How a trial went, as its end reports it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct TrialResult {
     pub practice: bool,
     /// The lap time of a completed lap (s).
@@ -58,6 +59,9 @@ pub struct TrialResult {
     /// How far the trial got (the best run's in practice), a fraction of the lap.
     pub progress: f64,
     pub lane_invasions: u32,
+    /// The corner where most time went against the expert, as the corner sentence
+    /// (`T4: brakes 12 m early: +0.8 s`), where one lost time.
+    pub corner: Option<String>,
 }
 
 impl Instructions {
@@ -96,7 +100,11 @@ impl Instructions {
         let invasions = self
             .invasions
             .replace("{count}", &result.lane_invasions.to_string());
-        vec![how, invasions]
+        let mut lines = vec![how, invasions];
+        if let Some(c) = &result.corner {
+            lines.push(self.most_time.replace("{corner}", c));
+        }
+        lines
     }
 
     fn stage(&self, stage: Stage) -> &str {
@@ -200,8 +208,17 @@ mod tests {
             lap_time: Some(104.23),
             progress: 1.0,
             lane_invasions: 3,
+            corner: None,
         };
         assert_eq!(i.after(&lap), ["Lap done in 1:44.2.", "Lane invasions: 3."]);
+        let cornered = TrialResult {
+            corner: Some("T4: brakes 12 m early: +0.8 s".into()),
+            ..lap.clone()
+        };
+        assert_eq!(
+            i.after(&cornered)[2],
+            "Most time went at T4: brakes 12 m early: +0.8 s."
+        );
         let short = TrialResult {
             lap_time: None,
             progress: 0.316,
@@ -210,7 +227,7 @@ mod tests {
         assert_eq!(i.after(&short)[0], "You drove 32 % of the lap.");
         let practice = TrialResult {
             practice: true,
-            ..short
+            ..short.clone()
         };
         assert_eq!(
             i.after(&practice)[0],

@@ -255,6 +255,7 @@ impl Coach {
         plan: &TrialPlan,
         lap_time: f64,
         completed: bool,
+        corner: Option<String>,
     ) -> Result<()> {
         let last = plan.trial + 1 >= self.protocol.trial_count();
         let Some(g) = self.gated.as_mut() else {
@@ -265,6 +266,7 @@ impl Coach {
             lap_time: completed.then_some(lap_time),
             progress: self.tally.progress(plan.practice).unwrap_or(0.0),
             lane_invasions: self.tally.lane_invasions().unwrap_or(0),
+            corner,
         };
         let mut lines = g.gate.words().after(&result);
         if last {
@@ -446,7 +448,13 @@ fn run(cli: Cli) -> Result<()> {
                             ev.lane_invasions = n;
                         }
                     })?;
-                    coach.say_result(e.tick, &plan, lap_time, completed)?;
+                    coach.say_result(
+                        e.tick,
+                        &plan,
+                        lap_time,
+                        completed,
+                        voice.most_time_in(plan.trial),
+                    )?;
                     if let Some(g) = coach.gated.as_mut() {
                         g.gate.trial_over();
                     }

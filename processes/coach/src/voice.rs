@@ -111,6 +111,14 @@ impl Voice {
         })
     }
 
+    /// The corner where trial `trial` lost most time, as the corner sentence.
+    pub fn most_time_in(&self, trial: u32) -> Option<String> {
+        self.corners
+            .as_ref()
+            .and_then(|c| c.most_time_in(trial))
+            .map(str::to_string)
+    }
+
     pub fn update_connections(&self) -> Result<()> {
         self.publisher.update_connections()
     }

@@ -3,13 +3,16 @@
 //! the trial, the experimenter's notes; and the time left of the trial under way.
 
 use zcoach_runtime::Subscriber;
-use zcoach_schemas::GateEvent;
-use zcoach_schemas::codes::{ByCode, GateKind};
+use zcoach_schemas::codes::{ByCode, ControlKind, GateKind};
 use zcoach_schemas::text::unpack;
+use zcoach_schemas::{ControlRequest, GateEvent};
 
 /// The session's gates as the terminal shows them.
 pub struct GateWatch {
     events: Subscriber<GateEvent>,
+    /// The requests to the session: an `end` is the supervisor's to carry out (an ordered
+    /// stop, as `q` at the keyboard).
+    requests: Subscriber<ControlRequest>,
     session: String,
     trials: u32,
 }
@@ -20,12 +23,20 @@ pub struct Shown {
     pub lines: Vec<String>,
     /// The status line's new text, if the gates changed it.
     pub status: Option<String>,
+    /// Someone asked to end the session: who.
+    pub end: Option<ByCode>,
 }
 
 impl GateWatch {
-    pub fn new(events: Subscriber<GateEvent>, session: &str, trials: u32) -> Self {
+    pub fn new(
+        events: Subscriber<GateEvent>,
+        requests: Subscriber<ControlRequest>,
+        session: &str,
+        trials: u32,
+    ) -> Self {
         Self {
             events,
+            requests,
             session: session.to_string(),
             trials,
         }
@@ -38,6 +49,11 @@ impl GateWatch {
         for e in events {
             self.show(&e, &mut shown);
         }
+        let _ = self.requests.drain(|r| {
+            if ControlKind::from_code(r.kind) == Some(ControlKind::End) {
+                shown.end = ByCode::from_code(r.by).or(Some(ByCode::Experimenter));
+            }
+        });
         shown
     }
 

@@ -41,6 +41,8 @@ enum Outcome {
     Interrupted(&'static str),
     /// The driver ended it (`q` at the keyboard: the input process's `DRIVER_END` line).
     EndedByDriver,
+    /// The experimenter ended it (`zcoach session NAME end`).
+    EndedByExperimenter,
     Failed(String),
 }
 
@@ -76,6 +78,8 @@ struct Supervisor {
     gates: Option<gates::GateWatch>,
     /// The running trial's time limit (s) and first tick, for the time left.
     limit: Option<(f64, u64)>,
+    /// The experimenter asked to end the session.
+    end_asked: bool,
 }
 
 impl Supervisor {
@@ -315,12 +319,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
         words: Vec::new(),
         gates: None,
         limit: None,
+        end_asked: false,
     };
     if plan.gates {
         let config = cli.common.study()?;
         let trials =
             zcoach_core::protocol::Protocol::new(&config, &cli.common.participant)?.trial_count();
         sup.gates = Some(gates::GateWatch::new(
+            sup.bus.subscriber()?,
             sup.bus.subscriber()?,
             &cli.common.session,
             trials,
@@ -391,6 +397,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Outcome::EndedByDriver => {
             sup.shutdown();
             zcoach_runtime::elog!("zcoach-supervisor: the driver ended the session");
+            ExitCode::SUCCESS
+        }
+        Outcome::EndedByExperimenter => {
+            sup.shutdown();
+            zcoach_runtime::elog!(
+                "zcoach-supervisor: the experimenter ended the session (zcoach session ... end)"
+            );
             ExitCode::SUCCESS
         }
         Outcome::Interrupted(why) => {

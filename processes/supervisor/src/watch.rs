@@ -38,6 +38,7 @@ impl Supervisor {
         });
         if let Some(g) = self.gates.as_mut() {
             let shown = g.take();
+            self.end_asked |= shown.end.is_some();
             self.words.extend(shown.lines);
             if let Some(status) = shown.status {
                 self.status = status;
@@ -76,6 +77,9 @@ impl Supervisor {
             }
             if DRIVER_ENDED.load(std::sync::atomic::Ordering::Relaxed) {
                 return Ok(Outcome::EndedByDriver);
+            }
+            if self.end_asked {
+                return Ok(Outcome::EndedByExperimenter);
             }
             self.take_lines();
             for words in std::mem::take(&mut self.words) {

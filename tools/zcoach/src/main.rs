@@ -77,7 +77,7 @@ enum Command {
         args: Vec<String>,
     },
     /// The experimenter's controls of a running session, from a second terminal: start the
-    /// trial waiting at its gate, pause and resume a trial, write a note into the recording.
+    /// trial waiting at its gate, pause, resume or redo a trial, write a note, end the session.
     Session(session_cmd::SessionArgs),
     /// The post-study questionnaire, asked in the terminal and stored beside the recording
     /// (resumable; the paper's 14 items unless --form).

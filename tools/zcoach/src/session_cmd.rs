@@ -31,6 +31,9 @@ enum Action {
     /// Do the trial under way again: this attempt is kept in the recording, marked as
     /// redone, and the analyses read the new one. The trial waits at its gate again.
     Redo,
+    /// End the session safely, as `q` at the keyboard: the processes stop in order and the
+    /// recording is finalised (the trial under way is left unfinished).
+    End,
     /// Write a note into the recording (up to 127 bytes of UTF-8).
     Note {
         /// The note's text.
@@ -56,6 +59,7 @@ pub fn run(args: SessionArgs) -> Result<()> {
         Action::Pause => (ControlKind::Pause, ""),
         Action::Resume => (ControlKind::Resume, ""),
         Action::Redo => (ControlKind::Redo, ""),
+        Action::End => (ControlKind::End, ""),
         Action::Note { text } => (ControlKind::Note, text.as_str()),
     };
     if text.len() >= NOTE_LEN {
