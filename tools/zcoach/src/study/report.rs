@@ -549,6 +549,7 @@ pub fn run(args: ReportArgs) -> Result<()> {
                 );
             }
         }
+        println!();
         for (norms, n) in &norms_used {
             println!("the coach's norms in {n} sessions: {norms}");
         }
