@@ -11,7 +11,8 @@ before the moment, in a file with the one view):
 trial 2's gate (its briefing, with trial 1's result in a line above it), trial 2's countdown at 2, a
 second into trial 2, and the last result. Each cut is shown in the viewer, which follows its
 newest time, and the viewer is photographed and read by RapidOCR: its plain words
-must be on screen. Exits non-zero naming each moment whose words are missing.
+must be on screen; the experimenter's Trial panel at trial 2's gate too (its state, what the
+participant was told). Exits non-zero naming each moment whose words are missing.
 
 usage: check_driver_gates.py ZCOACH_BINARY [--keep DIR]
   --keep DIR  write the four screenshots there (docs/views/gates/ in the repository)
@@ -65,7 +66,8 @@ def run_session(zcoach, workdir):
     up = subprocess.Popen(
         [zcoach, "up", "--study", study, "--participant", "P-01", "--session", session,
          "--out", os.path.join(workdir, "rec"), "--realtime", "--gates", "on",
-         "--view", rrd, "--questionnaire", "off"],
+         "--view", rrd, "--experimenter-view", os.path.join(workdir, "experimenter.rrd"),
+         "--questionnaire", "off"],
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     seen = []
 
@@ -95,11 +97,11 @@ def run_session(zcoach, workdir):
     return rrd
 
 
-def dashboard_rows(rrd):
-    """(log_time ns, text) of every dashboard row, in log order."""
+def dashboard_rows(rrd, entity="/live/dashboard"):
+    """(log_time ns, text) of every row of a text entity, in log order."""
     rows = []
     for chunk in rrx.RrdReader(rrd).store().stream():
-        if chunk.entity_path != "/live/dashboard":
+        if chunk.entity_path != entity:
             continue
         b = chunk.to_record_batch()
         if "TextDocument:text" not in b.schema.names:
@@ -112,7 +114,7 @@ def dashboard_rows(rrd):
     return rows
 
 
-def cut(rrd, at_ns, workdir, tag):
+def cut(rrd, at_ns, workdir, tag, entity="/live/dashboard"):
     """The driver's dashboard as it was logged before `at_ns` (log_time), in a file of its own
     with a layout of the one view (rerun's splitter keeps the blueprint store, but the viewer
     shows the cut's viewport empty)."""
@@ -135,14 +137,14 @@ def cut(rrd, at_ns, workdir, tag):
             else:
                 yield item
 
-    stream = rrx.RrdReader(rrd).stream().filter(content="/live/dashboard")
+    stream = rrx.RrdReader(rrd).stream().filter(content=entity)
     chunks = list(flat(before(chunk) for chunk in flat(stream.to_chunks())))
     out = os.path.join(workdir, f"cut-{tag}.rrd")
     # An application id of its own: a viewer keeps a layout per application, and this one is
     # the dashboard alone, over the whole viewport.
     rec = rr.RecordingStream("zcoach-gates-check", recording_id=f"cut-{tag}")
     rec.save(out, default_blueprint=rrb.Blueprint(
-        rrb.TextDocumentView(origin="/live/dashboard", name="Dashboard"), collapse_panels=True))
+        rrb.TextDocumentView(origin=entity, name="Dashboard"), collapse_panels=True))
     rrx.send_chunks(chunks, recording=rec)
     rec.flush()
     rec.disconnect()
@@ -183,6 +185,28 @@ def main():
             if args.keep:
                 os.makedirs(args.keep, exist_ok=True)
                 Image.fromarray(img).save(os.path.join(args.keep, f"driver-{tag}.png"))
+        # The experimenter's Trial panel at trial 2's gate: the gate's state and what the
+        # participant was told.
+        exp = os.path.join(d, "experimenter.rrd")
+        rows = dashboard_rows(exp, "/live/trial")
+        at = next((t for t, text in rows if "Trial 2 of 5: waiting at its gate" in text), None)
+        if at is None:
+            bad.append("experimenter: no gate state in the Trial panel")
+        else:
+            viewer = Viewer(cut(exp, at + 1, d, "experimenter", "/live/trial"), d)
+            try:
+                img = viewer.settle(os.path.join(d, "experimenter.png"))
+            finally:
+                viewer.close()
+            found, _ = ocr(img)
+            read = " ".join(text for _box, text, _score in (found or []))
+            print(f"  experimenter: read {read[:160]!r}")
+            flat = read.lower().replace(" ", "")
+            for w in ["waiting at its gate", "was told", "drives with you"]:
+                if w.lower().replace(" ", "") not in flat:
+                    bad.append(f"experimenter: {w!r} not on screen")
+            if args.keep:
+                Image.fromarray(img).save(os.path.join(args.keep, "experimenter-gate.png"))
     if bad:
         for b in bad:
             print(f"check_driver_gates: {b}", file=sys.stderr)

@@ -78,6 +78,18 @@ fn test(r: &RatingRow) -> String {
     }
 }
 
+/// A row's cells: group, question, n, the two ratings, the paired test.
+fn cells(r: &RatingRow) -> [String; 6] {
+    [
+        r.group.clone(),
+        r.question.to_string(),
+        r.n.to_string(),
+        rated(&r.assistance),
+        rated(&r.practice),
+        test(r),
+    ]
+}
+
 /// The figure as text, or the line that says nobody answered.
 pub fn print(rows: &[RatingRow], answered: &[Answered], participants: usize) {
     let both = answered.iter().filter(|a| a.ratings.is_some()).count();
@@ -97,15 +109,8 @@ pub fn print(rows: &[RatingRow], answered: &[Answered], participants: usize) {
         "group", "question", "n", "stage-2 assistance", "stage-4 practice"
     );
     for r in rows {
-        println!(
-            "  {:<24} {:<10} {:>3}  {:<22} {:<22} {}",
-            r.group,
-            r.question,
-            r.n,
-            rated(&r.assistance),
-            rated(&r.practice),
-            test(r)
-        );
+        let [group, question, n, assistance, practice, test] = cells(r);
+        println!("  {group:<24} {question:<10} {n:>3}  {assistance:<22} {practice:<22} {test}");
     }
     let texts: Vec<_> = answered
         .iter()
@@ -130,15 +135,7 @@ pub fn markdown(rows: &[RatingRow], answered: usize, participants: usize) -> Str
     md += "| group | question | n | stage-2 assistance | stage-4 practice | paired test |\n\
            |---|---|---|---|---|---|\n";
     for r in rows {
-        md += &format!(
-            "| {} | {} | {} | {} | {} | {} |\n",
-            r.group,
-            r.question,
-            r.n,
-            rated(&r.assistance),
-            rated(&r.practice),
-            test(r)
-        );
+        md += &format!("| {} |\n", cells(r).join(" | "));
     }
     md
 }
